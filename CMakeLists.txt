@@ -1,0 +1,64 @@
+# seanav: marine INS/GNSS navigation research toolkit.
+# Layout and dependency direction (never the other way):
+#   core (Eigen only) <- factors (Ceres) <- solvers <- benchmarks (executables)
+cmake_minimum_required(VERSION 3.21)
+project(seanav VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# CI (CI=true in the environment) turns warnings into errors; the code is the same either way.
+if("$ENV{CI}" STREQUAL "true")
+  set(_seanav_werror_default ON)
+else()
+  set(_seanav_werror_default OFF)
+endif()
+option(SEANAV_WERROR "Treat compiler warnings as errors" ${_seanav_werror_default})
+option(SEANAV_BUILD_TESTS "Build the test suite" ON)
+option(SEANAV_BUILD_BENCHMARKS "Build executables and benchmarks" ON)
+
+# Never -march=native: Eigen's alignment must match Debian's Ceres build.
+set(SEANAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+if(SEANAV_WERROR)
+  list(APPEND SEANAV_WARNINGS -Werror)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+
+include(GNUInstallDirs)
+include(cmake/SeanavHelpers.cmake)
+
+add_subdirectory(core)
+add_subdirectory(factors)
+add_subdirectory(solvers)
+if(SEANAV_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(SEANAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Installed package: find_package(seanav) gives seanav::core, seanav::factors, seanav::solvers.
+include(CMakePackageConfigHelpers)
+install(EXPORT seanavTargets NAMESPACE seanav::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seanav)
+configure_package_config_file(cmake/seanavConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/seanavConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seanav)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/seanavConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/seanavConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/seanavConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seanav)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/seanav)

@@ -1,0 +1,5 @@
+# seanav::core: Eigen-only maths, models, data sets. Never includes Ceres.
+seanav_add_library(core
+  SOURCES
+    src/earth.cc
+  PUBLIC_DEPS Eigen3::Eigen)

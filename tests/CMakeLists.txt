@@ -1,0 +1,39 @@
+# Tests mirror the source folders: tests/core, tests/factors, tests/solvers.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# GeographicLib is an independent oracle for the Earth model; Debian ships only a Find module.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+add_library(seanav_geographiclib INTERFACE)
+target_include_directories(seanav_geographiclib INTERFACE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(seanav_geographiclib INTERFACE ${GeographicLib_LIBRARIES})
+
+# Shared test helpers (numerical Jacobians, matrix matchers): header-only.
+add_library(seanav_test_support INTERFACE)
+target_include_directories(seanav_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(seanav_test_support INTERFACE Eigen3::Eigen GTest::gtest)
+
+# seanav_add_test(NAME SOURCES ... DEPS ... [LABELS ...]): one gtest executable, each TEST a ctest.
+function(seanav_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} seanav_test_support GTest::gmock GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${SEANAV_WARNINGS})
+  target_compile_definitions(${name} PRIVATE SEANAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(factors)
+add_subdirectory(solvers)
+
+# find_package(seanav) from an installed tree, in a separate project.
+add_test(NAME install.FindPackageConsumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/install_test -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+set_tests_properties(install.FindPackageConsumer PROPERTIES TIMEOUT 600)

@@ -1,0 +1,1 @@
+# Estimator tests arrive with the filters (issue 6).
