@@ -2,4 +2,6 @@
 seanav_add_library(core
   SOURCES
     src/earth.cc
+    src/earth_model.cc
+    src/mechanization.cc
   PUBLIC_DEPS Eigen3::Eigen)

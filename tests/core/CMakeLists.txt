@@ -2,3 +2,5 @@ seanav_add_test(core_so3_test SOURCES so3_test.cc DEPS seanav::core)
 seanav_add_test(core_earth_test SOURCES earth_test.cc DEPS seanav::core seanav_geographiclib)
 # The templated maths with ceres::Jet: tests may use Ceres even though core must not.
 seanav_add_test(core_jet_test SOURCES jet_test.cc DEPS seanav::core Ceres::ceres)
+seanav_add_test(core_mechanization_test SOURCES mechanization_test.cc DEPS seanav::core)
+seanav_add_test(core_earth_model_test SOURCES earth_model_test.cc DEPS seanav::core)

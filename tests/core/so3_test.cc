@@ -133,6 +133,10 @@ TEST(So3, KernelsMatchQuadrature) {
     const Matrix3d G2 = Simpson([&](double s) -> Matrix3d { return (1.0 - s) * Exp(s * phi); });
     EXPECT_TRUE(MatricesNear(so3::LeftJacobian(phi), Jl, 1e-12)) << phi.transpose();
     EXPECT_TRUE(MatricesNear(so3::Gamma2(phi), G2, 1e-12)) << phi.transpose();
+    Matrix3d Jl2, G22;
+    so3::LeftJacobianAndGamma2(phi, &Jl2, &G22);
+    EXPECT_TRUE(MatricesNear(Jl2, so3::LeftJacobian(phi), 1e-15));
+    EXPECT_TRUE(MatricesNear(G22, so3::Gamma2(phi), 1e-15));
   }
 }
 

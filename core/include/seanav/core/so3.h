@@ -206,6 +206,36 @@ Mat3<typename Derived::Scalar> Gamma2(const Eigen::MatrixBase<Derived>& phi) {
   return T(0.5) * Mat3<T>::Identity() + a * K + b * K * K;
 }
 
+/// Left Jacobian and Gamma2 together, sharing the trigonometry (the mechanization needs both
+/// every step).
+template <typename Derived>
+void LeftJacobianAndGamma2(const Eigen::MatrixBase<Derived>& phi, Mat3<typename Derived::Scalar>* Jl,
+                           Mat3<typename Derived::Scalar>* G2) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  using T = typename Derived::Scalar;
+  const T t2 = phi.squaredNorm();
+  const Mat3<T> K = Hat(phi);
+  const Mat3<T> K2 = K * K;
+  T a, b, c, d;  // Jl = I + a K + b K^2, G2 = I/2 + c K + d K^2
+  if (t2 < T(kSmallAngleSq)) {
+    a = T(0.5) - t2 / T(24) + t2 * t2 / T(720);
+    b = T(1) / T(6) - t2 / T(120) + t2 * t2 / T(5040);
+    d = T(1) / T(24) - t2 / T(720) + t2 * t2 / T(40320);
+  } else {
+    const T t = sqrt(t2);
+    const T s = sin(t), sh = sin(t / T(2));
+    a = T(2) * sh * sh / t2;
+    b = (t - s) / (t2 * t);
+    const T s2 = T(2) * sh;
+    d = (t - s2) * (t + s2) / (T(2) * t2 * t2);
+  }
+  c = b;  // (t - sin t)/t^3 appears in both
+  *Jl = Mat3<T>::Identity() + a * K + b * K2;
+  *G2 = T(0.5) * Mat3<T>::Identity() + c * K + d * K2;
+}
+
 /// Euler angles of the ZYX (yaw-pitch-roll, aerospace) sequence: R = Rz(yaw) Ry(pitch) Rx(roll).
 /// For R = C_nb with n = NED and b = FRD these are the usual heading, pitch and bank angles.
 template <typename T>
