@@ -1,6 +1,13 @@
 # Executables: user-facing tools (seanav-*) and Google Benchmark programs (bench_*).
 seanav_add_executable(seanav-earth SOURCES apps/seanav_earth.cc
   DEPS seanav::solvers Boost::program_options)
+seanav_add_executable(seanav-simulate SOURCES apps/seanav_simulate.cc
+  DEPS seanav::solvers Boost::program_options)
+# Programs find data/ in the working directory, the source tree, or the installed share/seanav.
+foreach(_app seanav-earth seanav-simulate)
+  target_compile_definitions(${_app} PRIVATE SEANAV_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    SEANAV_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/seanav")
+endforeach()
 
 find_package(benchmark REQUIRED)
 function(seanav_add_benchmark name)

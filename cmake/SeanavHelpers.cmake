@@ -1,7 +1,7 @@
-# seanav_add_library(NAME SOURCES ... DEPS ...): one library per folder, exported as seanav::NAME,
+# seanav_add_library(NAME SOURCES ... PUBLIC_DEPS ... [PRIVATE_DEPS ...]): one library per folder, exported as seanav::NAME,
 # public headers under <folder>/include/seanav/<NAME>/.
 function(seanav_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(seanav_${name} ${ARG_SOURCES})
   add_library(seanav::${name} ALIAS seanav_${name})
   set_target_properties(seanav_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME seanav_${name}
@@ -9,7 +9,7 @@ function(seanav_add_library name)
   target_include_directories(seanav_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(seanav_${name} PUBLIC ${ARG_PUBLIC_DEPS})
+  target_link_libraries(seanav_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_options(seanav_${name} PRIVATE ${SEANAV_WARNINGS})
   target_compile_features(seanav_${name} PUBLIC cxx_std_17)
   install(TARGETS seanav_${name} EXPORT seanavTargets

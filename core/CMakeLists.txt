@@ -1,7 +1,16 @@
 # seanav::core: Eigen-only maths, models, data sets. Never includes Ceres.
 seanav_add_library(core
   SOURCES
+    src/csv.cc
+    src/dataset.cc
     src/earth.cc
     src/earth_model.cc
     src/mechanization.cc
-  PUBLIC_DEPS Eigen3::Eigen)
+    src/random.cc
+    src/scenario.cc
+    src/sensors.cc
+    src/simulate.cc
+    src/truth.cc
+    src/voyage.cc
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS yaml-cpp)

@@ -4,3 +4,8 @@ seanav_add_test(core_earth_test SOURCES earth_test.cc DEPS seanav::core seanav_g
 seanav_add_test(core_jet_test SOURCES jet_test.cc DEPS seanav::core Ceres::ceres)
 seanav_add_test(core_mechanization_test SOURCES mechanization_test.cc DEPS seanav::core)
 seanav_add_test(core_earth_model_test SOURCES earth_model_test.cc DEPS seanav::core)
+seanav_add_test(core_random_test SOURCES random_test.cc DEPS seanav::core)
+seanav_add_test(core_voyage_test SOURCES voyage_test.cc DEPS seanav::core)
+seanav_add_test(core_truth_test SOURCES truth_test.cc DEPS seanav::core seanav_geographiclib)
+seanav_add_test(core_simulate_test SOURCES simulate_test.cc DEPS seanav::core)
+seanav_add_test(core_dataset_test SOURCES dataset_test.cc DEPS seanav::core)

@@ -1,0 +1,404 @@
+#include "seanav/core/dataset.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace seanav {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = earth::kDegToRad;
+
+YAML::Node Vec(const Eigen::Vector3d& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (int i = 0; i < 3; ++i) n.push_back(FormatDouble(v(i)));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+// Numbers are written as their shortest exact text, so a YAML round trip is exact.
+YAML::Node Num(double x) { return YAML::Node(FormatDouble(x)); }
+
+class YamlIn {
+ public:
+  explicit YamlIn(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
+    std::ostringstream o;
+    o << file_;
+    if (n.IsDefined() && n.Mark().line >= 0) o << ':' << n.Mark().line + 1;
+    o << ": " << msg;
+    throw DataError(o.str());
+  }
+  YAML::Node Get(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    if (!map.IsMap()) Fail(map, where + ": expected a mapping");
+    const YAML::Node n = map[key];
+    if (!n) Fail(map, where + ": missing '" + key + "'");
+    return n;
+  }
+  double Number(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    const YAML::Node n = Get(map, key, where);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(n, where + "." + key + ": expected a number");
+    }
+    if (!std::isfinite(v)) Fail(n, where + "." + key + ": expected a finite number");
+    return v;
+  }
+  Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    const YAML::Node n = Get(map, key, where);
+    if (!n.IsSequence() || n.size() != 3) Fail(n, where + "." + key + ": expected a list of 3 numbers");
+    Eigen::Vector3d v;
+    for (std::size_t i = 0; i < 3; ++i) {
+      try {
+        v(static_cast<int>(i)) = n[i].as<double>();
+      } catch (const YAML::Exception&) {
+        Fail(n, where + "." + key + ": expected numbers");
+      }
+      if (!std::isfinite(v(static_cast<int>(i)))) Fail(n, where + "." + key + ": expected finite numbers");
+    }
+    return v;
+  }
+  std::string String(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    const YAML::Node n = Get(map, key, where);
+    if (!n.IsScalar()) Fail(n, where + "." + key + ": expected a string");
+    return n.Scalar();
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+void CheckTime(const CsvReader& r, TimeNs t, TimeNs* prev, bool* have_prev) {
+  if (*have_prev && t <= *prev)
+    r.Fail(0, "time " + FormatTime(t) + " s does not increase (previous row: " + FormatTime(*prev) + " s)");
+  *prev = t;
+  *have_prev = true;
+}
+
+earth::Geodetic ReadGeodetic(const CsvReader& r, int col) {
+  earth::Geodetic g;
+  g.lat = r.Number(col) * kDeg;
+  g.lon = r.Number(col + 1) * kDeg;
+  g.h = r.Number(col + 2);
+  if (std::abs(g.lat) > M_PI / 2) r.Fail(col, "latitude outside [-90, 90] deg");
+  return g;
+}
+
+Eigen::Vector3d Read3(const CsvReader& r, int col) { return {r.Number(col), r.Number(col + 1), r.Number(col + 2)}; }
+
+void CheckSigmas(const CsvReader& r, int col) {
+  for (int i = 0; i < 3; ++i)
+    if (!(r.Number(col + i) > 0.0)) r.Fail(col + i, "a sigma must be > 0");
+}
+
+}  // namespace
+
+const std::vector<std::string>& ImuColumns() {
+  static const std::vector<std::string> c = {"t_s",          "gyro_x_rad_s", "gyro_y_rad_s", "gyro_z_rad_s",
+                                             "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2"};
+  return c;
+}
+
+const std::vector<std::string>& GnssColumns(bool with_velocity) {
+  static const std::vector<std::string> pos = {"t_s", "lat_deg", "lon_deg", "h_m", "sigma_n_m", "sigma_e_m", "sigma_d_m"};
+  static const std::vector<std::string> all = [] {
+    std::vector<std::string> c = pos;
+    for (const char* s : {"vn_m_s", "ve_m_s", "vd_m_s", "sigma_vn_m_s", "sigma_ve_m_s", "sigma_vd_m_s"}) c.push_back(s);
+    return c;
+  }();
+  return with_velocity ? all : pos;
+}
+
+const std::vector<std::string>& TruthColumns() {
+  static const std::vector<std::string> c = {
+      "t_s",         "lat_deg",     "lon_deg",     "h_m",         "vn_m_s",      "ve_m_s",     "vd_m_s",
+      "qw",          "qx",          "qy",          "qz",          "bg_x_rad_s",  "bg_y_rad_s", "bg_z_rad_s",
+      "ba_x_m_s2",   "ba_y_m_s2",   "ba_z_m_s2",   "ant_lat_deg", "ant_lon_deg", "ant_h_m"};
+  return c;
+}
+
+NavState Dataset::InitialNavState() const {
+  const EarthModel earth(info.earth);
+  NavState s;
+  s.t = info.initial.t;
+  s.pos = earth.FromGeodetic(info.initial.pos);
+  s.v_n = info.initial.v_n;
+  s.q_nb = info.initial.q_nb;
+  return s;
+}
+
+void WriteDataset(const Dataset& d, const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw DataError(dir + ": cannot create the directory: " + ec.message());
+  const DatasetInfo& i = d.info;
+  YAML::Node y;
+  y["format"] = "seanav-dataset 1";
+  y["name"] = i.name;
+  y["scenario"] = i.scenario;
+  y["description"] = i.description;
+  y["model"] = i.model;
+  y["imu_grade"] = i.imu_grade;
+  y["seed"] = std::to_string(i.seed);
+  y["earth"] = i.earth.flat_earth ? "flat" : "wgs84";
+  y["origin"]["lat_deg"] = Num(i.earth.origin.lat / kDeg);
+  y["origin"]["lon_deg"] = Num(i.earth.origin.lon / kDeg);
+  y["origin"]["h_m"] = Num(i.earth.origin.h);
+  if (i.earth.flat_earth) y["origin"]["gravity_m_s2"] = Num(EarthModel(i.earth).Gravity(Eigen::Vector3d::Zero())(2));
+  YAML::Node imu;
+  imu["file"] = "imu.csv";
+  imu["rows"] = d.imu.size();
+  imu["rate_hz"] = Num(i.imu_rate_hz);
+  imu["gyro_noise_rad_s_sqrt_hz"] = Num(i.imu_noise.gyro_noise);
+  imu["accel_noise_m_s2_sqrt_hz"] = Num(i.imu_noise.accel_noise);
+  imu["gyro_bias_rw_rad_s2_sqrt_hz"] = Num(i.imu_noise.gyro_bias_rw);
+  imu["accel_bias_rw_m_s3_sqrt_hz"] = Num(i.imu_noise.accel_bias_rw);
+  imu["gyro_bias_sigma_rad_s"] = Num(i.imu_noise.gyro_bias_sigma);
+  imu["accel_bias_sigma_m_s2"] = Num(i.imu_noise.accel_bias_sigma);
+  y["imu"] = imu;
+  YAML::Node g;
+  g["file"] = "gnss.csv";
+  g["rows"] = d.gnss.size();
+  g["rate_hz"] = Num(i.gnss.rate_hz);
+  g["time_offset_s"] = Num(i.gnss.time_offset);
+  g["lever_arm_m"] = Vec(i.gnss.lever_arm_b);
+  g["velocity"] = i.gnss.velocity;
+  g["sigma_pos_m"] = Vec(i.gnss.sigma_pos);
+  g["sigma_vel_m_s"] = Vec(i.gnss.sigma_vel);
+  y["gnss"] = g;
+  if (!d.truth.empty()) {
+    y["truth"]["file"] = "truth.csv";
+    y["truth"]["rows"] = d.truth.size();
+    y["truth"]["rate_hz"] = Num(i.truth_rate_hz);
+  }
+  YAML::Node ini;
+  const InitialEstimate& e = i.initial;
+  ini["t_s"] = FormatTime(e.t);
+  ini["lat_deg"] = Num(e.pos.lat / kDeg);
+  ini["lon_deg"] = Num(e.pos.lon / kDeg);
+  ini["h_m"] = Num(e.pos.h);
+  ini["v_n_m_s"] = Vec(e.v_n);
+  YAML::Node q(YAML::NodeType::Sequence);
+  for (double c : {e.q_nb.w(), e.q_nb.x(), e.q_nb.y(), e.q_nb.z()}) q.push_back(FormatDouble(c));
+  q.SetStyle(YAML::EmitterStyle::Flow);
+  ini["q_nb_wxyz"] = q;
+  ini["gyro_bias_rad_s"] = Vec(e.b_g);
+  ini["accel_bias_m_s2"] = Vec(e.b_a);
+  ini["sigma_pos_m"] = Vec(e.sigma.pos);
+  ini["sigma_vel_m_s"] = Vec(e.sigma.vel);
+  ini["sigma_att_deg"] = Vec(e.sigma.att / kDeg);
+  ini["sigma_gyro_bias_rad_s"] = Vec(e.sigma_b_g);
+  ini["sigma_accel_bias_m_s2"] = Vec(e.sigma_b_a);
+  y["initial"] = ini;
+
+  YAML::Emitter em;
+  em << YAML::Comment("seanav data set; format: docs/dataset_format.md. Units in the key names; "
+                      "frames: docs/conventions.md.");
+  em << y;
+  const std::string yaml_path = (fs::path(dir) / "dataset.yaml").string();
+  std::ofstream out(yaml_path, std::ios::trunc);
+  out << em.c_str() << '\n';
+  out.flush();
+  if (!out) throw DataError(yaml_path + ": write failed");
+
+  {
+    CsvWriter w((fs::path(dir) / "imu.csv").string(), ImuColumns());
+    for (const ImuSample& s : d.imu) {
+      w.Time(s.t);
+      for (int k = 0; k < 3; ++k) w.Number(s.w_b(k));
+      for (int k = 0; k < 3; ++k) w.Number(s.f_b(k));
+      w.EndRow();
+    }
+    w.Close();
+  }
+  {
+    CsvWriter w((fs::path(dir) / "gnss.csv").string(), GnssColumns(i.gnss.velocity));
+    for (const GnssFix& f : d.gnss) {
+      w.Time(f.t).Number(f.pos.lat / kDeg).Number(f.pos.lon / kDeg).Number(f.pos.h);
+      for (int k = 0; k < 3; ++k) w.Number(f.sigma_pos(k));
+      if (i.gnss.velocity) {
+        for (int k = 0; k < 3; ++k) w.Number(f.v_n(k));
+        for (int k = 0; k < 3; ++k) w.Number(f.sigma_vel(k));
+      }
+      w.EndRow();
+    }
+    w.Close();
+  }
+  const fs::path truth_path = fs::path(dir) / "truth.csv";
+  if (!d.truth.empty()) {
+    CsvWriter w(truth_path.string(), TruthColumns());
+    for (const TruthRecord& r : d.truth) {
+      w.Time(r.t).Number(r.pos.lat / kDeg).Number(r.pos.lon / kDeg).Number(r.pos.h);
+      for (int k = 0; k < 3; ++k) w.Number(r.v_n(k));
+      w.Number(r.q_nb.w()).Number(r.q_nb.x()).Number(r.q_nb.y()).Number(r.q_nb.z());
+      for (int k = 0; k < 3; ++k) w.Number(r.b_g(k));
+      for (int k = 0; k < 3; ++k) w.Number(r.b_a(k));
+      w.Number(r.antenna.lat / kDeg).Number(r.antenna.lon / kDeg).Number(r.antenna.h);
+      w.EndRow();
+    }
+    w.Close();
+  } else {
+    fs::remove(truth_path, ec);  // a stale truth from an earlier run must not be read as this one's
+  }
+}
+
+Dataset ReadDataset(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw DataError(dir + ": not a directory (expected a data set folder)");
+  const std::string yaml_path = (fs::path(dir) / "dataset.yaml").string();
+  if (!fs::exists(yaml_path)) throw DataError(yaml_path + ": missing (every data set has one)");
+  YamlIn in(yaml_path);
+  YAML::Node y;
+  try {
+    y = YAML::LoadFile(yaml_path);
+  } catch (const YAML::ParserException& e) {
+    throw DataError(yaml_path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+  if (!y.IsMap()) throw DataError(yaml_path + ": expected a mapping");
+  if (in.String(y, "format", "dataset") != "seanav-dataset 1")
+    in.Fail(y["format"], "format: expected 'seanav-dataset 1'");
+  Dataset d;
+  DatasetInfo& i = d.info;
+  i.name = in.String(y, "name", "dataset");
+  i.scenario = y["scenario"] ? y["scenario"].Scalar() : "";
+  i.description = y["description"] ? y["description"].Scalar() : "";
+  i.model = in.String(y, "model", "dataset");
+  i.imu_grade = in.String(y, "imu_grade", "dataset");
+  try {
+    i.seed = std::stoull(in.String(y, "seed", "dataset"));
+  } catch (const std::exception&) {
+    in.Fail(y["seed"], "seed: expected a non-negative integer");
+  }
+  const std::string earth = in.String(y, "earth", "dataset");
+  if (earth != "flat" && earth != "wgs84") in.Fail(y["earth"], "earth: expected flat or wgs84");
+  i.earth.flat_earth = earth == "flat";
+  const YAML::Node o = in.Get(y, "origin", "dataset");
+  i.earth.origin.lat = in.Number(o, "lat_deg", "origin") * kDeg;
+  i.earth.origin.lon = in.Number(o, "lon_deg", "origin") * kDeg;
+  i.earth.origin.h = in.Number(o, "h_m", "origin");
+  if (i.earth.flat_earth) i.earth.flat_gravity = in.Number(o, "gravity_m_s2", "origin");
+  if (const std::string e = i.earth.Validate(); !e.empty()) in.Fail(o, e);
+
+  const YAML::Node imu = in.Get(y, "imu", "dataset");
+  i.imu_rate_hz = in.Number(imu, "rate_hz", "imu");
+  i.imu_noise.gyro_noise = in.Number(imu, "gyro_noise_rad_s_sqrt_hz", "imu");
+  i.imu_noise.accel_noise = in.Number(imu, "accel_noise_m_s2_sqrt_hz", "imu");
+  i.imu_noise.gyro_bias_rw = in.Number(imu, "gyro_bias_rw_rad_s2_sqrt_hz", "imu");
+  i.imu_noise.accel_bias_rw = in.Number(imu, "accel_bias_rw_m_s3_sqrt_hz", "imu");
+  i.imu_noise.gyro_bias_sigma = in.Number(imu, "gyro_bias_sigma_rad_s", "imu");
+  i.imu_noise.accel_bias_sigma = in.Number(imu, "accel_bias_sigma_m_s2", "imu");
+  if (const std::string e = i.imu_noise.Validate(); !e.empty()) in.Fail(imu, "imu: " + e);
+  if (!(i.imu_rate_hz > 0.0)) in.Fail(imu, "imu.rate_hz: expected > 0");
+  const YAML::Node g = in.Get(y, "gnss", "dataset");
+  i.gnss.rate_hz = in.Number(g, "rate_hz", "gnss");
+  i.gnss.time_offset = in.Number(g, "time_offset_s", "gnss");
+  i.gnss.lever_arm_b = in.Vec3(g, "lever_arm_m", "gnss");
+  try {
+    i.gnss.velocity = in.Get(g, "velocity", "gnss").as<bool>();
+  } catch (const YAML::Exception&) {
+    in.Fail(g["velocity"], "gnss.velocity: expected true or false");
+  }
+  i.gnss.sigma_pos = in.Vec3(g, "sigma_pos_m", "gnss");
+  i.gnss.sigma_vel = in.Vec3(g, "sigma_vel_m_s", "gnss");
+
+  const YAML::Node ini = in.Get(y, "initial", "dataset");
+  InitialEstimate& e = i.initial;
+  if (!ParseTime(in.String(ini, "t_s", "initial"), &e.t)) in.Fail(ini["t_s"], "initial.t_s: expected seconds with at most 9 decimals");
+  e.pos.lat = in.Number(ini, "lat_deg", "initial") * kDeg;
+  e.pos.lon = in.Number(ini, "lon_deg", "initial") * kDeg;
+  e.pos.h = in.Number(ini, "h_m", "initial");
+  e.v_n = in.Vec3(ini, "v_n_m_s", "initial");
+  const YAML::Node q = in.Get(ini, "q_nb_wxyz", "initial");
+  if (!q.IsSequence() || q.size() != 4) in.Fail(q, "initial.q_nb_wxyz: expected 4 numbers qw, qx, qy, qz");
+  e.q_nb = Eigen::Quaterniond(q[0].as<double>(), q[1].as<double>(), q[2].as<double>(), q[3].as<double>());
+  if (std::abs(e.q_nb.norm() - 1.0) > 1e-6) in.Fail(q, "initial.q_nb_wxyz: not a unit quaternion");
+  e.q_nb.normalize();
+  e.b_g = in.Vec3(ini, "gyro_bias_rad_s", "initial");
+  e.b_a = in.Vec3(ini, "accel_bias_m_s2", "initial");
+  e.sigma.pos = in.Vec3(ini, "sigma_pos_m", "initial");
+  e.sigma.vel = in.Vec3(ini, "sigma_vel_m_s", "initial");
+  e.sigma.att = in.Vec3(ini, "sigma_att_deg", "initial") * kDeg;
+  e.sigma_b_g = in.Vec3(ini, "sigma_gyro_bias_rad_s", "initial");
+  e.sigma_b_a = in.Vec3(ini, "sigma_accel_bias_m_s2", "initial");
+
+  auto rows = [&](const YAML::Node& sec, const std::string& where) -> std::size_t {
+    const YAML::Node n = in.Get(sec, "rows", where);
+    try {
+      return n.as<std::size_t>();
+    } catch (const YAML::Exception&) {
+      in.Fail(n, where + ".rows: expected a count");
+    }
+  };
+  auto check_count = [&](const CsvReader& r, std::size_t got, std::size_t want) {
+    if (got != want)
+      throw DataError(r.path() + ": " + std::to_string(got) + " data rows, but dataset.yaml says " +
+                      std::to_string(want) + " (truncated or edited file?)");
+  };
+
+  {
+    CsvReader r((fs::path(dir) / in.String(imu, "file", "imu")).string(), ImuColumns());
+    TimeNs prev = e.t;
+    bool have = true;  // IMU rows start after the initial time
+    while (r.Next()) {
+      ImuSample s;
+      s.t = r.Time(0);
+      if (s.t <= prev && d.imu.empty())
+        r.Fail(0, "the first IMU row must end after the initial time " + FormatTime(e.t) + " s");
+      CheckTime(r, s.t, &prev, &have);
+      s.w_b = Read3(r, 1);
+      s.f_b = Read3(r, 4);
+      d.imu.push_back(s);
+    }
+    check_count(r, d.imu.size(), rows(imu, "imu"));
+  }
+  {
+    CsvReader r((fs::path(dir) / in.String(g, "file", "gnss")).string(), GnssColumns(i.gnss.velocity));
+    TimeNs prev = 0;
+    bool have = false;
+    while (r.Next()) {
+      GnssFix f;
+      f.t = r.Time(0);
+      CheckTime(r, f.t, &prev, &have);
+      f.pos = ReadGeodetic(r, 1);
+      CheckSigmas(r, 4);
+      f.sigma_pos = Read3(r, 4);
+      if (i.gnss.velocity) {
+        f.has_velocity = true;
+        f.v_n = Read3(r, 7);
+        CheckSigmas(r, 10);
+        f.sigma_vel = Read3(r, 10);
+      }
+      d.gnss.push_back(f);
+    }
+    check_count(r, d.gnss.size(), rows(g, "gnss"));
+  }
+  if (const YAML::Node t = y["truth"]) {
+    i.truth_rate_hz = in.Number(t, "rate_hz", "truth");
+    CsvReader r((fs::path(dir) / in.String(t, "file", "truth")).string(), TruthColumns());
+    TimeNs prev = 0;
+    bool have = false;
+    while (r.Next()) {
+      TruthRecord x;
+      x.t = r.Time(0);
+      CheckTime(r, x.t, &prev, &have);
+      x.pos = ReadGeodetic(r, 1);
+      x.v_n = Read3(r, 4);
+      x.q_nb = Eigen::Quaterniond(r.Number(7), r.Number(8), r.Number(9), r.Number(10));
+      if (std::abs(x.q_nb.norm() - 1.0) > 1e-6) r.Fail(7, "qw, qx, qy, qz is not a unit quaternion");
+      x.b_g = Read3(r, 11);
+      x.b_a = Read3(r, 14);
+      x.antenna = ReadGeodetic(r, 17);
+      d.truth.push_back(x);
+    }
+    check_count(r, d.truth.size(), rows(t, "truth"));
+  }
+  return d;
+}
+
+}  // namespace seanav

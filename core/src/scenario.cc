@@ -1,0 +1,235 @@
+#include "seanav/core/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace seanav {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = earth::kDegToRad;
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
+    std::ostringstream o;
+    o << file_;
+    if (n.IsDefined() && n.Mark().line >= 0) o << ':' << n.Mark().line + 1;
+    o << ": " << msg;
+    throw ScenarioError(o.str());
+  }
+  [[noreturn]] void Fail(const std::string& msg) const { throw ScenarioError(file_ + ": " + msg); }
+
+  // Rejects keys not in `allowed`.
+  void Keys(const YAML::Node& map, const std::string& where, std::set<std::string> allowed) const {
+    if (!map.IsMap()) Fail(map, where + ": expected a mapping");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        Fail(kv.first, where + ": unknown key '" + k + "' (expected one of: " + list + ")");
+      }
+    }
+  }
+  double Number(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    const YAML::Node n = map[key];
+    if (!n) Fail(map, where + ": missing '" + key + "'");
+    return ToNumber(n, where + "." + key);
+  }
+  double Number(const YAML::Node& map, const std::string& key, const std::string& where, double def) const {
+    const YAML::Node n = map[key];
+    return n ? ToNumber(n, where + "." + key) : def;
+  }
+  double ToNumber(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) Fail(n, what + ": expected a number");
+    double v;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(n, what + ": expected a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) Fail(n, what + ": expected a finite number");
+    return v;
+  }
+  Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key, const std::string& where,
+                       const Eigen::Vector3d& def) const {
+    const YAML::Node n = map[key];
+    if (!n) return def;
+    if (!n.IsSequence() || n.size() != 3) Fail(n, where + "." + key + ": expected a list of 3 numbers");
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v(i) = ToNumber(n[i], where + "." + key);
+    return v;
+  }
+  std::string String(const YAML::Node& map, const std::string& key, const std::string& where,
+                     bool required) const {
+    const YAML::Node n = map[key];
+    if (!n) {
+      if (required) Fail(map, where + ": missing '" + key + "'");
+      return {};
+    }
+    if (!n.IsScalar()) Fail(n, where + "." + key + ": expected a string");
+    return n.Scalar();
+  }
+  bool Bool(const YAML::Node& map, const std::string& key, const std::string& where, bool def) const {
+    const YAML::Node n = map[key];
+    if (!n) return def;
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      Fail(n, where + "." + key + ": expected true or false");
+    }
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+std::string Scenario::Validate() const {
+  if (name.empty()) return "name is empty";
+  if (const std::string e = earth.Validate(); !e.empty()) return e;
+  if (!(imu_rate_hz > 0.0) || !std::isfinite(imu_rate_hz)) return "imu rate must be > 0 Hz";
+  // The IMU interval must be a whole number of ns so every row time is exact.
+  const double dt_ns = 1e9 / imu_rate_hz;
+  if (std::abs(dt_ns - std::round(dt_ns)) > 1e-6) return "imu rate must give a whole number of ns per row";
+  if (const std::string e = gnss.Validate(); !e.empty()) return e;
+  if (!(initial_speed >= 0.0)) return "initial speed must be >= 0";
+  if (segments.empty()) return "no segments";
+  for (int i = 0; i < 3; ++i)
+    if (!(initial_sigma.pos(i) >= 0.0) || !(initial_sigma.vel(i) >= 0.0) || !(initial_sigma.att(i) >= 0.0))
+      return "initial sigmas must be >= 0";
+  return {};
+}
+
+Scenario LoadScenario(const std::string& path) {
+  Reader r(path);
+  if (!fs::exists(path)) r.Fail("no such file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    r.Fail(std::string("cannot read: ") + e.what());
+  }
+  if (!root.IsMap()) r.Fail("expected a YAML mapping at the top level");
+  r.Keys(root, "scenario",
+         {"name", "description", "excites", "earth", "origin", "start_time_s", "initial", "imu", "gnss",
+          "initial_sigma", "segments"});
+  Scenario s;
+  s.source = path;
+  s.name = r.String(root, "name", "scenario", true);
+  s.description = r.String(root, "description", "scenario", false);
+  s.excites = r.String(root, "excites", "scenario", false);
+  const std::string earth = r.String(root, "earth", "scenario", true);
+  if (earth == "flat") {
+    s.earth.flat_earth = true;
+  } else if (earth == "wgs84") {
+    s.earth.flat_earth = false;
+  } else {
+    r.Fail(root["earth"], "earth: expected 'flat' or 'wgs84', got '" + earth + "'");
+  }
+  const YAML::Node origin = root["origin"];
+  if (!origin) r.Fail(root, "missing 'origin'");
+  r.Keys(origin, "origin", {"lat_deg", "lon_deg", "h_m", "gravity_m_s2"});
+  s.earth.origin.lat = r.Number(origin, "lat_deg", "origin") * kDeg;
+  s.earth.origin.lon = r.Number(origin, "lon_deg", "origin") * kDeg;
+  s.earth.origin.h = r.Number(origin, "h_m", "origin", 0.0);
+  if (origin["gravity_m_s2"]) {
+    if (!s.earth.flat_earth) r.Fail(origin["gravity_m_s2"], "origin.gravity_m_s2: only for earth: flat");
+    s.earth.flat_gravity = r.Number(origin, "gravity_m_s2", "origin");
+  }
+  if (std::abs(s.earth.origin.lat) > 89.0 * kDeg)
+    r.Fail(origin, "origin.lat_deg: expected a latitude within +-89 deg (the n-frame is singular at the poles)");
+  s.start_time = r.Number(root, "start_time_s", "scenario", 0.0);
+
+  if (const YAML::Node ini = root["initial"]) {
+    r.Keys(ini, "initial", {"speed_m_s", "heading_deg"});
+    s.initial_speed = r.Number(ini, "speed_m_s", "initial", 0.0);
+    s.initial_heading = r.Number(ini, "heading_deg", "initial", 0.0) * kDeg;
+    if (s.initial_speed < 0.0) r.Fail(ini["speed_m_s"], "initial.speed_m_s: expected >= 0");
+  }
+  if (const YAML::Node imu = root["imu"]) {
+    r.Keys(imu, "imu", {"rate_hz"});
+    s.imu_rate_hz = r.Number(imu, "rate_hz", "imu", 100.0);
+  }
+  if (const YAML::Node g = root["gnss"]) {
+    r.Keys(g, "gnss", {"rate_hz", "time_offset_s", "lever_arm_m", "sigma_pos_m", "velocity", "sigma_vel_m_s"});
+    s.gnss.rate_hz = r.Number(g, "rate_hz", "gnss", s.gnss.rate_hz);
+    s.gnss.time_offset = r.Number(g, "time_offset_s", "gnss", 0.0);
+    s.gnss.lever_arm_b = r.Vec3(g, "lever_arm_m", "gnss", s.gnss.lever_arm_b);
+    s.gnss.sigma_pos = r.Vec3(g, "sigma_pos_m", "gnss", s.gnss.sigma_pos);
+    s.gnss.velocity = r.Bool(g, "velocity", "gnss", true);
+    s.gnss.sigma_vel = r.Vec3(g, "sigma_vel_m_s", "gnss", s.gnss.sigma_vel);
+  }
+  if (const YAML::Node is = root["initial_sigma"]) {
+    r.Keys(is, "initial_sigma", {"pos_m", "vel_m_s", "att_deg"});
+    s.initial_sigma.pos = r.Vec3(is, "pos_m", "initial_sigma", s.initial_sigma.pos);
+    s.initial_sigma.vel = r.Vec3(is, "vel_m_s", "initial_sigma", s.initial_sigma.vel);
+    s.initial_sigma.att = r.Vec3(is, "att_deg", "initial_sigma", s.initial_sigma.att / kDeg) * kDeg;
+  }
+
+  const YAML::Node segs = root["segments"];
+  if (!segs) r.Fail(root, "missing 'segments'");
+  if (!segs.IsSequence() || segs.size() == 0) r.Fail(segs, "segments: expected a non-empty list");
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const YAML::Node n = segs[i];
+    const std::string where = "segments[" + std::to_string(i + 1) + "]";
+    if (!n.IsMap()) r.Fail(n, where + ": expected a mapping with a 'type'");
+    Segment g;
+    g.source_line = n.Mark().line + 1;
+    const std::string type = r.String(n, "type", where, true);
+    if (type == "speed") {
+      r.Keys(n, where, {"type", "to_m_s", "duration_s"});
+      g.type = Segment::Type::kSpeed;
+      g.target_speed = r.Number(n, "to_m_s", where);
+      g.duration = r.Number(n, "duration_s", where);
+    } else if (type == "cruise") {
+      r.Keys(n, where, {"type", "duration_s"});
+      g.type = Segment::Type::kCruise;
+      g.duration = r.Number(n, "duration_s", where);
+    } else if (type == "turn") {
+      r.Keys(n, where, {"type", "angle_deg", "rate_deg_s", "radius_m", "ramp_s"});
+      g.type = Segment::Type::kTurn;
+      g.turn_angle = r.Number(n, "angle_deg", where) * kDeg;
+      if (n["rate_deg_s"]) g.turn_rate = r.Number(n, "rate_deg_s", where) * kDeg;
+      if (n["radius_m"]) g.turn_radius = r.Number(n, "radius_m", where);
+      if (n["rate_deg_s"] && n["radius_m"]) r.Fail(n, where + ": give rate_deg_s or radius_m, not both");
+      if (!n["rate_deg_s"] && !n["radius_m"]) r.Fail(n, where + ": a turn needs rate_deg_s or radius_m");
+      if ((n["rate_deg_s"] && g.turn_rate <= 0.0) || (n["radius_m"] && g.turn_radius <= 0.0))
+        r.Fail(n, where + ": rate_deg_s / radius_m must be > 0 (the sign of angle_deg gives the side)");
+      g.ramp = r.Number(n, "ramp_s", where, g.ramp);
+    } else {
+      r.Fail(n, where + ": unknown type '" + type + "' (expected speed, cruise or turn)");
+    }
+    s.segments.push_back(g);
+  }
+  if (const std::string e = s.Validate(); !e.empty()) r.Fail(e);
+  try {
+    (void)s.MakeVoyage();
+  } catch (const std::invalid_argument& e) {
+    r.Fail(e.what());
+  }
+  return s;
+}
+
+std::string FindScenario(const std::string& name_or_path, const std::vector<std::string>& dirs) {
+  if (fs::exists(name_or_path) && fs::is_regular_file(name_or_path)) return name_or_path;
+  std::string looked = name_or_path;
+  for (const auto& d : dirs) {
+    const fs::path p = fs::path(d) / (name_or_path + ".yaml");
+    if (fs::exists(p)) return p.string();
+    looked += ", " + p.string();
+  }
+  throw ScenarioError("scenario '" + name_or_path + "' not found (looked for: " + looked + ")");
+}
+
+}  // namespace seanav

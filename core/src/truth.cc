@@ -1,0 +1,143 @@
+#include "seanav/core/truth.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "seanav/core/earth.h"
+#include "seanav/core/so3.h"
+
+namespace seanav {
+namespace {
+
+Eigen::Matrix3d Rz(double psi) {
+  return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+}  // namespace
+
+Truth::Truth(Voyage voyage, const EarthModelOptions& earth, const Eigen::Vector3d& start_pos, TimeNs t0)
+    : voyage_(std::move(voyage)), earth_(earth), start_pos_(start_pos), t0_(t0) {
+  knots_.push_back(start_pos_);
+  cursor_index_ = 0;
+  cursor_pos_ = start_pos_;
+}
+
+Eigen::Vector3d Truth::VelocityN(double s) const {
+  const TrackPoint p = voyage_.At(s);
+  return {p.speed * std::cos(p.heading), p.speed * std::sin(p.heading), 0.0};
+}
+
+Eigen::Vector3d Truth::PosDot(const Eigen::Vector3d& pos, double s) const {
+  const Eigen::Vector3d v = VelocityN(s);
+  if (earth_.flat()) return v;
+  const earth::RadiiT<double> r = earth::Radii(pos(0));
+  return {v(0) / (r.meridian + pos(2)), v(1) / ((r.prime_vertical + pos(2)) * std::cos(pos(0))), -v(2)};
+}
+
+Eigen::Vector3d Truth::Rk4(const Eigen::Vector3d& p, double s, double h) const {
+  const Eigen::Vector3d k1 = PosDot(p, s);
+  const Eigen::Vector3d k2 = PosDot(p + 0.5 * h * k1, s + 0.5 * h);
+  const Eigen::Vector3d k3 = PosDot(p + 0.5 * h * k2, s + 0.5 * h);
+  const Eigen::Vector3d k4 = PosDot(p + h * k3, s + h);
+  return p + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+Eigen::Vector3d Truth::Position(double s) const {
+  if (s <= 0.0) {
+    // Before the start the vessel moves with its initial velocity (at rest if it starts at rest).
+    return s == 0.0 ? start_pos_ : Rk4(start_pos_, 0.0, s);
+  }
+  const long k = static_cast<long>(std::floor(s / kGridStep));
+  // Extend the knots as far as needed, marching the grid.
+  const long knot = k / kKnotSteps;
+  while (static_cast<long>(knots_.size()) <= knot) {
+    Eigen::Vector3d p = knots_.back();
+    const long base = (static_cast<long>(knots_.size()) - 1) * kKnotSteps;
+    for (long j = 0; j < kKnotSteps; ++j) p = Rk4(p, static_cast<double>(base + j) * kGridStep, kGridStep);
+    knots_.push_back(p);
+  }
+  if (cursor_index_ > k || cursor_index_ < knot * kKnotSteps) {
+    cursor_index_ = knot * kKnotSteps;
+    cursor_pos_ = knots_[static_cast<std::size_t>(knot)];
+  }
+  while (cursor_index_ < k) {
+    cursor_pos_ = Rk4(cursor_pos_, static_cast<double>(cursor_index_) * kGridStep, kGridStep);
+    ++cursor_index_;
+  }
+  const double rest = s - static_cast<double>(k) * kGridStep;
+  return rest > 0.0 ? Rk4(cursor_pos_, static_cast<double>(k) * kGridStep, rest) : cursor_pos_;
+}
+
+TruthState Truth::AtSeconds(double s) const {
+  TruthState x;
+  x.t = t0_ + SecondsToNs(s);
+  const TrackPoint p = voyage_.At(s);
+  const double c = std::cos(p.heading), sn = std::sin(p.heading);
+  x.pos = Position(s);
+  x.v_n = Eigen::Vector3d(p.speed * c, p.speed * sn, 0.0);
+  x.a_n = Eigen::Vector3d(p.speed_dot * c - p.speed * p.yaw_rate * sn,
+                          p.speed_dot * sn + p.speed * p.yaw_rate * c, 0.0);
+  const Eigen::Matrix3d C_nb = Rz(p.heading);
+  x.q_nb = Eigen::Quaterniond(C_nb);
+  if (x.q_nb.w() < 0.0) x.q_nb.coeffs() *= -1.0;
+  // Level attitude: the body z axis is the local down, so the yaw rate is about b's z axis.
+  x.w_nb_b = Eigen::Vector3d(0.0, 0.0, p.yaw_rate);
+  const Eigen::Vector3d w_ie = earth_.EarthRate(x.pos);
+  const Eigen::Vector3d w_en = earth_.TransportRate(x.pos, x.v_n);
+  Eigen::Vector3d g_n;
+  if (earth_.flat()) {
+    g_n = earth_.Gravity(x.pos);
+  } else {
+    g_n = earth::NormalGravityNed(x.pos(0), x.pos(2));  // exact closed form, not linearized
+  }
+  x.w_ib_b = C_nb.transpose() * (w_ie + w_en) + x.w_nb_b;
+  x.f_b = C_nb.transpose() * (x.a_n + (2.0 * w_ie + w_en).cross(x.v_n) - g_n);
+  return x;
+}
+
+ImuSample Truth::MeanImu(TimeNs t_begin, TimeNs t_end) const {
+  // 5-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun, Table 25.4).
+  // Ascending, so the position cursor only moves forward.
+  static constexpr double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                                   0.9061798459386640};
+  static constexpr double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                   0.4786286704993665, 0.2369268850561891};
+  const double a = NsToSeconds(t_begin - t0_), b = NsToSeconds(t_end - t0_);
+  // Split at segment boundaries inside (a, b).
+  std::vector<double> cuts{a};
+  for (double s : voyage_.boundaries())
+    if (s > a && s < b) cuts.push_back(s);
+  cuts.push_back(b);
+  Eigen::Vector3d w = Eigen::Vector3d::Zero(), f = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double mid = 0.5 * (cuts[i] + cuts[i + 1]), half = 0.5 * (cuts[i + 1] - cuts[i]);
+    for (int j = 0; j < 5; ++j) {
+      const TruthState x = AtSeconds(mid + half * kX[j]);
+      w += (kW[j] * half) * x.w_ib_b;
+      f += (kW[j] * half) * x.f_b;
+    }
+  }
+  ImuSample out;
+  out.t = t_end;
+  out.w_b = w / (b - a);
+  out.f_b = f / (b - a);
+  return out;
+}
+
+Eigen::Vector3d Truth::AntennaPosition(const TruthState& s, const Eigen::Vector3d& l_b) const {
+  return earth_.Displace(s.pos, s.q_nb * l_b);
+}
+
+Eigen::Vector3d Truth::AntennaVelocity(const TruthState& s, const Eigen::Vector3d& l_b) const {
+  const Eigen::Vector3d w_en = earth_.TransportRate(s.pos, s.v_n);
+  const Eigen::Vector3d w_eb_b = s.w_nb_b + s.q_nb.conjugate() * w_en;
+  const Eigen::Vector3d v_imu_n = s.v_n + s.q_nb * w_eb_b.cross(l_b);
+  if (earth_.flat()) return v_imu_n;
+  // Into the n-frame at the antenna (a receiver reports NED there): C_ne(antenna) C_en(IMU).
+  // The two differ by |l| / R (3e-7 rad for 2 m), i.e. 2e-6 m/s at 6 m/s.
+  const earth::Geodetic a = earth_.ToGeodetic(AntennaPosition(s, l_b));
+  return earth::RotationEcefFromNed(a.lat, a.lon).transpose() *
+         (earth::RotationEcefFromNed(s.pos(0), s.pos(1)) * v_imu_n);
+}
+
+}  // namespace seanav

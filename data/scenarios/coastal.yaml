@@ -1,0 +1,36 @@
+# Coastal passage at 8 m/s with course alterations and speed changes.
+name: coastal
+description: >-
+  30 min coastal passage at 5-10 m/s (about 15 km): course changes of 30-120 deg at 1-2 deg/s
+  and speed changes; full WGS-84 Earth, antenna 5 m above and 1 m forward of the IMU.
+excites: >-
+  Turns every few minutes keep heading and the horizontal accelerometer biases observable;
+  long straight legs in between show how fast heading observability decays.
+earth: wgs84
+origin: {lat_deg: 59.5000, lon_deg: 10.6000, h_m: 0.0}
+initial: {speed_m_s: 8.0, heading_deg: 30.0}
+imu: {rate_hz: 100}
+gnss:
+  rate_hz: 1
+  lever_arm_m: [1.0, 0.0, -5.0]
+  sigma_pos_m: [1.5, 1.5, 3.0]
+  velocity: true
+  sigma_vel_m_s: [0.05, 0.05, 0.1]
+initial_sigma: {pos_m: [1.5, 1.5, 3.0], vel_m_s: [0.1, 0.1, 0.1], att_deg: [0.5, 0.5, 3.0]}
+segments:
+  - {type: cruise, duration_s: 120}
+  - {type: turn, angle_deg: 45, rate_deg_s: 1.0}
+  - {type: cruise, duration_s: 200}
+  - {type: speed, to_m_s: 5.0, duration_s: 60}
+  - {type: turn, angle_deg: -90, rate_deg_s: 1.5}
+  - {type: cruise, duration_s: 150}
+  - {type: speed, to_m_s: 8.0, duration_s: 60}
+  - {type: turn, angle_deg: 30, radius_m: 500}
+  - {type: cruise, duration_s: 300}
+  - {type: turn, angle_deg: -60, rate_deg_s: 1.0}
+  - {type: cruise, duration_s: 200}
+  - {type: speed, to_m_s: 10.0, duration_s: 60}
+  - {type: turn, angle_deg: 120, rate_deg_s: 2.0}
+  - {type: cruise, duration_s: 200}
+  - {type: speed, to_m_s: 8.0, duration_s: 60}
+  - {type: cruise, duration_s: 107.4}

@@ -1,0 +1,237 @@
+// Data set files: exact round trip, and every reader error path with a small malformed file
+// (the message must name the file, the line and the column).
+#include "seanav/core/dataset.h"
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "seanav/core/simulate.h"
+
+namespace seanav {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string ScenarioPath(const std::string& name) {
+  return std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/" + name + ".yaml";
+}
+
+class DatasetFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = (fs::temp_directory_path() / ("seanav_dataset_test_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name()))
+               .string();
+    fs::remove_all(dir_);
+    Scenario sc = LoadScenario(ScenarioPath("harbour"));
+    sc.segments.resize(3);  // ~1 min keeps the files small
+    SimulationOptions so;
+    so.seed = 11;
+    data_ = Simulate(sc, so);
+    WriteDataset(data_, dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Replaces line `line` (1-based) of a file by `text` (or deletes it if text is "<delete>").
+  void EditLine(const std::string& file, int line, const std::string& text) {
+    const std::string p = dir_ + "/" + file;
+    std::ifstream in(p);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    in.close();
+    if (text == "<delete>") {
+      lines.erase(lines.begin() + (line - 1));
+    } else {
+      lines[static_cast<std::size_t>(line - 1)] = text;
+    }
+    std::ofstream out(p, std::ios::trunc);
+    for (const auto& l : lines) out << l << '\n';
+  }
+  std::string Line(const std::string& file, int line) {
+    std::ifstream in(dir_ + "/" + file);
+    std::string l;
+    for (int i = 0; i < line; ++i) std::getline(in, l);
+    return l;
+  }
+  std::string ReadError() {
+    try {
+      ReadDataset(dir_);
+    } catch (const DataError& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+
+  std::string dir_;
+  Dataset data_;
+};
+
+TEST_F(DatasetFiles, RoundTripIsExact) {
+  const Dataset r = ReadDataset(dir_);
+  ASSERT_EQ(r.imu.size(), data_.imu.size());
+  ASSERT_EQ(r.gnss.size(), data_.gnss.size());
+  ASSERT_EQ(r.truth.size(), data_.truth.size());
+  for (std::size_t i = 0; i < r.imu.size(); ++i) {
+    ASSERT_EQ(r.imu[i].t, data_.imu[i].t);
+    ASSERT_EQ(r.imu[i].w_b, data_.imu[i].w_b);
+    ASSERT_EQ(r.imu[i].f_b, data_.imu[i].f_b);
+  }
+  // Positions: degrees <-> radians costs at most an ulp or two: far under the 1e-6 m asked for.
+  double worst = 0.0;
+  for (std::size_t i = 0; i < r.truth.size(); ++i) {
+    worst = std::max(worst, earth::NedDifference(r.truth[i].pos, data_.truth[i].pos).norm());
+    worst = std::max(worst, earth::NedDifference(r.truth[i].antenna, data_.truth[i].antenna).norm());
+    ASSERT_EQ(r.truth[i].v_n, data_.truth[i].v_n);
+    ASSERT_EQ(r.truth[i].b_a, data_.truth[i].b_a);
+  }
+  for (std::size_t i = 0; i < r.gnss.size(); ++i) {
+    worst = std::max(worst, earth::NedDifference(r.gnss[i].pos, data_.gnss[i].pos).norm());
+    ASSERT_EQ(r.gnss[i].v_n, data_.gnss[i].v_n);
+    ASSERT_TRUE(r.gnss[i].has_velocity);
+  }
+  std::printf("[figure] data set round trip: worst position change %.2e m\n", worst);
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_EQ(r.info.initial.t, data_.info.initial.t);
+  EXPECT_EQ(r.info.initial.v_n, data_.info.initial.v_n);
+  EXPECT_EQ(r.info.imu_noise.gyro_noise, data_.info.imu_noise.gyro_noise);
+  EXPECT_EQ(r.info.gnss.lever_arm_b, data_.info.gnss.lever_arm_b);
+  EXPECT_EQ(r.info.seed, 11u);
+  EXPECT_FALSE(r.info.earth.flat_earth);
+}
+
+TEST_F(DatasetFiles, MissingFiles) {
+  fs::remove(dir_ + "/gnss.csv");
+  EXPECT_THAT(ReadError(), HasSubstr("gnss.csv: cannot open"));
+  fs::remove(dir_ + "/dataset.yaml");
+  EXPECT_THAT(ReadError(), HasSubstr("dataset.yaml: missing"));
+  fs::remove_all(dir_);
+  EXPECT_THAT(ReadError(), HasSubstr("not a directory"));
+}
+
+TEST_F(DatasetFiles, WrongHeader) {
+  EditLine("imu.csv", 1, "t_s,gyro_x_rad_s,gyro_y_deg_s,gyro_z_rad_s,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2");
+  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:1:3: header: expected 'gyro_y_rad_s', got 'gyro_y_deg_s'"));
+}
+
+TEST_F(DatasetFiles, WrongColumnCount) {
+  EditLine("imu.csv", 5, Line("imu.csv", 5) + ",1.0");
+  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:5: expected 7 fields"));
+}
+
+TEST_F(DatasetFiles, NotANumber) {
+  std::string l = Line("gnss.csv", 4);
+  l.replace(l.find(',') + 1, 3, "x.5");  // corrupt the latitude
+  EditLine("gnss.csv", 4, l);
+  EXPECT_THAT(ReadError(), HasSubstr("gnss.csv:4:2 (lat_deg): expected a number, got"));
+}
+
+TEST_F(DatasetFiles, NaNIsRefused) {
+  EditLine("imu.csv", 9, "0.080000000,nan,0,0,0,0,-9.8");
+  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:9:2 (gyro_x_rad_s): expected a finite number, got 'nan'"));
+}
+
+TEST_F(DatasetFiles, TimeGoingBackwardsOrRepeating) {
+  std::string l = Line("imu.csv", 10);
+  EditLine("imu.csv", 10, "0.080000000" + l.substr(l.find(',')));  // row 9 ends at 0.09 s
+  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:10:1 (t_s): time 0.080000000 s does not increase"));
+  SetUp();
+  l = Line("truth.csv", 3);
+  EditLine("truth.csv", 3, Line("truth.csv", 2));  // a repeated row
+  EXPECT_THAT(ReadError(), HasSubstr("truth.csv:3:1 (t_s): time 0.000000000 s does not increase"));
+}
+
+TEST_F(DatasetFiles, MalformedTime) {
+  std::string l = Line("imu.csv", 2);
+  EditLine("imu.csv", 2, "0.0100000001" + l.substr(l.find(',')));
+  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:2:1 (t_s): expected a time in seconds with at most 9 decimals"));
+}
+
+TEST_F(DatasetFiles, TruncatedFileIsNoticed) {
+  const int n = static_cast<int>(data_.gnss.size()) + 1;
+  EditLine("gnss.csv", n, "<delete>");
+  EXPECT_THAT(ReadError(), HasSubstr("gnss.csv: " + std::to_string(n - 2) + " data rows, but dataset.yaml says"));
+}
+
+TEST_F(DatasetFiles, BlankLineInside) {
+  EditLine("imu.csv", 6, "");
+  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:7: blank line inside the data"));
+}
+
+TEST_F(DatasetFiles, BadSigmaAndBadYaml) {
+  std::string l = Line("gnss.csv", 3);
+  // sigma_n is the 5th field: set it to 0.
+  std::vector<std::string> f;
+  std::stringstream ss(l);
+  for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+  f[4] = "0";
+  std::string joined;
+  for (std::size_t i = 0; i < f.size(); ++i) joined += (i ? "," : "") + f[i];
+  EditLine("gnss.csv", 3, joined);
+  EXPECT_THAT(ReadError(), HasSubstr("gnss.csv:3:5 (sigma_n_m): a sigma must be > 0"));
+  SetUp();
+  std::ifstream in(dir_ + "/dataset.yaml");
+  std::stringstream all;
+  all << in.rdbuf();
+  std::string y = std::regex_replace(all.str(), std::regex("rate_hz: 100"), "rate_hz: fast");
+  std::ofstream(dir_ + "/dataset.yaml", std::ios::trunc) << y;
+  EXPECT_THAT(ReadError(), HasSubstr("imu.rate_hz: expected a number"));
+}
+
+// Scenario files: unknown keys, unknown segment types, missing fields, with file:line.
+class ScenarioFiles : public ::testing::Test {
+ protected:
+  std::string Error(const std::string& text) {
+    const std::string p = (fs::temp_directory_path() / ("seanav_scenario_test_" + std::to_string(::getpid()) + ".yaml")).string();
+    std::ofstream(p, std::ios::trunc) << text;
+    try {
+      LoadScenario(p);
+    } catch (const ScenarioError& e) {
+      fs::remove(p);
+      return std::string(e.what()).substr(p.size());
+    }
+    fs::remove(p);
+    return "no error";
+  }
+  const std::string head_ = "name: t\nearth: flat\norigin: {lat_deg: 60, lon_deg: 5}\n";
+};
+
+TEST_F(ScenarioFiles, ErrorsNameTheLine) {
+  EXPECT_EQ(Error(head_ + "segments:\n  - {type: cruise, duration_s: 10}\n"), "no error");
+  EXPECT_THAT(Error(head_ + "segmnts:\n  - {type: cruise, duration_s: 10}\n"),
+              HasSubstr(":4: scenario: unknown key 'segmnts'"));
+  EXPECT_THAT(Error(head_ + "segments:\n  - {type: cruise, duration_s: 10}\n  - {type: spin, duration_s: 1}\n"),
+              HasSubstr(":6: segments[2]: unknown type 'spin'"));
+  EXPECT_THAT(Error(head_ + "segments:\n  - {type: turn, angle_deg: 90}\n"),
+              HasSubstr(":5: segments[1]: a turn needs rate_deg_s or radius_m"));
+  EXPECT_THAT(Error(head_ + "segments:\n  - {type: speed, to_m_s: 3, duration_s: ten}\n"),
+              HasSubstr(":5: segments[1].duration_s: expected a number, got 'ten'"));
+  EXPECT_THAT(Error(head_ + "segments:\n  - {type: turn, angle_deg: 90, radius_m: 10}\n"),
+              HasSubstr("needs a speed > 0"));
+  EXPECT_THAT(Error("name: t\nearth: round\norigin: {lat_deg: 60, lon_deg: 5}\nsegments: []\n"),
+              HasSubstr(":2: earth: expected 'flat' or 'wgs84'"));
+  EXPECT_THAT(Error(head_ + "segments: [\n"), HasSubstr("YAML syntax"));
+}
+
+TEST(Scenarios, AllShippedScenariosLoad) {
+  for (const char* name : {"paper_straight", "paper_turn", "harbour", "coastal"}) {
+    const Scenario s = LoadScenario(ScenarioPath(name));
+    EXPECT_EQ(s.name, name);
+    EXPECT_FALSE(s.excites.empty()) << name;
+    const double T = s.MakeVoyage().duration();
+    if (std::string(name).rfind("paper", 0) == 0) {
+      EXPECT_NEAR(T, 180.0, 1e-9) << name;  // the paper's manoeuvres last 180 s
+      EXPECT_TRUE(s.earth.flat_earth);
+      EXPECT_EQ(s.gnss.lever_arm_b, Eigen::Vector3d::Zero());
+    }
+  }
+  EXPECT_NEAR(LoadScenario(ScenarioPath("coastal")).MakeVoyage().duration(), 1800.0, 1.0);
+  EXPECT_NEAR(LoadScenario(ScenarioPath("harbour")).MakeVoyage().duration(), 900.0, 60.0);
+}
+
+}  // namespace
+}  // namespace seanav
