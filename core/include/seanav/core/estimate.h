@@ -1,0 +1,68 @@
+// What every estimator returns (docs/estimators.md): estimates at GNSS epochs with their full
+// error-state covariance, optionally a denser output without covariance, and the filter's
+// innovations. Metrics (core/metrics.h) read only this and the data set's truth, so every
+// estimator is scored the same way.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "seanav/core/earth.h"
+#include "seanav/core/time.h"
+
+namespace seanav {
+
+/// Error-state dimension and block offsets (docs/conventions.md, "Error states").
+inline constexpr int kErrorStateDim = 15;
+inline constexpr int kPos = 0;   ///< dp_n, m north, east, down
+inline constexpr int kVel = 3;   ///< dv_n, m/s
+inline constexpr int kAtt = 6;   ///< phi_n, rad (C_nb = Exp(phi_n) C_nb_est)
+inline constexpr int kBg = 9;    ///< gyro bias error, rad/s
+inline constexpr int kBa = 12;   ///< accel bias error, m/s^2
+
+using ErrorCovariance = Eigen::Matrix<double, kErrorStateDim, kErrorStateDim>;
+
+/// One estimate. Which parts are present depends on the estimator (a GNSS-only solution has
+/// no attitude and no biases, dead reckoning has no covariance updates but still a propagated
+/// covariance).
+struct EstimateEpoch {
+  TimeNs t = 0;
+  earth::Geodetic pos;   ///< lat, lon (rad), h (m) of the IMU (of the antenna if the
+                         ///< trajectory's `antenna_positions` is set)
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();  ///< m/s
+  Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d b_g = Eigen::Vector3d::Zero();  ///< rad/s
+  Eigen::Vector3d b_a = Eigen::Vector3d::Zero();  ///< m/s^2
+  /// Error-state covariance in the conventions' order (m, m/s, rad, rad/s, m/s^2); only the
+  /// blocks of present parts are meaningful. Not set (has_covariance false) for dense output.
+  ErrorCovariance P = ErrorCovariance::Zero();
+  bool has_covariance = false;
+};
+
+/// One GNSS measurement update as the filter saw it.
+struct Innovation {
+  enum class Kind { kPosition, kVelocity };
+  TimeNs t = 0;
+  Kind kind = Kind::kPosition;
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();      ///< z - h(x), NED (m or m/s)
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();  ///< its predicted covariance H P H^T + R
+  double nis = 0.0;                                 ///< y^T S^-1 y
+  bool rejected = false;                            ///< true if the chi-square gate refused it
+};
+
+struct Trajectory {
+  std::string estimator;
+  bool has_velocity = true;
+  bool has_attitude = true;
+  bool has_biases = true;
+  /// true for a GNSS-only solution: positions are of the antenna, scored against its truth.
+  bool antenna_positions = false;
+  std::vector<EstimateEpoch> epochs;  ///< at GNSS epochs, with covariance
+  std::vector<EstimateEpoch> dense;   ///< optional denser output (e.g. IMU rate), no covariance
+  std::vector<Innovation> innovations;
+};
+
+}  // namespace seanav
