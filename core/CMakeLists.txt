@@ -5,6 +5,7 @@ seanav_add_library(core
     src/dataset.cc
     src/earth.cc
     src/earth_model.cc
+    src/gnss_measurement.cc
     src/mechanization.cc
     src/random.cc
     src/scenario.cc

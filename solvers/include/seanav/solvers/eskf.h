@@ -1,0 +1,141 @@
+// The error-state Kalman filter engine behind `eskf`, `paper_ekf` and `ins` (docs/estimators.md).
+//
+// Nominal state: NavState (position, v_n, q_nb) plus gyro and accel biases, propagated by the one
+// strapdown mechanization (core/mechanization.h) with bias-corrected increments. Error state:
+// the 15 elements of docs/conventions.md (dp_n, dv_n, phi_n, db_g, db_a; true minus estimate),
+// closed loop: after each update the error is injected into the nominal state and reset to 0.
+//
+// Error dynamics (Groves 2013, Eqs. 14.64-14.66, rewritten for NED-metre position errors and
+// our sign convention; the global sign flip of his estimate-minus-truth errors leaves F
+// unchanged):
+//   phi'  = -[w_in]x phi + F_phi_v dv + F_phi_p dp - C_nb db_g - C_nb n_g
+//   dv'   = -[f_n]x phi + F_vv dv + F_vp dp - C_nb db_a - C_nb n_a
+//   dp'   = dv                      (terms of order v/R ~ 1e-6 /s neglected)
+//   db'   = random walk
+// with F_phi_v = -d w_en / d v, F_phi_p = -d(w_ie + w_en)/dp, F_vv = -[2 w_ie + w_en]x +
+// [v]x d w_en/dv, F_vp = [v]x d(2 w_ie + w_en)/dp + the vertical gravity gradient 2 g / R.
+// In flat-Earth mode all rate and gradient terms vanish.
+//
+// Covariance propagation runs over sub-intervals of at most `covariance_interval` (default
+// 0.1 s) with the mean specific force of the sub-interval, Phi = I + F T + (F T)^2 / 2 and
+// Q = Qc T + (F Qc + Qc F^T) T^2/2 + F Qc F^T T^3/3 (second-order Van Loan expansion); the IMU
+// rate then costs only the mechanization. tests/solvers/eskf_test.cc shows it matches per-sample
+// propagation.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "seanav/core/dataset.h"
+#include "seanav/core/estimate.h"
+#include "seanav/core/gnss_measurement.h"
+#include "seanav/core/mechanization.h"
+#include "seanav/core/sensors.h"
+
+namespace seanav {
+
+struct FilterOptions {
+  /// Mechanization (its earth field is replaced by the data set's unless force_flat_earth).
+  MechanizationOptions mechanization;
+  /// Process in flat-Earth NED at the data set's origin whatever the data set says (the paper's
+  /// EKF has no Earth rate).
+  bool force_flat_earth = false;
+  /// Take the IMU noise from the data set (true) or from `noise`.
+  bool noise_from_dataset = true;
+  ImuNoiseParams noise;
+  /// Longest covariance sub-interval (s); 0 = propagate the covariance at every IMU sample.
+  double covariance_interval = 0.1;
+  /// Second-order Phi and Van Loan Q (true); false: Phi = I + F dt, Q = Qc dt (the textbook
+  /// first-order form the paper uses).
+  bool second_order = true;
+  bool use_position = true;   ///< GNSS position updates
+  bool use_velocity = true;   ///< GNSS velocity updates (when the data set has them)
+  bool use_lever_arm = true;  ///< false: treat the antenna as at the IMU (the paper has none)
+  /// Joseph-form covariance update (true) or P = (I - K H) P (false, the paper's).
+  bool joseph = true;
+  /// Chi-square innovation gate probability per 3-dof update (0 = no gate). 0.999: 16.27.
+  double gate_probability = 0.999;
+  bool updates = true;        ///< false: dead reckoning (the `ins` estimator), covariance only
+  bool dense_output = false;  ///< also output the nominal state at every IMU row
+  /// Record what the RTS smoother needs (predicted and updated states and covariances and the
+  /// transition over each interval).
+  bool record_for_smoother = false;
+
+  std::string Validate() const;
+};
+
+/// The nominal state: navigation state and bias estimates.
+struct NominalState {
+  NavState nav;
+  Eigen::Vector3d b_g = Eigen::Vector3d::Zero();  ///< rad/s
+  Eigen::Vector3d b_a = Eigen::Vector3d::Zero();  ///< m/s^2
+};
+
+/// Per-epoch record for the RTS smoother. Epoch k: the state predicted from epoch k-1's
+/// update, its covariance, the transition Phi over (t_{k-1}, t_k], and the update.
+struct SmootherEpoch {
+  NominalState predicted, updated;
+  ErrorCovariance P_predicted = ErrorCovariance::Zero(), P_updated = ErrorCovariance::Zero();
+  ErrorCovariance Phi = ErrorCovariance::Identity();  ///< from the updated k-1 to the predicted k
+};
+
+/// The filter, usable as a stream: Propagate each IMU increment, Update at each GNSS fix.
+class ErrorStateFilter {
+ public:
+  /// `earth`: the Earth model of the processing; `lever_arm_b`: the antenna (m, in b).
+  ErrorStateFilter(const FilterOptions& options, const EarthModelOptions& earth, const NominalState& initial,
+                   const ErrorCovariance& P0, const Eigen::Vector3d& lever_arm_b);
+
+  /// Propagates over one increment (raw, not bias-corrected).
+  void Propagate(const ImuIncrement& inc);
+  /// Brings the covariance to the current time (done before every update).
+  void FlushCovariance();
+  /// Position update; returns the innovation record (rejected if gated).
+  Innovation UpdatePosition(const earth::Geodetic& z, const Eigen::Vector3d& sigma_ned);
+  Innovation UpdateVelocity(const Eigen::Vector3d& z_v, const Eigen::Vector3d& sigma_ned);
+
+  const NominalState& state() const { return x_; }
+  const ErrorCovariance& P() const { return P_; }
+  /// Transition accumulated since the last call to ResetTransition (for the smoother).
+  const ErrorCovariance& transition() const { return Phi_acc_; }
+  void ResetTransition() { Phi_acc_.setIdentity(); }
+  const EarthModel& earth() const { return ins_.earth(); }
+  /// The continuous error dynamics F at the current position and velocity for a specific force
+  /// f_n (m/s^2) and attitude C_nb.
+  ErrorCovariance ErrorDynamics(const Eigen::Vector3d& f_n, const Eigen::Matrix3d& C_nb) const;
+
+ private:
+  Innovation Update(const GnssLinearization& L, const Eigen::Vector3d& sigma, Innovation::Kind kind);
+  void Inject(const Eigen::Matrix<double, 15, 1>& dx);
+
+  FilterOptions opt_;
+  Strapdown ins_;
+  NominalState x_;
+  ErrorCovariance P_, Phi_acc_ = ErrorCovariance::Identity();
+  Eigen::Matrix<double, 15, 15> Qc_ = Eigen::Matrix<double, 15, 15>::Zero();
+  Eigen::Vector3d lever_;
+  Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();  ///< bias-corrected (rad/s)
+  double acc_T_ = 0.0;                                        ///< s since the last flush
+  Eigen::Vector3d acc_dv_n_ = Eigen::Vector3d::Zero();        ///< integrated C_nb f dt
+  Eigen::Matrix3d C_start_ = Eigen::Matrix3d::Identity();     ///< C_nb at the sub-interval's start
+  double gate_ = 0.0;                                         ///< chi-square threshold
+};
+
+/// The initial nominal state and covariance of a data set (diag of its sigmas squared).
+void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth, NominalState* x,
+                        ErrorCovariance* P0);
+
+/// Runs the filter over a data set: IMU rows in order, GNSS fixes at their exact times (a step
+/// is split at a fix time), output at the initial time and at every GNSS epoch.
+Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector<SmootherEpoch>* smoother = nullptr);
+
+/// Presets. `eskf`: the full filter. `paper_ekf`: the paper's loosely coupled EKF (flat Earth,
+/// position-only updates, per-sample first-order propagation, P = (I - K H) P, no gate, no lever
+/// arm). `ins`: dead reckoning with propagated covariance.
+FilterOptions EskfOptions();
+FilterOptions PaperEkfOptions();
+FilterOptions InsOptions();
+
+}  // namespace seanav

@@ -1,0 +1,197 @@
+#include "seanav/solvers/estimator.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "seanav/core/earth_model.h"
+#include "seanav/core/so3.h"
+#include "seanav/solvers/eskf.h"
+#include "seanav/solvers/rts.h"
+
+namespace seanav {
+namespace {
+
+class FilterEstimator : public Estimator {
+ public:
+  FilterEstimator(std::string name, FilterOptions o) : name_(std::move(name)), o_(std::move(o)) {}
+  std::string name() const override { return name_; }
+  Trajectory Run(const Dataset& d) const override {
+    Trajectory t = RunFilter(d, o_);
+    t.estimator = name_;
+    return t;
+  }
+
+ private:
+  std::string name_;
+  FilterOptions o_;
+};
+
+class GnssOnly : public Estimator {
+ public:
+  std::string name() const override { return "gnss"; }
+  Trajectory Run(const Dataset& d) const override {
+    Trajectory t;
+    t.estimator = name();
+    t.antenna_positions = true;
+    t.has_attitude = false;
+    t.has_biases = false;
+    t.has_velocity = d.info.gnss.velocity;
+    for (const GnssFix& f : d.gnss) {
+      EstimateEpoch e;
+      e.t = f.t;
+      e.pos = f.pos;
+      e.v_n = f.v_n;
+      e.P.block<3, 3>(kPos, kPos).diagonal() = f.sigma_pos.cwiseAbs2();
+      if (f.has_velocity) e.P.block<3, 3>(kVel, kVel).diagonal() = f.sigma_vel.cwiseAbs2();
+      e.has_covariance = true;
+      t.epochs.push_back(e);
+    }
+    return t;
+  }
+};
+
+using Vec15 = Eigen::Matrix<double, 15, 1>;
+
+class Rts : public Estimator {
+ public:
+  explicit Rts(const EstimatorOptions& o) : opt_(o) {}
+  std::string name() const override { return "rts"; }
+  Trajectory Run(const Dataset& d) const override {
+    FilterOptions fo = EskfOptions();
+    std::vector<SmootherEpoch> rec;
+    Trajectory filt = RunFilter(d, fo, &rec);
+    const EarthModel earth(d.info.earth);
+    std::vector<RtsEpoch<NominalState, 15>> e(rec.size());
+    for (std::size_t k = 0; k < rec.size(); ++k)
+      e[k] = {rec[k].predicted, rec[k].updated, rec[k].P_predicted, rec[k].P_updated, rec[k].Phi};
+    // Error a [-] b and state x [+] dx in the filter's convention (true minus estimate).
+    auto minus = [&](const NominalState& a, const NominalState& b) {
+      Vec15 dx;
+      dx.segment<3>(kPos) = earth.Difference(a.nav.pos, b.nav.pos);
+      dx.segment<3>(kVel) = a.nav.v_n - b.nav.v_n;
+      dx.segment<3>(kAtt) = so3::LogQuat(Eigen::Quaterniond(a.nav.q_nb * b.nav.q_nb.conjugate()));
+      dx.segment<3>(kBg) = a.b_g - b.b_g;
+      dx.segment<3>(kBa) = a.b_a - b.b_a;
+      return dx;
+    };
+    auto plus = [&](const NominalState& x, const Vec15& dx) {
+      NominalState y = x;
+      y.nav.pos = earth.Displace(x.nav.pos, dx.segment<3>(kPos));
+      y.nav.v_n += dx.segment<3>(kVel);
+      y.nav.q_nb = (so3::ExpQuat(Eigen::Vector3d(dx.segment<3>(kAtt))) * x.nav.q_nb).normalized();
+      y.b_g += dx.segment<3>(kBg);
+      y.b_a += dx.segment<3>(kBa);
+      return y;
+    };
+    std::vector<NominalState> xs;
+    std::vector<ErrorCovariance> Ps;
+    RtsSmooth<NominalState, 15>(e, minus, plus, &xs, &Ps);
+    Trajectory t;
+    t.estimator = name();
+    t.innovations = filt.innovations;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      EstimateEpoch ep;
+      ep.t = xs[k].nav.t;
+      ep.pos = earth.ToGeodetic(xs[k].nav.pos);
+      ep.v_n = xs[k].nav.v_n;
+      ep.q_nb = xs[k].nav.q_nb;
+      if (ep.q_nb.w() < 0.0) ep.q_nb.coeffs() *= -1.0;
+      ep.b_g = xs[k].b_g;
+      ep.b_a = xs[k].b_a;
+      ep.P = Ps[k];
+      ep.has_covariance = true;
+      t.epochs.push_back(ep);
+    }
+    if (opt_.dense_output) Repropagate(d, xs, &t);
+    return t;
+  }
+
+ private:
+  // IMU-rate output: from each smoothed epoch, the mechanization with the smoothed biases up to
+  // the next epoch (where the next smoothed state takes over).
+  void Repropagate(const Dataset& d, const std::vector<NominalState>& xs, Trajectory* t) const {
+    MechanizationOptions mo;
+    mo.earth = d.info.earth;
+    const EarthModel earth(d.info.earth);
+    std::size_t k = 0;
+    Strapdown ins(mo, xs[0].nav);
+    TimeNs t_prev = d.info.initial.t;
+    auto emit = [&](const NavState& s, const NominalState& b) {
+      EstimateEpoch e;
+      e.t = s.t;
+      e.pos = earth.ToGeodetic(s.pos);
+      e.v_n = s.v_n;
+      e.q_nb = s.q_nb;
+      e.b_g = b.b_g;
+      e.b_a = b.b_a;
+      t->dense.push_back(e);
+    };
+    emit(xs[0].nav, xs[0]);
+    for (const ImuSample& s : d.imu) {
+      ImuIncrement inc = ImuIncrement::FromSample(s, t_prev);
+      TimeNs cur = t_prev;
+      while (k + 1 < xs.size() && xs[k + 1].nav.t <= s.t) {
+        const TimeNs te = xs[k + 1].nav.t;
+        if (te > cur) {
+          ImuIncrement p = inc.Part(te - cur);
+          p.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
+          p.dv -= xs[k].b_a * NsToSeconds(p.dt);
+          ins.Step(p);
+          cur = te;
+        }
+        ++k;
+        ins.SetState(xs[k].nav);
+      }
+      if (s.t > cur) {
+        ImuIncrement p = inc.Part(s.t - cur);
+        p.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
+        p.dv -= xs[k].b_a * NsToSeconds(p.dt);
+        ins.Step(p);
+      }
+      emit(ins.state(), xs[k]);
+      t_prev = s.t;
+    }
+  }
+  EstimatorOptions opt_;
+};
+
+FilterOptions WithDense(FilterOptions o, const EstimatorOptions& e) {
+  o.dense_output = e.dense_output;
+  return o;
+}
+
+}  // namespace
+
+const std::vector<EstimatorInfo>& Estimators() {
+  static const std::vector<EstimatorInfo> list = {
+      {"ins", "dead reckoning from the initial estimate (the paper's INS curve), covariance propagated",
+       [](const EstimatorOptions& o) {
+         return std::make_unique<FilterEstimator>("ins", WithDense(InsOptions(), o));
+       }},
+      {"gnss", "the GNSS fixes alone (the paper's GPS curve), scored against the antenna's truth",
+       [](const EstimatorOptions&) { return std::make_unique<GnssOnly>(); }},
+      {"paper_ekf", "the paper's loosely coupled EKF: flat-Earth NED, 1 Hz position updates, P = (I - K H) P",
+       [](const EstimatorOptions& o) {
+         return std::make_unique<FilterEstimator>("paper_ekf", WithDense(PaperEkfOptions(), o));
+       }},
+      {"eskf", "15-state error-state EKF: WGS-84, lever arm, Joseph update, position+velocity, chi-square gate",
+       [](const EstimatorOptions& o) {
+         return std::make_unique<FilterEstimator>("eskf", WithDense(EskfOptions(), o));
+       }},
+      {"rts", "Rauch-Tung-Striebel smoother over the eskf run (closed-loop reset accounted for)",
+       [](const EstimatorOptions& o) { return std::make_unique<Rts>(o); }},
+  };
+  return list;
+}
+
+std::unique_ptr<Estimator> MakeEstimator(const std::string& name, const EstimatorOptions& options) {
+  for (const EstimatorInfo& e : Estimators())
+    if (e.name == name) return e.make(options);
+  std::ostringstream o;
+  o << "unknown estimator '" << name << "' (known:";
+  for (const EstimatorInfo& e : Estimators()) o << ' ' << e.name;
+  o << ")";
+  throw std::invalid_argument(o.str());
+}
+
+}  // namespace seanav

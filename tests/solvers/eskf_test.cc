@@ -1,0 +1,158 @@
+// The error-state filter: its transition against finite differences of the mechanization, its
+// sub-interval covariance propagation against per-sample propagation, and the output contract.
+#include "seanav/solvers/eskf.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "seanav/core/simulate.h"
+#include "seanav/core/so3.h"
+#include "seanav_test/numerical.h"
+
+namespace seanav {
+namespace {
+
+using Vec15 = Eigen::Matrix<double, 15, 1>;
+
+// The conventions' retraction, written here independently of the solvers' own.
+NominalState Plus(const EarthModel& earth, const NominalState& x, const Vec15& d) {
+  NominalState y = x;
+  y.nav.pos = earth.Displace(x.nav.pos, d.segment<3>(0));
+  y.nav.v_n += d.segment<3>(3);
+  y.nav.q_nb = so3::ExpQuat(Eigen::Vector3d(d.segment<3>(6))) * x.nav.q_nb;
+  y.b_g += d.segment<3>(9);
+  y.b_a += d.segment<3>(12);
+  return y;
+}
+Vec15 Minus(const EarthModel& earth, const NominalState& a, const NominalState& b) {
+  Vec15 d;
+  d.segment<3>(0) = earth.Difference(a.nav.pos, b.nav.pos);
+  d.segment<3>(3) = a.nav.v_n - b.nav.v_n;
+  d.segment<3>(6) = so3::Log(Eigen::Matrix3d(a.nav.q_nb.toRotationMatrix() * b.nav.q_nb.toRotationMatrix().transpose()));
+  d.segment<3>(9) = a.b_g - b.b_g;
+  d.segment<3>(12) = a.b_a - b.b_a;
+  return d;
+}
+
+// Propagates a true state (whose biases are the true ones) through `n` raw samples.
+NominalState PropagateTrue(const MechanizationOptions& mo, const NominalState& x, const ImuSample& raw, int n,
+                           TimeNs dt) {
+  Strapdown ins(mo, x.nav);
+  for (int k = 0; k < n; ++k) {
+    ImuIncrement inc;
+    inc.dt = dt;
+    inc.dtheta = (raw.w_b - x.b_g) * NsToSeconds(dt);
+    inc.dv = (raw.f_b - x.b_a) * NsToSeconds(dt);
+    ins.Step(inc);
+  }
+  NominalState y = x;
+  y.nav = ins.state();
+  return y;
+}
+
+class Transition : public ::testing::TestWithParam<bool> {};
+
+// The filter's accumulated Phi over 1 s (100 samples, per-sample second-order steps) equals the
+// Jacobian of the mechanization map from initial error to final error, by central differences.
+TEST_P(Transition, MatchesFiniteDifferencesOfTheMechanization) {
+  const bool flat = GetParam();
+  EarthModelOptions eo;
+  eo.flat_earth = flat;
+  eo.origin = {50 * earth::kDegToRad, 3 * earth::kDegToRad, 0.0};
+  MechanizationOptions mo;
+  mo.earth = eo;
+  const EarthModel earth(eo);
+  NominalState x;
+  x.nav.pos = earth.FromGeodetic({50 * earth::kDegToRad, 3 * earth::kDegToRad, 20.0});
+  x.nav.v_n = Eigen::Vector3d(8.0, 3.0, 0.2);
+  x.nav.q_nb = so3::ExpQuat(Eigen::Vector3d(0.05, -0.03, 1.2));
+  x.b_g = Eigen::Vector3d(1e-5, -2e-5, 3e-5);
+  x.b_a = Eigen::Vector3d(0.01, -0.02, 0.015);
+  // A raw sample: gravity reaction plus a turn and an acceleration.
+  const Eigen::Vector3d g_n = earth.Gravity(x.nav.pos);
+  ImuSample raw;
+  raw.w_b = Eigen::Vector3d(0.01, -0.02, 0.05) + x.b_g;
+  raw.f_b = x.nav.q_nb.conjugate() * (-g_n) + Eigen::Vector3d(0.5, -0.3, 0.1) + x.b_a;
+  const TimeNs dt = 10'000'000;
+  const int n = 100;
+
+  FilterOptions fo;
+  fo.covariance_interval = 0.0;
+  fo.record_for_smoother = true;
+  fo.noise_from_dataset = false;
+  ErrorStateFilter f(fo, eo, x, ErrorCovariance::Identity(), Eigen::Vector3d::Zero());
+  for (int k = 0; k < n; ++k) {
+    ImuIncrement inc;
+    inc.dt = dt;
+    inc.dtheta = raw.w_b * NsToSeconds(dt);
+    inc.dv = raw.f_b * NsToSeconds(dt);
+    f.Propagate(inc);
+  }
+  const ErrorCovariance Phi = f.transition();
+  const NominalState x1 = PropagateTrue(mo, x, raw, n, dt);
+  // Per-column steps: large enough that the position change (>= 5e-5 m) dwarfs the 1.4e-9 m
+  // resolution of a latitude in rad, small enough that the second-order terms stay < 1e-6.
+  const double steps[5] = {0.1, 1e-2, 1e-4, 1e-5, 1e-3};
+  Eigen::Matrix<double, 15, 15> Num;
+  for (int i = 0; i < 15; ++i) {
+    const double h = steps[i / 3];
+    Vec15 d = Vec15::Zero();
+    d(i) = h;
+    const Vec15 ep = Minus(earth, PropagateTrue(mo, Plus(earth, x, d), raw, n, dt), x1);
+    d(i) = -h;
+    const Vec15 em = Minus(earth, PropagateTrue(mo, Plus(earth, x, d), raw, n, dt), x1);
+    Num.col(i) = (ep - em) / (2 * h);
+  }
+  // Neglected: terms of order v/R ~ 1.4e-6 per s (position-error kinematics) and the
+  // per-sample discretization; the largest entries are ~10 (v <- phi, v <- b_g).
+  EXPECT_TRUE(test::MatricesNear(Phi, Num, 2e-5, 2e-5)) << (flat ? "flat" : "wgs84");
+}
+INSTANTIATE_TEST_SUITE_P(Eskf, Transition, ::testing::Values(false, true));
+
+// Covariance at GNSS epochs with 0.1 s sub-intervals (the default) against per-sample
+// propagation, on the harbour voyage (tight turns: the specific force turns fastest there).
+TEST(Eskf, SubIntervalCovarianceMatchesPerSamplePropagation) {
+  const Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/harbour.yaml");
+  SimulationOptions so;
+  so.seed = 1;
+  const Dataset d = Simulate(sc, so);
+  FilterOptions a = EskfOptions(), b = EskfOptions();
+  b.covariance_interval = 0.0;
+  const Trajectory ta = RunFilter(d, a), tb = RunFilter(d, b);
+  ASSERT_EQ(ta.epochs.size(), tb.epochs.size());
+  double worst_sigma = 0.0, worst_pos = 0.0;
+  for (std::size_t k = 0; k < ta.epochs.size(); ++k) {
+    const Eigen::Matrix<double, 15, 1> sa = ta.epochs[k].P.diagonal().cwiseSqrt(), sb = tb.epochs[k].P.diagonal().cwiseSqrt();
+    worst_sigma = std::max(worst_sigma, ((sa - sb).array() / sb.array()).abs().maxCoeff());
+    worst_pos = std::max(worst_pos, earth::NedDifference(ta.epochs[k].pos, tb.epochs[k].pos).norm());
+  }
+  std::printf("[figure] 0.1 s covariance sub-intervals vs per sample, harbour: worst sigma difference %.2e relative, "
+              "worst position difference %.2e m\n",
+              worst_sigma, worst_pos);
+  EXPECT_LT(worst_sigma, 0.01);
+  EXPECT_LT(worst_pos, 0.01);
+}
+
+TEST(Eskf, OutputsAnEpochPerFixWithTheFixTimeEvenBetweenImuRows) {
+  Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/paper_turn.yaml");
+  sc.gnss.time_offset = 0.0037;  // fixes fall inside IMU intervals: the step must be split
+  const Dataset d = Simulate(sc, SimulationOptions{});
+  const Trajectory t = RunFilter(d, EskfOptions());
+  ASSERT_EQ(t.epochs.size(), d.gnss.size() + 1);
+  EXPECT_EQ(t.epochs[0].t, d.info.initial.t);
+  for (std::size_t k = 0; k < d.gnss.size(); ++k) EXPECT_EQ(t.epochs[k + 1].t, d.gnss[k].t);
+  EXPECT_EQ(t.innovations.size(), d.gnss.size());  // position only in paper_turn
+  // Against the truth: the split keeps the filter as good as with aligned fixes (metre level).
+  const Dataset& dd = d;
+  double worst = 0.0;
+  std::size_t j = 0;
+  for (const EstimateEpoch& e : t.epochs) {
+    while (j + 1 < dd.truth.size() && dd.truth[j + 1].t <= e.t) ++j;
+    worst = std::max(worst, earth::NedDifference(dd.truth[j].pos, e.pos).head<2>().norm());
+  }
+  EXPECT_LT(worst, 10.0);  // truth at 10 Hz: up to 0.1 s x 3 m/s of offset, plus the filter error
+}
+
+}  // namespace
+}  // namespace seanav
