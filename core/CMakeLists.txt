@@ -11,6 +11,7 @@ seanav_add_library(core
     src/scenario.cc
     src/sensors.cc
     src/simulate.cc
+    src/trajectory_io.cc
     src/truth.cc
     src/voyage.cc
   PUBLIC_DEPS Eigen3::Eigen

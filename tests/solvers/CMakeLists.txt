@@ -1,2 +1,4 @@
 seanav_add_test(solvers_eskf_test SOURCES eskf_test.cc DEPS seanav::solvers)
 seanav_add_test(solvers_rts_test SOURCES rts_test.cc DEPS seanav::solvers)
+seanav_add_test(solvers_acceptance_test SOURCES acceptance_test.cc DEPS seanav::solvers LABELS acceptance)
+seanav_add_test(solvers_regression_test SOURCES regression_test.cc DEPS seanav::solvers yaml-cpp LABELS regression)

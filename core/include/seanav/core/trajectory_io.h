@@ -1,0 +1,23 @@
+// Writing estimator output (docs/estimators.md, "Output files"). Units in the column names,
+// frames as in docs/conventions.md; q_nb scalar first.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "seanav/core/estimate.h"
+
+namespace seanav {
+
+/// estimate.csv: the epochs with their 1-sigma (square roots of the covariance diagonal):
+/// t_s, lat_deg, lon_deg, h_m, vn/ve/vd_m_s, qw..qz, bg_x..z_rad_s, ba_x..z_m_s2,
+/// sigma_n/e/d_m, sigma_vn/ve/vd_m_s, sigma_phi_n/e/d_deg, sigma_bg_x..z_rad_s,
+/// sigma_ba_x..z_m_s2. Absent parts (a GNSS-only solution has no attitude) are written as empty
+/// fields. Throws DataError if the file cannot be written.
+void WriteEstimateCsv(const std::string& path, const Trajectory& t);
+/// estimate_dense.csv: the dense output, same columns without the sigmas.
+void WriteDenseCsv(const std::string& path, const Trajectory& t);
+/// innovations.csv: t_s, kind (position|velocity), y_n, y_e, y_d, nis, rejected (0|1).
+void WriteInnovationsCsv(const std::string& path, const Trajectory& t);
+
+}  // namespace seanav

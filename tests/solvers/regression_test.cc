@@ -1,0 +1,97 @@
+// Accuracy regression for the filters (fixed seeds). Two guards:
+//  1. data/baselines/filters.yaml: the metrics measured when the baseline was last accepted,
+//     each with a relative tolerance. Regenerate after an intended change with
+//       SEANAV_UPDATE_BASELINES=1 build/release/bin/solvers_regression_test
+//     and say why in the commit.
+//  2. Absolute bounds written here, which a baseline update cannot move.
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "seanav/core/csv.h"
+#include "seanav/core/metrics.h"
+#include "seanav/core/simulate.h"
+#include "seanav/solvers/estimator.h"
+
+namespace seanav {
+namespace {
+
+const std::string kBaselineFile = std::string(SEANAV_SOURCE_DIR) + "/data/baselines/filters.yaml";
+
+struct Case {
+  const char* scenario;
+  const char* estimator;
+  // Absolute bounds (cannot be rewritten by a baseline update): horizontal RMS (m) and yaw RMS
+  // (deg); roughly 2-3 times what was measured when they were set.
+  double max_h_rms;
+  double max_yaw_rms_deg;
+};
+
+const Case kCases[] = {
+    {"paper_straight", "paper_ekf", 3.0, 5.0}, {"paper_straight", "eskf", 3.0, 5.0}, {"paper_straight", "rts", 1.5, 5.0},
+    {"paper_turn", "paper_ekf", 3.0, 3.0},     {"paper_turn", "eskf", 3.0, 3.0},     {"paper_turn", "rts", 1.2, 3.0},
+    {"harbour", "eskf", 1.0, 2.0},             {"harbour", "rts", 0.6, 1.0},         {"coastal", "eskf", 1.0, 3.0},
+    {"coastal", "rts", 0.6, 1.0},
+};
+
+std::map<std::string, double> Measure(const Dataset& d, const std::string& estimator) {
+  const metrics::Summary s = metrics::Summarize(metrics::ComputeErrors(MakeEstimator(estimator)->Run(d), d));
+  return {{"h_rms_m", s.horizontal.rms},
+          {"h_p95_m", s.horizontal.p95},
+          {"d_rms_m", s.down.rms},
+          {"vel_rms_m_s", s.vel3d.rms},
+          {"yaw_rms_deg", s.yaw.rms * 180.0 / M_PI},
+          {"nees_pos", s.mean_nees_pos}};
+}
+
+TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
+  const bool update = std::getenv("SEANAV_UPDATE_BASELINES") != nullptr;
+  YAML::Node base;
+  if (!update) {
+    ASSERT_TRUE(std::ifstream(kBaselineFile).good()) << kBaselineFile << " missing; create it with SEANAV_UPDATE_BASELINES=1";
+    base = YAML::LoadFile(kBaselineFile);
+  }
+  const double rel_tol = update ? 0.0 : base["relative_tolerance"].as<double>();
+  YAML::Node out;
+  out["relative_tolerance"] = update ? 0.05 : rel_tol;
+  std::map<std::string, Dataset> data;
+  for (const Case& c : kCases) {
+    if (!data.count(c.scenario)) {
+      SimulationOptions so;
+      so.seed = 0;
+      so.truth_rate_hz = 1.0;
+      data[c.scenario] = Simulate(LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/" + c.scenario + ".yaml"), so);
+    }
+    const std::map<std::string, double> m = Measure(data[c.scenario], c.estimator);
+    const std::string key = std::string(c.scenario) + "/" + c.estimator + "/seed0";
+    std::printf("[figure] %-28s h_rms %.3f m  h_p95 %.3f m  vel_rms %.4f m/s  yaw_rms %.3f deg  NEES pos %.2f\n",
+                key.c_str(), m.at("h_rms_m"), m.at("h_p95_m"), m.at("vel_rms_m_s"), m.at("yaw_rms_deg"), m.at("nees_pos"));
+    EXPECT_LT(m.at("h_rms_m"), c.max_h_rms) << key << ": absolute bound";
+    EXPECT_LT(m.at("yaw_rms_deg"), c.max_yaw_rms_deg) << key << ": absolute bound";
+    for (const auto& [name, value] : m) {
+      out["cases"][key][name] = FormatDouble(value);
+      if (update) continue;
+      const YAML::Node b = base["cases"][key][name];
+      ASSERT_TRUE(b.IsDefined()) << key << "." << name << " not in " << kBaselineFile;
+      const double want = b.as<double>();
+      EXPECT_NEAR(value, want, rel_tol * std::abs(want) + 1e-9)
+          << key << "." << name << " moved from its baseline " << want << " to " << value
+          << " (if intended: SEANAV_UPDATE_BASELINES=1, and say why in the commit)";
+    }
+  }
+  if (update) {
+    YAML::Emitter em;
+    em << YAML::Comment("Filter accuracy baselines, fixed seed 0, written by tests/solvers/regression_test.cc "
+                        "with SEANAV_UPDATE_BASELINES=1. Absolute bounds live in the test.")
+       << out;
+    std::ofstream(kBaselineFile, std::ios::trunc) << em.c_str() << "\n";
+    std::printf("wrote %s\n", kBaselineFile.c_str());
+  }
+}
+
+}  // namespace
+}  // namespace seanav
