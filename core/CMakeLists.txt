@@ -6,6 +6,7 @@ seanav_add_library(core
     src/earth.cc
     src/earth_model.cc
     src/mechanization.cc
+    src/metrics.cc
     src/random.cc
     src/scenario.cc
     src/sensors.cc
@@ -13,4 +14,5 @@ seanav_add_library(core
     src/truth.cc
     src/voyage.cc
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS yaml-cpp)
+  # Boost.Math (chi-square quantiles) is header-only and used only inside metrics.cc.
+  PRIVATE_DEPS yaml-cpp $<BUILD_INTERFACE:Boost::headers>)
