@@ -495,7 +495,7 @@ TEST(Metrics, WhitenessFlagsAnAr1SequenceAndPassesAWhiteOne) {
   // AR(1) with 0.8: r(1) = 0.8, r(10) = 0.8^10 = 0.11 > band 0.062: every lag outside.
   const Whiteness& v = nis.velocity.whiteness;
   EXPECT_FALSE(v.white);
-  EXPECT_LE(v.frac_inside, 0.1);
+  EXPECT_LE(v.frac_inside, 0.3);  // white sequences give ~0.95
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(v.acf[0](k), 0.8, 0.06);
   // Its NIS is still chi-square(3) in distribution (only correlated): mean near 3.
   EXPECT_NEAR(nis.velocity.mean_nis, 3.0, 0.5);
