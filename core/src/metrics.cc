@@ -331,6 +331,14 @@ ErrorSeries ComputeDenseErrors(const Trajectory& traj, const std::vector<TruthRe
   return ComputeErrorsAt(traj, traj.dense, truth, earth);
 }
 
+ErrorSeries ComputeErrors(const Trajectory& traj, const Dataset& dataset) {
+  return ComputeErrorsAt(traj, traj.epochs, dataset.truth, dataset.info.earth);
+}
+
+ErrorSeries ComputeDenseErrors(const Trajectory& traj, const Dataset& dataset) {
+  return ComputeErrorsAt(traj, traj.dense, dataset.truth, dataset.info.earth);
+}
+
 double Percentile(std::vector<double> values, double p) {
   if (!(p >= 0.0 && p <= 1.0)) {
     throw std::invalid_argument("metrics: percentile p must be in [0, 1], got " +

@@ -430,6 +430,24 @@ TEST(Metrics, InterpolationReproducesLinearMotionExactly) {
   }
   const TruthRecord fm = TruthAt(ft, SecondsToNs(1.25), flat);
   EXPECT_TRUE(test::MatricesNear(plane.ToNed(fm.pos), p0 + vp * 1.25, 1e-6));
+
+  // The Dataset overload takes the data set's Earth model: an estimate 1 m north of the truth
+  // in the flat plane, 40 km from the origin, is exactly -1 m north there.
+  Dataset d;
+  d.info.earth = flat;
+  d.truth = ft;
+  Trajectory ftraj;
+  EstimateEpoch fe;
+  fe.t = SecondsToNs(2.0);
+  fe.pos = plane.FromNed(p0 + vp * 2.0 + Vector3d(1.0, 0.0, 0.0));
+  ftraj.epochs.push_back(fe);
+  ftraj.dense.push_back(fe);
+  EXPECT_TRUE(test::MatricesNear(ComputeErrors(ftraj, d).epochs[0].dp_n, Vector3d(-1, 0, 0), 1e-8));
+  EXPECT_TRUE(
+      test::MatricesNear(ComputeDenseErrors(ftraj, d).epochs[0].dp_n, Vector3d(-1, 0, 0), 1e-8));
+  // The WGS-84 difference of the same points is rotated by ~40 km / R = 6 mrad: mm apart.
+  const Vector3d wgs = ComputeErrors(ftraj, ft).epochs[0].dp_n;
+  EXPECT_GT((wgs - Vector3d(-1, 0, 0)).norm(), 1e-4);
 }
 
 TEST(Metrics, EpochsOutsideTheTruthOrBadTruthAreErrors) {
@@ -443,7 +461,7 @@ TEST(Metrics, EpochsOutsideTheTruthOrBadTruthAreErrors) {
   EXPECT_THROW(ComputeErrors(traj, truth), std::invalid_argument);
   traj.epochs[0].t = SecondsToNs(3.0);
   EXPECT_NO_THROW(ComputeErrors(traj, truth));
-  EXPECT_THROW(ComputeErrors(traj, {}), std::invalid_argument);
+  EXPECT_THROW(ComputeErrors(traj, std::vector<TruthRecord>{}), std::invalid_argument);
   truth[2].t = truth[1].t;
   EXPECT_THROW(ComputeErrors(traj, truth), std::invalid_argument);
   // The dense variant reads `dense`.
@@ -478,7 +496,8 @@ TEST(Metrics, WhitenessFlagsAnAr1SequenceAndPassesAWhiteOne) {
   test::Random r(3);
   const Matrix3d Sp = RandomSpd(&r, 4.0), Sv = RandomSpd(&r, 0.01);
   std::vector<Innovation> inn = MakeInnovations(21, 1000, 0.0, Sp, Innovation::Kind::kPosition);
-  const std::vector<Innovation> vel = MakeInnovations(22, 1000, 0.8, Sv, Innovation::Kind::kVelocity);
+  const std::vector<Innovation> vel =
+      MakeInnovations(22, 1000, 0.8, Sv, Innovation::Kind::kVelocity);
   inn.insert(inn.end(), vel.begin(), vel.end());
   const NisResult nis = ComputeNis(inn);
 
@@ -568,7 +587,13 @@ TEST(Metrics, OutagesOnASyntheticFixList) {
     EpochError x;
     x.t = SecondsToNs(0.25 * i);
     const double t = 0.25 * i;
-    x.horizontal = (t > 8.0 && t <= 17.0) ? t - 8.0 : (t > 17.0 && t <= 18.0) ? 9.0 - 7.0 * (t - 17.0) : 0.1;
+    if (t > 8.0 && t <= 17.0) {
+      x.horizontal = t - 8.0;
+    } else if (t > 17.0 && t <= 18.0) {
+      x.horizontal = 9.0 - 7.0 * (t - 17.0);
+    } else {
+      x.horizontal = 0.1;
+    }
     e.epochs.push_back(x);
   }
   ScoreOutages(e, &o);

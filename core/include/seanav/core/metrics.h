@@ -93,6 +93,11 @@ ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<EstimateEp
                             const std::vector<TruthRecord>& truth,
                             const EarthModelOptions& earth = {});
 
+/// The same with the data set's truth and Earth model (the safe way: flat-Earth data sets are
+/// differenced in their tangent plane). Throws std::invalid_argument if it has no truth.
+ErrorSeries ComputeErrors(const Trajectory& traj, const Dataset& dataset);
+ErrorSeries ComputeDenseErrors(const Trajectory& traj, const Dataset& dataset);
+
 /// x^T P^-1 x for a symmetric positive-definite P (Cholesky); NaN if P is not positive definite
 /// or not finite.
 double Mahalanobis2(const Eigen::Vector3d& x, const Eigen::Matrix3d& P);
