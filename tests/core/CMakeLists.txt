@@ -10,3 +10,4 @@ seanav_add_test(core_truth_test SOURCES truth_test.cc DEPS seanav::core seanav_g
 seanav_add_test(core_simulate_test SOURCES simulate_test.cc DEPS seanav::core)
 seanav_add_test(core_dataset_test SOURCES dataset_test.cc DEPS seanav::core)
 seanav_add_test(core_gnss_measurement_test SOURCES gnss_measurement_test.cc DEPS seanav::core Ceres::ceres)
+seanav_add_test(core_metrics_test SOURCES metrics_test.cc DEPS seanav::core seanav_geographiclib)
