@@ -37,3 +37,11 @@ add_test(NAME install.FindPackageConsumer
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/install_test -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install.FindPackageConsumer PROPERTIES TIMEOUT 600)
+
+# The command-line programs end to end (help, errors, simulate -> run, seanav-paper figures).
+if(SEANAV_BUILD_BENCHMARKS)
+  add_test(NAME tools.CommandLine
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh ${CMAKE_BINARY_DIR}/bin
+                   ${PROJECT_BINARY_DIR}/cli_test)
+  set_tests_properties(tools.CommandLine PROPERTIES TIMEOUT 300)
+endif()

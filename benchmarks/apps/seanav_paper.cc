@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "seanav-paper: plot_paper.py not found; figures skipped\n");
           status = 1;
         } else {
+          std::fflush(stdout);  // the table before the script's own output
           const std::string cmd = std::string(SEANAV_PLOT_PYTHON) + " '" + script + "' '" + dir + "'";
           if (std::system(cmd.c_str()) != 0) {
             std::fprintf(stderr,

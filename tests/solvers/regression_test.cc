@@ -57,7 +57,7 @@ TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
   }
   const double rel_tol = update ? 0.0 : base["relative_tolerance"].as<double>();
   YAML::Node out;
-  out["relative_tolerance"] = update ? 0.05 : rel_tol;
+  out["relative_tolerance"] = FormatDouble(update ? 0.05 : rel_tol);
   std::map<std::string, Dataset> data;
   for (const Case& c : kCases) {
     if (!data.count(c.scenario)) {

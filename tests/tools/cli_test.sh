@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The seanav-* programs as a user meets them: --help everywhere, clear failures on bad input,
+# simulate -> run -> files, and seanav-paper's table and figures.
+# Usage: cli_test.sh BIN_DIR WORK_DIR
+set -euo pipefail
+bin=$1
+work=$2
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+for p in seanav-earth seanav-simulate seanav-run seanav-paper; do
+  "$bin/$p" --help | grep -q "Usage" || fail "$p --help has no usage line"
+done
+
+# Bad input: a non-zero exit and a message that names the problem.
+if "$bin/seanav-simulate" --scenario no_such_scenario --out x 2> err.txt; then fail "unknown scenario accepted"; fi
+grep -q "not found" err.txt || fail "unknown scenario: $(cat err.txt)"
+if "$bin/seanav-run" --estimator eskf --dataset no_such_dir 2> err.txt; then fail "missing data set accepted"; fi
+grep -q "not a directory" err.txt || fail "missing data set: $(cat err.txt)"
+if "$bin/seanav-run" --estimator nope --dataset . 2> err.txt; then fail "unknown estimator accepted"; fi
+grep -q "unknown estimator 'nope'" err.txt || fail "unknown estimator: $(cat err.txt)"
+
+"$bin/seanav-simulate" --scenario paper_turn --seed 2 --out ds -q > sim.txt
+grep -q "GNSS           180 fixes" sim.txt || fail "simulate summary: $(cat sim.txt)"
+for f in dataset.yaml imu.csv gnss.csv truth.csv; do test -s "ds/$f" || fail "ds/$f missing"; done
+"$bin/seanav-run" --list | grep -q "^rts" || fail "--list lacks rts"
+"$bin/seanav-run" --estimator eskf --dataset ds --out est --dense > run.txt
+grep -q "^eskf" run.txt || fail "no metrics row: $(cat run.txt)"
+for f in estimate.csv estimate_dense.csv innovations.csv errors.csv; do test -s "est/$f" || fail "est/$f missing"; done
+test "$(wc -l < est/estimate.csv)" -eq 182 || fail "estimate.csv: expected header + 181 epochs"
+
+# A malformed data set is refused with file, line and column.
+sed -i '5s/^[^,]*,/0.04,abc,/' ds/imu.csv
+if "$bin/seanav-run" --estimator eskf --dataset ds 2> err.txt; then fail "malformed imu.csv accepted"; fi
+grep -q "imu.csv:5:" err.txt || fail "malformed imu.csv: $(cat err.txt)"
+
+"$bin/seanav-paper" --out paper > paper.txt
+grep -q "horizontal RMS relative to GPS alone" paper.txt || fail "seanav-paper: $(cat paper.txt)"
+for s in paper_straight paper_turn; do test -s "paper/$s/$s.png" || fail "paper/$s/$s.png missing"; done
+echo "cli_test: all checks passed"
