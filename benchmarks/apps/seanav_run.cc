@@ -1,5 +1,6 @@
 // seanav-run: one estimator on one data set; writes its estimate and prints its metrics.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -83,6 +84,20 @@ int main(int argc, char** argv) {
       if (!out.empty()) metrics::WriteErrorCsv(e, out + "/errors.csv");
       std::printf("\n");
       metrics::PrintSummaryTable(std::cout, {metrics::Summarize(e)});
+      // GNSS outages: the largest error inside each and the error at its end (needs the dense
+      // output, since a filter has no epochs inside a gap).
+      if (d.gnss.size() > 1) {
+        std::vector<metrics::Outage> outages = metrics::FindOutages(
+            metrics::FixTimes(d.gnss), static_cast<TimeNs>(std::llround(1e9 / d.info.gnss.rate_hz)));
+        if (!outages.empty() && !eo.dense_output) {
+          std::printf("%zu GNSS outages; run with --dense to score them\n", outages.size());
+        } else if (!outages.empty()) {
+          metrics::ScoreOutages(metrics::ComputeDenseErrors(t, d), &outages);
+          for (const metrics::Outage& o : outages)
+            std::printf("outage %8.1f s .. %8.1f s (%6.1f s): max horizontal error %.2f m, at its end %.2f m\n",
+                        NsToSeconds(o.start), NsToSeconds(o.end), o.duration_s, o.max_horizontal, o.end_horizontal);
+        }
+      }
     } else {
       std::printf("(no truth in the data set: no error metrics)\n");
     }

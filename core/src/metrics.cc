@@ -530,9 +530,14 @@ void ScoreOutages(const ErrorSeries& errors, std::vector<Outage>* outages) {
     return std::upper_bound(ep.begin(), ep.end(), t,
                             [](TimeNs x, const EpochError& e) { return x < e.t; });
   };
+  const auto from = [&](TimeNs t) {  // first epoch with time >= t
+    return std::lower_bound(ep.begin(), ep.end(), t,
+                            [](const EpochError& e, TimeNs x) { return e.t < x; });
+  };
   for (Outage& o : *outages) {
+    // Strictly inside the gap: at the fix times themselves a filter's output is already updated.
     const auto first = after(o.start);
-    const auto last = after(o.end);  // one past the last epoch with t <= end
+    const auto last = from(o.end);  // one past the last epoch with t < end
     o.epochs = static_cast<std::size_t>(last - first);
     o.max_horizontal = o.end_horizontal = kNaN;
     o.t_max = o.t_end_epoch = 0;

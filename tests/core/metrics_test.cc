@@ -597,16 +597,16 @@ TEST(Metrics, OutagesOnASyntheticFixList) {
     e.epochs.push_back(x);
   }
   ScoreOutages(e, &o);
-  EXPECT_EQ(o[1].epochs, 40u);  // (8, 18] at 0.25 s
+  EXPECT_EQ(o[1].epochs, 39u);  // (8, 18) at 0.25 s
   EXPECT_DOUBLE_EQ(o[1].max_horizontal, 9.0);
   EXPECT_EQ(o[1].t_max, SecondsToNs(17.0));
-  EXPECT_DOUBLE_EQ(o[1].end_horizontal, 2.0);
-  EXPECT_EQ(o[1].t_end_epoch, SecondsToNs(18.0));
-  EXPECT_EQ(o[0].epochs, 7u);  // 5.5, 5.75, ..., 7.0
-  EXPECT_EQ(o[0].t_end_epoch, SecondsToNs(7.0));
+  EXPECT_DOUBLE_EQ(o[1].end_horizontal, 9.0 - 7.0 * 0.75);  // at 17.75 s, before the fix at 18 s
+  EXPECT_EQ(o[1].t_end_epoch, SecondsToNs(17.75));
+  EXPECT_EQ(o[0].epochs, 6u);  // 5.5, 5.75, ..., 6.75
+  EXPECT_EQ(o[0].t_end_epoch, SecondsToNs(6.75));
   EXPECT_DOUBLE_EQ(o[0].max_horizontal, 0.1);
 
-  // The end epoch is the last at or before the fix: with output only every 3 s, 15 s for the
+  // The end epoch is the last before the fix: with output only every 3 s, 15 s for the
   // second gap.
   ErrorSeries sparse;
   for (int i = 0; i <= 6; ++i) {  // 0, 3, ..., 15, then 19

@@ -267,11 +267,12 @@ struct Outage {
   TimeNs start = 0;  ///< last fix before the gap
   TimeNs end = 0;    ///< first fix after the gap
   double duration_s = 0.0;
-  /// Scores from an ErrorSeries over the epochs with start < t <= end (NaN, epochs == 0 if none):
+  /// Scores from an ErrorSeries over the epochs strictly inside the gap, start < t < end (at the
+  /// fix times a filter's output is already updated; NaN, epochs == 0 if none):
   std::size_t epochs = 0;
   double max_horizontal = 0.0;  ///< m, largest horizontal error in the gap
   TimeNs t_max = 0;             ///< when it occurred
-  double end_horizontal = 0.0;  ///< m, horizontal error at the last epoch with t <= end
+  double end_horizontal = 0.0;  ///< m, horizontal error at the last epoch with t < end
   TimeNs t_end_epoch = 0;       ///< that epoch's time
 };
 
