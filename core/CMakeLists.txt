@@ -4,4 +4,5 @@ seanav_add_library(core
     src/earth.cc
     src/earth_model.cc
     src/mechanization.cc
+    src/preintegration.cc
   PUBLIC_DEPS Eigen3::Eigen)

@@ -4,3 +4,4 @@ seanav_add_test(core_earth_test SOURCES earth_test.cc DEPS seanav::core seanav_g
 seanav_add_test(core_jet_test SOURCES jet_test.cc DEPS seanav::core Ceres::ceres)
 seanav_add_test(core_mechanization_test SOURCES mechanization_test.cc DEPS seanav::core)
 seanav_add_test(core_earth_model_test SOURCES earth_model_test.cc DEPS seanav::core)
+seanav_add_test(core_preintegration_test SOURCES preintegration_test.cc DEPS seanav::core)

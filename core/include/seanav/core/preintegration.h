@@ -1,0 +1,174 @@
+// IMU preintegration between two smoother states, in ECEF on the rotating Earth (or in the
+// flat-Earth tangent plane), and the 15-element IMU residual the ImuFactor and an EKF share.
+// Ceres-free. Derivation, Jacobians and the error budget: docs/preintegration.md.
+//
+// State (docs/conventions.md): r_e position (m, ECEF), v_e velocity w.r.t. the Earth in e (m/s),
+// R_eb attitude, b_g gyro bias (rad/s), b_a accel bias (m/s^2). In flat-Earth mode e is the fixed
+// NED tangent plane at the origin, positions are NED metres, the Earth does not rotate and
+// gravity is constant.
+//
+// Frame trick. Let I be the inertial frame that coincides with e at t_i. In I the motion obeys
+// dR_Ib/dt = R_Ib [w_b]x and dv_I/dt = R_Ib f_b + G_I(r) (G = gravitation), so
+//   R_eb(j) = Exp(-w_ie T) R_eb(i) dR                                   (exact)
+//   E (v_j + w_ie x r_j) = v_i + w_ie x r_i + R_i dv + int_0^T Exp(w_ie s) G_e(r_e(s)) ds
+//   E r_j = r_i + (v_i + w_ie x r_i) T + R_i dp + int_0^T (T - s) Exp(w_ie s) G_e(r_e(s)) ds
+// with E = Exp(w_ie T) and dR, dv, dp the body-frame deltas of Forster et al. (IEEE T-RO 2017,
+// Eqs. 33-35), integrated here with per-sample exact constant-rate kernels. Only the gravitation
+// integrals are approximate: G_e is interpolated linearly in time between G_e(r_i) and G_e(r_j),
+// and the rotation Exp(w_ie s) is integrated in closed form (error ~ T^3/12 |grad G| |a_e|,
+// 2e-7 m/s for T = 1 s and 1 m/s^2 of acceleration; docs/preintegration.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "seanav/core/earth_model.h"
+#include "seanav/core/imu.h"
+#include "seanav/core/time.h"
+
+namespace seanav {
+
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
+using Matrix15d = Eigen::Matrix<double, 15, 15>;
+using Vector15d = Eigen::Matrix<double, 15, 1>;
+using Matrix96d = Eigen::Matrix<double, 9, 6>;
+
+/// IMU biases (docs/conventions.md: measured = true + bias + noise).
+struct ImuBias {
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< rad/s
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< m/s^2
+};
+
+struct PreintegrationOptions {
+  /// Gyro white noise (angle random walk) density, rad/s/sqrt(Hz) (= rad/sqrt(s)).
+  double gyro_noise_density = 1e-4;
+  /// Accelerometer white noise (velocity random walk) density, m/s^2/sqrt(Hz) (= m/s/sqrt(s)).
+  double accel_noise_density = 1e-3;
+  /// Gyro bias random walk density, rad/s^2/sqrt(Hz).
+  double gyro_bias_rw_density = 1e-6;
+  /// Accelerometer bias random walk density, m/s^3/sqrt(Hz).
+  double accel_bias_rw_density = 1e-5;
+  /// Bias change from the linearization point beyond which Corrected() re-integrates the stored
+  /// increments instead of the first-order correction: gyro (rad/s, infinity norm).
+  double gyro_bias_reintegration_threshold = 1e-3;
+  /// Same for the accelerometer bias (m/s^2, infinity norm).
+  double accel_bias_reintegration_threshold = 5e-2;
+  /// Full WGS-84 (default: ECEF states, Earth rotation, normal gravity) or flat Earth.
+  EarthModelOptions earth;
+
+  /// Empty if valid, else what is wrong.
+  std::string Validate() const;
+};
+
+/// Rotation, velocity and position deltas over the interval, in the body frame b(i) at its start
+/// (gravity-free: the integrals of the measured motion only).
+struct DeltaRvp {
+  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();  ///< R_b(i) b(j)
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero();      ///< m/s
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();      ///< m
+};
+
+/// The preintegrated deltas at one bias linearization point, with their first-order bias
+/// Jacobians. Tangent of dR on the right: dR(b) ~= dR Exp(J_R_bg (b_g - bias.gyro)).
+struct PreintegratedDeltas {
+  TimeNs dt = 0;                                        ///< ns, total interval
+  ImuBias bias;                                         ///< linearization point
+  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();     ///< R_b(i) b(j)
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero();         ///< m/s, in b(i), gravity-free
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();         ///< m, in b(i), gravity-free
+  /// Rows [dphi (right tangent of dR), dv, dp], columns [b_g, b_a].
+  Matrix96d J_bias = Matrix96d::Zero();
+
+  /// First-order correction to the bias b (Forster et al. 2017, Eq. 44):
+  /// dR Exp(J_R_bg db_g), dv + J_v_bg db_g + J_v_ba db_a, dp likewise.
+  DeltaRvp Corrected(const ImuBias& b) const;
+};
+
+/// A smoother state, ECEF (or flat-Earth NED).
+struct ImuState {
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();                 ///< m, r_e
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();       ///< q_eb
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();                 ///< m/s, v_e
+  ImuBias bias;
+};
+
+/// Accumulates IMU increments between two states.
+class Preintegrator {
+ public:
+  /// Throws std::invalid_argument if the options are invalid.
+  explicit Preintegrator(const PreintegrationOptions& options, const ImuBias& bias = {});
+
+  /// Forgets all increments; starts again at a new bias linearization point.
+  void Reset(const ImuBias& bias);
+  /// Adds one interval of raw (not bias-corrected) increments. Throws std::invalid_argument
+  /// for dt <= 0.
+  void Integrate(const ImuIncrement& inc);
+  /// Re-integrates the stored increments at a new bias linearization point (covariance too).
+  void Relinearize(const ImuBias& bias);
+
+  /// The deltas to correct to the bias estimate b: the stored ones when b is within the
+  /// re-integration thresholds of their linearization point, else the stored increments
+  /// re-integrated at b (its linearization point is then b itself). Sets *reintegrated if given.
+  PreintegratedDeltas Linearization(const ImuBias& b, bool* reintegrated = nullptr) const;
+  /// Bias-corrected deltas for the estimate b: Linearization(b).Corrected(b), i.e. first order
+  /// within the thresholds and re-integrated beyond them.
+  DeltaRvp Corrected(const ImuBias& b, bool* reintegrated = nullptr) const {
+    return Linearization(b, reintegrated).Corrected(b);
+  }
+
+  const PreintegratedDeltas& deltas() const { return d_; }
+  /// Covariance of [dphi, dv, dp] (rad, m/s, m) from the white-noise densities.
+  const Matrix9d& covariance() const { return cov_; }
+  /// 15x15 covariance of the IMU residual [rotation, velocity, position, b_g change, b_a
+  /// change]: covariance() and the bias random walks over dt, densities^2 * dt.
+  Matrix15d ResidualCovariance() const;
+  double dt_s() const { return NsToSeconds(d_.dt); }
+  const std::vector<ImuIncrement>& increments() const { return incs_; }
+  const PreintegrationOptions& options() const { return options_; }
+  bool flat() const { return options_.earth.flat_earth; }
+  /// Flat-Earth gravity in n (m/s^2); zero vector in the full model.
+  const Eigen::Vector3d& flat_gravity() const { return flat_g_; }
+
+ private:
+  void Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix9d* cov) const;
+  PreintegrationOptions options_;
+  PreintegratedDeltas d_;
+  Matrix9d cov_ = Matrix9d::Zero();
+  std::vector<ImuIncrement> incs_;
+  Eigen::Vector3d flat_g_ = Eigen::Vector3d::Zero();
+};
+
+/// Gravitation G (gravity plus the centrifugal term w_ie x (w_ie x r)) in e (m/s^2) at the ECEF
+/// point r (m), from the exact normal gravity; optionally its gradient dG/dr (1/s^2) from the
+/// J2 field (the normal field's gradient to ~1e-6 relative; used only in Jacobians).
+Eigen::Vector3d GravitationEcef(const Eigen::Vector3d& r, Eigen::Matrix3d* dG_dr = nullptr);
+
+/// Jacobians of the IMU residual with respect to the tangent of each state, columns
+/// [dr (m), dtheta (rad, right perturbation of q_eb), dv (m/s), db_g, db_a].
+struct ImuResidualJacobians {
+  Matrix15d J_i = Matrix15d::Zero();
+  Matrix15d J_j = Matrix15d::Zero();
+};
+
+/// The 15-element IMU residual (unwhitened): [rotation (rad), velocity (m/s, in b(i)), position
+/// (m, in b(i)), b_g(j) - b_g(i), b_a(j) - b_a(i)], zero when state j follows state i with the
+/// deltas corrected for bias b(i) (docs/preintegration.md). The deltas are `deltas` corrected to
+/// first order from their linearization point to b(i): pass pim.Linearization(s_i.bias), or
+/// pim.deltas() to stay first order everywhere (smooth, what a solver's cost function wants).
+Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& deltas,
+                      const ImuState& s_i, const ImuState& s_j,
+                      ImuResidualJacobians* jacobians = nullptr);
+
+/// Convenience: ImuResidual with pim.Linearization(s_i.bias).
+Vector15d ImuResidual(const Preintegrator& pim, const ImuState& s_i, const ImuState& s_j,
+                      ImuResidualJacobians* jacobians = nullptr);
+
+/// State j predicted from state i (biases kept): the residual of (s_i, prediction) is zero up
+/// to the fixed-point iteration on G(r_j) (contraction ~ |grad G| T^2 / 6 per iteration, 3
+/// iterations). For an EKF's propagation.
+ImuState PredictState(const Preintegrator& pim, const ImuState& s_i);
+
+}  // namespace seanav
