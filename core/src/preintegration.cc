@@ -240,10 +240,18 @@ Matrix15d Preintegrator::ResidualCovariance() const {
   return C;
 }
 
-Vector3d GravitationEcef(const Vector3d& r, Matrix3d* dG_dr) {
+Vector3d GravitationEcef(const Vector3d& r, Matrix3d* dG_dr, GravityGradient method) {
   const Vector3d w(0.0, 0.0, earth::wgs84::kOmegaIe);
   const Vector3d G = earth::NormalGravityEcef(r) + w.cross(w.cross(r));
-  if (dG_dr) {
+  if (dG_dr && method == GravityGradient::kNumerical) {
+    // Truncation h^2 |d3G| / 6 ~ 4e-17 1/s^2 and rounding ~1e-14 / h for h = 10 m.
+    const double h = 10.0;
+    for (int i = 0; i < 3; ++i) {
+      Vector3d d = Vector3d::Zero();
+      d(i) = h;
+      dG_dr->col(i) = (GravitationEcef(r + d) - GravitationEcef(r - d)) / (2.0 * h);
+    }
+  } else if (dG_dr) {
     // Point mass plus J2 (Groves 2013, Eq. 2.142):
     //   G = -mu r / |r|^3 - k [f r + 2 z |r|^-5 e_z],  k = 3/2 mu J2 a^2,  f = |r|^-5 - 5 z^2 |r|^-7,
     // differentiated by hand: d(f r)/dr = f I + r grad(f)^T with
@@ -273,7 +281,7 @@ Vector3d GravitationAt(const Preintegrator& pim, const Vector3d& r, Matrix3d* gr
     if (grad) grad->setZero();
     return pim.flat_gravity();
   }
-  return GravitationEcef(r, grad);
+  return GravitationEcef(r, grad, pim.options().gravity_gradient);
 }
 
 }  // namespace

@@ -500,13 +500,18 @@ TEST(Preintegration, GravitationGradientMatchesCentralDifferences) {
   for (const earth::Geodetic& g : {earth::Geodetic{0.0, 0.3, 0.0}, earth::Geodetic{45.0 * kDeg, -2.0, 500.0},
                                    earth::Geodetic{89.0 * kDeg, 1.0, 10000.0}}) {
     const Vector3d r = earth::GeodeticToEcef(g);
-    Matrix3d grad;
+    Matrix3d grad, grad_num;
     GravitationEcef(r, &grad);
+    GravitationEcef(r, &grad_num, GravityGradient::kNumerical);
+    // Independent: the shared central-difference helper with a 1 m step.
     const Eigen::MatrixXd N = test::NumericalJacobian(
-        [&](const Eigen::VectorXd& d) { return Eigen::VectorXd(GravitationEcef(r + 10.0 * Vector3d(d))); }, 3,
-        1e-1);
-    // J2 only: the normal field's higher zonal terms are ~1e-3 of J2's, i.e. ~5e-9 1/s^2.
-    EXPECT_TRUE(MatricesNear(grad, N / 10.0, 2e-8)) << "lat " << g.lat;
+        [&](const Eigen::VectorXd& d) { return Eigen::VectorXd(GravitationEcef(r + 1e6 * Vector3d(d))); }, 3);
+    std::printf("[figure] gravitation gradient at lat %.0f deg, h %.0f m: |J2 - numerical| %.1e 1/s^2 "
+                "(of %.1e)\n",
+                g.lat / kDeg, g.h, (grad - N / 1e6).cwiseAbs().maxCoeff(), grad.cwiseAbs().maxCoeff());
+    // J2 only: the normal field's higher zonal terms leave ~1e-10 1/s^2.
+    EXPECT_TRUE(MatricesNear(grad, N / 1e6, 2e-10)) << "lat " << g.lat;
+    EXPECT_TRUE(MatricesNear(grad_num, N / 1e6, 1e-13)) << "lat " << g.lat;
   }
 }
 

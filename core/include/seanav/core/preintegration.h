@@ -42,6 +42,12 @@ struct ImuBias {
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< m/s^2
 };
 
+/// How the IMU residual's Jacobians get the gravitation gradient dG/dr (full model only).
+enum class GravityGradient {
+  kJ2,         ///< analytic point mass + J2: ~1e-10 1/s^2 (3e-5 relative) off the normal field, free
+  kNumerical,  ///< central differences (10 m) of the exact normal field: 6 more evaluations (~1.5 us)
+};
+
 struct PreintegrationOptions {
   /// Gyro white noise (angle random walk) density, rad/s/sqrt(Hz) (= rad/sqrt(s)).
   double gyro_noise_density = 1e-4;
@@ -56,6 +62,8 @@ struct PreintegrationOptions {
   double gyro_bias_reintegration_threshold = 1e-3;
   /// Same for the accelerometer bias (m/s^2, infinity norm).
   double accel_bias_reintegration_threshold = 5e-2;
+  /// Gravitation gradient in the residual Jacobians; the residual itself is the same either way.
+  GravityGradient gravity_gradient = GravityGradient::kJ2;
   /// Full WGS-84 (default: ECEF states, Earth rotation, normal gravity) or flat Earth.
   EarthModelOptions earth;
 
@@ -142,9 +150,11 @@ class Preintegrator {
 };
 
 /// Gravitation G (gravity plus the centrifugal term w_ie x (w_ie x r)) in e (m/s^2) at the ECEF
-/// point r (m), from the exact normal gravity; optionally its gradient dG/dr (1/s^2) from the
-/// J2 field (the normal field's gradient to ~1e-6 relative; used only in Jacobians).
-Eigen::Vector3d GravitationEcef(const Eigen::Vector3d& r, Eigen::Matrix3d* dG_dr = nullptr);
+/// point r (m), from the exact normal gravity; optionally its gradient dG/dr (1/s^2), from the
+/// J2 field (kJ2: within ~1e-10 1/s^2 of the normal field's, used only in Jacobians) or by
+/// central differences of the exact field (kNumerical).
+Eigen::Vector3d GravitationEcef(const Eigen::Vector3d& r, Eigen::Matrix3d* dG_dr = nullptr,
+                                GravityGradient method = GravityGradient::kJ2);
 
 /// Jacobians of the IMU residual with respect to the tangent of each state, columns
 /// [dr (m), dtheta (rad, right perturbation of q_eb), dv (m/s), db_g, db_a].
