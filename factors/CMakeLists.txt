@@ -1,5 +1,8 @@
 # seanav::factors: Ceres cost functions and manifolds over core's models.
 seanav_add_library(factors
   SOURCES
+    src/imu_factor.cc
+    src/marginalization_factor.cc
+    src/prior_factor.cc
     src/so3_manifold.cc
   PUBLIC_DEPS seanav::core Ceres::ceres)

@@ -1,0 +1,75 @@
+#include "seanav/factors/imu_factor.h"
+
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+#include "seanav/factors/so3_manifold.h"
+
+namespace seanav::factors {
+
+namespace {
+
+ImuState MapState(double const* const* p) {
+  ImuState s;
+  s.r = Eigen::Map<const Eigen::Vector3d>(p[0]);
+  // Normalized so that the residual does not depend on the quaternion's scale (Ceres' numeric
+  // probes leave the unit sphere); the manifold keeps it unit in a solve.
+  s.q = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(p[1])).normalized();
+  s.v = Eigen::Map<const Eigen::Vector3d>(p[2]);
+  s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(p[3]);
+  s.bias.accel = Eigen::Map<const Eigen::Vector3d>(p[4]);
+  return s;
+}
+
+// Writes the ambient Jacobians of one state's five blocks from the 15x15 tangent Jacobian J
+// (columns [dr, dtheta, dv, db_g, db_a]): quaternion block J_theta MinusJacobian(q), which
+// satisfies J_ambient PlusJacobian(q) = J_theta since MinusJacobian PlusJacobian = I.
+void WriteStateJacobians(const Matrix15d& J, const double* q, double** out) {
+  using RowMajor15x3 = Eigen::Matrix<double, 15, 3, Eigen::RowMajor>;
+  const int tangent_col[5] = {0, 3, 6, 9, 12};
+  for (int k = 0; k < 5; ++k) {
+    if (!out[k]) continue;
+    if (k == 1) {
+      Eigen::Matrix<double, 3, 4, Eigen::RowMajor> M;
+      RightQuaternionManifold().MinusJacobian(q, M.data());
+      Eigen::Map<Eigen::Matrix<double, 15, 4, Eigen::RowMajor>> Jq(out[k]);
+      Jq = J.middleCols<3>(3) * M;
+    } else {
+      Eigen::Map<RowMajor15x3> Jk(out[k]);
+      Jk = J.middleCols<3>(tangent_col[k]);
+    }
+  }
+}
+
+}  // namespace
+
+ImuFactor* ImuFactor::Create(const Preintegrator& pim) { return new ImuFactor(pim); }
+
+ImuFactor::ImuFactor(const Preintegrator& pim) : pim_(pim) {
+  // Sigma = C C^T (C lower) gives S = C^-1 with S^T S = Sigma^-1: no explicit inverse.
+  const Eigen::LLT<Matrix15d> llt(pim.ResidualCovariance());
+  if (pim.increments().empty() || llt.info() != Eigen::Success) {
+    throw std::invalid_argument(
+        "ImuFactor::Create: residual covariance not positive definite (no increments, or a zero "
+        "noise or bias random-walk density)");
+  }
+  sqrt_info_ = llt.matrixL().solve(Matrix15d::Identity());
+}
+
+bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const ImuState si = MapState(parameters), sj = MapState(parameters + 5);
+  const bool want_jac = jacobians != nullptr;
+  ImuResidualJacobians J;
+  // First order in the bias from the stored linearization point: smooth in the parameters.
+  const Vector15d r = ImuResidual(pim_, pim_.deltas(), si, sj, want_jac ? &J : nullptr);
+  Eigen::Map<Vector15d> res(residuals);
+  res = sqrt_info_ * r;
+  if (want_jac) {
+    WriteStateJacobians(sqrt_info_ * J.J_i, parameters[1], jacobians);
+    WriteStateJacobians(sqrt_info_ * J.J_j, parameters[6], jacobians + 5);
+  }
+  return true;
+}
+
+}  // namespace seanav::factors

@@ -1,0 +1,68 @@
+// Shared helpers of the factor tests: a state as Ceres parameter blocks, random states, and a
+// short noise-free IMU record on a closed-form turning, heaving motion in ECEF.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "seanav/core/earth.h"
+#include "seanav/core/preintegration.h"
+#include "seanav/core/so3.h"
+#include "seanav_test/numerical.h"
+
+namespace seanav::factors::test_util {
+
+/// One state's five parameter blocks: r_e, q_eb (x y z w), v_e, b_g, b_a.
+struct StateBlocks {
+  std::array<double, 3> r, v, bg, ba;
+  std::array<double, 4> q;
+  explicit StateBlocks(const ImuState& s) {
+    Eigen::Map<Eigen::Vector3d>(r.data()) = s.r;
+    Eigen::Map<Eigen::Vector4d>(q.data()) = s.q.coeffs();
+    Eigen::Map<Eigen::Vector3d>(v.data()) = s.v;
+    Eigen::Map<Eigen::Vector3d>(bg.data()) = s.bias.gyro;
+    Eigen::Map<Eigen::Vector3d>(ba.data()) = s.bias.accel;
+  }
+  ImuState State() const {
+    ImuState s;
+    s.r = Eigen::Map<const Eigen::Vector3d>(r.data());
+    s.q = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(q.data()));
+    s.v = Eigen::Map<const Eigen::Vector3d>(v.data());
+    s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(bg.data());
+    s.bias.accel = Eigen::Map<const Eigen::Vector3d>(ba.data());
+    return s;
+  }
+  std::vector<double*> Pointers() { return {r.data(), q.data(), v.data(), bg.data(), ba.data()}; }
+};
+
+/// A state near the Earth's surface at a random place, attitude, velocity and bias.
+inline ImuState RandomState(test::Random* rng) {
+  earth::Geodetic g{rng->Uniform(-1.2, 1.2), rng->Uniform(-3.0, 3.0), rng->Uniform(-50, 200)};
+  ImuState s;
+  s.r = earth::GeodeticToEcef(g);
+  s.q = so3::ExpQuat(Eigen::Vector3d(rng->Uniform(0, 3.0) * rng->UnitVec3()));
+  s.v = rng->UniformVec3(-10, 10);
+  s.bias.gyro = rng->UniformVec3(-0.01, 0.01);
+  s.bias.accel = rng->UniformVec3(-0.2, 0.2);
+  return s;
+}
+
+/// Preintegrates 1 s at 100 Hz of a rotating, accelerating body seen from state s (constant in
+/// body axes: rate w_b and force f_b with a small oscillation), with the given options.
+inline Preintegrator OneSecond(const PreintegrationOptions& o, const ImuBias& lin = {}) {
+  Preintegrator pim(o, lin);
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.01 * k;
+    ImuIncrement inc;
+    inc.dt = 10'000'000;
+    inc.dtheta = 0.01 * Eigen::Vector3d(0.1 * std::sin(2.0 * t), -0.05, 0.2 + 0.1 * std::cos(3.0 * t));
+    inc.dv = 0.01 * Eigen::Vector3d(0.3 * std::cos(t), 0.1, -9.8 + 0.5 * std::sin(1.5 * t));
+    pim.Integrate(inc);
+  }
+  return pim;
+}
+
+}  // namespace seanav::factors::test_util

@@ -1,0 +1,154 @@
+// ImuFactor: analytic Jacobians against ceres::GradientChecker with our manifold at random
+// states (full Earth and flat Earth), the whitening, and a small solve that recovers the
+// predicted state from a perturbed start.
+#include "seanav/factors/imu_factor.h"
+
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include "factor_test_util.h"
+#include "seanav/factors/prior_factor.h"
+#include "seanav/factors/so3_manifold.h"
+
+namespace seanav::factors {
+namespace {
+
+using test_util::StateBlocks;
+
+void CheckGradients(const PreintegrationOptions& o, std::uint64_t seed, double precision) {
+  test::Random rng(seed);
+  RightQuaternionManifold qm;
+  const std::vector<const ceres::Manifold*> manifolds = {nullptr, &qm, nullptr, nullptr, nullptr,
+                                                         nullptr, &qm, nullptr, nullptr, nullptr};
+  for (int trial = 0; trial < 10; ++trial) {
+    ImuBias lin;
+    lin.gyro = rng.UniformVec3(-0.005, 0.005);
+    lin.accel = rng.UniformVec3(-0.1, 0.1);
+    const Preintegrator pim = test_util::OneSecond(o, lin);
+    std::unique_ptr<ImuFactor> f(ImuFactor::Create(pim));
+    ImuState si = test_util::RandomState(&rng);
+    if (o.earth.flat_earth) si.r = rng.UniformVec3(-500, 500);
+    ImuState sj = PredictState(pim, si);
+    // Off the prediction, so every residual term and Jacobian block is exercised.
+    sj.r += rng.UniformVec3(-2, 2);
+    sj.q = sj.q * so3::ExpQuat(Eigen::Vector3d(rng.UniformVec3(-0.05, 0.05)));
+    sj.v += rng.UniformVec3(-0.5, 0.5);
+    sj.bias.gyro += rng.UniformVec3(-1e-3, 1e-3);
+    sj.bias.accel += rng.UniformVec3(-0.02, 0.02);
+    StateBlocks bi(si), bj(sj);
+    std::vector<double*> p = bi.Pointers();
+    for (double* x : bj.Pointers()) p.push_back(x);
+    ceres::NumericDiffOptions nd;
+    ceres::GradientChecker checker(f.get(), &manifolds, nd);
+    ceres::GradientChecker::ProbeResults res;
+    EXPECT_TRUE(checker.Probe(p.data(), precision, &res)) << "trial " << trial << "\n" << res.error_log;
+  }
+}
+
+// With the exact (numerical) gravitation gradient every entry must agree to 1e-6 relative.
+TEST(ImuFactor, GradientCheckerEcefExactGravityGradient) {
+  PreintegrationOptions o;
+  o.gravity_gradient = GravityGradient::kNumerical;
+  CheckGradients(o, 11, 1e-6);
+}
+
+// The default J2 gradient is ~1e-10 1/s^2 off, which shows only in the small velocity- and
+// position-by-position entries: checked at 1e-2 here, and the two variants must agree
+// elsewhere exactly (below).
+TEST(ImuFactor, GradientCheckerEcefJ2GravityGradient) { CheckGradients(PreintegrationOptions{}, 11, 1e-2); }
+
+TEST(ImuFactor, J2AndExactGravityGradientJacobiansDifferOnlyInPositionColumns) {
+  test::Random rng(13);
+  PreintegrationOptions exact;
+  exact.gravity_gradient = GravityGradient::kNumerical;
+  const Preintegrator pj2 = test_util::OneSecond(PreintegrationOptions{}), pex = test_util::OneSecond(exact);
+  const ImuState si = test_util::RandomState(&rng);
+  const ImuState sj = PredictState(pj2, si);
+  ImuResidualJacobians a, b;
+  ImuResidual(pj2, pj2.deltas(), si, sj, &a);
+  ImuResidual(pex, pex.deltas(), si, sj, &b);
+  EXPECT_TRUE(test::MatricesNear(a.J_i.rightCols<12>(), b.J_i.rightCols<12>(), 0.0));
+  EXPECT_TRUE(test::MatricesNear(a.J_j.rightCols<12>(), b.J_j.rightCols<12>(), 0.0));
+  // Gravitation enters through T (Jl - G2) ~ T/2 and T^2 G3 ~ T^2/3.
+  EXPECT_TRUE(test::MatricesNear(a.J_i.leftCols<3>(), b.J_i.leftCols<3>(), 1e-10));
+  EXPECT_TRUE(test::MatricesNear(a.J_j.leftCols<3>(), b.J_j.leftCols<3>(), 1e-10));
+}
+
+TEST(ImuFactor, GradientCheckerFlatEarth) {
+  PreintegrationOptions o;
+  o.earth.flat_earth = true;
+  CheckGradients(o, 12, 1e-6);
+}
+
+TEST(ImuFactor, ResidualIsWhitenedCoreResidual) {
+  test::Random rng(3);
+  const Preintegrator pim = test_util::OneSecond(PreintegrationOptions{});
+  std::unique_ptr<ImuFactor> f(ImuFactor::Create(pim));
+  const ImuState si = test_util::RandomState(&rng);
+  const ImuState sj = test_util::RandomState(&rng);
+  StateBlocks bi(si), bj(sj);
+  std::vector<double*> p = bi.Pointers();
+  for (double* x : bj.Pointers()) p.push_back(x);
+  Vector15d r;
+  ASSERT_TRUE(f->Evaluate(p.data(), r.data(), nullptr));
+  const Vector15d expected = f->sqrt_information() * ImuResidual(pim, pim.deltas(), si, sj);
+  EXPECT_TRUE(test::MatricesNear(r, expected, 1e-9, 1e-12));
+  // S^T S = Sigma^-1.
+  const Matrix15d SS = f->sqrt_information().transpose() * f->sqrt_information();
+  EXPECT_TRUE(test::MatricesNear(SS * pim.ResidualCovariance(), Matrix15d::Identity(), 1e-8));
+}
+
+TEST(ImuFactor, CreateRejectsSingularCovariance) {
+  PreintegrationOptions o;
+  o.accel_bias_rw_density = 0.0;
+  EXPECT_THROW(ImuFactor::Create(test_util::OneSecond(o)), std::invalid_argument);
+  EXPECT_THROW(ImuFactor::Create(Preintegrator(PreintegrationOptions{})), std::invalid_argument);
+}
+
+// State i held by a tight prior, state j started 20 m, 0.1 rad and 1 m/s away: Gauss-Newton on
+// the IMU factor must land on PredictState (zero residual).
+TEST(ImuFactor, SolveRecoversThePrediction) {
+  test::Random rng(5);
+  const ImuState si = test_util::RandomState(&rng);
+  // Linearized at state i's bias: the factor is first order in the bias from there, while
+  // PredictState re-integrates beyond the threshold (a bias 0.01 rad/s away would differ by
+  // ~1e-3 m/s: what Relinearize is for).
+  const Preintegrator pim = test_util::OneSecond(PreintegrationOptions{}, si.bias);
+  const ImuState truth_j = PredictState(pim, si);
+  ImuState start_j = truth_j;
+  start_j.r += Eigen::Vector3d(20, -10, 5);
+  start_j.q = start_j.q * so3::ExpQuat(Eigen::Vector3d(0.1, -0.05, 0.08));
+  start_j.v += Eigen::Vector3d(1, -1, 0.5);
+  StateBlocks bi(si), bj(start_j);
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  RightQuaternionManifold qm;
+  std::vector<double*> p = bi.Pointers();
+  for (double* x : bj.Pointers()) p.push_back(x);
+  problem.AddResidualBlock(ImuFactor::Create(pim), nullptr, p);
+  Matrix15d prior_cov = Matrix15d::Identity() * 1e-12;
+  problem.AddResidualBlock(PriorFactor::Create(si, prior_cov), nullptr, bi.Pointers());
+  problem.SetManifold(bi.q.data(), &qm);
+  problem.SetManifold(bj.q.data(), &qm);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.function_tolerance = 1e-16;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.max_num_iterations = 20;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
+  const ImuState sol = bj.State();
+  EXPECT_LT((sol.r - truth_j.r).norm(), 1e-6) << summary.BriefReport();
+  EXPECT_LT((sol.v - truth_j.v).norm(), 1e-8);
+  EXPECT_LT(so3::LogQuat(Eigen::Quaterniond(truth_j.q.conjugate() * sol.q.normalized())).norm(), 1e-9);
+  EXPECT_LE(summary.iterations.size(), 8u) << summary.BriefReport();
+}
+
+}  // namespace
+}  // namespace seanav::factors
