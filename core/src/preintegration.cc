@@ -72,10 +72,17 @@ Matrix3d RotationSeries(const Vector3d& theta, Coef c) {
   return c(0) * Matrix3d::Identity() + a1 * K + a2 * K * K;
 }
 
+// 1/n! for n <= 27 (the series below need n + 3 <= 27).
+struct InvFactorials {
+  double v[28];
+  InvFactorials() {
+    v[0] = 1.0;
+    for (int n = 1; n < 28; ++n) v[n] = v[n - 1] / n;
+  }
+};
 double InvFactorial(int n) {
-  double f = 1.0;
-  for (int i = 2; i <= n; ++i) f *= i;
-  return 1.0 / f;
+  static const InvFactorials table;
+  return table.v[n];
 }
 
 // The Earth-rotation quantities of one interval T (s): theta = w_ie T (zero in flat mode),
@@ -89,7 +96,16 @@ struct EarthRotation {
 
 EarthRotation EarthRotationOver(bool flat, double T) {
   EarthRotation er;
-  if (!flat) er.w = Vector3d(0.0, 0.0, earth::wgs84::kOmegaIe);
+  if (flat) {  // no rotation: the kernels are I, I, I/2, I/3
+    const Matrix3d I = Matrix3d::Identity();
+    er.EmI.setZero();
+    er.E = I;
+    er.Jl = I;
+    er.G2 = 0.5 * I;
+    er.G3 = I / 3.0;
+    return er;
+  }
+  er.w = Vector3d(0.0, 0.0, earth::wgs84::kOmegaIe);
   const Vector3d theta = er.w * T;
   er.EmI = RotationSeries(theta, [](int n) { return n == 0 ? 0.0 : InvFactorial(n); });
   er.E = Matrix3d::Identity() + er.EmI;
@@ -200,11 +216,11 @@ void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix
   const Vector3d G2u = tau * (G2 * u);
   const Matrix3d R = d->dR;
 
-  Matrix9d F = Matrix9d::Identity();
-  F.block<3, 3>(0, 0) = ExpA.transpose();
-  F.block<3, 3>(3, 0) = -R * so3::Hat(Jlu);
-  F.block<3, 3>(6, 0) = -R * so3::Hat(G2u);
-  F.block<3, 3>(6, 3) = tau * I;
+  // F = [A 0 0; B I 0; C tau I I] with A = Exp(a)^T, B = -dR [Jl u]x, C = -dR [tau G2 u]x:
+  // F Sigma F^T and F J blockwise (15 3x3 products instead of a dense 9x9 triple product).
+  const Matrix3d A = ExpA.transpose();
+  const Matrix3d B = -R * so3::Hat(Jlu);
+  const Matrix3d C = -R * so3::Hat(G2u);
   Eigen::Matrix<double, 9, 3> Ba, Bu;  // d/da and d/du of [dphi', dv', dp']
   Ba.block<3, 3>(0, 0) = Jr;
   Ba.block<3, 3>(3, 0) = R * dJlu_da;
@@ -213,16 +229,49 @@ void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix
   Bu.block<3, 3>(3, 0) = R * Jl;
   Bu.block<3, 3>(6, 0) = tau * (R * G2);
 
+  const Matrix9d& S = *cov;
+  Eigen::Matrix<double, 9, 9> Tm;  // F Sigma, block rows
+  for (int j = 0; j < 3; ++j) {
+    const auto S0 = S.block<3, 3>(0, 3 * j), S1 = S.block<3, 3>(3, 3 * j), S2 = S.block<3, 3>(6, 3 * j);
+    Tm.block<3, 3>(0, 3 * j).noalias() = A * S0;
+    Tm.block<3, 3>(3, 3 * j).noalias() = B * S0;
+    Tm.block<3, 3>(3, 3 * j) += S1;
+    Tm.block<3, 3>(6, 3 * j).noalias() = C * S0;
+    Tm.block<3, 3>(6, 3 * j) += tau * S1 + S2;
+  }
   // A white noise of density N gives an increment variance N^2 tau (docs/conventions.md).
   const double qg = options_.gyro_noise_density * options_.gyro_noise_density * tau;
   const double qa = options_.accel_noise_density * options_.accel_noise_density * tau;
-  *cov = F * (*cov) * F.transpose() + qg * Ba * Ba.transpose() + qa * Bu * Bu.transpose();
-  cov->noalias() = 0.5 * (*cov + cov->transpose()).eval();
-  // a depends on b_g through -tau, u on b_a through -tau.
-  Matrix96d J = F * d->J_bias;
+  Matrix9d Sn;
+  Sn.noalias() = qg * Ba * Ba.transpose();
+  Sn.noalias() += qa * Bu * Bu.transpose();
+  for (int i = 0; i < 3; ++i) {  // (F Sigma) F^T, upper block triangle, then mirrored
+    const auto T0 = Tm.block<3, 3>(3 * i, 0), T1 = Tm.block<3, 3>(3 * i, 3), T2 = Tm.block<3, 3>(3 * i, 6);
+    if (i == 0) Sn.block<3, 3>(0, 0).noalias() += T0 * A.transpose();
+    if (i <= 1) {
+      Sn.block<3, 3>(3 * i, 3).noalias() += T0 * B.transpose();
+      Sn.block<3, 3>(3 * i, 3) += T1;
+    }
+    Sn.block<3, 3>(3 * i, 6).noalias() += T0 * C.transpose();
+    Sn.block<3, 3>(3 * i, 6) += tau * T1 + T2;
+  }
+  Sn.block<3, 3>(3, 0) = Sn.block<3, 3>(0, 3).transpose();
+  Sn.block<3, 3>(6, 0) = Sn.block<3, 3>(0, 6).transpose();
+  Sn.block<3, 3>(6, 3) = Sn.block<3, 3>(3, 6).transpose();
+  // The diagonal blocks are symmetric in exact arithmetic; keep them so in floating point.
+  for (int i = 0; i < 3; ++i) {
+    const Matrix3d D = Sn.block<3, 3>(3 * i, 3 * i);
+    Sn.block<3, 3>(3 * i, 3 * i) = 0.5 * (D + D.transpose());
+  }
+  *cov = Sn;
+  // Bias Jacobians: J' = F J - tau [Ba Bu] (a depends on b_g through -tau, u on b_a).
+  Matrix96d& J = d->J_bias;
+  const Eigen::Matrix<double, 3, 6> J0 = J.topRows<3>(), J1 = J.middleRows<3>(3);
+  J.topRows<3>() = A * J0;
+  J.middleRows<3>(3) += B * J0;
+  J.bottomRows<3>() += C * J0 + tau * J1;
   J.leftCols<3>() -= tau * Ba;
   J.rightCols<3>() -= tau * Bu;
-  d->J_bias = J;
 
   d->dp += d->dv * tau + R * G2u;
   d->dv += R * Jlu;

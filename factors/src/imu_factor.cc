@@ -55,6 +55,7 @@ ImuFactor::ImuFactor(const Preintegrator& pim) : pim_(pim) {
         "noise or bias random-walk density)");
   }
   sqrt_info_ = llt.matrixL().solve(Matrix15d::Identity());
+  sqrt_info_.bottomLeftCorner<6, 9>().setZero();  // exactly zero already; Evaluate relies on it
 }
 
 bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
@@ -64,10 +65,19 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, dou
   // First order in the bias from the stored linearization point: smooth in the parameters.
   const Vector15d r = ImuResidual(pim_, pim_.deltas(), si, sj, want_jac ? &J : nullptr);
   Eigen::Map<Vector15d> res(residuals);
-  res = sqrt_info_ * r;
+  res = sqrt_info_.triangularView<Eigen::Lower>() * r;
   if (want_jac) {
-    WriteStateJacobians(sqrt_info_ * J.J_i, parameters[1], jacobians);
-    WriteStateJacobians(sqrt_info_ * J.J_j, parameters[6], jacobians + 5);
+    // S is lower triangular and block diagonal between [rot, vel, pos] and the biases (the
+    // covariance is), so S J takes two triangular products.
+    auto whiten = [this](const Matrix15d& Jt) {
+      Matrix15d W;
+      W.topRows<9>().noalias() = sqrt_info_.topLeftCorner<9, 9>().triangularView<Eigen::Lower>() * Jt.topRows<9>();
+      W.bottomRows<6>().noalias() =
+          sqrt_info_.bottomRightCorner<6, 6>().triangularView<Eigen::Lower>() * Jt.bottomRows<6>();
+      return W;
+    };
+    WriteStateJacobians(whiten(J.J_i), parameters[1], jacobians);
+    WriteStateJacobians(whiten(J.J_j), parameters[6], jacobians + 5);
   }
   return true;
 }
