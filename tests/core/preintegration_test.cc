@@ -264,6 +264,34 @@ TEST(Preintegration, WaveMotionResidualConvergesAtSecondOrderInEcef) {
   EXPECT_LT(e[1][1], 1e-4);
 }
 
+// Why the per-sample kernels matter: the first-order integrator that rotates each sample's
+// force by the attitude at the start of its interval (dv += dR f dt, dp += dv dt + dR f dt^2/2,
+// as in GTSAM-style code) is wrong by ~1/2 w x f dt per step, which does not average out in
+// waves. Its velocity error over the same 1 s at 100 Hz, against our residual, in units of the
+// velocity sigma of a 1 s factor with a 1e-3 m/s/sqrt(s) accelerometer.
+TEST(Preintegration, StartOfSampleIntegratorIsFarWorseInWaves) {
+  WaveMotion m;
+  const double t0 = 3.0, T = 1.0;
+  const TimeNs dt = 10'000'000;
+  Preintegrator pim(PreintegrationOptions{});
+  IntegrateMotion(m, t0, T, dt, &pim);
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d v = Vector3d::Zero();
+  for (const ImuIncrement& inc : pim.increments()) {
+    v += R * inc.dv;
+    R = R * so3::Exp(inc.dtheta);
+  }
+  // Our velocity delta is within 2e-5 m/s of the truth (convergence test), so the difference
+  // is the naive integrator's error.
+  const double naive = (v - pim.deltas().dv).norm();
+  const double ours = ImuResidual(pim, m.State(t0), m.State(t0 + T)).segment<3>(3).norm();
+  const double sigma_v = 1e-3 * std::sqrt(T);
+  std::printf("[figure] 1 s at 100 Hz in waves: start-of-sample integrator velocity error %.2e m/s "
+              "(%.2f sigma), ours %.2e m/s (%.3f sigma)\n",
+              naive, naive / sigma_v, ours, ours / sigma_v);
+  EXPECT_GT(naive, 20.0 * ours);
+}
+
 // What is left when the sample interval goes to zero: the gravitation interpolation (G_e linear
 // in time between the states), by Richardson extrapolation of the residual vectors at 200 and
 // 400 Hz (r(0) ~= (4 r(h/2) - r(h)) / 3 for an O(h^2) error). Expected ~T^3/12 |grad G| |a_e|
