@@ -301,7 +301,7 @@ Vector3d GravitationEcef(const Vector3d& r, Matrix3d* dG_dr, GravityGradient met
       dG_dr->col(i) = (GravitationEcef(r + d) - GravitationEcef(r - d)) / (2.0 * h);
     }
   } else if (dG_dr) {
-    // Point mass plus J2 (Groves 2013, Eq. 2.142):
+    // Point mass plus J2 (the J2 gravitation model, Groves 2013, Ch. 2):
     //   G = -mu r / |r|^3 - k [f r + 2 z |r|^-5 e_z],  k = 3/2 mu J2 a^2,  f = |r|^-5 - 5 z^2 |r|^-7,
     // differentiated by hand: d(f r)/dr = f I + r grad(f)^T with
     //   grad(f) = (-5 |r|^-7 + 35 z^2 |r|^-9) r - 10 z |r|^-7 e_z.

@@ -13,7 +13,8 @@
 //   E (v_j + w_ie x r_j) = v_i + w_ie x r_i + R_i dv + int_0^T Exp(w_ie s) G_e(r_e(s)) ds
 //   E r_j = r_i + (v_i + w_ie x r_i) T + R_i dp + int_0^T (T - s) Exp(w_ie s) G_e(r_e(s)) ds
 // with E = Exp(w_ie T) and dR, dv, dp the body-frame deltas of Forster et al. (IEEE T-RO 2017,
-// Eqs. 33-35), integrated here with per-sample exact constant-rate kernels. Only the gravitation
+// "On-Manifold Preintegration for Real-Time Visual-Inertial Odometry"), integrated here with
+// per-sample exact constant-rate kernels. Only the gravitation
 // integrals are approximate: G_e is interpolated linearly in time between G_e(r_i) and G_e(r_j),
 // and the rotation Exp(w_ie s) is integrated in closed form (error ~ T^3/12 |grad G| |a_e|,
 // 2e-7 m/s for T = 1 s and 1 m/s^2 of acceleration; docs/preintegration.md).
@@ -90,7 +91,7 @@ struct PreintegratedDeltas {
   /// Rows [dphi (right tangent of dR), dv, dp], columns [b_g, b_a].
   Matrix96d J_bias = Matrix96d::Zero();
 
-  /// First-order correction to the bias b (Forster et al. 2017, Eq. 44):
+  /// First-order correction to the bias b (the bias update of Forster et al. 2017):
   /// dR Exp(J_R_bg db_g), dv + J_v_bg db_g + J_v_ba db_a, dp likewise.
   DeltaRvp Corrected(const ImuBias& b) const;
 };
