@@ -439,9 +439,8 @@ TEST(Preintegration, MonteCarloCovarianceMatchesPropagated) {
   const double sg = o.gyro_noise_density * std::sqrt(0.01), sa = o.accel_noise_density * std::sqrt(0.01);
   Matrix9d S = Matrix9d::Zero();
   double nees_sum = 0.0;
-  PreintegrationOptions quiet = o;  // the runs need only the deltas
   for (int r = 0; r < runs; ++r) {
-    Preintegrator pim(quiet);
+    Preintegrator pim(o);
     for (const ImuIncrement& c : clean) {
       ImuIncrement inc = c;
       inc.dtheta += sg * gauss.Vec();

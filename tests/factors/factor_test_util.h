@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
 #include <Eigen/Core>
 
 #include "seanav/core/earth.h"
@@ -14,6 +16,18 @@
 #include "seanav_test/numerical.h"
 
 namespace seanav::factors::test_util {
+
+/// GradientChecker::Probe as a gtest assertion. ProbeResults holds Eigen matrices allocated
+/// inside libceres; under AddressSanitizer (the sanitize preset) Eigen stops trusting malloc's
+/// alignment and frees them with its own scheme, which does not match the (uninstrumented)
+/// library's. So probe without results, and fetch them only to report a failure.
+inline ::testing::AssertionResult ProbeOk(const ceres::GradientChecker& checker,
+                                          double const* const* parameters, double precision) {
+  if (checker.Probe(parameters, precision, nullptr)) return ::testing::AssertionSuccess();
+  ceres::GradientChecker::ProbeResults res;
+  checker.Probe(parameters, precision, &res);
+  return ::testing::AssertionFailure() << res.error_log;
+}
 
 /// One state's five parameter blocks: r_e, q_eb (x y z w), v_e, b_g, b_a.
 struct StateBlocks {

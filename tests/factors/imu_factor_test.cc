@@ -43,8 +43,7 @@ void CheckGradients(const PreintegrationOptions& o, std::uint64_t seed, double p
     for (double* x : bj.Pointers()) p.push_back(x);
     ceres::NumericDiffOptions nd;
     ceres::GradientChecker checker(f.get(), &manifolds, nd);
-    ceres::GradientChecker::ProbeResults res;
-    EXPECT_TRUE(checker.Probe(p.data(), precision, &res)) << "trial " << trial << "\n" << res.error_log;
+    EXPECT_TRUE(test_util::ProbeOk(checker, p.data(), precision)) << "trial " << trial;
   }
 }
 

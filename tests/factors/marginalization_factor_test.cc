@@ -75,8 +75,7 @@ TEST(MarginalizationFactor, GradientChecker) {
     Eigen::Vector3d p = s.p_lin + rng.UniformVec3(-5, 5);
     double* params[3] = {q.data(), p.data(), q2.data()};
     ceres::GradientChecker checker(s.f.get(), &manifolds, ceres::NumericDiffOptions{});
-    ceres::GradientChecker::ProbeResults res;
-    EXPECT_TRUE(checker.Probe(params, 1e-6, &res)) << res.error_log;
+    EXPECT_TRUE(test_util::ProbeOk(checker, params, 1e-6));
   }
 }
 

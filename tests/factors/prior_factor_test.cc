@@ -36,8 +36,7 @@ TEST(PriorFactor, GradientChecker) {
     StateBlocks b(x);
     std::vector<double*> p = b.Pointers();
     ceres::GradientChecker checker(f.get(), &manifolds, ceres::NumericDiffOptions{});
-    ceres::GradientChecker::ProbeResults res;
-    EXPECT_TRUE(checker.Probe(p.data(), 1e-6, &res)) << res.error_log;
+    EXPECT_TRUE(test_util::ProbeOk(checker, p.data(), 1e-6));
   }
 }
 
