@@ -8,6 +8,7 @@ seanav_add_library(core
     src/gnss_measurement.cc
     src/mechanization.cc
     src/metrics.cc
+    src/preintegration.cc
     src/random.cc
     src/scenario.cc
     src/sensors.cc
