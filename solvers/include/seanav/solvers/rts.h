@@ -35,9 +35,11 @@ void RtsSmooth(const std::vector<RtsEpoch<X, N>>& e,
                std::vector<Eigen::Matrix<double, N, N>>* P_s) {
   using Mat = Eigen::Matrix<double, N, N>;
   const std::size_t n = e.size();
-  x_s->assign(n, X{});
-  P_s->assign(n, Mat::Zero());
+  x_s->clear();
+  P_s->clear();
   if (n == 0) return;
+  x_s->assign(n, e[n - 1].updated);
+  P_s->assign(n, e[n - 1].P_updated);
   (*x_s)[n - 1] = e[n - 1].updated;
   (*P_s)[n - 1] = e[n - 1].P_updated;
   for (std::size_t k = n - 1; k-- > 0;) {
