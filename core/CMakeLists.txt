@@ -1,6 +1,7 @@
 # seanav::core: Eigen-only maths, models, data sets. Never includes Ceres.
 seanav_add_library(core
   SOURCES
+    src/allan.cc
     src/csv.cc
     src/dataset.cc
     src/earth.cc
