@@ -15,6 +15,7 @@ std::string AllanOptions::Validate() const {
   if (!(slope_tolerance > 0.0 && slope_tolerance < 0.5)) return "slope_tolerance must be in (0, 0.5)";
   if (!(slope_window_decades > 0.0 && slope_window_decades <= 2.0))
     return "slope_window_decades must be in (0, 2]";
+  if (min_region_points < 1) return "min_region_points must be >= 1";
   return {};
 }
 
@@ -154,7 +155,7 @@ AllanParameters ReadAllanParameters(const AllanCurve& c, const AllanOptions& opt
       ++*count;
     }
     if (*count > 0) *value = std::exp(swy / sw);
-    return *count > 0;
+    return *count >= options.min_region_points;
   };
 
   // White noise: adev = N / sqrt(tau), so the line at tau = 1 s is N.

@@ -36,6 +36,8 @@ struct AllanOptions {
   double slope_tolerance = 0.1;
   /// Half width, in decades of tau, of the window the local slope is fitted over.
   double slope_window_decades = 0.25;
+  /// Fewest points a -1/2 or +1/2 region must have to count as identified.
+  int min_region_points = 2;
 
   std::string Validate() const;  ///< empty if valid
 };
@@ -77,8 +79,8 @@ struct AllanParameters {
   double bias_instability = 0.0;  ///< B = min(adev) / 0.664, rate (rad/s, m/s^2)
   double adev_min = 0.0;          ///< the minimum of the curve (rate)
   double tau_min = 0.0;           ///< where it is (s)
-  /// False if the minimum is at either end of the curve: the flat region is not reached and B
-  /// is an upper bound (minimum at the longest tau) or undetermined (at the shortest).
+  /// False if the minimum is at either end of the curve or not above the white-noise line by
+  /// more than twice its sampling error: no flat region is seen and B is only an upper bound.
   bool bias_identified = false;
   bool constant = false;  ///< the series is constant (every adev is 0): all parameters are 0
 };
