@@ -37,4 +37,11 @@ grep -q "imu.csv:5:" err.txt || fail "malformed imu.csv: $(cat err.txt)"
 "$bin/seanav-paper" --out paper > paper.txt
 grep -q "horizontal RMS relative to GPS alone" paper.txt || fail "seanav-paper: $(cat paper.txt)"
 for s in paper_straight paper_turn; do test -s "paper/$s/$s.png" || fail "paper/$s/$s.png missing"; done
+
+# seanav-allan on a simulated imu.csv (180 s: too short for the parameters, enough to run).
+"$bin/seanav-allan" --help | grep -q "Usage" || fail "seanav-allan --help has no usage line"
+"$bin/seanav-simulate" --scenario paper_straight --out ds_allan -q > /dev/null
+"$bin/seanav-allan" ds_allan/imu.csv --out allan -q > allan.txt || fail "seanav-allan: $(cat allan.txt)"
+for f in allan.csv allan_params.csv allan.png; do test -s "allan/$f" || fail "allan/$f missing"; done
+grep -q "^gyro_z " allan.txt && grep -q "gyro_noise_rad_s_sqrt_hz:" allan.txt || fail "seanav-allan table: $(cat allan.txt)"
 echo "cli_test: all checks passed"
