@@ -2,6 +2,7 @@
 // parameters read off it, and the dataset.yaml / estimator values they give (docs/allan.md).
 #include <algorithm>
 #include <array>
+#include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,8 +11,6 @@
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include <boost/program_options.hpp>
 
 #include "app_common.h"
 #include "seanav/core/allan.h"
@@ -28,7 +27,8 @@ namespace {
 constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kMg = 9.80665e-3;  // m/s^2
 
-const std::array<const char*, 6> kAxes = {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"};
+const std::array<const char*, 6> kAxes = {"gyro_x",  "gyro_y",  "gyro_z",
+                                          "accel_x", "accel_y", "accel_z"};
 
 std::string PlotScript() {
   for (const std::string& d : app::DataDirs("../benchmarks/scripts")) {
@@ -53,16 +53,20 @@ ImuSeries ReadImu(const std::string& path, bool quiet) {
   while (r.Next()) {
     s.t.push_back(r.Time(0));
     for (int a = 0; a < 6; ++a) s.y[static_cast<std::size_t>(a)].push_back(r.Number(a + 1));
-    if (!quiet && s.t.size() % 1'000'000 == 0) std::fprintf(stderr, "\rreading %s: %zu rows", path.c_str(), s.t.size());
+    if (!quiet && s.t.size() % 1'000'000 == 0)
+      std::fprintf(stderr, "\rreading %s: %zu rows", path.c_str(), s.t.size());
   }
-  if (!quiet && s.t.size() >= 1'000'000) std::fprintf(stderr, "\rreading %s: %zu rows, done\n", path.c_str(), s.t.size());
+  if (!quiet && s.t.size() >= 1'000'000)
+    std::fprintf(stderr, "\rreading %s: %zu rows, done\n", path.c_str(), s.t.size());
   return s;
 }
 
 // The sample interval: the median of the row intervals; every interval must be within `tol`
 // (relative) of it, else a DataError at the first row that is not, with the count of others.
 double SampleInterval(const ImuSeries& s, const std::string& path, double tol) {
-  if (s.t.size() < 2) throw DataError(path + ": " + std::to_string(s.t.size()) + " rows; the Allan deviation needs a long static log");
+  if (s.t.size() < 2)
+    throw DataError(path + ": " + std::to_string(s.t.size()) +
+                    " rows; the Allan deviation needs a long static log");
   std::vector<TimeNs> d(s.t.size() - 1);
   for (std::size_t i = 1; i < s.t.size(); ++i) {
     d[i - 1] = s.t[i] - s.t[i - 1];
@@ -71,18 +75,20 @@ double SampleInterval(const ImuSeries& s, const std::string& path, double tol) {
                       " does not increase (previous row " + FormatTime(s.t[i - 1]) + ")");
   }
   std::vector<TimeNs> sorted = d;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
   const double med = NsToSeconds(sorted[sorted.size() / 2]);
   std::size_t bad = 0, first = 0;
   for (std::size_t i = 0; i < d.size(); ++i)
     if (std::abs(NsToSeconds(d[i]) - med) > tol * med && bad++ == 0) first = i + 1;
   if (bad > 0) {
     char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  ":%zu:1 (t_s): interval %.9f s after the previous row differs from the median "
-                  "interval %.9f s by more than %g%% (%zu such intervals in the file): the Allan deviation "
-                  "needs uniform sampling (a gap, or use --dt-tolerance for jitter)",
-                  first + 2, NsToSeconds(d[first - 1]), med, 100 * tol, bad);
+    std::snprintf(
+        buf, sizeof buf,
+        ":%zu:1 (t_s): interval %.9f s after the previous row differs from the median "
+        "interval %.9f s by more than %g%% (%zu such intervals in the file): the Allan deviation "
+        "needs uniform sampling (a gap, or use --dt-tolerance for jitter)",
+        first + 2, NsToSeconds(d[first - 1]), med, 100 * tol, bad);
     throw DataError(path + buf);
   }
   return med;
@@ -111,11 +117,12 @@ int main(int argc, char** argv) {
       "seanav-allan: overlapping Allan deviation of each gyro and accelerometer axis of a static\n"
       "IMU log, the white noise (N), bias instability (B) and rate random walk (K) read off it,\n"
       "and the imu section of dataset.yaml they give (docs/allan.md)\n\n"
-      "Usage: seanav-allan IMU.csv [--out DIR] [--no-plot] [--dt-tolerance F] [--quiet]\n\nOptions");
+      "Usage: seanav-allan IMU.csv [--out DIR] [--no-plot] [--dt-tolerance F] "
+      "[--quiet]\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
       "imu", po::value(&imu), "imu.csv (docs/dataset_format.md), a static log of an hour or more")(
-      "out,o", po::value(&out)->default_value("allan"), "output folder: allan.csv, allan_params.csv, allan.png")(
-      "no-plot", "do not draw allan.png")(
+      "out,o", po::value(&out)->default_value("allan"),
+      "output folder: allan.csv, allan_params.csv, allan.png")("no-plot", "do not draw allan.png")(
       "dt-tolerance", po::value(&tol)->default_value(0.01),
       "largest relative departure of a row interval from the median interval")(
       "quiet,q", "no progress on stderr");
@@ -125,7 +132,8 @@ int main(int argc, char** argv) {
   try {
     po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
     po::notify(vm);
-    if (!vm.count("help") && !vm.count("version") && imu.empty()) throw po::error("the IMU.csv argument is required");
+    if (!vm.count("help") && !vm.count("version") && imu.empty())
+      throw po::error("the IMU.csv argument is required");
     if (!(tol > 0.0 && tol < 0.5)) throw po::error("--dt-tolerance must be in (0, 0.5)");
   } catch (const std::exception& e) {
     std::cerr << "seanav-allan: " << e.what() << "\n(see seanav-allan --help)\n";
@@ -156,7 +164,8 @@ int main(int argc, char** argv) {
     fs::create_directories(out);
     const AllanCurve& c0 = curves[0];
     std::vector<std::string> cols{"tau_s", "clusters"};
-    for (std::size_t a = 0; a < 6; ++a) cols.push_back(std::string("adev_") + kAxes[a] + (a < 3 ? "_rad_s" : "_m_s2"));
+    for (std::size_t a = 0; a < 6; ++a)
+      cols.push_back(std::string("adev_") + kAxes[a] + (a < 3 ? "_rad_s" : "_m_s2"));
     CsvWriter w(out + "/allan.csv", cols);
     for (std::size_t i = 0; i < c0.tau.size(); ++i) {
       w.Number(c0.tau[i]).Number(c0.clusters[i]);
@@ -168,15 +177,17 @@ int main(int argc, char** argv) {
       // One row per axis: the read-off values in SI (N rate/sqrt(Hz), K rate/sqrt(s), B rate) and
       // the tau ranges of the fits; *_identified 0 marks an upper bound.
       std::ofstream f(out + "/allan_params.csv");
-      f << "axis,N,N_identified,N_tau_min_s,N_tau_max_s,K,K_identified,K_tau_min_s,K_tau_max_s,B,B_identified,"
+      f << "axis,N,N_identified,N_tau_min_s,N_tau_max_s,K,K_identified,K_tau_min_s,K_tau_max_s,B,B_"
+           "identified,"
            "adev_min,tau_min_s\n";
       for (std::size_t a = 0; a < 6; ++a) {
         const AllanParameters& p = params[a];
         f << kAxes[a] << ',' << FormatDouble(p.white) << ',' << p.white_identified << ','
-          << FormatDouble(p.white_tau_min) << ',' << FormatDouble(p.white_tau_max) << ',' << FormatDouble(p.rate_rw)
-          << ',' << p.rate_rw_identified << ',' << FormatDouble(p.rate_rw_tau_min) << ','
-          << FormatDouble(p.rate_rw_tau_max) << ',' << FormatDouble(p.bias_instability) << ',' << p.bias_identified
-          << ',' << FormatDouble(p.adev_min) << ',' << FormatDouble(p.tau_min) << '\n';
+          << FormatDouble(p.white_tau_min) << ',' << FormatDouble(p.white_tau_max) << ','
+          << FormatDouble(p.rate_rw) << ',' << p.rate_rw_identified << ','
+          << FormatDouble(p.rate_rw_tau_min) << ',' << FormatDouble(p.rate_rw_tau_max) << ','
+          << FormatDouble(p.bias_instability) << ',' << p.bias_identified << ','
+          << FormatDouble(p.adev_min) << ',' << FormatDouble(p.tau_min) << '\n';
       }
       f.close();
       if (!f) throw DataError(out + "/allan_params.csv: cannot be written");
@@ -185,28 +196,36 @@ int main(int argc, char** argv) {
     const double span = NsToSeconds(s.t.back() - s.t.front()) + dt;
     if (span < 3600.0)
       std::fprintf(stderr,
-                   "seanav-allan: note: %.0f s of data reach tau = %.3g s only; the bias instability and rate "
+                   "seanav-allan: note: %.0f s of data reach tau = %.3g s only; the bias "
+                   "instability and rate "
                    "random walk need an hour or more (static)\n",
                    span, c0.tau.back());
-    std::printf("seanav-allan: %s, %zu samples at %.6g Hz (%.0f s), tau %.3g .. %.4g s\n\n", imu.c_str(), s.t.size(),
-                1.0 / dt, span, c0.tau.front(), c0.tau.back());
-    std::printf("%-8s %-29s %-25s %-31s %s\n", "axis", "  N white noise", "  B bias instability", "  K rate random walk",
-                "adev min at tau");
+    std::printf("seanav-allan: %s, %zu samples at %.6g Hz (%.0f s), tau %.3g .. %.4g s\n\n",
+                imu.c_str(), s.t.size(), 1.0 / dt, span, c0.tau.front(), c0.tau.back());
+    std::printf("%-8s %-29s %-25s %-31s %s\n", "axis", "  N white noise", "  B bias instability",
+                "  K rate random walk", "adev min at tau");
     for (std::size_t a = 0; a < 6; ++a) {
       const AllanParameters& p = params[a];
       const bool g = a < 3;
-      const std::string n = g ? Cell(p.white, p.white * kRadToDeg * 60, p.white_identified, "deg/rt(h)")
-                              : Cell(p.white, p.white * 60, p.white_identified, "m/s/rt(h)");
-      const std::string b = g ? Cell(p.bias_instability, p.bias_instability * kRadToDeg * 3600, p.bias_identified, "deg/h")
-                              : Cell(p.bias_instability, p.bias_instability / kMg, p.bias_identified, "mg");
-      const std::string k = g ? Cell(p.rate_rw, p.rate_rw * kRadToDeg * 3600 * 60, p.rate_rw_identified, "deg/h/rt(h)")
-                              : Cell(p.rate_rw, p.rate_rw * 60 / kMg, p.rate_rw_identified, "mg/rt(h)");
-      std::printf("%-8s %-29s %-25s %-31s %.3e at %.4g s\n", kAxes[a], n.c_str(), b.c_str(), k.c_str(), p.adev_min,
-                  p.tau_min);
+      const std::string n =
+          g ? Cell(p.white, p.white * kRadToDeg * 60, p.white_identified, "deg/rt(h)")
+            : Cell(p.white, p.white * 60, p.white_identified, "m/s/rt(h)");
+      const std::string b =
+          g ? Cell(p.bias_instability, p.bias_instability * kRadToDeg * 3600, p.bias_identified,
+                   "deg/h")
+            : Cell(p.bias_instability, p.bias_instability / kMg, p.bias_identified, "mg");
+      const std::string k =
+          g ? Cell(p.rate_rw, p.rate_rw * kRadToDeg * 3600 * 60, p.rate_rw_identified,
+                   "deg/h/rt(h)")
+            : Cell(p.rate_rw, p.rate_rw * 60 / kMg, p.rate_rw_identified, "mg/rt(h)");
+      std::printf("%-8s %-29s %-25s %-31s %.3e at %.4g s\n", kAxes[a], n.c_str(), b.c_str(),
+                  k.c_str(), p.adev_min, p.tau_min);
     }
     std::printf(
-        "\nSI units: N rad/s/sqrt(Hz) | m/s^2/sqrt(Hz), B rad/s | m/s^2, K rad/s/sqrt(s) | m/s^2/sqrt(s).\n"
-        "'<' marks an upper bound: the slope (-1/2 for N, 0 for B, +1/2 for K) is not reached in this log.\n\n");
+        "\nSI units: N rad/s/sqrt(Hz) | m/s^2/sqrt(Hz), B rad/s | m/s^2, K rad/s/sqrt(s) | "
+        "m/s^2/sqrt(s).\n"
+        "'<' marks an upper bound: the slope (-1/2 for N, 0 for B, +1/2 for K) is not reached in "
+        "this log.\n\n");
 
     // The estimators take one value per sensor: the largest axis, so no axis is over-trusted.
     auto worst = [&](std::size_t a0, auto get, bool* ok) {
@@ -221,23 +240,39 @@ int main(int argc, char** argv) {
       return v;
     };
     bool ok_gn, ok_an, ok_gk, ok_ak, ok_gb, ok_ab;
-    auto get_n = [](const AllanParameters& p, bool* id) { *id = p.white_identified; return p.white; };
-    auto get_k = [](const AllanParameters& p, bool* id) { *id = p.rate_rw_identified; return p.rate_rw; };
-    auto get_b = [](const AllanParameters& p, bool* id) { *id = p.bias_identified; return p.bias_instability; };
+    auto get_n = [](const AllanParameters& p, bool* id) {
+      *id = p.white_identified;
+      return p.white;
+    };
+    auto get_k = [](const AllanParameters& p, bool* id) {
+      *id = p.rate_rw_identified;
+      return p.rate_rw;
+    };
+    auto get_b = [](const AllanParameters& p, bool* id) {
+      *id = p.bias_identified;
+      return p.bias_instability;
+    };
     const double gn = worst(0, get_n, &ok_gn), an = worst(3, get_n, &ok_an);
     const double gk = worst(0, get_k, &ok_gk), ak = worst(3, get_k, &ok_ak);
     const double gb = worst(0, get_b, &ok_gb), ab = worst(3, get_b, &ok_ab);
-    const char* bound = "   # not identified on every axis: an upper bound enters (the table; a longer log tells)";
+    const char* bound =
+        "   # not identified on every axis: an upper bound enters (the table; a longer log tells)";
     std::printf("# dataset.yaml, imu section (largest of the three axes; docs/allan.md)\n");
     std::printf("imu:\n  rate_hz: %.6g\n", 1.0 / dt);
-    std::printf("  gyro_noise_rad_s_sqrt_hz: %.6g%s\n", gn, ok_gn ? "" : "   # not identified on every axis: an upper bound enters");
-    std::printf("  accel_noise_m_s2_sqrt_hz: %.6g%s\n", an, ok_an ? "" : "   # not identified on every axis: an upper bound enters");
+    std::printf("  gyro_noise_rad_s_sqrt_hz: %.6g%s\n", gn,
+                ok_gn ? "" : "   # not identified on every axis: an upper bound enters");
+    std::printf("  accel_noise_m_s2_sqrt_hz: %.6g%s\n", an,
+                ok_an ? "" : "   # not identified on every axis: an upper bound enters");
     std::printf("  gyro_bias_rw_rad_s2_sqrt_hz: %.6g%s\n", gk, ok_gk ? "" : bound);
     std::printf("  accel_bias_rw_m_s3_sqrt_hz: %.6g%s\n", ak, ok_ak ? "" : bound);
-    std::printf("  # bias instability (no key: the estimators model the bias as a random walk): gyro %s rad/s,"
-                " accel %s m/s^2\n",
-                Num(gb, ok_gb, "%.3g").c_str(), Num(ab, ok_ab, "%.3g").c_str());
-    std::printf("  # gyro_bias_sigma_rad_s, accel_bias_sigma_m_s2: the turn-on bias; not in one log (datasheet)\n");
+    std::printf(
+        "  # bias instability (no key: the estimators model the bias as a random walk): gyro %s "
+        "rad/s,"
+        " accel %s m/s^2\n",
+        Num(gb, ok_gb, "%.3g").c_str(), Num(ab, ok_ab, "%.3g").c_str());
+    std::printf(
+        "  # gyro_bias_sigma_rad_s, accel_bias_sigma_m_s2: the turn-on bias; not in one log "
+        "(datasheet)\n");
 
     if (!vm.count("no-plot")) {
       const std::string script = PlotScript();

@@ -12,7 +12,8 @@ namespace seanav {
 std::string AllanOptions::Validate() const {
   if (points_per_decade < 1) return "points_per_decade must be >= 1";
   if (!(min_clusters >= 2.0) || !std::isfinite(min_clusters)) return "min_clusters must be >= 2";
-  if (!(slope_tolerance > 0.0 && slope_tolerance < 0.5)) return "slope_tolerance must be in (0, 0.5)";
+  if (!(slope_tolerance > 0.0 && slope_tolerance < 0.5))
+    return "slope_tolerance must be in (0, 0.5)";
   if (!(slope_window_decades > 0.0 && slope_window_decades <= 2.0))
     return "slope_window_decades must be in (0, 2]";
   if (min_region_points < 1) return "min_region_points must be >= 1";
@@ -26,23 +27,28 @@ double AllanCurve::RelativeError(std::size_t i) const {
 
 double BiasInstabilityFactor() { return std::sqrt(2.0 * std::log(2.0) / M_PI); }
 
-AllanCurve OverlappingAllanDeviation(const std::vector<double>& rate, double dt, const AllanOptions& options) {
+AllanCurve OverlappingAllanDeviation(const std::vector<double>& rate, double dt,
+                                     const AllanOptions& options) {
   const std::string err = options.Validate();
   if (!err.empty()) throw std::invalid_argument("Allan options: " + err);
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("Allan deviation: the sample interval must be > 0 s");
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("Allan deviation: the sample interval must be > 0 s");
   const std::int64_t M = static_cast<std::int64_t>(rate.size());
   for (std::int64_t k = 0; k < M; ++k)
     if (!std::isfinite(rate[static_cast<std::size_t>(k)])) {
       std::ostringstream o;
-      o << "Allan deviation: sample " << k << " is not finite (" << rate[static_cast<std::size_t>(k)] << ")";
+      o << "Allan deviation: sample " << k << " is not finite ("
+        << rate[static_cast<std::size_t>(k)] << ")";
       throw std::invalid_argument(o.str());
     }
-  const std::int64_t m_max = static_cast<std::int64_t>(std::floor(static_cast<double>(M) / options.min_clusters));
+  const std::int64_t m_max =
+      static_cast<std::int64_t>(std::floor(static_cast<double>(M) / options.min_clusters));
   if (m_max < 2) {
     std::ostringstream o;
     o << "Allan deviation: " << M << " samples are too few (need at least "
       << static_cast<std::int64_t>(std::ceil(2.0 * options.min_clusters))
-      << " for two cluster sizes with " << options.min_clusters << " clusters each; an hour or more of data "
+      << " for two cluster sizes with " << options.min_clusters
+      << " clusters each; an hour or more of data "
       << "is needed to see the bias instability and rate random walk)";
     throw std::invalid_argument(o.str());
   }
@@ -58,14 +64,16 @@ AllanCurve OverlappingAllanDeviation(const std::vector<double>& rate, double dt,
   std::vector<long double> theta(static_cast<std::size_t>(M) + 1);
   theta[0] = 0.0L;
   for (std::int64_t k = 0; k < M; ++k)
-    theta[static_cast<std::size_t>(k) + 1] = theta[static_cast<std::size_t>(k)] + (rate[static_cast<std::size_t>(k)] - mean);
+    theta[static_cast<std::size_t>(k) + 1] =
+        theta[static_cast<std::size_t>(k)] + (rate[static_cast<std::size_t>(k)] - mean);
 
   AllanCurve c;
   c.dt = dt;
   c.samples = M;
   std::int64_t last = 0;
   for (int j = 0;; ++j) {
-    const std::int64_t m = std::llround(std::pow(10.0, static_cast<double>(j) / options.points_per_decade));
+    const std::int64_t m =
+        std::llround(std::pow(10.0, static_cast<double>(j) / options.points_per_decade));
     if (m > m_max) break;
     if (m == last) continue;
     last = m;
@@ -78,8 +86,9 @@ AllanCurve OverlappingAllanDeviation(const std::vector<double>& rate, double dt,
       const long double d = t[k + 2 * m] - 2.0L * t[k + m] + t[k];
       s += d * d;
     }
-    const double avar = static_cast<double>(s / (2.0L * static_cast<long double>(m) * static_cast<long double>(m) *
-                                                 static_cast<long double>(n_terms)));
+    const double avar =
+        static_cast<double>(s / (2.0L * static_cast<long double>(m) * static_cast<long double>(m) *
+                                 static_cast<long double>(n_terms)));
     c.m.push_back(m);
     c.tau.push_back(static_cast<double>(m) * dt);
     c.adev.push_back(std::sqrt(std::max(avar, 0.0)));
@@ -186,7 +195,8 @@ AllanParameters ReadAllanParameters(const AllanCurve& c, const AllanOptions& opt
   // its value at tau = 3 s. Only right of a genuine minimum.
   double k_line1 = 0.0;
   if (p.bias_identified)
-    p.rate_rw_identified = fit(0.5, false, &k_line1, &p.rate_rw_tau_min, &p.rate_rw_tau_max, &p.rate_rw_points);
+    p.rate_rw_identified =
+        fit(0.5, false, &k_line1, &p.rate_rw_tau_min, &p.rate_rw_tau_max, &p.rate_rw_points);
   else
     p.rate_rw_points = 0;
   if (p.rate_rw_identified) {

@@ -3,13 +3,13 @@
 // estimator, and the read-off of N, K, B from signals synthesized here with seanav::Rng.
 #include "seanav/core/allan.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "seanav/core/random.h"
 
@@ -49,7 +49,8 @@ double BruteForceAvar(const std::vector<double>& y, std::int64_t m) {
 TEST(Allan, MatchesBruteForceDefinition) {
   const std::vector<double> y = White(1e-3, 3000, 11);
   std::vector<double> z = y;
-  for (std::size_t k = 0; k < z.size(); ++k) z[k] += 9.81 + 1e-4 * static_cast<double>(k);  // offset, drift
+  for (std::size_t k = 0; k < z.size(); ++k)
+    z[k] += 9.81 + 1e-4 * static_cast<double>(k);  // offset, drift
   const AllanCurve c = OverlappingAllanDeviation(z, kDt);
   ASSERT_GE(c.m.size(), 15u);
   EXPECT_EQ(c.m.front(), 1);
@@ -71,7 +72,8 @@ TEST(Allan, WhiteNoiseFollowsNSquaredOverTauAndGivesN) {
   const AllanCurve c = OverlappingAllanDeviation(White(n, kHour, 1), kDt);
   // Closed form sigma^2 = N^2 / tau at every tau, within 4 sampling sigmas of each point.
   for (std::size_t i = 0; i < c.tau.size(); ++i)
-    EXPECT_NEAR(c.adev[i], n / std::sqrt(c.tau[i]), 4 * c.RelativeError(i) * n / std::sqrt(c.tau[i]))
+    EXPECT_NEAR(c.adev[i], n / std::sqrt(c.tau[i]),
+                4 * c.RelativeError(i) * n / std::sqrt(c.tau[i]))
         << "tau = " << c.tau[i];
   const AllanParameters p = ReadAllanParameters(c);
   ASSERT_TRUE(p.white_identified);
@@ -106,8 +108,8 @@ TEST(Allan, WhiteNoisePlusRateRandomWalkGivesK) {
   const AllanParameters p = ReadAllanParameters(OverlappingAllanDeviation(y, kDt));
   ASSERT_TRUE(p.white_identified);
   ASSERT_TRUE(p.rate_rw_identified);
-  std::printf("white + RRW: N / N_set = %.4f, K / K_set = %.4f (fit %.3g-%.3g s), tau_min %.3g s\n", p.white / n,
-              p.rate_rw / k, p.rate_rw_tau_min, p.rate_rw_tau_max, p.tau_min);
+  std::printf("white + RRW: N / N_set = %.4f, K / K_set = %.4f (fit %.3g-%.3g s), tau_min %.3g s\n",
+              p.white / n, p.rate_rw / k, p.rate_rw_tau_min, p.rate_rw_tau_max, p.tau_min);
   EXPECT_NEAR(p.white / n, 1.0, 0.05);
   EXPECT_NEAR(p.rate_rw / k, 1.0, 0.20);
   EXPECT_GE(p.rate_rw_tau_min, 2 * tau_c);
@@ -131,9 +133,9 @@ TEST(Allan, GaussMarkovSumGivesFlatBiasInstability) {
   // below ~1 s and a rate random walk (0.184 q / sqrt(s), equal to the flat level at 100 s)
   // lifts the long end, so the curve is white -> flat -> +1/2 as a real gyro's: its minimum,
   // ~1.13 q near 4 s, lies in the flat region where a point's sampling error is ~4%.
-  const double q = 3e-5;        // rad/s
-  const double n = 0.5 * q;     // rad/s/sqrt(Hz)
-  const double k = 0.184 * q;   // rad/s/sqrt(s)
+  const double q = 3e-5;       // rad/s
+  const double n = 0.5 * q;    // rad/s/sqrt(Hz)
+  const double k = 0.184 * q;  // rad/s/sqrt(s)
   std::vector<double> T;
   for (int j = -2; j <= 6; ++j) T.push_back(std::pow(10.0, j / 2.0));
   std::vector<double> y = White(n, kHour, 4);
@@ -164,9 +166,11 @@ TEST(Allan, GaussMarkovSumGivesFlatBiasInstability) {
     }
   }
   const double b_design = design_min / BiasInstabilityFactor();
-  std::printf("Gauss-Markov sum: B / B_design = %.4f (B_design %.4g rad/s = %.3g q / 0.664 at %.3g s; read at %.3g s), "
-              "N / N_set = %.4f\n",
-              p.bias_instability / b_design, b_design, design_min / q, design_tau, p.tau_min, p.white / n);
+  std::printf(
+      "Gauss-Markov sum: B / B_design = %.4f (B_design %.4g rad/s = %.3g q / 0.664 at %.3g s; read "
+      "at %.3g s), "
+      "N / N_set = %.4f\n",
+      p.bias_instability / b_design, b_design, design_min / q, design_tau, p.tau_min, p.white / n);
   EXPECT_NEAR(BiasInstabilityFactor(), 0.6643, 1e-4);
   ASSERT_TRUE(p.bias_identified);
   // Sampling: the minimum of ~10 points of 3-8% error each in the flat region is biased low by
@@ -228,11 +232,13 @@ TEST(Allan, RejectsShortNonFiniteAndBadInterval) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("sample 5"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(OverlappingAllanDeviation(std::vector<double>(1000, 1.0), 0.0), std::invalid_argument);
+  EXPECT_THROW(OverlappingAllanDeviation(std::vector<double>(1000, 1.0), 0.0),
+               std::invalid_argument);
   AllanOptions bad;
   bad.points_per_decade = 0;
   EXPECT_FALSE(bad.Validate().empty());
-  EXPECT_THROW(OverlappingAllanDeviation(std::vector<double>(1000, 1.0), kDt, bad), std::invalid_argument);
+  EXPECT_THROW(OverlappingAllanDeviation(std::vector<double>(1000, 1.0), kDt, bad),
+               std::invalid_argument);
 }
 
 TEST(Allan, ConstantSeriesGivesZeros) {

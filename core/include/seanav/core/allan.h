@@ -7,7 +7,8 @@
 // variance at cluster size m, tau = m dt, is (IEEE Std 952-1997, Annex C; El-Sheimy, Hou, Niu,
 // "Analysis and modeling of inertial sensors using Allan variance", IEEE TIM 57(1) 2008, Sec. II):
 //
-//   sigma^2(tau) = 1 / (2 tau^2 (M - 2m + 1)) * sum_{k=0}^{M-2m} (theta_{k+2m} - 2 theta_{k+m} + theta_k)^2
+//   sigma^2(tau) = 1 / (2 tau^2 (M - 2m + 1)) * sum_{k=0}^{M-2m} (theta_{k+2m} - 2 theta_{k+m} +
+//   theta_k)^2
 //
 // computed in O(M) per tau from the cumulative sum. The read-off rules (El-Sheimy et al. 2008,
 // Sec. III; IEEE 952 Annex C):
@@ -44,12 +45,12 @@ struct AllanOptions {
 
 /// The overlapping Allan deviation at log-spaced cluster sizes.
 struct AllanCurve {
-  double dt = 0.0;                ///< sample interval (s)
-  std::int64_t samples = 0;       ///< M, the number of rate samples
-  std::vector<std::int64_t> m;    ///< cluster size (samples)
-  std::vector<double> tau;        ///< m dt (s)
-  std::vector<double> adev;       ///< Allan deviation (units of the rate)
-  std::vector<double> clusters;   ///< M / m, the number of non-overlapping clusters
+  double dt = 0.0;               ///< sample interval (s)
+  std::int64_t samples = 0;      ///< M, the number of rate samples
+  std::vector<std::int64_t> m;   ///< cluster size (samples)
+  std::vector<double> tau;       ///< m dt (s)
+  std::vector<double> adev;      ///< Allan deviation (units of the rate)
+  std::vector<double> clusters;  ///< M / m, the number of non-overlapping clusters
 
   /// Approximate 1-sigma relative error of adev[i]: 1 / sqrt(2 (M/m - 1)) (El-Sheimy et al.
   /// 2008, Sec. II; the non-overlapping estimate, so conservative for the overlapping one).
@@ -71,7 +72,8 @@ struct AllanParameters {
   double white_tau_min = 0.0, white_tau_max = 0.0;  ///< tau range of the -1/2 fit (s)
   int white_points = 0;
 
-  double rate_rw = 0.0;  ///< K: rate random walk density, rate/sqrt(s) (rad/s/sqrt(s), m/s^2/sqrt(s))
+  double rate_rw =
+      0.0;  ///< K: rate random walk density, rate/sqrt(s) (rad/s/sqrt(s), m/s^2/sqrt(s))
   bool rate_rw_identified = false;
   double rate_rw_tau_min = 0.0, rate_rw_tau_max = 0.0;  ///< tau range of the +1/2 fit (s)
   int rate_rw_points = 0;
