@@ -15,6 +15,7 @@ seanav_add_library(core
     src/trajectory_io.cc
     src/truth.cc
     src/voyage.cc
+    src/waves.cc
   PUBLIC_DEPS Eigen3::Eigen
   # Boost.Math (chi-square quantiles) is header-only and used only inside metrics.cc.
   PRIVATE_DEPS yaml-cpp $<BUILD_INTERFACE:Boost::headers>)
