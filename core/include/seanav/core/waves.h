@@ -41,7 +41,7 @@ struct WaveResponse {
   double pitch_damping = 0.35;   ///< pitch damping ratio (-), (0, 2]
   double heave_period = 5.5;     ///< s, heave natural period
   double heave_damping = 0.5;    ///< heave damping ratio (-), (0, 2]
-  double roll_gain = 0.7;        ///< effective-wave-slope factor for roll (-), >= 0 (Lloyd Ch. 11: ~0.6-0.8)
+  double roll_gain = 0.7;        ///< effective-wave-slope factor for roll (-), >= 0 (typically 0.6-0.8; Lloyd, "Seakeeping")
   double surge_gain = 0.5;       ///< fraction of the orbital displacement along the heading (-), >= 0
   double sway_gain = 0.8;        ///< fraction of the orbital displacement across the heading (-), >= 0
   double yaw_gain = 0.3;         ///< fraction of the orbital-displacement "yaw" along the hull (-), >= 0
@@ -70,10 +70,10 @@ struct SeaState {
 };
 
 /// Sea state number n in 2..8: Hs the middle of the WMO sea-state code's height range
-/// (WMO No. 306 code table 3700 / Douglas scale), Tp the most probable modal period of the
-/// open-ocean North Atlantic table of Lee & Bales (1984) (as reproduced in NATO STANAG 4194 and
-/// Price & Bishop-based seakeeping texts). Pierson-Moskowitz spectrum. Throws
-/// std::invalid_argument for other n.
+/// (WMO code table 3700, after the Douglas scale), Tp the most probable modal period of the
+/// open-ocean North Atlantic table of Lee & Bales (1984) (as tabulated in NATO STANAG 4194).
+/// Pierson-Moskowitz spectrum. docs/waves.md has the table. Throws std::invalid_argument for
+/// other n.
 SeaState SeaStatePreset(int n);
 
 /// One-sided wave spectrum S(omega) (m^2 s / rad) of the sea state before the discretization is
