@@ -32,37 +32,37 @@ J Inv(const J& a) {
   const double i = 1.0 / a.v;
   return {i, -a.d * i * i, (2.0 * a.d * a.d * i - a.dd) * i * i};
 }
-J operator/(const J& a, const J& b) { return a * Inv(b); }
-J Sin(const J& a) {
-  const double s = std::sin(a.v), c = std::cos(a.v);
-  return {s, c * a.d, c * a.dd - s * a.d * a.d};
-}
-J Cos(const J& a) {
-  const double s = std::sin(a.v), c = std::cos(a.v);
-  return {c, -s * a.d, -s * a.dd - c * a.d * a.d};
+// sin and cos of a jet together (one libm call each).
+void SinCos(const J& a, J* s, J* c) {
+  const double sv = std::sin(a.v), cv = std::cos(a.v);
+  *s = {sv, cv * a.d, cv * a.dd - sv * a.d * a.d};
+  *c = {cv, -sv * a.d, -sv * a.dd - cv * a.d * a.d};
 }
 
-// sin(u) / u (the mean of cos over a length: heave, surge, sway hull averaging).
-J Sinc(const J& u) {
-  if (std::abs(u.v) < 0.1) {  // series; the next term u^8/9! < 3e-15 here
-    const J u2 = u * u;
-    return Const(1.0) + u2 * (Const(-1.0 / 6.0) + u2 * (Const(1.0 / 120.0) + (-1.0 / 5040.0) * u2));
+// The two hull averages of cos(phi - kx x) over x in [-L/2, L/2], u = kx L / 2:
+//  - the mean: sinc(u) = sin(u) / u (heave, surge, sway);
+//  - the least-squares slope divided by the point slope: G(u) = 3 (sin u - u cos u) / u^3,
+//    from int x e^{-j kx x} dx / int x^2 dx = -j kx G(u); G(0) = 1 (pitch, roll, yaw).
+// Series near 0, where the closed forms cancel: sinc to u^6 (next term u^8/9! < 3e-15 for
+// |u| < 0.1); G = 3 j1(u)/u = sum_n (-1)^n 6 (n+1) u^(2n) / (2n+3)! to u^8 (next < 5e-15 for
+// |u| < 0.3).
+void HullAverages(const J& u, J* sinc, J* g) {
+  const double a = std::abs(u.v);
+  const J u2 = u * u;
+  if (a < 0.3) {
+    *g = Const(1.0) +
+         u2 * (Const(-1.0 / 10.0) +
+               u2 * (Const(1.0 / 280.0) + u2 * (Const(-1.0 / 15120.0) + (1.0 / 1330560.0) * u2)));
   }
-  return Sin(u) / u;
-}
-
-// G(u) = 3 (sin u - u cos u) / u^3: the least-squares slope of cos(phi - kx x) over
-// x in [-L/2, L/2] divided by the point slope (u = kx L/2); G(0) = 1.
-// Derivation: int x e^{-j kx x} dx / int x^2 dx = -j kx G(kx L / 2).
-J SlopeAverage(const J& u) {
-  if (std::abs(u.v) < 0.3) {
-    // 3 j1(u)/u = sum_n (-1)^n 6 (n+1) u^(2n) / (2n+3)!; next term u^10 * 6*6/13! < 5e-15 here.
-    const J u2 = u * u;
-    return Const(1.0) +
-           u2 * (Const(-1.0 / 10.0) +
-                 u2 * (Const(1.0 / 280.0) + u2 * (Const(-1.0 / 15120.0) + (1.0 / 1330560.0) * u2)));
+  if (a < 0.1) {
+    *sinc = Const(1.0) + u2 * (Const(-1.0 / 6.0) + u2 * (Const(1.0 / 120.0) + (-1.0 / 5040.0) * u2));
+    return;
   }
-  return 3.0 * (Sin(u) - u * Cos(u)) / (u * u * u);
+  J su, cu;
+  SinCos(u, &su, &cu);
+  const J inv_u = Inv(u);
+  *sinc = su * inv_u;
+  if (a >= 0.3) *g = 3.0 * ((su - u * cu) * (inv_u * inv_u * inv_u));
 }
 
 // Complex-valued jets.
@@ -219,7 +219,8 @@ WaveTrack WaveMotion::Track(const TrackPoint& p, double s_along) const {
 WaveState WaveMotion::At(double t, const WaveTrack& tr) const {
   const WaveResponse& v = sea_.vessel;
   const J beta{sea_.direction - tr.heading, -tr.heading_rate, -tr.heading_accel};
-  const J cb = Cos(beta), sb = Sin(beta);
+  J cb, sb;
+  SinCos(beta, &sb, &cb);
   const double wr = kTwoPi / v.roll_period, wq = kTwoPi / v.pitch_period, wh = kTwoPi / v.heave_period;
   const C minus_j{Const(0.0), Const(-1.0)};
 
@@ -230,11 +231,13 @@ WaveState WaveMotion::At(double t, const WaveTrack& tr) const {
     const J phi{c.omega * t - c.k * tr.s_along + c.phase, c.omega - c.k * tr.s_along_rate,
                 -c.k * tr.s_along_accel};
     const J w_e{phi.d, phi.dd, -c.k * tr.s_along_jerk};
-    const C e{Cos(phi), Sin(phi)};
+    C e;
+    SinCos(phi, &e.im, &e.re);
     const J kx = c.k * cb, ky = c.k * sb;  // wave-number components along x_b and y_b
     const J u_len = (0.5 * v.length) * kx, u_beam = (0.5 * v.beam) * ky;
-    const J s_len = Sinc(u_len), s_beam = Sinc(u_beam);
-    const J g_len = SlopeAverage(u_len), g_beam = SlopeAverage(u_beam);
+    J s_len, g_len, s_beam, g_beam;
+    HullAverages(u_len, &s_len, &g_len);
+    HullAverages(u_beam, &s_beam, &g_beam);
     const double a = c.amplitude;
 
     elev = elev + a * e.re;
@@ -268,7 +271,8 @@ WaveState WaveMotion::At(double t, const WaveTrack& tr) const {
 void WaveMotion::OffsetN(const WaveState& w, double heading, double heading_rate,
                          double heading_accel, double p_n[3], double v_n[3], double a_n[3]) const {
   const J psi{heading, heading_rate, heading_accel};
-  const J c = Cos(psi), s = Sin(psi);
+  J c, s;
+  SinCos(psi, &s, &c);
   const J x{w.surge.value, w.surge.rate, w.surge.accel};
   const J y{w.sway.value, w.sway.rate, w.sway.accel};
   const J n = c * x - s * y;

@@ -4,6 +4,7 @@
 #include "seanav/core/waves.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -199,12 +200,14 @@ TEST(Waves, LongWavesAreFollowedWithTheRightSigns) {
   }
 }
 
-// A smooth manoeuvring track with all the derivatives At needs.
-WaveTrack Manoeuvre(double t) {
+// A smooth manoeuvring track with all the derivatives At needs; mean rate of s `drift` (m/s):
+// negative into the waves, positive with them (8 m/s overtakes every component with omega > g/8,
+// so encounter frequencies pass through zero).
+WaveTrack Manoeuvre(double t, double drift = -4.0) {
   WaveTrack w;
   const double a = 25.0, ws = 0.05;
-  w.s_along = -4.0 * t + a * std::sin(ws * t);
-  w.s_along_rate = -4.0 + a * ws * std::cos(ws * t);
+  w.s_along = drift * t + a * std::sin(ws * t);
+  w.s_along_rate = drift + a * ws * std::cos(ws * t);
   w.s_along_accel = -a * ws * ws * std::sin(ws * t);
   w.s_along_jerk = -a * ws * ws * ws * std::cos(ws * t);
   const double b = 0.6, wh = 0.08;
@@ -235,11 +238,12 @@ TEST(Waves, DerivativesMatchFiniteDifferences) {
     return *all[i];
   };
   double worst_rate = 0.0, worst_accel = 0.0;
+  for (const double drift : {-4.0, 8.0})
   for (const double t0 : {5.0, 123.4, 777.7, 1500.0}) {
-    const WaveState w0 = waves.At(t0, Manoeuvre(t0));
+    const WaveState w0 = waves.At(t0, Manoeuvre(t0, drift));
     for (int i = 0; i < 7; ++i) {
       const auto f = [&](Get g) {
-        return [&, g](double t) { return g(dof(waves.At(t, Manoeuvre(t)), i)); };
+        return [&, g](double t) { return g(dof(waves.At(t, Manoeuvre(t, drift)), i)); };
       };
       const double h = 0.02;
       const double fd_rate = Diff8(f(value), t0, h);
@@ -250,12 +254,12 @@ TEST(Waves, DerivativesMatchFiniteDifferences) {
       const double ea = std::abs(fd_accel - dof(w0, i).accel) / scale_accel;
       worst_rate = std::max(worst_rate, er);
       worst_accel = std::max(worst_accel, ea);
-      EXPECT_LT(er, 1e-7) << names[i] << " rate at " << t0 << ": " << dof(w0, i).rate << " fd " << fd_rate;
-      EXPECT_LT(ea, 1e-7) << names[i] << " accel at " << t0 << ": " << dof(w0, i).accel << " fd " << fd_accel;
+      EXPECT_LT(er, 1e-7) << names[i] << " drift " << drift << " rate at " << t0 << ": " << dof(w0, i).rate << " fd " << fd_rate;
+      EXPECT_LT(ea, 1e-7) << names[i] << " drift " << drift << " accel at " << t0 << ": " << dof(w0, i).accel << " fd " << fd_accel;
     }
   }
-  std::printf("[figure] derivatives vs 8th-order central differences (h = 0.02 s), manoeuvring track, "
-              "worst relative error: rate %.1e, accel %.1e\n", worst_rate, worst_accel);
+  std::printf("[figure] derivatives vs 8th-order central differences (h = 0.02 s), manoeuvring tracks "
+              "(s' ~ -4 and +8 m/s), worst relative error: rate %.1e, accel %.1e\n", worst_rate, worst_accel);
 }
 
 TEST(Waves, TrackFromVoyageHasConsistentDerivatives) {
@@ -284,6 +288,75 @@ TEST(Waves, TrackFromVoyageHasConsistentDerivatives) {
     EXPECT_LT(e2, 1e-9) << t;
   }
   std::printf("[figure] Track() from a Voyage: worst |fd - analytic| of s'' and s''' %.1e\n", worst);
+}
+
+// Along a real Voyage (speed change, turn with ramps) the motion is C2: the accelerations are
+// continuous across the segment boundaries, where the voyage itself is only C1 in speed and
+// yaw rate. s is integrated from the voyage (Gauss-Legendre, to rounding).
+TEST(Waves, AccelerationsAreContinuousAlongAVoyage) {
+  Segment speed;
+  speed.type = Segment::Type::kSpeed;
+  speed.target_speed = 7.0;
+  speed.duration = 30.0;
+  Segment turn;
+  turn.type = Segment::Type::kTurn;
+  turn.turn_angle = -90.0 * kDeg;
+  turn.turn_rate = 3.0 * kDeg;
+  turn.ramp = 6.0;
+  Segment cruise;
+  cruise.type = Segment::Type::kCruise;
+  cruise.duration = 20.0;
+  const Voyage voyage(2.0, 0.5, {cruise, speed, turn, cruise});
+  SeaState sea = SeaStatePreset(5);
+  sea.direction = 250.0 * kDeg;
+  const WaveMotion waves(sea, 77);
+  // s(t) = int_0^t U cos(chi - psi) dt, 5-point Gauss-Legendre on 0.1 s panels (exact to rounding
+  // for these smooth profiles), panels ending at t.
+  const auto s_at = [&](double t) {
+    const double x[] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+    const double wt[] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                         0.2369268850561891};
+    const int n = static_cast<int>(std::ceil(t / 0.1));
+    const double h = t / n;
+    double s = 0.0;
+    for (int k = 0; k < n; ++k) {
+      for (int q = 0; q < 5; ++q) {
+        const double tq = (k + 0.5) * h + 0.5 * h * x[q];
+        const TrackPoint p = voyage.At(tq);
+        s += 0.5 * h * wt[q] * p.speed * std::cos(sea.direction - p.heading);
+      }
+    }
+    return s;
+  };
+  double worst = 0.0, scale = 0.0;
+  for (const double b : voyage.boundaries()) {
+    if (b <= 0.0 || b >= voyage.duration()) continue;
+    const double eps = 1e-9;
+    const WaveState l = waves.At(b - eps, waves.Track(voyage.At(b - eps), s_at(b - eps)));
+    const WaveState r = waves.At(b + eps, waves.Track(voyage.At(b + eps), s_at(b + eps)));
+    const double dl[] = {l.roll.accel, l.pitch.accel, l.yaw.accel, l.surge.accel, l.sway.accel, l.heave.accel};
+    const double dr[] = {r.roll.accel, r.pitch.accel, r.yaw.accel, r.surge.accel, r.sway.accel, r.heave.accel};
+    for (int i = 0; i < 6; ++i) {
+      worst = std::max(worst, std::abs(dl[i] - dr[i]));
+      scale = std::max(scale, std::abs(dl[i]));
+      EXPECT_NEAR(dl[i], dr[i], 1e-6) << "dof " << i << " at boundary " << b;
+    }
+  }
+  std::printf("[figure] along a voyage: largest jump of an acceleration across a segment boundary "
+              "(+-1e-9 s) %.1e, largest acceleration there %.1e\n", worst, scale);
+  EXPECT_GT(scale, 1e-3);  // the check looks at something non-trivial
+}
+
+TEST(Waves, CostPerEvaluation) {
+  const WaveMotion waves(SeaStatePreset(4), 1);
+  const auto start = std::chrono::steady_clock::now();
+  double sink = 0.0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) sink += waves.At(0.01 * i, Manoeuvre(0.01 * i)).roll.accel;
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() / n;
+  std::printf("[figure] At() with 60 components: %.2f us per call (release build; checksum %.3g)\n", us, sink);
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 TEST(Waves, OffsetNDerivativesMatchFiniteDifferences) {
