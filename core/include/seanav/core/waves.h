@@ -129,8 +129,11 @@ class WaveMotion {
   /// exactly. Throws std::invalid_argument if sea.Validate() fails.
   WaveMotion(const SeaState& sea, std::uint64_t seed);
 
-  /// The wave-induced motion at time t (s) for the vessel's track at t. C-infinity in t for
-  /// smooth track inputs; C2 when s_along is C3 and the heading C2 (a Voyage is).
+  /// The wave-induced motion at time t (s) for the vessel's track at t. Smooth in t for smooth
+  /// track inputs (up to the < 1e-13 relative switch between series and closed form in the hull
+  /// averages); C2 when s_along is C3 and the heading C2 (a Voyage is). Rates and accelerations
+  /// are exact derivatives of the values (jets), including the change of the transfer functions
+  /// with beta and omega_e.
   WaveState At(double t, const WaveTrack& track) const;
 
   /// The WaveTrack of a vessel moving at speed U along its heading (no drift), from the Voyage's
