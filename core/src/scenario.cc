@@ -123,7 +123,7 @@ Scenario LoadScenario(const std::string& path) {
   if (!root.IsMap()) r.Fail("expected a YAML mapping at the top level");
   r.Keys(root, "scenario",
          {"name", "description", "excites", "earth", "origin", "start_time_s", "initial", "imu", "gnss",
-          "initial_sigma", "segments"});
+          "initial_sigma", "segments", "sea_state", "imu_offset_m"});
   Scenario s;
   s.source = path;
   s.name = r.String(root, "name", "scenario", true);
@@ -162,7 +162,30 @@ Scenario LoadScenario(const std::string& path) {
     s.imu_rate_hz = r.Number(imu, "rate_hz", "imu", 100.0);
   }
   if (const YAML::Node g = root["gnss"]) {
-    r.Keys(g, "gnss", {"rate_hz", "time_offset_s", "lever_arm_m", "sigma_pos_m", "velocity", "sigma_vel_m_s"});
+    r.Keys(g, "gnss", {"rate_hz", "time_offset_s", "lever_arm_m", "sigma_pos_m", "velocity", "sigma_vel_m_s", "errors"});
+    if (const YAML::Node e = g["errors"]) {
+      r.Keys(e, "gnss.errors",
+             {"gm_sigma_pos_m", "gm_tau_pos_s", "gm_sigma_vel_m_s", "gm_tau_vel_s", "outlier_probability",
+              "outlier_size_m", "latency_s", "outages_s"});
+      GnssErrorParams& x = s.gnss.errors;
+      x.gm_sigma_pos = r.Vec3(e, "gm_sigma_pos_m", "gnss.errors", x.gm_sigma_pos);
+      x.gm_tau_pos = r.Number(e, "gm_tau_pos_s", "gnss.errors", x.gm_tau_pos);
+      x.gm_sigma_vel = r.Vec3(e, "gm_sigma_vel_m_s", "gnss.errors", x.gm_sigma_vel);
+      x.gm_tau_vel = r.Number(e, "gm_tau_vel_s", "gnss.errors", x.gm_tau_vel);
+      x.outlier_probability = r.Number(e, "outlier_probability", "gnss.errors", 0.0);
+      x.outlier_size = r.Number(e, "outlier_size_m", "gnss.errors", 0.0);
+      x.latency = r.Number(e, "latency_s", "gnss.errors", 0.0);
+      if (const YAML::Node o = e["outages_s"]) {
+        if (!o.IsSequence()) r.Fail(o, "gnss.errors.outages_s: expected a list of [start, end] pairs (s)");
+        for (std::size_t i = 0; i < o.size(); ++i) {
+          if (!o[i].IsSequence() || o[i].size() != 2)
+            r.Fail(o[i], "gnss.errors.outages_s: expected [start, end] (s from the start)");
+          const double a = r.ToNumber(o[i][0], "gnss.errors.outages_s"), b = r.ToNumber(o[i][1], "gnss.errors.outages_s");
+          if (!(b > a)) r.Fail(o[i], "gnss.errors.outages_s: an outage needs start < end");
+          x.outages.emplace_back(a, b);
+        }
+      }
+    }
     s.gnss.rate_hz = r.Number(g, "rate_hz", "gnss", s.gnss.rate_hz);
     s.gnss.time_offset = r.Number(g, "time_offset_s", "gnss", 0.0);
     s.gnss.lever_arm_b = r.Vec3(g, "lever_arm_m", "gnss", s.gnss.lever_arm_b);
@@ -176,6 +199,42 @@ Scenario LoadScenario(const std::string& path) {
     s.initial_sigma.vel = r.Vec3(is, "vel_m_s", "initial_sigma", s.initial_sigma.vel);
     s.initial_sigma.att = r.Vec3(is, "att_deg", "initial_sigma", s.initial_sigma.att / kDeg) * kDeg;
   }
+
+  if (const YAML::Node w = root["sea_state"]) {
+    r.Keys(w, "sea_state",
+           {"number", "hs_m", "tp_s", "spectrum", "gamma", "direction_deg", "components", "seed", "roll_period_s",
+            "roll_damping", "vessel_length_m", "vessel_beam_m"});
+    s.has_waves = true;
+    if (w["number"]) {
+      const double n = r.Number(w, "number", "sea_state");
+      try {
+        s.sea = SeaStatePreset(static_cast<int>(n));
+      } catch (const std::invalid_argument& e) {
+        r.Fail(w["number"], std::string("sea_state.number: ") + e.what());
+      }
+      if (n != std::floor(n)) r.Fail(w["number"], "sea_state.number: expected a whole number");
+    }
+    s.sea.significant_height = r.Number(w, "hs_m", "sea_state", s.sea.significant_height);
+    s.sea.peak_period = r.Number(w, "tp_s", "sea_state", s.sea.peak_period);
+    const std::string spec = r.String(w, "spectrum", "sea_state", false);
+    if (spec == "jonswap") {
+      s.sea.spectrum = SeaState::Spectrum::kJonswap;
+    } else if (spec == "pm" || spec.empty()) {
+      if (!spec.empty()) s.sea.spectrum = SeaState::Spectrum::kPiersonMoskowitz;
+    } else {
+      r.Fail(w["spectrum"], "sea_state.spectrum: expected pm or jonswap, got '" + spec + "'");
+    }
+    s.sea.gamma = r.Number(w, "gamma", "sea_state", s.sea.gamma);
+    s.sea.direction = r.Number(w, "direction_deg", "sea_state", s.sea.direction / kDeg) * kDeg;
+    s.sea.num_components = static_cast<int>(r.Number(w, "components", "sea_state", s.sea.num_components));
+    s.wave_seed = static_cast<std::uint64_t>(r.Number(w, "seed", "sea_state", 0.0));
+    s.sea.vessel.roll_period = r.Number(w, "roll_period_s", "sea_state", s.sea.vessel.roll_period);
+    s.sea.vessel.roll_damping = r.Number(w, "roll_damping", "sea_state", s.sea.vessel.roll_damping);
+    s.sea.vessel.length = r.Number(w, "vessel_length_m", "sea_state", s.sea.vessel.length);
+    s.sea.vessel.beam = r.Number(w, "vessel_beam_m", "sea_state", s.sea.vessel.beam);
+    if (const std::string e = s.sea.Validate(); !e.empty()) r.Fail(w, "sea_state: " + e);
+  }
+  s.imu_offset_b = r.Vec3(root, "imu_offset_m", "scenario", s.imu_offset_b);
 
   const YAML::Node segs = root["segments"];
   if (!segs) r.Fail(root, "missing 'segments'");

@@ -7,19 +7,23 @@
 #include "seanav/core/so3.h"
 
 namespace seanav {
-namespace {
-
-Eigen::Matrix3d Rz(double psi) {
-  return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
-
-}  // namespace
-
-Truth::Truth(Voyage voyage, const EarthModelOptions& earth, const Eigen::Vector3d& start_pos, TimeNs t0)
-    : voyage_(std::move(voyage)), earth_(earth), start_pos_(start_pos), t0_(t0) {
-  knots_.push_back(start_pos_);
+Truth::Truth(Voyage voyage, const EarthModelOptions& earth, const Eigen::Vector3d& start_pos, TimeNs t0,
+             std::shared_ptr<const WaveMotion> waves, const Eigen::Vector3d& imu_offset_b)
+    : voyage_(std::move(voyage)),
+      earth_(earth),
+      start_pos_(start_pos),
+      t0_(t0),
+      waves_(std::move(waves)),
+      imu_offset_b_(imu_offset_b) {
+  if (waves_) {
+    wave_dir_cos_ = std::cos(waves_->sea().direction);
+    wave_dir_sin_ = std::sin(waves_->sea().direction);
+  }
+  State x0;
+  x0 << start_pos_, 0.0;
+  knots_.push_back(x0);
   cursor_index_ = 0;
-  cursor_pos_ = start_pos_;
+  cursor_pos_ = x0;
 }
 
 Eigen::Vector3d Truth::VelocityN(double s) const {
@@ -27,31 +31,37 @@ Eigen::Vector3d Truth::VelocityN(double s) const {
   return {p.speed * std::cos(p.heading), p.speed * std::sin(p.heading), 0.0};
 }
 
-Eigen::Vector3d Truth::PosDot(const Eigen::Vector3d& pos, double s) const {
+Truth::State Truth::PosDot(const State& x, double s) const {
   const Eigen::Vector3d v = VelocityN(s);
-  if (earth_.flat()) return v;
-  const earth::RadiiT<double> r = earth::Radii(pos(0));
-  return {v(0) / (r.meridian + pos(2)), v(1) / ((r.prime_vertical + pos(2)) * std::cos(pos(0))), -v(2)};
+  State d;
+  d(3) = v(0) * wave_dir_cos_ + v(1) * wave_dir_sin_;  // along the wave direction
+  if (earth_.flat()) {
+    d.head<3>() = v;
+    return d;
+  }
+  const earth::RadiiT<double> r = earth::Radii(x(0));
+  d.head<3>() = Eigen::Vector3d(v(0) / (r.meridian + x(2)), v(1) / ((r.prime_vertical + x(2)) * std::cos(x(0))), -v(2));
+  return d;
 }
 
-Eigen::Vector3d Truth::Rk4(const Eigen::Vector3d& p, double s, double h) const {
-  const Eigen::Vector3d k1 = PosDot(p, s);
-  const Eigen::Vector3d k2 = PosDot(p + 0.5 * h * k1, s + 0.5 * h);
-  const Eigen::Vector3d k3 = PosDot(p + 0.5 * h * k2, s + 0.5 * h);
-  const Eigen::Vector3d k4 = PosDot(p + h * k3, s + h);
+Truth::State Truth::Rk4(const State& p, double s, double h) const {
+  const State k1 = PosDot(p, s);
+  const State k2 = PosDot(p + 0.5 * h * k1, s + 0.5 * h);
+  const State k3 = PosDot(p + 0.5 * h * k2, s + 0.5 * h);
+  const State k4 = PosDot(p + h * k3, s + h);
   return p + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
-Eigen::Vector3d Truth::Position(double s) const {
+Truth::State Truth::Position(double s) const {
   if (s <= 0.0) {
     // Before the start the vessel moves with its initial velocity (at rest if it starts at rest).
-    return s == 0.0 ? start_pos_ : Rk4(start_pos_, 0.0, s);
+    return s == 0.0 ? knots_[0] : Rk4(knots_[0], 0.0, s);
   }
   const long k = static_cast<long>(std::floor(s / kGridStep));
   // Extend the knots as far as needed, marching the grid.
   const long knot = k / kKnotSteps;
   while (static_cast<long>(knots_.size()) <= knot) {
-    Eigen::Vector3d p = knots_.back();
+    State p = knots_.back();
     const long base = (static_cast<long>(knots_.size()) - 1) * kKnotSteps;
     for (long j = 0; j < kKnotSteps; ++j) p = Rk4(p, static_cast<double>(base + j) * kGridStep, kGridStep);
     knots_.push_back(p);
@@ -73,15 +83,46 @@ TruthState Truth::AtSeconds(double s) const {
   x.t = t0_ + SecondsToNs(s);
   const TrackPoint p = voyage_.At(s);
   const double c = std::cos(p.heading), sn = std::sin(p.heading);
-  x.pos = Position(s);
+  const State track = Position(s);
+  x.pos = track.head<3>();
   x.v_n = Eigen::Vector3d(p.speed * c, p.speed * sn, 0.0);
   x.a_n = Eigen::Vector3d(p.speed_dot * c - p.speed * p.yaw_rate * sn,
                           p.speed_dot * sn + p.speed * p.yaw_rate * c, 0.0);
-  const Eigen::Matrix3d C_nb = Rz(p.heading);
+  // Euler angles (roll, pitch, yaw) with their first and second derivatives.
+  Eigen::Vector3d e(0.0, 0.0, p.heading), ed(0.0, 0.0, p.yaw_rate), edd(0.0, 0.0, p.yaw_accel);
+  if (waves_) {
+    const WaveState w = waves_->At(s, waves_->Track(p, track(3)));
+    double op[3], ov[3], oa[3];
+    waves_->OffsetN(w, p.heading, p.yaw_rate, p.yaw_accel, op, ov, oa);
+    x.pos = earth_.Displace(x.pos, Eigen::Vector3d(op[0], op[1], op[2]));
+    x.v_n += Eigen::Vector3d(ov[0], ov[1], ov[2]);
+    x.a_n += Eigen::Vector3d(oa[0], oa[1], oa[2]);
+    e += Eigen::Vector3d(w.roll.value, w.pitch.value, w.yaw.value);
+    ed += Eigen::Vector3d(w.roll.rate, w.pitch.rate, w.yaw.rate);
+    edd += Eigen::Vector3d(w.roll.accel, w.pitch.accel, w.yaw.accel);
+  }
+  // C_nb = Rz(yaw) Ry(pitch) Rx(roll); body rate and its derivative from the Euler rates
+  // (Titterton & Weston 2004, Eq. 3.52, differentiated).
+  const double sf = std::sin(e(0)), cf = std::cos(e(0)), st = std::sin(e(1)), ct = std::cos(e(1));
+  const Eigen::Matrix3d C_nb = (Eigen::AngleAxisd(e(2), Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(e(1), Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(e(0), Eigen::Vector3d::UnitX()))
+                                   .toRotationMatrix();
+  const double fd = ed(0), td = ed(1), pd = ed(2);
+  x.w_nb_b = Eigen::Vector3d(fd - pd * st, td * cf + pd * sf * ct, -td * sf + pd * cf * ct);
+  const Eigen::Vector3d w_dot(edd(0) - edd(2) * st - pd * td * ct,
+                              edd(1) * cf - td * fd * sf + edd(2) * sf * ct + pd * (fd * cf * ct - td * sf * st),
+                              -edd(1) * sf - td * fd * cf + edd(2) * cf * ct + pd * (-fd * sf * ct - td * cf * st));
   x.q_nb = Eigen::Quaterniond(C_nb);
   if (x.q_nb.w() < 0.0) x.q_nb.coeffs() *= -1.0;
-  // Level attitude: the body z axis is the local down, so the yaw rate is about b's z axis.
-  x.w_nb_b = Eigen::Vector3d(0.0, 0.0, p.yaw_rate);
+  if (!imu_offset_b_.isZero()) {
+    // The IMU off the rotation centre: r_n = C_nb r_b, its velocity C_nb (w x r), acceleration
+    // C_nb (w_dot x r + w x (w x r)) (the transport rate's part, |w_en| |r| ~ 1e-6 m/s, left out).
+    const Eigen::Vector3d& r = imu_offset_b_;
+    x.pos = earth_.Displace(x.pos, C_nb * r);
+    x.v_n += C_nb * x.w_nb_b.cross(r);
+    x.a_n += C_nb * (w_dot.cross(r) + x.w_nb_b.cross(x.w_nb_b.cross(r)));
+  }
   const Eigen::Vector3d w_ie = earth_.EarthRate(x.pos);
   const Eigen::Vector3d w_en = earth_.TransportRate(x.pos, x.v_n);
   Eigen::Vector3d g_n;

@@ -2,13 +2,19 @@
 name: coastal
 description: >-
   30 min coastal passage at 5-10 m/s (about 15 km): course changes of 30-120 deg at 1-2 deg/s
-  and speed changes; full WGS-84 Earth, antenna 5 m above and 1 m forward of the IMU.
+  and speed changes, in sea state 4; full WGS-84 Earth, antenna 5 m above and 1 m forward of
+  the IMU.
 excites: >-
   Turns every few minutes keep heading and the horizontal accelerometer biases observable;
-  long straight legs in between show how fast heading observability decays.
+  long straight legs in between show how fast heading observability decays. The waves add
+  roll, pitch and heave with periods of 6-15 s, exercising coning and sculling.
 earth: wgs84
 origin: {lat_deg: 59.5000, lon_deg: 10.6000, h_m: 0.0}
 initial: {speed_m_s: 8.0, heading_deg: 30.0}
+# Sea state 4 (Hs 1.875 m, Tp 8.8 s, WMO / Lee & Bales; docs/waves.md), waves travelling towards
+# 200 deg (from the north-north-east): the legs meet them on the bow, the beam and the quarter.
+sea_state: {number: 4, direction_deg: 200, seed: 0}
+imu_offset_m: [5.0, 0.0, -2.0]   # the IMU 5 m forward of and 2 m above the rotation centre (b)
 imu: {rate_hz: 100}
 gnss:
   rate_hz: 1

@@ -47,7 +47,8 @@ INSTANTIATE_TEST_SUITE_P(Filters, PaperScenario, ::testing::Values("paper_straig
 // 50 model-matched coastal runs: the average NEES of each 3-dof block inside its 95% bounds
 // [2.36, 3.72] for at least 90% of the epochs, and the NIS likewise.
 TEST(Consistency, EskfAndRtsOnFiftyCoastalRuns) {
-  const Scenario sc = Load("coastal");
+  const Scenario sc = Load("coastal");  // sea state 4: the filters see wave motion
+  const VoyageCache cache(sc);           // the voyage once; each run draws only its errors
   const int runs = 50;
   std::vector<metrics::ErrorSeries> eskf, rts;
   std::vector<std::vector<Innovation>> innovations;
@@ -55,7 +56,7 @@ TEST(Consistency, EskfAndRtsOnFiftyCoastalRuns) {
     SimulationOptions so;
     so.seed = static_cast<std::uint64_t>(r);
     so.truth_rate_hz = 1.0;
-    const Dataset d = Simulate(sc, so);
+    const Dataset d = Simulate(cache, so);
     const Trajectory te = MakeEstimator("eskf")->Run(d);
     eskf.push_back(metrics::ComputeErrors(te, d));
     innovations.push_back(te.innovations);

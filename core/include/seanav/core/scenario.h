@@ -13,6 +13,7 @@
 #include "seanav/core/earth_model.h"
 #include "seanav/core/sensors.h"
 #include "seanav/core/voyage.h"
+#include "seanav/core/waves.h"
 
 namespace seanav {
 
@@ -38,6 +39,10 @@ struct Scenario {
   GnssParams gnss;
   InitialSigmas initial_sigma;
   std::vector<Segment> segments;
+  bool has_waves = false;  ///< a sea_state block was given
+  SeaState sea;            ///< wave motion (docs/waves.md)
+  std::uint64_t wave_seed = 0;  ///< the wave realization: part of the voyage, the same in every run
+  Eigen::Vector3d imu_offset_b = Eigen::Vector3d::Zero();  ///< IMU from the rotation centre (m, in b)
 
   std::string Validate() const;  ///< empty if valid
   /// The voyage (throws std::invalid_argument for an invalid segment).

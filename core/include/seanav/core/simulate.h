@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "seanav/core/dataset.h"
 #include "seanav/core/scenario.h"
@@ -31,8 +33,32 @@ inline constexpr const char* kStreamImu = "imu";
 inline constexpr const char* kStreamGnss = "gnss";
 inline constexpr const char* kStreamInitial = "initial";
 
+/// What a simulation computes that does not depend on the seed: the voyage's truth and the
+/// perfect IMU rows (the expensive part under waves). Monte-Carlo runs of one scenario share
+/// one cache and only draw their errors. Not thread-safe (memoized truth states).
+class VoyageCache {
+ public:
+  explicit VoyageCache(const Scenario& scenario);
+  const Scenario& scenario() const { return scenario_; }
+  const Truth& truth() const { return truth_; }
+  TimeNs dt() const { return dt_; }  ///< IMU row interval (ns)
+  /// Perfect IMU rows: row k (k >= 1) covers (t0 + (k-1) dt, t0 + k dt].
+  const std::vector<ImuSample>& perfect_imu() const { return imu_; }
+  /// The truth at t, memoized.
+  const TruthState& At(TimeNs t) const;
+
+ private:
+  Scenario scenario_;
+  Truth truth_;
+  TimeNs dt_;
+  std::vector<ImuSample> imu_;
+  mutable std::unordered_map<TimeNs, TruthState> states_;
+};
+
 /// Simulates a data set. Throws std::invalid_argument for invalid scenarios or options.
 Dataset Simulate(const Scenario& scenario, const SimulationOptions& options);
+/// The same from a cache of the scenario (the same bytes as without it).
+Dataset Simulate(const VoyageCache& cache, const SimulationOptions& options);
 
 /// The truth generator of a scenario (the voyage started at its origin and start time).
 Truth MakeTruth(const Scenario& scenario);

@@ -9,6 +9,13 @@
 // RK4 error over a voyage is below 1e-9 m (the velocity is smooth; see the truth tests), and the
 // value at a time depends only on that time, not on the order of queries.
 //
+// Optional wave-induced motion (core/waves.h) moves the vessel's rotation centre off the smooth
+// track (surge, sway, heave) and turns it (roll, pitch, yaw offsets); the IMU sits at
+// imu_offset_b from the rotation centre, so it also feels the lever-arm accelerations. The wave
+// phases follow the track's displacement along the wave direction, integrated with the position.
+// The offsets are added analytically (position = track (+) offsets), so their rates and
+// accelerations are exact; terms of order |offset| v / R (1e-6 m/s) are left out.
+//
 // The IMU senses (Groves 2013, Eqs. 5.46, 5.54):
 //   w_ib_b = C_bn (w_ie_n + w_en_n) + w_nb_b
 //   f_b    = C_bn (dv_n/dt + (2 w_ie_n + w_en_n) x v_n - g_n)
@@ -28,6 +35,7 @@
 #include "seanav/core/mechanization.h"
 #include "seanav/core/time.h"
 #include "seanav/core/voyage.h"
+#include "seanav/core/waves.h"
 
 namespace seanav {
 
@@ -54,8 +62,11 @@ struct TruthState {
 
 class Truth {
  public:
-  /// The voyage starts at time t0 (ns) at position start_pos (EarthModel convention).
-  Truth(Voyage voyage, const EarthModelOptions& earth, const Eigen::Vector3d& start_pos, TimeNs t0);
+  /// The voyage starts at time t0 (ns) at position start_pos (EarthModel convention). waves:
+  /// optional wave motion (null = calm); imu_offset_b: the IMU from the rotation centre (m, in b).
+  Truth(Voyage voyage, const EarthModelOptions& earth, const Eigen::Vector3d& start_pos, TimeNs t0,
+        std::shared_ptr<const WaveMotion> waves = nullptr,
+        const Eigen::Vector3d& imu_offset_b = Eigen::Vector3d::Zero());
 
   TimeNs t0() const { return t0_; }
   TimeNs t_end() const { return t0_ + SecondsToNs(voyage_.duration()); }
@@ -77,21 +88,27 @@ class Truth {
   Eigen::Vector3d AntennaVelocity(const TruthState& s, const Eigen::Vector3d& l_b) const;
 
  private:
-  Eigen::Vector3d PosDot(const Eigen::Vector3d& pos, double s) const;
-  Eigen::Vector3d Rk4(const Eigen::Vector3d& pos, double s, double h) const;
-  Eigen::Vector3d Position(double s) const;
+  // The integrated state: the track's position (3) and its displacement along the wave
+  // direction (m).
+  using State = Eigen::Vector4d;
+  State PosDot(const State& x, double s) const;
+  State Rk4(const State& x, double s, double h) const;
+  State Position(double s) const;
   Eigen::Vector3d VelocityN(double s) const;
 
   Voyage voyage_;
   EarthModel earth_;
   Eigen::Vector3d start_pos_;
   TimeNs t0_;
+  std::shared_ptr<const WaveMotion> waves_;
+  Eigen::Vector3d imu_offset_b_;
+  double wave_dir_cos_ = 1.0, wave_dir_sin_ = 0.0;
   // Position on the grid: knots every kKnotSteps grid steps, and a cursor (mutable cache).
   static constexpr double kGridStep = 0.01;  ///< s
   static constexpr long kKnotSteps = 100;
-  mutable std::vector<Eigen::Vector3d> knots_;  ///< position at grid index k * kKnotSteps
+  mutable std::vector<State> knots_;  ///< state at grid index k * kKnotSteps
   mutable long cursor_index_ = 0;
-  mutable Eigen::Vector3d cursor_pos_;
+  mutable State cursor_pos_;
 };
 
 }  // namespace seanav
