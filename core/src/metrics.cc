@@ -268,9 +268,14 @@ double Mahalanobis2(const Eigen::Vector3d& x, const Eigen::Matrix3d& P) {
   return x.dot(llt.solve(x));
 }
 
-ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<EstimateEpoch>& estimates,
-                            const std::vector<TruthRecord>& truth,
-                            const EarthModelOptions& earth) {
+namespace {
+
+const ErrorCovariance* CovarianceOf(const EstimateEpoch& e) { return e.has_covariance ? &e.P : nullptr; }
+const ErrorCovariance* CovarianceOf(const StateEstimate&) { return nullptr; }
+
+template <typename Estimate>
+ErrorSeries ErrorsAt(const Trajectory& traj, const std::vector<Estimate>& estimates,
+                     const std::vector<TruthRecord>& truth, const EarthModelOptions& earth) {
   CheckTruth(truth);
   const EarthModel em(earth);
   ErrorSeries out;
@@ -279,7 +284,8 @@ ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<EstimateEp
   out.has_attitude = traj.has_attitude;
   out.antenna_positions = traj.antenna_positions;
   out.epochs.reserve(estimates.size());
-  for (const EstimateEpoch& est : estimates) {
+  for (const Estimate& est : estimates) {
+    const ErrorCovariance* P = CovarianceOf(est);
     EpochError e;
     e.t = est.t;
     const TruthRecord tr = TruthAtChecked(truth, est.t, em, &e.interpolated);
@@ -288,12 +294,11 @@ ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<EstimateEp
     e.dp_n = em.Difference(em.FromGeodetic(true_pos), em.FromGeodetic(est.pos));
     e.horizontal = e.dp_n.head<2>().norm();
     e.norm3d = e.dp_n.norm();
-    e.nees_pos = est.has_covariance ? Mahalanobis2(e.dp_n, est.P.block<3, 3>(kPos, kPos)) : kNaN;
+    e.nees_pos = P ? Mahalanobis2(e.dp_n, P->block<3, 3>(kPos, kPos)) : kNaN;
     if (traj.has_velocity) {
       e.dv_n = tr.v_n - est.v_n;
       e.vel_norm = e.dv_n.norm();
-      e.nees_vel =
-          est.has_covariance ? Mahalanobis2(e.dv_n, est.P.block<3, 3>(kVel, kVel)) : kNaN;
+      e.nees_vel = P ? Mahalanobis2(e.dv_n, P->block<3, 3>(kVel, kVel)) : kNaN;
     } else {
       e.dv_n.setConstant(kNaN);
       e.vel_norm = kNaN;
@@ -309,8 +314,7 @@ ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<EstimateEp
       e.roll = so3::WrapAngle(et.roll - ee.roll);
       e.pitch = so3::WrapAngle(et.pitch - ee.pitch);
       e.yaw = so3::WrapAngle(et.yaw - ee.yaw);
-      e.nees_att =
-          est.has_covariance ? Mahalanobis2(e.phi_n, est.P.block<3, 3>(kAtt, kAtt)) : kNaN;
+      e.nees_att = P ? Mahalanobis2(e.phi_n, P->block<3, 3>(kAtt, kAtt)) : kNaN;
     } else {
       e.phi_n.setConstant(kNaN);
       e.roll = e.pitch = e.yaw = kNaN;
@@ -319,6 +323,18 @@ ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<EstimateEp
     out.epochs.push_back(e);
   }
   return out;
+}
+
+}  // namespace
+
+ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<EstimateEpoch>& estimates,
+                            const std::vector<TruthRecord>& truth, const EarthModelOptions& earth) {
+  return ErrorsAt(traj, estimates, truth, earth);
+}
+
+ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<StateEstimate>& estimates,
+                            const std::vector<TruthRecord>& truth, const EarthModelOptions& earth) {
+  return ErrorsAt(traj, estimates, truth, earth);
 }
 
 ErrorSeries ComputeErrors(const Trajectory& traj, const std::vector<TruthRecord>& truth,

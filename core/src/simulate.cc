@@ -196,6 +196,8 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     if (k % truth_every == 0) d.truth.push_back(truth_record(cache.At(t)));
     if (opt.progress && k % progress_every == 0) opt.progress(static_cast<double>(k) / static_cast<double>(n_imu));
   }
+  // The truth spans the whole data set: a last row at the last IMU row if the rate missed it.
+  if (!d.imu.empty() && d.truth.back().t != d.imu.back().t) d.truth.push_back(truth_record(cache.At(d.imu.back().t)));
   return d;
 }
 

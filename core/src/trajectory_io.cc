@@ -44,7 +44,7 @@ class Writer {
   bool first_ = true;
 };
 
-void State(Writer& w, const Trajectory& t, const EstimateEpoch& e) {
+void State(Writer& w, const Trajectory& t, const StateEstimate& e) {
   w.Field(FormatTime(e.t)).Num(e.pos.lat * kRadToDeg).Num(e.pos.lon * kRadToDeg).Num(e.pos.h);
   for (int i = 0; i < 3; ++i) w.Num(e.v_n(i), t.has_velocity);
   w.Num(e.q_nb.w(), t.has_attitude).Num(e.q_nb.x(), t.has_attitude).Num(e.q_nb.y(), t.has_attitude).Num(e.q_nb.z(), t.has_attitude);
@@ -77,7 +77,7 @@ void WriteEstimateCsv(const std::string& path, const Trajectory& t) {
 
 void WriteDenseCsv(const std::string& path, const Trajectory& t) {
   Writer w(path, StateColumns());
-  for (const EstimateEpoch& e : t.dense) {
+  for (const StateEstimate& e : t.dense) {
     State(w, t, e);
     w.End();
   }

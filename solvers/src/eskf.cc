@@ -226,6 +226,19 @@ void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_ea
 
 namespace {
 
+StateEstimate MakeState(const ErrorStateFilter& f) {
+  StateEstimate e;
+  const NominalState& x = f.state();
+  e.t = x.nav.t;
+  e.pos = f.earth().ToGeodetic(x.nav.pos);
+  e.v_n = x.nav.v_n;
+  e.q_nb = x.nav.q_nb;
+  if (e.q_nb.w() < 0.0) e.q_nb.coeffs() *= -1.0;
+  e.b_g = x.b_g;
+  e.b_a = x.b_a;
+  return e;
+}
+
 EstimateEpoch MakeEpoch(const ErrorStateFilter& f, bool with_cov) {
   EstimateEpoch e;
   const NominalState& x = f.state();
@@ -262,7 +275,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector
 
   Trajectory out;
   out.epochs.push_back(MakeEpoch(f, true));
-  if (opt.dense_output) out.dense.push_back(MakeEpoch(f, false));
+  if (opt.dense_output) out.dense.push_back(MakeState(f));
   if (smoother) {
     smoother->clear();
     SmootherEpoch s;
@@ -302,7 +315,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector
       out.epochs.push_back(MakeEpoch(f, true));
     }
     if (s.t > cur) f.Propagate(inc.Part(s.t - cur));
-    if (opt.dense_output) out.dense.push_back(MakeEpoch(f, false));
+    if (opt.dense_output) out.dense.push_back(MakeState(f));
     t_prev = s.t;
   }
   return out;

@@ -117,7 +117,7 @@ class Rts : public Estimator {
     Strapdown ins(mo, xs[0].nav);
     TimeNs t_prev = d.info.initial.t;
     auto emit = [&](const NavState& s, const NominalState& b) {
-      EstimateEpoch e;
+      StateEstimate e;
       e.t = s.t;
       e.pos = earth.ToGeodetic(s.pos);
       e.v_n = s.v_n;

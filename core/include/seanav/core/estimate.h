@@ -25,10 +25,10 @@ inline constexpr int kBa = 12;   ///< accel bias error, m/s^2
 
 using ErrorCovariance = Eigen::Matrix<double, kErrorStateDim, kErrorStateDim>;
 
-/// One estimate. Which parts are present depends on the estimator (a GNSS-only solution has
-/// no attitude and no biases, dead reckoning has no covariance updates but still a propagated
-/// covariance).
-struct EstimateEpoch {
+/// One state estimate without covariance (dense output: an hour at IMU rate with a 15 x 15
+/// covariance per row would be 6 GB). Which parts are present depends on the estimator (a
+/// GNSS-only solution has no attitude and no biases).
+struct StateEstimate {
   TimeNs t = 0;
   earth::Geodetic pos;   ///< lat, lon (rad), h (m) of the IMU (of the antenna if the
                          ///< trajectory's `antenna_positions` is set)
@@ -36,8 +36,12 @@ struct EstimateEpoch {
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
   Eigen::Vector3d b_g = Eigen::Vector3d::Zero();  ///< rad/s
   Eigen::Vector3d b_a = Eigen::Vector3d::Zero();  ///< m/s^2
+};
+
+/// An estimate with its error-state covariance (at the initial time and at GNSS epochs).
+struct EstimateEpoch : StateEstimate {
   /// Error-state covariance in the conventions' order (m, m/s, rad, rad/s, m/s^2); only the
-  /// blocks of present parts are meaningful. Not set (has_covariance false) for dense output.
+  /// blocks of present parts are meaningful.
   ErrorCovariance P = ErrorCovariance::Zero();
   bool has_covariance = false;
 };
@@ -61,7 +65,7 @@ struct Trajectory {
   /// true for a GNSS-only solution: positions are of the antenna, scored against its truth.
   bool antenna_positions = false;
   std::vector<EstimateEpoch> epochs;  ///< at GNSS epochs, with covariance
-  std::vector<EstimateEpoch> dense;   ///< optional denser output (e.g. IMU rate), no covariance
+  std::vector<StateEstimate> dense;   ///< optional denser output (e.g. IMU rate), no covariance
   std::vector<Innovation> innovations;
 };
 

@@ -92,6 +92,10 @@ ErrorSeries ComputeDenseErrors(const Trajectory& traj, const std::vector<TruthRe
 ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<EstimateEpoch>& estimates,
                             const std::vector<TruthRecord>& truth,
                             const EarthModelOptions& earth = {});
+/// The same for estimates without covariance (NEES NaN).
+ErrorSeries ComputeErrorsAt(const Trajectory& traj, const std::vector<StateEstimate>& estimates,
+                            const std::vector<TruthRecord>& truth,
+                            const EarthModelOptions& earth = {});
 
 /// The same with the data set's truth and Earth model (the safe way: flat-Earth data sets are
 /// differenced in their tangent plane). Throws std::invalid_argument if it has no truth.
