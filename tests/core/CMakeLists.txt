@@ -14,3 +14,4 @@ seanav_add_test(core_metrics_test SOURCES metrics_test.cc DEPS seanav::core sean
 seanav_add_test(core_preintegration_test SOURCES preintegration_test.cc DEPS seanav::core)
 seanav_add_test(core_allan_test SOURCES allan_test.cc DEPS seanav::core)
 seanav_add_test(core_waves_test SOURCES waves_test.cc DEPS seanav::core)
+seanav_add_test(core_preintegration_waves_test SOURCES preintegration_waves_test.cc DEPS seanav::core)
