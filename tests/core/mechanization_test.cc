@@ -219,7 +219,9 @@ double ConingAttitudeError(double rate_hz, bool coning) {
   const TimeNs dt = static_cast<TimeNs>(std::llround(1e9 / rate_hz));
   MechanizationOptions o = FlatNoGravity();
   o.coning_correction = coning;
-  auto R_true = [&](double t) {
+  // The return type is spelled out: `auto` would return an Eigen product expression that
+  // refers to temporaries destroyed at the return (it read garbage in the Debug build).
+  auto R_true = [&](double t) -> Eigen::Matrix3d {
     return so3::Exp(Vector3d(0, 0, W * t)) * so3::Exp(Vector3d(b, 0, 0)) * so3::Exp(Vector3d(0, 0, -W * t));
   };
   NavState s0;
