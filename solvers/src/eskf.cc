@@ -180,13 +180,28 @@ Innovation ErrorStateFilter::Update(const GnssLinearization& L, const Eigen::Vec
   return in;
 }
 
+NominalState Retract(const EarthModel& earth, const NominalState& x, const Vec15& dx) {
+  NominalState y = x;
+  y.nav.pos = earth.Displace(x.nav.pos, dx.segment<3>(kPos));
+  y.nav.v_n += dx.segment<3>(kVel);
+  y.nav.q_nb = (so3::ExpQuat(Eigen::Vector3d(dx.segment<3>(kAtt))) * x.nav.q_nb).normalized();
+  y.b_g += dx.segment<3>(kBg);
+  y.b_a += dx.segment<3>(kBa);
+  return y;
+}
+
+Vec15 ErrorBetween(const EarthModel& earth, const NominalState& a, const NominalState& b) {
+  Vec15 dx;
+  dx.segment<3>(kPos) = earth.Difference(a.nav.pos, b.nav.pos);
+  dx.segment<3>(kVel) = a.nav.v_n - b.nav.v_n;
+  dx.segment<3>(kAtt) = so3::LogQuat(Eigen::Quaterniond(a.nav.q_nb * b.nav.q_nb.conjugate()));
+  dx.segment<3>(kBg) = a.b_g - b.b_g;
+  dx.segment<3>(kBa) = a.b_a - b.b_a;
+  return dx;
+}
+
 void ErrorStateFilter::Inject(const Vec15& dx) {
-  // True = estimate (+) error: position displaced by dp_n, v + dv, C = Exp(phi) C, b + db.
-  x_.nav.pos = earth().Displace(x_.nav.pos, dx.segment<3>(kPos));
-  x_.nav.v_n += dx.segment<3>(kVel);
-  x_.nav.q_nb = (so3::ExpQuat(Eigen::Vector3d(dx.segment<3>(kAtt))) * x_.nav.q_nb).normalized();
-  x_.b_g += dx.segment<3>(kBg);
-  x_.b_a += dx.segment<3>(kBa);
+  x_ = Retract(earth(), x_, dx);
   // Reset: the new error phi' = phi - dphi is first-order exact; the second-order reset
   // Jacobian I - [dphi/2]x of the attitude block is applied (Sola 2017, "Quaternion kinematics
   // for the error-state Kalman filter", Eq. 287, for a left error).

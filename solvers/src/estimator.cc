@@ -65,24 +65,8 @@ class Rts : public Estimator {
     for (std::size_t k = 0; k < rec.size(); ++k)
       e[k] = {rec[k].predicted, rec[k].updated, rec[k].P_predicted, rec[k].P_updated, rec[k].Phi};
     // Error a [-] b and state x [+] dx in the filter's convention (true minus estimate).
-    auto minus = [&](const NominalState& a, const NominalState& b) {
-      Vec15 dx;
-      dx.segment<3>(kPos) = earth.Difference(a.nav.pos, b.nav.pos);
-      dx.segment<3>(kVel) = a.nav.v_n - b.nav.v_n;
-      dx.segment<3>(kAtt) = so3::LogQuat(Eigen::Quaterniond(a.nav.q_nb * b.nav.q_nb.conjugate()));
-      dx.segment<3>(kBg) = a.b_g - b.b_g;
-      dx.segment<3>(kBa) = a.b_a - b.b_a;
-      return dx;
-    };
-    auto plus = [&](const NominalState& x, const Vec15& dx) {
-      NominalState y = x;
-      y.nav.pos = earth.Displace(x.nav.pos, dx.segment<3>(kPos));
-      y.nav.v_n += dx.segment<3>(kVel);
-      y.nav.q_nb = (so3::ExpQuat(Eigen::Vector3d(dx.segment<3>(kAtt))) * x.nav.q_nb).normalized();
-      y.b_g += dx.segment<3>(kBg);
-      y.b_a += dx.segment<3>(kBa);
-      return y;
-    };
+    auto minus = [&](const NominalState& a, const NominalState& b) { return ErrorBetween(earth, a, b); };
+    auto plus = [&](const NominalState& x, const Vec15& dx) { return Retract(earth, x, dx); };
     std::vector<NominalState> xs;
     std::vector<ErrorCovariance> Ps;
     RtsSmooth<NominalState, 15>(e, minus, plus, &xs, &Ps);

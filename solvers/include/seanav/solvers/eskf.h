@@ -73,6 +73,12 @@ struct NominalState {
   Eigen::Vector3d b_a = Eigen::Vector3d::Zero();  ///< m/s^2
 };
 
+/// The conventions' error-state retraction (true = estimate (+) error): position displaced by
+/// dp_n in the tangent plane, v + dv, C = Exp(phi_n) C, biases added; and its inverse, the error
+/// a (-) b. Shared by the filter's correction and the smoother's backward pass.
+NominalState Retract(const EarthModel& earth, const NominalState& x, const Eigen::Matrix<double, 15, 1>& dx);
+Eigen::Matrix<double, 15, 1> ErrorBetween(const EarthModel& earth, const NominalState& a, const NominalState& b);
+
 /// Per-epoch record for the RTS smoother. Epoch k: the state predicted from epoch k-1's
 /// update, its covariance, the transition Phi over (t_{k-1}, t_k], and the update.
 struct SmootherEpoch {
