@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   po::options_description opts(
       "seanav-simulate: simulate a voyage's IMU, GNSS and truth into a data set folder\n\n"
       "Usage: seanav-simulate --scenario NAME|FILE --out DIR [--imu-grade G] [--seed N]\n"
-      "                       [--model matched] [--truth-rate HZ] [--quiet]\n\n"
+      "                       [--model matched|realistic] [--truth-rate HZ] [--quiet]\n\n"
       "NAME is looked up as data/scenarios/NAME.yaml (see --list). The same scenario, grade and\n"
       "seed give the same files on every machine.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
       "imu-grade", po::value(&grade)->default_value("industrial"), ("IMU grade: " + grades).c_str())(
       "seed", po::value(&seed)->default_value(0), "run index; with the scenario name it seeds every random stream")(
       "model", po::value(&model)->default_value("matched"),
-      "sensor errors: matched (exactly the estimators' model); realistic comes later")(
+      "sensor errors: matched (exactly the estimators' model) or realistic (the paper's error model, GNSS errors; docs/sensors.md)")(
       "truth-rate", po::value(&truth_rate)->default_value(10.0), "truth.csv rate (Hz), dividing the IMU rate; 0 = IMU rate")(
       "no-initial-error", "start the initial estimate at the truth (default: perturbed by its sigmas)")(
       "quiet,q", "no progress on stderr");
