@@ -119,6 +119,16 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
   } else {
     matched = std::make_unique<MatchedImuErrors>(grade.matched, NsToSeconds(dt), imu_seed);
   }
+  if (real) {
+    info.has_realistic = true;
+    info.imu_realistic = grade.realistic;
+    info.imu_drawn.gyro_scale = real->gyro_scale;
+    info.imu_drawn.accel_scale = real->accel_scale;
+    info.imu_drawn.gyro_misalignment = real->gyro_misalignment;
+    info.imu_drawn.accel_misalignment = real->accel_misalignment;
+    info.imu_drawn.accel_vertical_coupling = real->accel_vertical_coupling;
+    info.imu_drawn.gyro_g_sensitivity = real->gyro_g_sensitivity;
+  }
   auto apply = [&](const ImuSample& perfect) { return real ? real->Apply(perfect) : matched->Apply(perfect); };
   auto gyro_bias = [&]() -> Eigen::Vector3d { return real ? real->gyro_bias() : matched->gyro_bias(); };
   auto accel_bias = [&]() -> Eigen::Vector3d { return real ? real->accel_bias() : matched->accel_bias(); };

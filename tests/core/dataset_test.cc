@@ -104,6 +104,35 @@ TEST_F(DatasetFiles, RoundTripIsExact) {
   EXPECT_FALSE(r.info.earth.flat_earth);
 }
 
+TEST(DatasetRealistic, ErrorModelAndDrawnErrorsRoundTrip) {
+  Scenario sc = LoadScenario(ScenarioPath("harbour"));
+  sc.segments.resize(2);
+  sc.gnss.errors.gm_sigma_pos = Eigen::Vector3d(0.5, 0.6, 1.0);
+  sc.gnss.errors.outages = {{10.0, 20.0}};
+  sc.gnss.errors.latency = 0.05;
+  SimulationOptions so;
+  so.model = "realistic";
+  so.imu_grade = "consumer";
+  const Dataset d = Simulate(sc, so);
+  const std::string dir = (fs::temp_directory_path() / ("seanav_dataset_realistic_" + std::to_string(::getpid()))).string();
+  WriteDataset(d, dir);
+  const Dataset r = ReadDataset(dir);
+  fs::remove_all(dir);
+  ASSERT_TRUE(r.info.has_realistic);
+  EXPECT_EQ(r.info.imu_realistic.gyro_scale_sigma, d.info.imu_realistic.gyro_scale_sigma);
+  EXPECT_EQ(r.info.imu_realistic.gyro_bias_instability, d.info.imu_realistic.gyro_bias_instability);
+  EXPECT_EQ(r.info.imu_drawn.accel_misalignment, d.info.imu_drawn.accel_misalignment);
+  EXPECT_EQ(r.info.imu_drawn.gyro_g_sensitivity, d.info.imu_drawn.gyro_g_sensitivity);
+  EXPECT_GT(r.info.imu_drawn.gyro_scale.norm(), 0.0);  // consumer: 3000 ppm sigma
+  EXPECT_EQ(r.info.gnss.errors.gm_sigma_pos, sc.gnss.errors.gm_sigma_pos);
+  ASSERT_EQ(r.info.gnss.errors.outages.size(), 1u);
+  EXPECT_EQ(r.info.gnss.errors.outages[0].second, 20.0);
+  EXPECT_EQ(r.info.gnss.errors.latency, 0.05);
+  // The matched data set has no realistic section.
+  so.model = "matched";
+  EXPECT_FALSE(Simulate(sc, so).info.has_realistic);
+}
+
 TEST_F(DatasetFiles, MissingFiles) {
   fs::remove(dir_ + "/gnss.csv");
   EXPECT_THAT(ReadError(), HasSubstr("gnss.csv: cannot open"));

@@ -67,6 +67,17 @@ struct DatasetInfo {
   GnssParams gnss;           ///< rate, lever arm and nominal sigmas
   double truth_rate_hz = 0.0;  ///< 0 if no truth
   InitialEstimate initial;
+  /// Realistic mode: the error model's parameters and the constant errors drawn for this run,
+  /// for the record (the estimators are told only imu_noise). The GNSS error parameters are in
+  /// gnss.errors.
+  bool has_realistic = false;
+  RealisticImuParams imu_realistic;
+  struct DrawnErrors {
+    Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero(), accel_scale = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d gyro_misalignment = Eigen::Matrix3d::Zero(), accel_misalignment = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d accel_vertical_coupling = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d gyro_g_sensitivity = Eigen::Matrix3d::Zero();
+  } imu_drawn;
 };
 
 struct Dataset {
