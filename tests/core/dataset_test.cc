@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -206,7 +205,8 @@ TEST_F(DatasetFiles, BadSigmaAndBadYaml) {
   std::ifstream in(dir_ + "/dataset.yaml");
   std::stringstream all;
   all << in.rdbuf();
-  std::string y = std::regex_replace(all.str(), std::regex("rate_hz: 100"), "rate_hz: fast");
+  std::string y = all.str();
+  y.replace(y.find("rate_hz: 100"), 12, "rate_hz: fast");
   std::ofstream(dir_ + "/dataset.yaml", std::ios::trunc) << y;
   EXPECT_THAT(ReadError(), HasSubstr("imu.rate_hz: expected a number"));
 }
