@@ -35,16 +35,19 @@ std::string PlotScript() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out, grade;
+  std::string out, grade, model;
   std::uint64_t seed = 0;
   po::options_description opts(
       "seanav-paper: the paper's two manoeuvres (paper_straight, paper_turn) with ins, gnss,\n"
       "paper_ekf, eskf and rts on identical simulated data: error table and figures\n\n"
-      "Usage: seanav-paper [--out DIR] [--seed N] [--imu-grade G] [--no-plots]\n\nOptions");
+      "Usage: seanav-paper [--out DIR] [--seed N] [--imu-grade G] [--model matched|realistic]\n"
+      "                    [--no-plots]\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
       "out,o", po::value(&out)->default_value("paper"), "output folder (data sets, estimates, PNG figures)")(
       "seed", po::value(&seed)->default_value(0), "simulation seed (run index)")(
       "imu-grade", po::value(&grade)->default_value("industrial"), "IMU grade of the simulation")(
+      "model", po::value(&model)->default_value("matched"),
+      "sensor errors: matched (the estimators' model) or realistic (the paper's error model)")(
       "no-plots", "do not draw the figures");
   po::variables_map vm;
   try {
@@ -69,14 +72,15 @@ int main(int argc, char** argv) {
       const Scenario sc = LoadScenario(FindScenario(scenario, app::DataDirs("scenarios")));
       SimulationOptions so;
       so.imu_grade = grade;
+      so.model = model;
       so.seed = seed;
       so.truth_rate_hz = 0.0;  // truth at every IMU row: the figure's true track is exact
       const Dataset d = Simulate(sc, so);
       const std::string dir = (fs::path(out) / scenario).string();
       WriteDataset(d, dir + "/dataset");
       std::printf("== %s: %s\n", scenario, sc.description.c_str());
-      std::printf("   %s IMU (seed %llu), GPS sigma %.1f/%.1f/%.1f m at %.0f Hz, %zu fixes\n\n", grade.c_str(),
-                  static_cast<unsigned long long>(seed), sc.gnss.sigma_pos(0), sc.gnss.sigma_pos(1), sc.gnss.sigma_pos(2),
+      std::printf("   %s IMU, %s errors (seed %llu), GPS sigma %.1f/%.1f/%.1f m at %.0f Hz, %zu fixes\n\n", grade.c_str(),
+                  model.c_str(), static_cast<unsigned long long>(seed), sc.gnss.sigma_pos(0), sc.gnss.sigma_pos(1), sc.gnss.sigma_pos(2),
                   sc.gnss.rate_hz, d.gnss.size());
       std::vector<metrics::Summary> rows;
       double gps_rms = 0, final_ins = 0;
