@@ -30,18 +30,6 @@ constexpr double kMg = 9.80665e-3;  // m/s^2
 const std::array<const char*, 6> kAxes = {"gyro_x",  "gyro_y",  "gyro_z",
                                           "accel_x", "accel_y", "accel_z"};
 
-std::string PlotScript() {
-  for (const std::string& d : app::DataDirs("../benchmarks/scripts")) {
-    const fs::path p = fs::path(d) / "plot_allan.py";
-    if (fs::exists(p)) return p.string();
-  }
-#ifdef SEANAV_INSTALL_DATA_DIR
-  const fs::path p = fs::path(SEANAV_INSTALL_DATA_DIR) / "scripts" / "plot_allan.py";
-  if (fs::exists(p)) return p.string();
-#endif
-  return {};
-}
-
 struct ImuSeries {
   std::vector<TimeNs> t;
   std::array<std::vector<double>, 6> y;  // gyro x, y, z (rad/s), accel x, y, z (m/s^2)
@@ -129,23 +117,11 @@ int main(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("imu", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-    if (!vm.count("help") && !vm.count("version") && imu.empty())
-      throw po::error("the IMU.csv argument is required");
-    if (!(tol > 0.0 && tol < 0.5)) throw po::error("--dt-tolerance must be in (0, 0.5)");
-  } catch (const std::exception& e) {
-    std::cerr << "seanav-allan: " << e.what() << "\n(see seanav-allan --help)\n";
+  if (const int rc = app::ParseCommandLine("seanav-allan", argc, argv, opts, &vm, &pos); rc >= 0) return rc;
+  if (imu.empty() || !(tol > 0.0 && tol < 0.5)) {
+    std::cerr << "seanav-allan: " << (imu.empty() ? "the IMU.csv argument is required" : "--dt-tolerance must be in (0, 0.5)")
+              << "\n(see seanav-allan --help)\n";
     return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  if (vm.count("version")) {
-    std::cout << VersionString() << "\n";
-    return 0;
   }
   const bool quiet = vm.count("quiet") > 0;
   int status = 0;
@@ -274,23 +250,9 @@ int main(int argc, char** argv) {
         "  # gyro_bias_sigma_rad_s, accel_bias_sigma_m_s2: the turn-on bias; not in one log "
         "(datasheet)\n");
 
-    if (!vm.count("no-plot")) {
-      const std::string script = PlotScript();
-      if (script.empty()) {
-        std::fprintf(stderr, "seanav-allan: plot_allan.py not found; allan.png skipped\n");
-        status = 1;
-      } else {
-        std::fflush(stdout);
-        const std::string cmd = std::string(SEANAV_PLOT_PYTHON) + " '" + script + "' '" + out + "'";
-        if (std::system(cmd.c_str()) != 0) {
-          std::fprintf(stderr,
-                       "seanav-allan: the figure failed (%s); it needs python3-matplotlib, which "
-                       "scripts/setup.sh installs. allan.csv and the table stand.\n",
-                       cmd.c_str());
-          status = 1;
-        }
-      }
-    }
+    if (!vm.count("no-plot") &&
+        !app::RunPlotScript("seanav-allan", "plot_allan.py", out, "allan.csv and the table stand."))
+      status = 1;
   } catch (const std::exception& e) {
     std::cerr << "seanav-allan: " << e.what() << "\n";
     return 1;

@@ -5,6 +5,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "app_common.h"
 #include "seanav/core/earth.h"
 #include "seanav/solvers/version.h"
 
@@ -21,21 +22,7 @@ int main(int argc, char** argv) {
       "lon", po::value(&lon_deg)->default_value(0.0), "longitude (deg)")(
       "height", po::value(&h_m)->default_value(0.0), "height above the ellipsoid (m)");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, opts), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    std::cerr << "seanav-earth: " << e.what() << "\n(see seanav-earth --help)\n";
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  if (vm.count("version")) {
-    std::cout << seanav::VersionString() << "\n";
-    return 0;
-  }
+  if (const int rc = seanav::app::ParseCommandLine("seanav-earth", argc, argv, opts, &vm); rc >= 0) return rc;
   if (!(std::abs(lat_deg) <= 90.0) || !std::isfinite(lon_deg) || !std::isfinite(h_m)) {
     std::cerr << "seanav-earth: --lat must be in [-90, 90] deg and --lon, --height finite\n";
     return 2;

@@ -18,21 +18,6 @@ namespace po = boost::program_options;
 namespace fs = std::filesystem;
 using namespace seanav;
 
-namespace {
-
-std::string PlotScript() {
-  for (const std::string& d : app::DataDirs("../benchmarks/scripts")) {
-    const fs::path p = fs::path(d) / "plot_paper.py";
-    if (fs::exists(p)) return p.string();
-  }
-#ifdef SEANAV_INSTALL_DATA_DIR
-  const fs::path p = fs::path(SEANAV_INSTALL_DATA_DIR) / "scripts" / "plot_paper.py";
-  if (fs::exists(p)) return p.string();
-#endif
-  return {};
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string out, grade, model;
@@ -50,21 +35,7 @@ int main(int argc, char** argv) {
       "sensor errors: matched (the estimators' model) or realistic (the paper's error model)")(
       "no-plots", "do not draw the figures");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, opts), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    std::cerr << "seanav-paper: " << e.what() << "\n(see seanav-paper --help)\n";
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  if (vm.count("version")) {
-    std::cout << VersionString() << "\n";
-    return 0;
-  }
+  if (const int rc = app::ParseCommandLine("seanav-paper", argc, argv, opts, &vm); rc >= 0) return rc;
   const char* estimators[] = {"ins", "gnss", "paper_ekf", "eskf", "rts"};
   int status = 0;
   try {
@@ -100,23 +71,8 @@ int main(int argc, char** argv) {
       for (const auto& r : rows)
         if (r.estimator != "gnss" && r.estimator != "ins") std::printf(" %s %.2f", r.estimator.c_str(), r.horizontal.rms / gps_rms);
       std::printf("\n\n");
-      if (!vm.count("no-plots")) {
-        const std::string script = PlotScript();
-        if (script.empty()) {
-          std::fprintf(stderr, "seanav-paper: plot_paper.py not found; figures skipped\n");
-          status = 1;
-        } else {
-          std::fflush(stdout);  // the table before the script's own output
-          const std::string cmd = std::string(SEANAV_PLOT_PYTHON) + " '" + script + "' '" + dir + "'";
-          if (std::system(cmd.c_str()) != 0) {
-            std::fprintf(stderr,
-                         "seanav-paper: the figure failed (%s); it needs python3-matplotlib, which "
-                         "scripts/setup.sh installs. The table above stands.\n",
-                         cmd.c_str());
-            status = 1;
-          }
-        }
-      }
+      if (!vm.count("no-plots") && !app::RunPlotScript("seanav-paper", "plot_paper.py", dir, "The table above stands."))
+        status = 1;
     }
   } catch (const std::exception& e) {
     std::cerr << "seanav-paper: " << e.what() << "\n";

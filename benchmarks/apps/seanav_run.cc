@@ -7,6 +7,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "app_common.h"
 #include "seanav/core/dataset.h"
 #include "seanav/core/metrics.h"
 #include "seanav/core/trajectory_io.h"
@@ -30,21 +31,7 @@ int main(int argc, char** argv) {
       "out,o", po::value(&out), "output folder (created); without it nothing is written")(
       "dense", "also output the state at every IMU row");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, opts), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    std::cerr << "seanav-run: " << e.what() << "\n(see seanav-run --help)\n";
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  if (vm.count("version")) {
-    std::cout << VersionString() << "\n";
-    return 0;
-  }
+  if (const int rc = app::ParseCommandLine("seanav-run", argc, argv, opts, &vm); rc >= 0) return rc;
   if (vm.count("list")) {
     for (const EstimatorInfo& e : Estimators()) std::printf("%-10s %s\n", e.name.c_str(), e.description.c_str());
     return 0;

@@ -41,21 +41,7 @@ int main(int argc, char** argv) {
       "no-initial-error", "start the initial estimate at the truth (default: perturbed by its sigmas)")(
       "quiet,q", "no progress on stderr");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, opts), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    std::cerr << "seanav-simulate: " << e.what() << "\n(see seanav-simulate --help)\n";
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  if (vm.count("version")) {
-    std::cout << VersionString() << "\n";
-    return 0;
-  }
+  if (const int rc = app::ParseCommandLine("seanav-simulate", argc, argv, opts, &vm); rc >= 0) return rc;
   const std::vector<std::string> dirs = app::DataDirs("scenarios");
   if (vm.count("list")) {
     // Every *.yaml in the data directories; a name found earlier in the search order wins.
