@@ -239,13 +239,11 @@ void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_ea
   P0->block<3, 3>(kBa, kBa).diagonal() = e.sigma_b_a.cwiseAbs2();
 }
 
-namespace {
 
-StateEstimate MakeState(const ErrorStateFilter& f) {
+StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x) {
   StateEstimate e;
-  const NominalState& x = f.state();
   e.t = x.nav.t;
-  e.pos = f.earth().ToGeodetic(x.nav.pos);
+  e.pos = earth.ToGeodetic(x.nav.pos);
   e.v_n = x.nav.v_n;
   e.q_nb = x.nav.q_nb;
   if (e.q_nb.w() < 0.0) e.q_nb.coeffs() *= -1.0;
@@ -254,24 +252,13 @@ StateEstimate MakeState(const ErrorStateFilter& f) {
   return e;
 }
 
-EstimateEpoch MakeEpoch(const ErrorStateFilter& f, bool with_cov) {
+EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const ErrorCovariance& P) {
   EstimateEpoch e;
-  const NominalState& x = f.state();
-  e.t = x.nav.t;
-  e.pos = f.earth().ToGeodetic(x.nav.pos);
-  e.v_n = x.nav.v_n;
-  e.q_nb = x.nav.q_nb;
-  if (e.q_nb.w() < 0.0) e.q_nb.coeffs() *= -1.0;
-  e.b_g = x.b_g;
-  e.b_a = x.b_a;
-  if (with_cov) {
-    e.P = f.P();
-    e.has_covariance = true;
-  }
+  static_cast<StateEstimate&>(e) = ToEstimate(earth, x);
+  e.P = P;
+  e.has_covariance = true;
   return e;
 }
-
-}  // namespace
 
 Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector<SmootherEpoch>* smoother) {
   FilterOptions opt = options;
@@ -289,8 +276,8 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector
   ErrorStateFilter f(opt, earth, x0, P0, d.info.gnss.lever_arm_b);
 
   Trajectory out;
-  out.epochs.push_back(MakeEpoch(f, true));
-  if (opt.dense_output) out.dense.push_back(MakeState(f));
+  out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P()));
+  if (opt.dense_output) out.dense.push_back(ToEstimate(f.earth(), f.state()));
   if (smoother) {
     smoother->clear();
     SmootherEpoch s;
@@ -327,10 +314,10 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector
         smoother->push_back(se);
         f.ResetTransition();
       }
-      out.epochs.push_back(MakeEpoch(f, true));
+      out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P()));
     }
     if (s.t > cur) f.Propagate(inc.Part(s.t - cur));
-    if (opt.dense_output) out.dense.push_back(MakeState(f));
+    if (opt.dense_output) out.dense.push_back(ToEstimate(f.earth(), f.state()));
     t_prev = s.t;
   }
   return out;

@@ -74,17 +74,7 @@ class Rts : public Estimator {
     t.estimator = name();
     t.innovations = filt.innovations;
     for (std::size_t k = 0; k < xs.size(); ++k) {
-      EstimateEpoch ep;
-      ep.t = xs[k].nav.t;
-      ep.pos = earth.ToGeodetic(xs[k].nav.pos);
-      ep.v_n = xs[k].nav.v_n;
-      ep.q_nb = xs[k].nav.q_nb;
-      if (ep.q_nb.w() < 0.0) ep.q_nb.coeffs() *= -1.0;
-      ep.b_g = xs[k].b_g;
-      ep.b_a = xs[k].b_a;
-      ep.P = Ps[k];
-      ep.has_covariance = true;
-      t.epochs.push_back(ep);
+      t.epochs.push_back(ToEstimate(earth, xs[k], Ps[k]));
     }
     if (opt_.dense_output) Repropagate(d, xs, &t);
     return t;
@@ -101,14 +91,9 @@ class Rts : public Estimator {
     Strapdown ins(mo, xs[0].nav);
     TimeNs t_prev = d.info.initial.t;
     auto emit = [&](const NavState& s, const NominalState& b) {
-      StateEstimate e;
-      e.t = s.t;
-      e.pos = earth.ToGeodetic(s.pos);
-      e.v_n = s.v_n;
-      e.q_nb = s.q_nb;
-      e.b_g = b.b_g;
-      e.b_a = b.b_a;
-      t->dense.push_back(e);
+      NominalState x = b;
+      x.nav = s;
+      t->dense.push_back(ToEstimate(earth, x));
     };
     emit(xs[0].nav, xs[0]);
     for (const ImuSample& s : d.imu) {

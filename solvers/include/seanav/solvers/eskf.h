@@ -79,6 +79,11 @@ struct NominalState {
 NominalState Retract(const EarthModel& earth, const NominalState& x, const Eigen::Matrix<double, 15, 1>& dx);
 Eigen::Matrix<double, 15, 1> ErrorBetween(const EarthModel& earth, const NominalState& a, const NominalState& b);
 
+/// A nominal state as estimator output (geodetic position, q_nb with qw >= 0), without covariance.
+StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x);
+/// The same with its error-state covariance.
+EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const ErrorCovariance& P);
+
 /// Per-epoch record for the RTS smoother. Epoch k: the state predicted from epoch k-1's
 /// update, its covariance, the transition Phi over (t_{k-1}, t_k], and the update.
 struct SmootherEpoch {
