@@ -7,6 +7,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_reader.h"
+
 namespace seanav {
 namespace {
 
@@ -31,57 +33,7 @@ YAML::Node Mat(const Eigen::Matrix3d& m) {  // row-major, 9 numbers
   return n;
 }
 
-class YamlIn {
- public:
-  explicit YamlIn(std::string file) : file_(std::move(file)) {}
-  [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
-    std::ostringstream o;
-    o << file_;
-    if (n.IsDefined() && n.Mark().line >= 0) o << ':' << n.Mark().line + 1;
-    o << ": " << msg;
-    throw DataError(o.str());
-  }
-  YAML::Node Get(const YAML::Node& map, const std::string& key, const std::string& where) const {
-    if (!map.IsMap()) Fail(map, where + ": expected a mapping");
-    const YAML::Node n = map[key];
-    if (!n) Fail(map, where + ": missing '" + key + "'");
-    return n;
-  }
-  double Number(const YAML::Node& map, const std::string& key, const std::string& where) const {
-    const YAML::Node n = Get(map, key, where);
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(n, where + "." + key + ": expected a number");
-    }
-    if (!std::isfinite(v)) Fail(n, where + "." + key + ": expected a finite number");
-    return v;
-  }
-  Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key, const std::string& where) const {
-    const YAML::Node n = Get(map, key, where);
-    if (!n.IsSequence() || n.size() != 3) Fail(n, where + "." + key + ": expected a list of 3 numbers");
-    Eigen::Vector3d v;
-    for (std::size_t i = 0; i < 3; ++i) {
-      try {
-        v(static_cast<int>(i)) = n[i].as<double>();
-      } catch (const YAML::Exception&) {
-        Fail(n, where + "." + key + ": expected numbers");
-      }
-      if (!std::isfinite(v(static_cast<int>(i)))) Fail(n, where + "." + key + ": expected finite numbers");
-    }
-    return v;
-  }
-  std::string String(const YAML::Node& map, const std::string& key, const std::string& where) const {
-    const YAML::Node n = Get(map, key, where);
-    if (!n.IsScalar()) Fail(n, where + "." + key + ": expected a string");
-    return n.Scalar();
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
+using YamlIn = internal::YamlReader<DataError>;
 
 void CheckTime(const CsvReader& r, TimeNs t, TimeNs* prev, bool* have_prev) {
   if (*have_prev && t <= *prev)

@@ -7,89 +7,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_reader.h"
+
 namespace seanav {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = earth::kDegToRad;
 
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
-    std::ostringstream o;
-    o << file_;
-    if (n.IsDefined() && n.Mark().line >= 0) o << ':' << n.Mark().line + 1;
-    o << ": " << msg;
-    throw ScenarioError(o.str());
-  }
-  [[noreturn]] void Fail(const std::string& msg) const { throw ScenarioError(file_ + ": " + msg); }
-
-  // Rejects keys not in `allowed`.
-  void Keys(const YAML::Node& map, const std::string& where, std::set<std::string> allowed) const {
-    if (!map.IsMap()) Fail(map, where + ": expected a mapping");
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(kv.first, where + ": unknown key '" + k + "' (expected one of: " + list + ")");
-      }
-    }
-  }
-  double Number(const YAML::Node& map, const std::string& key, const std::string& where) const {
-    const YAML::Node n = map[key];
-    if (!n) Fail(map, where + ": missing '" + key + "'");
-    return ToNumber(n, where + "." + key);
-  }
-  double Number(const YAML::Node& map, const std::string& key, const std::string& where, double def) const {
-    const YAML::Node n = map[key];
-    return n ? ToNumber(n, where + "." + key) : def;
-  }
-  double ToNumber(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) Fail(n, what + ": expected a number");
-    double v;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(n, what + ": expected a number, got '" + n.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) Fail(n, what + ": expected a finite number");
-    return v;
-  }
-  Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key, const std::string& where,
-                       const Eigen::Vector3d& def) const {
-    const YAML::Node n = map[key];
-    if (!n) return def;
-    if (!n.IsSequence() || n.size() != 3) Fail(n, where + "." + key + ": expected a list of 3 numbers");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) v(i) = ToNumber(n[i], where + "." + key);
-    return v;
-  }
-  std::string String(const YAML::Node& map, const std::string& key, const std::string& where,
-                     bool required) const {
-    const YAML::Node n = map[key];
-    if (!n) {
-      if (required) Fail(map, where + ": missing '" + key + "'");
-      return {};
-    }
-    if (!n.IsScalar()) Fail(n, where + "." + key + ": expected a string");
-    return n.Scalar();
-  }
-  bool Bool(const YAML::Node& map, const std::string& key, const std::string& where, bool def) const {
-    const YAML::Node n = map[key];
-    if (!n) return def;
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      Fail(n, where + "." + key + ": expected true or false");
-    }
-  }
-
- private:
-  std::string file_;
-};
+using Reader = internal::YamlReader<ScenarioError>;
 
 }  // namespace
 
