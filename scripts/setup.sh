@@ -5,6 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config         # compiler and build tools
+  clang-format git                                     # the format check (scripts/check_format.sh)
   libeigen3-dev libceres-dev                           # Eigen 3.4, Ceres 2.1
   libboost-dev libboost-program-options-dev            # Boost 1.74 (command lines)
   libyaml-cpp-dev                                      # scenario and data set files

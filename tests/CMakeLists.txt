@@ -38,6 +38,9 @@ add_test(NAME install.FindPackageConsumer
                  -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install.FindPackageConsumer PROPERTIES TIMEOUT 600)
 
+# Every C++ file clang-format clean (.clang-format; fix with scripts/check_format.sh --fix).
+add_test(NAME format.ClangFormat COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh ${PROJECT_SOURCE_DIR})
+
 # The command-line programs end to end (help, errors, simulate -> run, seanav-paper figures).
 if(SEANAV_BUILD_BENCHMARKS)
   add_test(NAME tools.CommandLine

@@ -2,14 +2,13 @@
 // common command-line handling (--help, --version, usage errors), and running a plot script.
 #pragma once
 
+#include <boost/program_options.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include <boost/program_options.hpp>
 
 #include "seanav/solvers/version.h"
 
@@ -47,10 +46,11 @@ inline std::string FindScript(const std::string& name) {
 /// Parses the command line (with optional positional arguments) and handles --help and --version.
 /// Returns -1 to go on, or the exit code: 0 after help or version, 2 after a usage error (said
 /// on stderr with a pointer to --help).
-inline int ParseCommandLine(const char* program, int argc, char** argv,
-                            const boost::program_options::options_description& opts,
-                            boost::program_options::variables_map* vm,
-                            const boost::program_options::positional_options_description* positional = nullptr) {
+inline int ParseCommandLine(
+    const char* program, int argc, char** argv,
+    const boost::program_options::options_description& opts,
+    boost::program_options::variables_map* vm,
+    const boost::program_options::positional_options_description* positional = nullptr) {
   namespace po = boost::program_options;
   try {
     po::command_line_parser parser(argc, argv);
@@ -77,12 +77,12 @@ inline int ParseCommandLine(const char* program, int argc, char** argv,
 /// Runs `script_name ARG` with Debian's python3 (which has matplotlib; the first python3 on PATH
 /// may not). Returns false, having said why on stderr, if the script is missing or fails;
 /// `what_stands` tells the user what was still written.
-inline bool RunPlotScript(const char* program, const std::string& script_name, const std::string& arg,
-                          const std::string& what_stands) {
+inline bool RunPlotScript(const char* program, const std::string& script_name,
+                          const std::string& arg, const std::string& what_stands) {
   const std::string script = FindScript(script_name);
   if (script.empty()) {
-    std::fprintf(stderr, "%s: %s not found; the figure is skipped. %s\n", program, script_name.c_str(),
-                 what_stands.c_str());
+    std::fprintf(stderr, "%s: %s not found; the figure is skipped. %s\n", program,
+                 script_name.c_str(), what_stands.c_str());
     return false;
   }
   std::fflush(stdout);  // our output before the script's

@@ -117,9 +117,12 @@ int main(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("imu", 1);
   po::variables_map vm;
-  if (const int rc = app::ParseCommandLine("seanav-allan", argc, argv, opts, &vm, &pos); rc >= 0) return rc;
+  if (const int rc = app::ParseCommandLine("seanav-allan", argc, argv, opts, &vm, &pos); rc >= 0)
+    return rc;
   if (imu.empty() || !(tol > 0.0 && tol < 0.5)) {
-    std::cerr << "seanav-allan: " << (imu.empty() ? "the IMU.csv argument is required" : "--dt-tolerance must be in (0, 0.5)")
+    std::cerr << "seanav-allan: "
+              << (imu.empty() ? "the IMU.csv argument is required"
+                              : "--dt-tolerance must be in (0, 0.5)")
               << "\n(see seanav-allan --help)\n";
     return 2;
   }

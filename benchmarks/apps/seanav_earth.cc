@@ -1,9 +1,8 @@
 // seanav-earth: the WGS-84 quantities the mechanization uses, at one point.
+#include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-
-#include <boost/program_options.hpp>
 
 #include "app_common.h"
 #include "seanav/core/earth.h"
@@ -22,7 +21,8 @@ int main(int argc, char** argv) {
       "lon", po::value(&lon_deg)->default_value(0.0), "longitude (deg)")(
       "height", po::value(&h_m)->default_value(0.0), "height above the ellipsoid (m)");
   po::variables_map vm;
-  if (const int rc = seanav::app::ParseCommandLine("seanav-earth", argc, argv, opts, &vm); rc >= 0) return rc;
+  if (const int rc = seanav::app::ParseCommandLine("seanav-earth", argc, argv, opts, &vm); rc >= 0)
+    return rc;
   if (!(std::abs(lat_deg) <= 90.0) || !std::isfinite(lon_deg) || !std::isfinite(h_m)) {
     std::cerr << "seanav-earth: --lat must be in [-90, 90] deg and --lon, --height finite\n";
     return 2;
@@ -37,8 +37,10 @@ int main(int argc, char** argv) {
   // Schuler period 2 pi sqrt(R / g) with R the geometric mean radius at the point.
   const double R = std::sqrt(radii.meridian * radii.prime_vertical) + h_m;
   const double schuler_min = 2.0 * M_PI * std::sqrt(R / g_n.norm()) / 60.0;
-  std::printf("point            lat %.6f deg, lon %.6f deg, h %.3f m (WGS-84)\n", lat_deg, lon_deg, h_m);
-  std::printf("normal gravity   N %.3e  E %.3e  D %.9f m/s^2 (exact closed form)\n", g_n(0), g_n(1), g_n(2));
+  std::printf("point            lat %.6f deg, lon %.6f deg, h %.3f m (WGS-84)\n", lat_deg, lon_deg,
+              h_m);
+  std::printf("normal gravity   N %.3e  E %.3e  D %.9f m/s^2 (exact closed form)\n", g_n(0), g_n(1),
+              g_n(2));
   std::printf("Somigliana+h     %.9f m/s^2 (series height correction, for comparison)\n",
               SomiglianaGravityWithHeight(lat, h_m));
   std::printf("radii            meridian R_N %.3f m, prime vertical R_E %.3f m\n", radii.meridian,

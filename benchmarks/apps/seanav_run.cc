@@ -1,11 +1,10 @@
 // seanav-run: one estimator on one data set; writes its estimate and prints its metrics.
+#include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-
-#include <boost/program_options.hpp>
 
 #include "app_common.h"
 #include "seanav/core/dataset.h"
@@ -26,14 +25,16 @@ int main(int argc, char** argv) {
       "Writes DIR/estimate.csv (epochs with 1-sigma), innovations.csv, errors.csv (if the data\n"
       "set has a truth) and, with --dense, estimate_dense.csv; prints the metrics.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
-      "list", "list the estimators")("estimator,e", po::value(&name), "estimator name (see --list)")(
+      "list", "list the estimators")("estimator,e", po::value(&name),
+                                     "estimator name (see --list)")(
       "dataset,d", po::value(&dataset), "data set folder (docs/dataset_format.md)")(
       "out,o", po::value(&out), "output folder (created); without it nothing is written")(
       "dense", "also output the state at every IMU row");
   po::variables_map vm;
   if (const int rc = app::ParseCommandLine("seanav-run", argc, argv, opts, &vm); rc >= 0) return rc;
   if (vm.count("list")) {
-    for (const EstimatorInfo& e : Estimators()) std::printf("%-10s %s\n", e.name.c_str(), e.description.c_str());
+    for (const EstimatorInfo& e : Estimators())
+      std::printf("%-10s %s\n", e.name.c_str(), e.description.c_str());
     return 0;
   }
   if (name.empty() || dataset.empty()) {
@@ -52,14 +53,15 @@ int main(int argc, char** argv) {
     const double read_s = std::chrono::duration<double>(t1 - t0).count();
     const double run_s = std::chrono::duration<double>(t2 - t1).count();
     const double span = d.imu.empty() ? 0.0 : NsToSeconds(d.imu.back().t - d.info.initial.t);
-    std::printf("data set    %s: %zu IMU rows, %zu GNSS fixes, %.1f s\n", d.info.name.c_str(), d.imu.size(),
-                d.gnss.size(), span);
-    std::printf("estimator   %s: %zu epochs; read %.3f s, estimate %.3f s (%.0f x real time)\n", name.c_str(),
-                t.epochs.size(), read_s, run_s, run_s > 0 ? span / run_s : 0.0);
+    std::printf("data set    %s: %zu IMU rows, %zu GNSS fixes, %.1f s\n", d.info.name.c_str(),
+                d.imu.size(), d.gnss.size(), span);
+    std::printf("estimator   %s: %zu epochs; read %.3f s, estimate %.3f s (%.0f x real time)\n",
+                name.c_str(), t.epochs.size(), read_s, run_s, run_s > 0 ? span / run_s : 0.0);
     std::size_t rejected = 0;
     for (const Innovation& in : t.innovations) rejected += in.rejected;
     if (!t.innovations.empty())
-      std::printf("updates     %zu GNSS updates, %zu rejected by the chi-square gate\n", t.innovations.size(), rejected);
+      std::printf("updates     %zu GNSS updates, %zu rejected by the chi-square gate\n",
+                  t.innovations.size(), rejected);
     if (!out.empty()) {
       std::filesystem::create_directories(out);
       WriteEstimateCsv(out + "/estimate.csv", t);
@@ -74,15 +76,19 @@ int main(int argc, char** argv) {
       // GNSS outages: the largest error inside each and the error at its end (needs the dense
       // output, since a filter has no epochs inside a gap).
       if (d.gnss.size() > 1) {
-        std::vector<metrics::Outage> outages = metrics::FindOutages(
-            metrics::FixTimes(d.gnss), static_cast<TimeNs>(std::llround(1e9 / d.info.gnss.rate_hz)));
+        std::vector<metrics::Outage> outages =
+            metrics::FindOutages(metrics::FixTimes(d.gnss),
+                                 static_cast<TimeNs>(std::llround(1e9 / d.info.gnss.rate_hz)));
         if (!outages.empty() && !eo.dense_output) {
           std::printf("%zu GNSS outages; run with --dense to score them\n", outages.size());
         } else if (!outages.empty()) {
           metrics::ScoreOutages(metrics::ComputeDenseErrors(t, d), &outages);
           for (const metrics::Outage& o : outages)
-            std::printf("outage %8.1f s .. %8.1f s (%6.1f s): max horizontal error %.2f m, at its end %.2f m\n",
-                        NsToSeconds(o.start), NsToSeconds(o.end), o.duration_s, o.max_horizontal, o.end_horizontal);
+            std::printf(
+                "outage %8.1f s .. %8.1f s (%6.1f s): max horizontal error %.2f m, at its end %.2f "
+                "m\n",
+                NsToSeconds(o.start), NsToSeconds(o.end), o.duration_s, o.max_horizontal,
+                o.end_horizontal);
         }
       }
     } else {
@@ -92,9 +98,12 @@ int main(int argc, char** argv) {
       const metrics::NisResult nis = metrics::ComputeNis(t.innovations);
       for (const auto* k : {&nis.position, &nis.velocity}) {
         if (k->count == 0) continue;
-        std::printf("NIS %-9s mean %.2f (3 expected), %.1f%% inside [%.2f, %.2f], whiteness: %.0f%% of lags in band%s\n",
-                    k == &nis.position ? "position" : "velocity", k->mean_nis, 100.0 * k->frac_inside, k->bounds.lo,
-                    k->bounds.hi, 100.0 * k->whiteness.frac_inside, k->whiteness.white ? "" : " (Ljung-Box: not white)");
+        std::printf(
+            "NIS %-9s mean %.2f (3 expected), %.1f%% inside [%.2f, %.2f], whiteness: %.0f%% of "
+            "lags in band%s\n",
+            k == &nis.position ? "position" : "velocity", k->mean_nis, 100.0 * k->frac_inside,
+            k->bounds.lo, k->bounds.hi, 100.0 * k->whiteness.frac_inside,
+            k->whiteness.white ? "" : " (Ljung-Box: not white)");
       }
     }
     if (!out.empty()) std::printf("wrote       %s/\n", out.c_str());

@@ -1,12 +1,11 @@
 // seanav-simulate: a scenario, an IMU grade and a seed make a data set (docs/dataset_format.md).
 #include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <set>
-#include <cstdio>
-#include <iostream>
-
 #include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <set>
 
 #include "app_common.h"
 #include "seanav/core/dataset.h"
@@ -30,18 +29,25 @@ int main(int argc, char** argv) {
       "NAME is looked up as data/scenarios/NAME.yaml (see --list). The same scenario, grade and\n"
       "seed give the same files on every machine.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
-      "list", "list the scenarios found")(
-      "scenario", po::value(&scenario_arg), "scenario name or YAML file (docs/voyages.md)")(
-      "out", po::value(&out), "output folder (created; dataset.yaml and CSV files are overwritten)")(
-      "imu-grade", po::value(&grade)->default_value("industrial"), ("IMU grade: " + grades).c_str())(
-      "seed", po::value(&seed)->default_value(0), "run index; with the scenario name it seeds every random stream")(
+      "list", "list the scenarios found")("scenario", po::value(&scenario_arg),
+                                          "scenario name or YAML file (docs/voyages.md)")(
+      "out", po::value(&out),
+      "output folder (created; dataset.yaml and CSV files are overwritten)")(
+      "imu-grade", po::value(&grade)->default_value("industrial"),
+      ("IMU grade: " + grades).c_str())(
+      "seed", po::value(&seed)->default_value(0),
+      "run index; with the scenario name it seeds every random stream")(
       "model", po::value(&model)->default_value("matched"),
-      "sensor errors: matched (exactly the estimators' model) or realistic (the paper's error model, GNSS errors; docs/sensors.md)")(
-      "truth-rate", po::value(&truth_rate)->default_value(10.0), "truth.csv rate (Hz), dividing the IMU rate; 0 = IMU rate")(
-      "no-initial-error", "start the initial estimate at the truth (default: perturbed by its sigmas)")(
+      "sensor errors: matched (exactly the estimators' model) or realistic (the paper's error "
+      "model, GNSS errors; docs/sensors.md)")(
+      "truth-rate", po::value(&truth_rate)->default_value(10.0),
+      "truth.csv rate (Hz), dividing the IMU rate; 0 = IMU rate")(
+      "no-initial-error",
+      "start the initial estimate at the truth (default: perturbed by its sigmas)")(
       "quiet,q", "no progress on stderr");
   po::variables_map vm;
-  if (const int rc = app::ParseCommandLine("seanav-simulate", argc, argv, opts, &vm); rc >= 0) return rc;
+  if (const int rc = app::ParseCommandLine("seanav-simulate", argc, argv, opts, &vm); rc >= 0)
+    return rc;
   const std::vector<std::string> dirs = app::DataDirs("scenarios");
   if (vm.count("list")) {
     // Every *.yaml in the data directories; a name found earlier in the search order wins.
@@ -82,11 +88,13 @@ int main(int argc, char** argv) {
     if (!quiet)
       so.progress = [&](double f) {
         const int pct = static_cast<int>(f * 100.0);
-        if (pct / 10 != last / 10) std::fprintf(stderr, "\rsimulating %s: %3d%%", sc.name.c_str(), pct);
+        if (pct / 10 != last / 10)
+          std::fprintf(stderr, "\rsimulating %s: %3d%%", sc.name.c_str(), pct);
         last = pct;
       };
     const Dataset d = Simulate(sc, so);
-    if (!quiet) std::fprintf(stderr, "\rsimulating %s: done   \nwriting %s\n", sc.name.c_str(), out.c_str());
+    if (!quiet)
+      std::fprintf(stderr, "\rsimulating %s: done   \nwriting %s\n", sc.name.c_str(), out.c_str());
     WriteDataset(d, out);
 
     // Summary from the written truth and the voyage.
@@ -106,8 +114,9 @@ int main(int argc, char** argv) {
     std::printf("IMU            %zu rows at %.0f Hz, grade %s, model %s, seed %llu\n", d.imu.size(),
                 d.info.imu_rate_hz, d.info.imu_grade.c_str(), d.info.model.c_str(),
                 static_cast<unsigned long long>(seed));
-    std::printf("GNSS           %zu fixes at %.2f Hz, position%s, lever arm [%.2f %.2f %.2f] m\n", d.gnss.size(),
-                d.info.gnss.rate_hz, d.info.gnss.velocity ? " and velocity" : " only", d.info.gnss.lever_arm_b(0),
+    std::printf("GNSS           %zu fixes at %.2f Hz, position%s, lever arm [%.2f %.2f %.2f] m\n",
+                d.gnss.size(), d.info.gnss.rate_hz,
+                d.info.gnss.velocity ? " and velocity" : " only", d.info.gnss.lever_arm_b(0),
                 d.info.gnss.lever_arm_b(1), d.info.gnss.lever_arm_b(2));
     std::printf("truth          %zu rows at %.1f Hz\n", d.truth.size(), d.info.truth_rate_hz);
     if (!sc.excites.empty()) std::printf("excites        %s\n", sc.excites.c_str());

@@ -31,10 +31,10 @@ const Dataset& OneHour() {
 void Report(benchmark::State& state, const Dataset& d) {
   const double samples = static_cast<double>(d.imu.size());
   const double hours = NsToSeconds(d.imu.back().t - d.info.initial.t) / 3600.0;
-  state.counters["per_imu_sample"] =
-      benchmark::Counter(samples, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["s_per_hour"] =
-      benchmark::Counter(hours, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_imu_sample"] = benchmark::Counter(
+      samples, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["s_per_hour"] = benchmark::Counter(
+      hours, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_Estimator(benchmark::State& state, const char* name) {
@@ -47,7 +47,9 @@ void BM_Estimator(benchmark::State& state, const char* name) {
   Report(state, d);
 }
 BENCHMARK_CAPTURE(BM_Estimator, eskf, "eskf")->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_Estimator, paper_ekf, "paper_ekf")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_Estimator, paper_ekf, "paper_ekf")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_Estimator, rts, "rts")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_Estimator, ins, "ins")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

@@ -30,8 +30,9 @@ void StepBenchmark(benchmark::State& st, bool flat) {
     ins.Step(inc);
     benchmark::DoNotOptimize(ins.state());
   }
-  st.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(st.iterations()),
-                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  st.counters["ns_per_step"] =
+      benchmark::Counter(static_cast<double>(st.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_MechanizationStepWgs84(benchmark::State& st) { StepBenchmark(st, false); }

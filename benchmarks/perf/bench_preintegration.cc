@@ -1,12 +1,12 @@
 // Cost of one preintegration step (100 Hz increments of a vessel in waves, covariance and bias
 // Jacobians included) and of one ImuFactor evaluation with all ten Jacobian blocks (1 s factor,
 // WGS-84 with the J2 or the numerical gravitation gradient, and flat Earth). Prints ns per call.
+#include <benchmark/benchmark.h>
+
 #include <array>
 #include <cmath>
 #include <memory>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/preintegration.h"
@@ -17,15 +17,16 @@ namespace {
 
 using seanav::ImuIncrement;
 using seanav::ImuState;
-using seanav::Preintegrator;
 using seanav::PreintegrationOptions;
+using seanav::Preintegrator;
 
 ImuIncrement WaveIncrement(int k) {
   const double t = 0.01 * k;
   ImuIncrement inc;
   inc.dt = 10'000'000;
   inc.dtheta = 0.01 * Eigen::Vector3d(0.2 * std::sin(1.3 * t), 0.1 * std::cos(0.9 * t), 0.02);
-  inc.dv = 0.01 * Eigen::Vector3d(0.3 * std::cos(t), 0.5 * std::sin(0.8 * t), -9.8 + 0.2 * std::sin(0.9 * t));
+  inc.dv = 0.01 * Eigen::Vector3d(0.3 * std::cos(t), 0.5 * std::sin(0.8 * t),
+                                  -9.8 + 0.2 * std::sin(0.9 * t));
   return inc;
 }
 
@@ -43,7 +44,8 @@ void BM_PreintegrationStep(benchmark::State& st) {
     benchmark::DoNotOptimize(pim.deltas());
   }
   st.counters["ns_per_step"] =
-      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+      benchmark::Counter(static_cast<double>(st.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PreintegrationStep);
 
@@ -52,8 +54,9 @@ void FactorBenchmark(benchmark::State& st, const PreintegrationOptions& o, bool 
   for (int k = 0; k < 100; ++k) pim.Integrate(WaveIncrement(k));
   std::unique_ptr<seanav::factors::ImuFactor> f(seanav::factors::ImuFactor::Create(pim));
   ImuState si;
-  si.r = o.earth.flat_earth ? Eigen::Vector3d(100, 200, -3)
-                            : seanav::earth::GeodeticToEcef(seanav::earth::Geodetic{0.7, 0.2, 10.0});
+  si.r = o.earth.flat_earth
+             ? Eigen::Vector3d(100, 200, -3)
+             : seanav::earth::GeodeticToEcef(seanav::earth::Geodetic{0.7, 0.2, 10.0});
   si.q = seanav::so3::QuatFromEuler(0.3, 0.02, -0.05);
   si.v = Eigen::Vector3d(5, 2, 0);
   ImuState sj = seanav::PredictState(pim, si);
@@ -80,10 +83,13 @@ void FactorBenchmark(benchmark::State& st, const PreintegrationOptions& o, bool 
     benchmark::DoNotOptimize(jac);
   }
   st.counters["ns_per_eval"] =
-      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+      benchmark::Counter(static_cast<double>(st.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_ImuFactorEvaluateWgs84J2(benchmark::State& st) { FactorBenchmark(st, PreintegrationOptions{}, true); }
+void BM_ImuFactorEvaluateWgs84J2(benchmark::State& st) {
+  FactorBenchmark(st, PreintegrationOptions{}, true);
+}
 void BM_ImuFactorEvaluateWgs84NumericalGradient(benchmark::State& st) {
   PreintegrationOptions o;
   o.gravity_gradient = seanav::GravityGradient::kNumerical;
@@ -94,7 +100,9 @@ void BM_ImuFactorEvaluateFlatEarth(benchmark::State& st) {
   o.earth.flat_earth = true;
   FactorBenchmark(st, o, true);
 }
-void BM_ImuFactorResidualOnlyWgs84(benchmark::State& st) { FactorBenchmark(st, PreintegrationOptions{}, false); }
+void BM_ImuFactorResidualOnlyWgs84(benchmark::State& st) {
+  FactorBenchmark(st, PreintegrationOptions{}, false);
+}
 BENCHMARK(BM_ImuFactorEvaluateWgs84J2);
 BENCHMARK(BM_ImuFactorEvaluateWgs84NumericalGradient);
 BENCHMARK(BM_ImuFactorEvaluateFlatEarth);

@@ -35,12 +35,14 @@ CsvReader::CsvReader(std::string path, std::vector<std::string> columns)
   in_.open(path_);
   if (!in_) throw DataError(path_ + ": cannot open (missing file or no permission)");
   line_ = 1;
-  if (!std::getline(in_, buf_)) throw DataError(path_ + ":1: empty file, expected the header " + Join(columns_));
+  if (!std::getline(in_, buf_))
+    throw DataError(path_ + ":1: empty file, expected the header " + Join(columns_));
   if (!buf_.empty() && buf_.back() == '\r') buf_.pop_back();
   const auto got = Split(buf_);
   for (std::size_t i = 0; i < std::max(got.size(), columns_.size()); ++i) {
     const std::string_view g = i < got.size() ? got[i] : std::string_view("(nothing)");
-    const std::string_view e = i < columns_.size() ? std::string_view(columns_[i]) : std::string_view("(end of line)");
+    const std::string_view e =
+        i < columns_.size() ? std::string_view(columns_[i]) : std::string_view("(end of line)");
     if (g != e) {
       std::ostringstream o;
       o << path_ << ":1:" << i + 1 << ": header: expected '" << e << "', got '" << g
@@ -58,11 +60,13 @@ bool CsvReader::Next() {
       seen_blank_ = true;
       continue;
     }
-    if (seen_blank_) Fail(-1, "blank line inside the data (line " + std::to_string(line_ - 1) + ")");
+    if (seen_blank_)
+      Fail(-1, "blank line inside the data (line " + std::to_string(line_ - 1) + ")");
     fields_ = Split(buf_);
     if (fields_.size() != columns_.size()) {
       std::ostringstream o;
-      o << "expected " << columns_.size() << " fields (" << Join(columns_) << "), got " << fields_.size();
+      o << "expected " << columns_.size() << " fields (" << Join(columns_) << "), got "
+        << fields_.size();
       Fail(-1, o.str());
     }
     return true;
@@ -93,7 +97,8 @@ double CsvReader::Number(int col) const {
 TimeNs CsvReader::Time(int col) const {
   const std::string_view f = fields_[static_cast<std::size_t>(col)];
   TimeNs t;
-  if (!ParseTime(f, &t)) Fail(col, "expected a time in seconds with at most 9 decimals, got '" + std::string(f) + "'");
+  if (!ParseTime(f, &t))
+    Fail(col, "expected a time in seconds with at most 9 decimals, got '" + std::string(f) + "'");
   return t;
 }
 
@@ -105,7 +110,8 @@ bool ParseTime(std::string_view s, TimeNs* t) {
   }
   const std::size_t dot = s.find('.');
   const std::string_view ip = s.substr(0, dot);
-  const std::string_view fp = dot == std::string_view::npos ? std::string_view() : s.substr(dot + 1);
+  const std::string_view fp =
+      dot == std::string_view::npos ? std::string_view() : s.substr(dot + 1);
   if (ip.empty() || ip.size() > 10) return false;  // up to ~317 years of seconds
   if (dot != std::string_view::npos && (fp.empty() || fp.size() > 9)) return false;
   std::int64_t sec = 0, frac = 0;
@@ -134,7 +140,8 @@ std::string FormatDouble(double x) {
 
 std::string FormatTime(TimeNs t) {
   const bool neg = t < 0;
-  const std::uint64_t a = neg ? static_cast<std::uint64_t>(-(t + 1)) + 1 : static_cast<std::uint64_t>(t);
+  const std::uint64_t a =
+      neg ? static_cast<std::uint64_t>(-(t + 1)) + 1 : static_cast<std::uint64_t>(t);
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%s%llu.%09llu", neg ? "-" : "",
                 static_cast<unsigned long long>(a / 1000000000ULL),
@@ -142,7 +149,8 @@ std::string FormatTime(TimeNs t) {
   return buf;
 }
 
-CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& columns) : path_(std::move(path)) {
+CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& columns)
+    : path_(std::move(path)) {
   out_.open(path_, std::ios::out | std::ios::trunc);
   if (!out_) throw DataError(path_ + ": cannot create");
   out_ << Join(columns) << '\n';

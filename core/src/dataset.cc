@@ -1,11 +1,11 @@
 #include "seanav/core/dataset.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
 
 #include "yaml_reader.h"
 
@@ -37,7 +37,8 @@ using YamlIn = internal::YamlReader<DataError>;
 
 void CheckTime(const CsvReader& r, TimeNs t, TimeNs* prev, bool* have_prev) {
   if (*have_prev && t <= *prev)
-    r.Fail(0, "time " + FormatTime(t) + " s does not increase (previous row: " + FormatTime(*prev) + " s)");
+    r.Fail(0, "time " + FormatTime(t) + " s does not increase (previous row: " + FormatTime(*prev) +
+                  " s)");
   *prev = t;
   *have_prev = true;
 }
@@ -51,7 +52,9 @@ earth::Geodetic ReadGeodetic(const CsvReader& r, int col) {
   return g;
 }
 
-Eigen::Vector3d Read3(const CsvReader& r, int col) { return {r.Number(col), r.Number(col + 1), r.Number(col + 2)}; }
+Eigen::Vector3d Read3(const CsvReader& r, int col) {
+  return {r.Number(col), r.Number(col + 1), r.Number(col + 2)};
+}
 
 void CheckSigmas(const CsvReader& r, int col) {
   for (int i = 0; i < 3; ++i)
@@ -61,16 +64,20 @@ void CheckSigmas(const CsvReader& r, int col) {
 }  // namespace
 
 const std::vector<std::string>& ImuColumns() {
-  static const std::vector<std::string> c = {"t_s",          "gyro_x_rad_s", "gyro_y_rad_s", "gyro_z_rad_s",
-                                             "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2"};
+  static const std::vector<std::string> c = {"t_s",          "gyro_x_rad_s", "gyro_y_rad_s",
+                                             "gyro_z_rad_s", "accel_x_m_s2", "accel_y_m_s2",
+                                             "accel_z_m_s2"};
   return c;
 }
 
 const std::vector<std::string>& GnssColumns(bool with_velocity) {
-  static const std::vector<std::string> pos = {"t_s", "lat_deg", "lon_deg", "h_m", "sigma_n_m", "sigma_e_m", "sigma_d_m"};
+  static const std::vector<std::string> pos = {"t_s",       "lat_deg",   "lon_deg",  "h_m",
+                                               "sigma_n_m", "sigma_e_m", "sigma_d_m"};
   static const std::vector<std::string> all = [] {
     std::vector<std::string> c = pos;
-    for (const char* s : {"vn_m_s", "ve_m_s", "vd_m_s", "sigma_vn_m_s", "sigma_ve_m_s", "sigma_vd_m_s"}) c.push_back(s);
+    for (const char* s :
+         {"vn_m_s", "ve_m_s", "vd_m_s", "sigma_vn_m_s", "sigma_ve_m_s", "sigma_vd_m_s"})
+      c.push_back(s);
     return c;
   }();
   return with_velocity ? all : pos;
@@ -78,9 +85,10 @@ const std::vector<std::string>& GnssColumns(bool with_velocity) {
 
 const std::vector<std::string>& TruthColumns() {
   static const std::vector<std::string> c = {
-      "t_s",         "lat_deg",     "lon_deg",     "h_m",         "vn_m_s",      "ve_m_s",     "vd_m_s",
-      "qw",          "qx",          "qy",          "qz",          "bg_x_rad_s",  "bg_y_rad_s", "bg_z_rad_s",
-      "ba_x_m_s2",   "ba_y_m_s2",   "ba_z_m_s2",   "ant_lat_deg", "ant_lon_deg", "ant_h_m"};
+      "t_s",       "lat_deg",    "lon_deg",     "h_m",         "vn_m_s",
+      "ve_m_s",    "vd_m_s",     "qw",          "qx",          "qy",
+      "qz",        "bg_x_rad_s", "bg_y_rad_s",  "bg_z_rad_s",  "ba_x_m_s2",
+      "ba_y_m_s2", "ba_z_m_s2",  "ant_lat_deg", "ant_lon_deg", "ant_h_m"};
   return c;
 }
 
@@ -111,7 +119,8 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   y["origin"]["lat_deg"] = Num(i.earth.origin.lat / kDeg);
   y["origin"]["lon_deg"] = Num(i.earth.origin.lon / kDeg);
   y["origin"]["h_m"] = Num(i.earth.origin.h);
-  if (i.earth.flat_earth) y["origin"]["gravity_m_s2"] = Num(EarthModel(i.earth).Gravity(Eigen::Vector3d::Zero())(2));
+  if (i.earth.flat_earth)
+    y["origin"]["gravity_m_s2"] = Num(EarthModel(i.earth).Gravity(Eigen::Vector3d::Zero())(2));
   YAML::Node imu;
   imu["file"] = "imu.csv";
   imu["rows"] = d.imu.size();
@@ -133,8 +142,8 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   g["sigma_pos_m"] = Vec(i.gnss.sigma_pos);
   g["sigma_vel_m_s"] = Vec(i.gnss.sigma_vel);
   const GnssErrorParams& ge = i.gnss.errors;
-  if (!ge.gm_sigma_pos.isZero() || !ge.gm_sigma_vel.isZero() || ge.outlier_probability > 0 || ge.latency > 0 ||
-      !ge.outages.empty()) {
+  if (!ge.gm_sigma_pos.isZero() || !ge.gm_sigma_vel.isZero() || ge.outlier_probability > 0 ||
+      ge.latency > 0 || !ge.outages.empty()) {
     YAML::Node e;
     e["gm_sigma_pos_m"] = Vec(ge.gm_sigma_pos);
     e["gm_tau_pos_s"] = Num(ge.gm_tau_pos);
@@ -209,8 +218,9 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   y["initial"] = ini;
 
   YAML::Emitter em;
-  em << YAML::Comment("seanav data set; format: docs/dataset_format.md. Units in the key names; "
-                      "frames: docs/conventions.md.");
+  em << YAML::Comment(
+      "seanav data set; format: docs/dataset_format.md. Units in the key names; "
+      "frames: docs/conventions.md.");
   em << y;
   const std::string yaml_path = (fs::path(dir) / "dataset.yaml").string();
   std::ofstream out(yaml_path, std::ios::trunc);
@@ -260,7 +270,8 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
 }
 
 Dataset ReadDataset(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw DataError(dir + ": not a directory (expected a data set folder)");
+  if (!fs::is_directory(dir))
+    throw DataError(dir + ": not a directory (expected a data set folder)");
   const std::string yaml_path = (fs::path(dir) / "dataset.yaml").string();
   if (!fs::exists(yaml_path)) throw DataError(yaml_path + ": missing (every data set has one)");
   YamlIn in(yaml_path);
@@ -344,8 +355,10 @@ Dataset ReadDataset(const std::string& dir) {
     r.accel_misalignment_sigma = in.Number(re, "accel_misalignment_sigma_rad", w);
     r.accel_vertical_coupling_sigma = in.Number(re, "accel_vertical_coupling_sigma", w);
     r.gyro_g_sensitivity_sigma = in.Number(re, "gyro_g_sensitivity_sigma_rad_s_per_m_s2", w);
-    r.gyro_bias_gm = {in.Number(re, "gyro_bias_gm_sigma_rad_s", w), in.Number(re, "gyro_bias_gm_tau_s", w)};
-    r.accel_bias_gm = {in.Number(re, "accel_bias_gm_sigma_m_s2", w), in.Number(re, "accel_bias_gm_tau_s", w)};
+    r.gyro_bias_gm = {in.Number(re, "gyro_bias_gm_sigma_rad_s", w),
+                      in.Number(re, "gyro_bias_gm_tau_s", w)};
+    r.accel_bias_gm = {in.Number(re, "accel_bias_gm_sigma_m_s2", w),
+                       in.Number(re, "accel_bias_gm_tau_s", w)};
     r.gyro_bias_instability = in.Number(re, "gyro_bias_instability_rad_s", w);
     r.accel_bias_instability = in.Number(re, "accel_bias_instability_m_s2", w);
     r.flicker_tau_min = in.Number(re, "flicker_tau_min_s", w);
@@ -356,7 +369,8 @@ Dataset ReadDataset(const std::string& dir) {
     const YAML::Node dr = in.Get(re, "drawn", w);
     auto mat = [&](const char* key) {
       const YAML::Node n = in.Get(dr, key, w + ".drawn");
-      if (!n.IsSequence() || n.size() != 9) in.Fail(n, w + ".drawn." + key + ": expected 9 numbers (row-major)");
+      if (!n.IsSequence() || n.size() != 9)
+        in.Fail(n, w + ".drawn." + key + ": expected 9 numbers (row-major)");
       Eigen::Matrix3d m;
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) m(a, b) = n[static_cast<std::size_t>(3 * a + b)].as<double>();
@@ -373,14 +387,17 @@ Dataset ReadDataset(const std::string& dir) {
 
   const YAML::Node ini = in.Get(y, "initial", "dataset");
   InitialEstimate& e = i.initial;
-  if (!ParseTime(in.String(ini, "t_s", "initial"), &e.t)) in.Fail(ini["t_s"], "initial.t_s: expected seconds with at most 9 decimals");
+  if (!ParseTime(in.String(ini, "t_s", "initial"), &e.t))
+    in.Fail(ini["t_s"], "initial.t_s: expected seconds with at most 9 decimals");
   e.pos.lat = in.Number(ini, "lat_deg", "initial") * kDeg;
   e.pos.lon = in.Number(ini, "lon_deg", "initial") * kDeg;
   e.pos.h = in.Number(ini, "h_m", "initial");
   e.v_n = in.Vec3(ini, "v_n_m_s", "initial");
   const YAML::Node q = in.Get(ini, "q_nb_wxyz", "initial");
-  if (!q.IsSequence() || q.size() != 4) in.Fail(q, "initial.q_nb_wxyz: expected 4 numbers qw, qx, qy, qz");
-  e.q_nb = Eigen::Quaterniond(q[0].as<double>(), q[1].as<double>(), q[2].as<double>(), q[3].as<double>());
+  if (!q.IsSequence() || q.size() != 4)
+    in.Fail(q, "initial.q_nb_wxyz: expected 4 numbers qw, qx, qy, qz");
+  e.q_nb = Eigen::Quaterniond(q[0].as<double>(), q[1].as<double>(), q[2].as<double>(),
+                              q[3].as<double>());
   if (std::abs(e.q_nb.norm() - 1.0) > 1e-6) in.Fail(q, "initial.q_nb_wxyz: not a unit quaternion");
   e.q_nb.normalize();
   e.b_g = in.Vec3(ini, "gyro_bias_rad_s", "initial");
@@ -422,7 +439,8 @@ Dataset ReadDataset(const std::string& dir) {
     check_count(r, d.imu.size(), rows(imu, "imu"));
   }
   {
-    CsvReader r((fs::path(dir) / in.String(g, "file", "gnss")).string(), GnssColumns(i.gnss.velocity));
+    CsvReader r((fs::path(dir) / in.String(g, "file", "gnss")).string(),
+                GnssColumns(i.gnss.velocity));
     TimeNs prev = 0;
     bool have = false;
     while (r.Next()) {
@@ -454,7 +472,8 @@ Dataset ReadDataset(const std::string& dir) {
       x.pos = ReadGeodetic(r, 1);
       x.v_n = Read3(r, 4);
       x.q_nb = Eigen::Quaterniond(r.Number(7), r.Number(8), r.Number(9), r.Number(10));
-      if (std::abs(x.q_nb.norm() - 1.0) > 1e-6) r.Fail(7, "qw, qx, qy, qz is not a unit quaternion");
+      if (std::abs(x.q_nb.norm() - 1.0) > 1e-6)
+        r.Fail(7, "qw, qx, qy, qz is not a unit quaternion");
       x.b_g = Read3(r, 11);
       x.b_a = Read3(r, 14);
       x.antenna = ReadGeodetic(r, 17);

@@ -8,16 +8,19 @@ namespace seanav {
 
 std::string EarthModelOptions::Validate() const {
   std::ostringstream err;
-  if (!(std::abs(origin.lat) <= M_PI / 2) || !std::isfinite(origin.lon) || !std::isfinite(origin.h)) {
+  if (!(std::abs(origin.lat) <= M_PI / 2) || !std::isfinite(origin.lon) ||
+      !std::isfinite(origin.h)) {
     err << "origin must have |lat| <= pi/2 rad and finite lon, h";
-  } else if (flat_earth && !std::isnan(flat_gravity) && !(flat_gravity >= 0.0 && flat_gravity < 20.0)) {
+  } else if (flat_earth && !std::isnan(flat_gravity) &&
+             !(flat_gravity >= 0.0 && flat_gravity < 20.0)) {
     err << "flat_gravity must be NaN (normal gravity at the origin) or in [0, 20) m/s^2, got "
         << flat_gravity;
   }
   return err.str();
 }
 
-EarthModel::EarthModel(const EarthModelOptions& options) : options_(options), plane_(options.origin) {
+EarthModel::EarthModel(const EarthModelOptions& options)
+    : options_(options), plane_(options.origin) {
   if (const std::string e = options.Validate(); !e.empty()) {
     throw std::invalid_argument("EarthModelOptions: " + e);
   }
@@ -35,14 +38,17 @@ Eigen::Vector3d EarthModel::EarthRate(const Eigen::Vector3d& pos) const {
   return flat() ? Eigen::Vector3d::Zero() : earth::EarthRateNed(pos(0));
 }
 
-Eigen::Vector3d EarthModel::TransportRate(const Eigen::Vector3d& pos, const Eigen::Vector3d& v_n) const {
+Eigen::Vector3d EarthModel::TransportRate(const Eigen::Vector3d& pos,
+                                          const Eigen::Vector3d& v_n) const {
   return flat() ? Eigen::Vector3d::Zero() : earth::TransportRateNed(pos(0), pos(2), v_n);
 }
 
-Eigen::Vector3d EarthModel::Displace(const Eigen::Vector3d& pos, const Eigen::Vector3d& dp_n) const {
+Eigen::Vector3d EarthModel::Displace(const Eigen::Vector3d& pos,
+                                     const Eigen::Vector3d& dp_n) const {
   if (flat()) return pos + dp_n;
   const earth::Geodetic g = ToGeodetic(pos);
-  const Eigen::Vector3d r = earth::GeodeticToEcef(g) + earth::RotationEcefFromNed(g.lat, g.lon) * dp_n;
+  const Eigen::Vector3d r =
+      earth::GeodeticToEcef(g) + earth::RotationEcefFromNed(g.lat, g.lon) * dp_n;
   return FromGeodetic(earth::EcefToGeodetic(r));
 }
 
@@ -68,13 +74,15 @@ void LinearizedGravity::Refresh(double lat, double h) {
   // rounding ~ 1e-15 / step, both far below the linearization error itself.
   const double dl = 1e-5, dh = 10.0;
   g_ref_ = earth::NormalGravityNed(lat, h);
-  dg_dlat_ = (earth::NormalGravityNed(lat + dl, h) - earth::NormalGravityNed(lat - dl, h)) / (2 * dl);
+  dg_dlat_ =
+      (earth::NormalGravityNed(lat + dl, h) - earth::NormalGravityNed(lat - dl, h)) / (2 * dl);
   dg_dh_ = (earth::NormalGravityNed(lat, h + dh) - earth::NormalGravityNed(lat, h - dh)) / (2 * dh);
   valid_ = true;
 }
 
 const Eigen::Vector3d& LinearizedGravity::At(double lat, double h) {
-  if (!valid_ || std::abs(lat - lat_ref_) > max_dlat_ || std::abs(h - h_ref_) > 10.0) Refresh(lat, h);
+  if (!valid_ || std::abs(lat - lat_ref_) > max_dlat_ || std::abs(h - h_ref_) > 10.0)
+    Refresh(lat, h);
   g_ = g_ref_ + dg_dlat_ * (lat - lat_ref_) + dg_dh_ * (h - h_ref_);
   return g_;
 }

@@ -29,11 +29,12 @@ Eigen::Matrix3d NedAt(const EarthModel& earth, const Eigen::Vector3d& p_w) {
 
 }  // namespace
 
-GnssLinearization LinearizeGnssPosition(const EarthModel& earth, const NavState& x, const Eigen::Vector3d& l_b,
-                                        const earth::Geodetic& z) {
+GnssLinearization LinearizeGnssPosition(const EarthModel& earth, const NavState& x,
+                                        const Eigen::Vector3d& l_b, const earth::Geodetic& z) {
   const WorldState w = ToWorld(earth, x);
   const Eigen::Vector3d ant = AntennaPosition<double>(w.p_w, w.R_wb, l_b);
-  const Eigen::Vector3d z_w = earth.flat() ? earth.tangent_plane().ToNed(z) : earth::GeodeticToEcef(z);
+  const Eigen::Vector3d z_w =
+      earth.flat() ? earth.tangent_plane().ToNed(z) : earth::GeodeticToEcef(z);
   const Eigen::Matrix3d C_aw = NedAt(earth, ant);  // n at the antenna, from w
   GnssLinearization L;
   L.y = C_aw * (z_w - ant);
@@ -45,8 +46,9 @@ GnssLinearization LinearizeGnssPosition(const EarthModel& earth, const NavState&
   return L;
 }
 
-GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState& x, const Eigen::Vector3d& l_b,
-                                        const Eigen::Vector3d& w_ib_b, const Eigen::Vector3d& z_v) {
+GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState& x,
+                                        const Eigen::Vector3d& l_b, const Eigen::Vector3d& w_ib_b,
+                                        const Eigen::Vector3d& z_v) {
   const WorldState w = ToWorld(earth, x);
   const Eigen::Matrix3d C_nb = x.q_nb.toRotationMatrix();
   const Eigen::Vector3d w_eb_b = w_ib_b - C_nb.transpose() * earth.EarthRate(x.pos);
@@ -58,7 +60,8 @@ GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState&
   const Eigen::Matrix3d M = C_aw * w.C_wn;
   L.H.block<3, 3>(0, 3) = M;
   // phi turns the lever-arm term R_wb (w_eb_b x l) and, through w_eb_b = w_ib_b - C_bn w_ie_n,
-  // the Earth rate seen in b: d(C_nb (w_eb_b x l)) = -[C_nb (w_eb_b x l)]x phi + [C_nb l]x [w_ie_n]x phi.
+  // the Earth rate seen in b: d(C_nb (w_eb_b x l)) = -[C_nb (w_eb_b x l)]x phi + [C_nb l]x
+  // [w_ie_n]x phi.
   const Eigen::Vector3d w_ie_n = earth.EarthRate(x.pos);
   L.H.block<3, 3>(0, 6) = -M * (so3::Hat(Eigen::Vector3d(C_nb * w_eb_b.cross(l_b))) -
                                 so3::Hat(Eigen::Vector3d(C_nb * l_b)) * so3::Hat(w_ie_n));

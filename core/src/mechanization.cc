@@ -53,7 +53,7 @@ void Strapdown::Step(const ImuIncrement& inc) {
   Eigen::Matrix3d Jl, G2;
   so3::LeftJacobianAndGamma2(alpha, &Jl, &G2);
   const Eigen::Vector3d dv_b = Jl * dv + scul;  // in b(k-1)
-  const Eigen::Vector3d dp_b = T * (G2 * dv);    // in b(k-1)
+  const Eigen::Vector3d dp_b = T * (G2 * dv);   // in b(k-1)
 
   const Eigen::Matrix3d C0 = state_.q_nb.toRotationMatrix();
   const Eigen::Vector3d v0 = state_.v_n;
@@ -62,7 +62,8 @@ void Strapdown::Step(const ImuIncrement& inc) {
 
   // Slow terms (gravity, Earth and transport rates, Coriolis) at mid-interval, from position and
   // velocity extrapolated half a step with the previous step's velocity change.
-  const Eigen::Vector3d v_mid = have_prev_ ? Eigen::Vector3d(v0 + 0.5 * (T / T_prev) * prev_dv_n_total_) : v0;
+  const Eigen::Vector3d v_mid =
+      have_prev_ ? Eigen::Vector3d(v0 + 0.5 * (T / T_prev) * prev_dv_n_total_) : v0;
   Eigen::Vector3d pos_mid = pos0;
   earth::RadiiT<double> r0{0.0, 0.0};
   if (flat) {
@@ -75,7 +76,7 @@ void Strapdown::Step(const ImuIncrement& inc) {
   }
   const Eigen::Vector3d g_n = flat ? earth_.Gravity(pos_mid) : gravity_.At(pos_mid(0), pos_mid(2));
   Eigen::Vector3d acc_slow = g_n;
-  Eigen::Matrix3d C_half = Eigen::Matrix3d::Identity();  // Exp(-zeta/2): n(k-1/2) from n(k-1)
+  Eigen::Matrix3d C_half = Eigen::Matrix3d::Identity();     // Exp(-zeta/2): n(k-1/2) from n(k-1)
   Eigen::Quaterniond q_n = Eigen::Quaterniond::Identity();  // Exp(-zeta): n(k) from n(k-1)
   if (!flat) {
     const Eigen::Vector3d w_ie = earth_.EarthRate(pos_mid);

@@ -1,17 +1,16 @@
 #include "seanav/core/metrics.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <boost/math/distributions/chi_squared.hpp>
-#include <boost/math/distributions/normal.hpp>
 
 #include "seanav/core/csv.h"
 #include "seanav/core/so3.h"
@@ -45,8 +44,8 @@ TruthRecord TruthAtChecked(const std::vector<TruthRecord>& truth, TimeNs t, cons
                            bool* interpolated) {
   if (t < truth.front().t || t > truth.back().t) {
     throw std::invalid_argument("metrics: epoch t = " + TimeText(t) +
-                                " is outside the truth span [" + TimeText(truth.front().t) +
-                                ", " + TimeText(truth.back().t) + "]");
+                                " is outside the truth span [" + TimeText(truth.front().t) + ", " +
+                                TimeText(truth.back().t) + "]");
   }
   const auto it = std::lower_bound(truth.begin(), truth.end(), t,
                                    [](const TruthRecord& r, TimeNs x) { return r.t < x; });
@@ -227,8 +226,7 @@ MonteCarloNisKind AggregateNisOfKind(const std::vector<std::vector<Innovation>>&
       for (std::size_t i = 0; same && i < v.size(); ++i) same = v[i]->t == out.t[i];
       if (!same) {
         throw std::invalid_argument(std::string("metrics: run ") + std::to_string(r) + " has " +
-                                    KindName(kind) +
-                                    " innovations at other times than run 0");
+                                    KindName(kind) + " innovations at other times than run 0");
       }
     }
     std::vector<double> nis;
@@ -255,8 +253,8 @@ std::string StatCell(const Stats& s, double value, int precision) {
 
 }  // namespace
 
-TruthRecord TruthAt(const std::vector<TruthRecord>& truth, TimeNs t,
-                    const EarthModelOptions& earth, bool* interpolated) {
+TruthRecord TruthAt(const std::vector<TruthRecord>& truth, TimeNs t, const EarthModelOptions& earth,
+                    bool* interpolated) {
   CheckTruth(truth);
   return TruthAtChecked(truth, t, EarthModel(earth), interpolated);
 }
@@ -270,7 +268,9 @@ double Mahalanobis2(const Eigen::Vector3d& x, const Eigen::Matrix3d& P) {
 
 namespace {
 
-const ErrorCovariance* CovarianceOf(const EstimateEpoch& e) { return e.has_covariance ? &e.P : nullptr; }
+const ErrorCovariance* CovarianceOf(const EstimateEpoch& e) {
+  return e.has_covariance ? &e.P : nullptr;
+}
 const ErrorCovariance* CovarianceOf(const StateEstimate&) { return nullptr; }
 
 template <typename Estimate>
@@ -454,8 +454,8 @@ Whiteness ComputeWhiteness(const std::vector<Eigen::Vector3d>& w, int max_lag, d
   r.n = w.size();
   const int n = static_cast<int>(w.size());
   r.max_lag = std::max(0, std::min(max_lag, n - 1));
-  const double z = boost::math::quantile(boost::math::normal_distribution<double>(),
-                                         0.5 * (1.0 + confidence));
+  const double z =
+      boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 * (1.0 + confidence));
   r.band = n > 0 ? z / std::sqrt(static_cast<double>(n)) : kNaN;
   if (r.max_lag < 1) {
     r.frac_inside = kNaN;
@@ -578,10 +578,9 @@ std::vector<TimeNs> FixTimes(const std::vector<GnssFix>& gnss) {
 }
 
 std::string FormatSummaryTable(const std::vector<Summary>& summaries) {
-  const std::vector<std::string> head = {"estimator",    "h_rms_m",      "h_max_m",
-                                         "h_p95_m",      "3d_rms_m",     "vel_rms_m_s",
-                                         "roll_rms_deg", "pitch_rms_deg", "yaw_rms_deg",
-                                         "nees_pos",     "nees_vel",     "nees_att"};
+  const std::vector<std::string> head = {
+      "estimator",    "h_rms_m",       "h_max_m",     "h_p95_m",  "3d_rms_m", "vel_rms_m_s",
+      "roll_rms_deg", "pitch_rms_deg", "yaw_rms_deg", "nees_pos", "nees_vel", "nees_att"};
   std::vector<std::vector<std::string>> rows;
   for (const Summary& s : summaries) {
     const double d = earth::kRadToDeg;
@@ -623,10 +622,10 @@ void PrintSummaryTable(std::ostream& os, const std::vector<Summary>& summaries) 
 
 const std::vector<std::string>& ErrorCsvColumns() {
   static const std::vector<std::string> c = {
-      "t_s",      "interpolated", "dp_n_m",   "dp_e_m",      "dp_d_m",        "dp_h_m",
-      "dp_3d_m",  "dv_n_m_s",     "dv_e_m_s", "dv_d_m_s",    "dv_3d_m_s",     "phi_n_rad",
-      "phi_e_rad", "phi_d_rad",   "roll_err_deg", "pitch_err_deg", "yaw_err_deg", "nees_pos",
-      "nees_vel", "nees_att"};
+      "t_s",           "interpolated", "dp_n_m",    "dp_e_m",    "dp_d_m",
+      "dp_h_m",        "dp_3d_m",      "dv_n_m_s",  "dv_e_m_s",  "dv_d_m_s",
+      "dv_3d_m_s",     "phi_n_rad",    "phi_e_rad", "phi_d_rad", "roll_err_deg",
+      "pitch_err_deg", "yaw_err_deg",  "nees_pos",  "nees_vel",  "nees_att"};
   return c;
 }
 

@@ -120,14 +120,20 @@ EarthRotation EarthRotationOver(bool flat, double T) {
 std::string PreintegrationOptions::Validate() const {
   if (std::string e = earth.Validate(); !e.empty()) return "earth: " + e;
   std::ostringstream err;
-  if (!FiniteNonNegative(gyro_noise_density)) err << "gyro_noise_density must be finite and >= 0";
-  else if (!FiniteNonNegative(accel_noise_density)) err << "accel_noise_density must be finite and >= 0";
-  else if (!FiniteNonNegative(gyro_bias_rw_density)) err << "gyro_bias_rw_density must be finite and >= 0";
-  else if (!FiniteNonNegative(accel_bias_rw_density)) err << "accel_bias_rw_density must be finite and >= 0";
+  if (!FiniteNonNegative(gyro_noise_density))
+    err << "gyro_noise_density must be finite and >= 0";
+  else if (!FiniteNonNegative(accel_noise_density))
+    err << "accel_noise_density must be finite and >= 0";
+  else if (!FiniteNonNegative(gyro_bias_rw_density))
+    err << "gyro_bias_rw_density must be finite and >= 0";
+  else if (!FiniteNonNegative(accel_bias_rw_density))
+    err << "accel_bias_rw_density must be finite and >= 0";
   else if (!(gyro_bias_reintegration_threshold > 0.0))
-    err << "gyro_bias_reintegration_threshold must be > 0 (rad/s; infinity disables re-integration)";
+    err << "gyro_bias_reintegration_threshold must be > 0 (rad/s; infinity disables "
+           "re-integration)";
   else if (!(accel_bias_reintegration_threshold > 0.0))
-    err << "accel_bias_reintegration_threshold must be > 0 (m/s^2; infinity disables re-integration)";
+    err << "accel_bias_reintegration_threshold must be > 0 (m/s^2; infinity disables "
+           "re-integration)";
   return err.str();
 }
 
@@ -176,9 +182,10 @@ void Preintegrator::Relinearize(const ImuBias& bias) {
 }
 
 PreintegratedDeltas Preintegrator::Linearization(const ImuBias& b, bool* reintegrated) const {
-  const bool far =
-      (b.gyro - d_.bias.gyro).lpNorm<Eigen::Infinity>() > options_.gyro_bias_reintegration_threshold ||
-      (b.accel - d_.bias.accel).lpNorm<Eigen::Infinity>() > options_.accel_bias_reintegration_threshold;
+  const bool far = (b.gyro - d_.bias.gyro).lpNorm<Eigen::Infinity>() >
+                       options_.gyro_bias_reintegration_threshold ||
+                   (b.accel - d_.bias.accel).lpNorm<Eigen::Infinity>() >
+                       options_.accel_bias_reintegration_threshold;
   if (reintegrated) *reintegrated = far;
   if (!far) return d_;
   PreintegratedDeltas d;
@@ -210,8 +217,10 @@ void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix
   // d(a x (a x u))/da = (a.u) I + a u^T - 2 u a^T
   const Matrix3d M = a.dot(u) * I + a * u.transpose() - 2.0 * u * a.transpose();
   const Matrix3d Uh = so3::Hat(u);
-  const Matrix3d dJlu_da = -k.A * Uh + k.dA * axu * a.transpose() + k.B * M + k.dB * aaxu * a.transpose();
-  const Matrix3d dG2u_da = -k.B * Uh + k.dB * axu * a.transpose() + k.D * M + k.dD * aaxu * a.transpose();
+  const Matrix3d dJlu_da =
+      -k.A * Uh + k.dA * axu * a.transpose() + k.B * M + k.dB * aaxu * a.transpose();
+  const Matrix3d dG2u_da =
+      -k.B * Uh + k.dB * axu * a.transpose() + k.D * M + k.dD * aaxu * a.transpose();
   const Vector3d Jlu = Jl * u;
   const Vector3d G2u = tau * (G2 * u);
   const Matrix3d R = d->dR;
@@ -232,7 +241,8 @@ void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix
   const Matrix9d& S = *cov;
   Eigen::Matrix<double, 9, 9> Tm;  // F Sigma, block rows
   for (int j = 0; j < 3; ++j) {
-    const auto S0 = S.block<3, 3>(0, 3 * j), S1 = S.block<3, 3>(3, 3 * j), S2 = S.block<3, 3>(6, 3 * j);
+    const auto S0 = S.block<3, 3>(0, 3 * j), S1 = S.block<3, 3>(3, 3 * j),
+               S2 = S.block<3, 3>(6, 3 * j);
     Tm.block<3, 3>(0, 3 * j).noalias() = A * S0;
     Tm.block<3, 3>(3, 3 * j).noalias() = B * S0;
     Tm.block<3, 3>(3, 3 * j) += S1;
@@ -246,7 +256,8 @@ void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix
   Sn.noalias() = qg * Ba * Ba.transpose();
   Sn.noalias() += qa * Bu * Bu.transpose();
   for (int i = 0; i < 3; ++i) {  // (F Sigma) F^T, upper block triangle, then mirrored
-    const auto T0 = Tm.block<3, 3>(3 * i, 0), T1 = Tm.block<3, 3>(3 * i, 3), T2 = Tm.block<3, 3>(3 * i, 6);
+    const auto T0 = Tm.block<3, 3>(3 * i, 0), T1 = Tm.block<3, 3>(3 * i, 3),
+               T2 = Tm.block<3, 3>(3 * i, 6);
     if (i == 0) Sn.block<3, 3>(0, 0).noalias() += T0 * A.transpose();
     if (i <= 1) {
       Sn.block<3, 3>(3 * i, 3).noalias() += T0 * B.transpose();
@@ -283,7 +294,8 @@ Matrix15d Preintegrator::ResidualCovariance() const {
   Matrix15d C = Matrix15d::Zero();
   C.topLeftCorner<9, 9>() = cov_;
   const double T = dt_s();
-  C.block<3, 3>(9, 9) = options_.gyro_bias_rw_density * options_.gyro_bias_rw_density * T * Matrix3d::Identity();
+  C.block<3, 3>(9, 9) =
+      options_.gyro_bias_rw_density * options_.gyro_bias_rw_density * T * Matrix3d::Identity();
   C.block<3, 3>(12, 12) =
       options_.accel_bias_rw_density * options_.accel_bias_rw_density * T * Matrix3d::Identity();
   return C;
@@ -302,7 +314,8 @@ Vector3d GravitationEcef(const Vector3d& r, Matrix3d* dG_dr, GravityGradient met
     }
   } else if (dG_dr) {
     // Point mass plus J2 (the J2 gravitation model, Groves 2013, Ch. 2):
-    //   G = -mu r / |r|^3 - k [f r + 2 z |r|^-5 e_z],  k = 3/2 mu J2 a^2,  f = |r|^-5 - 5 z^2 |r|^-7,
+    //   G = -mu r / |r|^3 - k [f r + 2 z |r|^-5 e_z],  k = 3/2 mu J2 a^2,  f = |r|^-5 - 5 z^2
+    //   |r|^-7,
     // differentiated by hand: d(f r)/dr = f I + r grad(f)^T with
     //   grad(f) = (-5 |r|^-7 + 35 z^2 |r|^-9) r - 10 z |r|^-7 e_z.
     constexpr double kJ2 = 1.082629821313e-3;  // WGS-84 normal field (NIMA TR8350.2, Table 3.3)
@@ -315,8 +328,9 @@ Vector3d GravitationEcef(const Vector3d& r, Matrix3d* dG_dr, GravityGradient met
     const Matrix3d I = Matrix3d::Identity();
     const double f = i5 - 5.0 * z * z * i7;
     const Vector3d grad_f = (-5.0 * i7 + 35.0 * z * z * i9) * r - 10.0 * z * i7 * ez;
-    *dG_dr = -mu * (i3 * I - 3.0 * i5 * r * r.transpose()) -
-             k * (f * I + r * grad_f.transpose() + 2.0 * ez * (i5 * ez - 5.0 * z * i7 * r).transpose());
+    *dG_dr =
+        -mu * (i3 * I - 3.0 * i5 * r * r.transpose()) -
+        k * (f * I + r * grad_f.transpose() + 2.0 * ez * (i5 * ez - 5.0 * z * i7 * r).transpose());
   }
   return G;
 }
@@ -335,8 +349,8 @@ Vector3d GravitationAt(const Preintegrator& pim, const Vector3d& r, Matrix3d* gr
 
 }  // namespace
 
-Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& deltas, const ImuState& s_i,
-                      const ImuState& s_j, ImuResidualJacobians* jacobians) {
+Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& deltas,
+                      const ImuState& s_i, const ImuState& s_j, ImuResidualJacobians* jacobians) {
   const double T = NsToSeconds(deltas.dt);
   const EarthRotation er = EarthRotationOver(pim.flat(), T);
   const Vector3d& w = er.w;
@@ -357,8 +371,10 @@ Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& delta
   const Vector3d dbg = s_i.bias.gyro - deltas.bias.gyro, dba = s_i.bias.accel - deltas.bias.accel;
   const Vector3d phi_b = deltas.J_bias.block<3, 3>(0, 0) * dbg;
   const Matrix3d dR = deltas.dR * so3::Exp(phi_b);
-  const Vector3d dv = deltas.dv + deltas.J_bias.block<3, 3>(3, 0) * dbg + deltas.J_bias.block<3, 3>(3, 3) * dba;
-  const Vector3d dp = deltas.dp + deltas.J_bias.block<3, 3>(6, 0) * dbg + deltas.J_bias.block<3, 3>(6, 3) * dba;
+  const Vector3d dv =
+      deltas.dv + deltas.J_bias.block<3, 3>(3, 0) * dbg + deltas.J_bias.block<3, 3>(3, 3) * dba;
+  const Vector3d dp =
+      deltas.dp + deltas.J_bias.block<3, 3>(6, 0) * dbg + deltas.J_bias.block<3, 3>(6, 3) * dba;
 
   const Matrix3d X = dR.transpose() * Rit * er.E * Rj;
   const Vector3d rR = so3::Log(X);
@@ -380,7 +396,8 @@ Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& delta
     Ji.setZero();
     Jj.setZero();
     Ji.block<3, 3>(0, 3) = -Jri * Rj.transpose() * er.E.transpose() * Ri;
-    Ji.block<3, 3>(0, 9) = -Jri * X.transpose() * so3::RightJacobian(phi_b) * deltas.J_bias.block<3, 3>(0, 0);
+    Ji.block<3, 3>(0, 9) =
+        -Jri * X.transpose() * so3::RightJacobian(phi_b) * deltas.J_bias.block<3, 3>(0, 0);
     Ji.block<3, 3>(3, 0) = Rit * (-W - T * er.G2 * dGi);
     Ji.block<3, 3>(3, 3) = so3::Hat(RtV);
     Ji.block<3, 3>(3, 6) = -Rit;

@@ -1,11 +1,11 @@
 #include "seanav/core/scenario.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
 
 #include "yaml_reader.h"
 
@@ -25,12 +25,14 @@ std::string Scenario::Validate() const {
   if (!(imu_rate_hz > 0.0) || !std::isfinite(imu_rate_hz)) return "imu rate must be > 0 Hz";
   // The IMU interval must be a whole number of ns so every row time is exact.
   const double dt_ns = 1e9 / imu_rate_hz;
-  if (std::abs(dt_ns - std::round(dt_ns)) > 1e-6) return "imu rate must give a whole number of ns per row";
+  if (std::abs(dt_ns - std::round(dt_ns)) > 1e-6)
+    return "imu rate must give a whole number of ns per row";
   if (const std::string e = gnss.Validate(); !e.empty()) return e;
   if (!(initial_speed >= 0.0)) return "initial speed must be >= 0";
   if (segments.empty()) return "no segments";
   for (int i = 0; i < 3; ++i)
-    if (!(initial_sigma.pos(i) >= 0.0) || !(initial_sigma.vel(i) >= 0.0) || !(initial_sigma.att(i) >= 0.0))
+    if (!(initial_sigma.pos(i) >= 0.0) || !(initial_sigma.vel(i) >= 0.0) ||
+        !(initial_sigma.att(i) >= 0.0))
       return "initial sigmas must be >= 0";
   return {};
 }
@@ -48,8 +50,8 @@ Scenario LoadScenario(const std::string& path) {
   }
   if (!root.IsMap()) r.Fail("expected a YAML mapping at the top level");
   r.Keys(root, "scenario",
-         {"name", "description", "excites", "earth", "origin", "start_time_s", "initial", "imu", "gnss",
-          "initial_sigma", "segments", "sea_state", "imu_offset_m"});
+         {"name", "description", "excites", "earth", "origin", "start_time_s", "initial", "imu",
+          "gnss", "initial_sigma", "segments", "sea_state", "imu_offset_m"});
   Scenario s;
   s.source = path;
   s.name = r.String(root, "name", "scenario", true);
@@ -70,11 +72,14 @@ Scenario LoadScenario(const std::string& path) {
   s.earth.origin.lon = r.Number(origin, "lon_deg", "origin") * kDeg;
   s.earth.origin.h = r.Number(origin, "h_m", "origin", 0.0);
   if (origin["gravity_m_s2"]) {
-    if (!s.earth.flat_earth) r.Fail(origin["gravity_m_s2"], "origin.gravity_m_s2: only for earth: flat");
+    if (!s.earth.flat_earth)
+      r.Fail(origin["gravity_m_s2"], "origin.gravity_m_s2: only for earth: flat");
     s.earth.flat_gravity = r.Number(origin, "gravity_m_s2", "origin");
   }
   if (std::abs(s.earth.origin.lat) > 89.0 * kDeg)
-    r.Fail(origin, "origin.lat_deg: expected a latitude within +-89 deg (the n-frame is singular at the poles)");
+    r.Fail(origin,
+           "origin.lat_deg: expected a latitude within +-89 deg (the n-frame is singular at the "
+           "poles)");
   s.start_time = r.Number(root, "start_time_s", "scenario", 0.0);
 
   if (const YAML::Node ini = root["initial"]) {
@@ -88,11 +93,13 @@ Scenario LoadScenario(const std::string& path) {
     s.imu_rate_hz = r.Number(imu, "rate_hz", "imu", 100.0);
   }
   if (const YAML::Node g = root["gnss"]) {
-    r.Keys(g, "gnss", {"rate_hz", "time_offset_s", "lever_arm_m", "sigma_pos_m", "velocity", "sigma_vel_m_s", "errors"});
+    r.Keys(g, "gnss",
+           {"rate_hz", "time_offset_s", "lever_arm_m", "sigma_pos_m", "velocity", "sigma_vel_m_s",
+            "errors"});
     if (const YAML::Node e = g["errors"]) {
       r.Keys(e, "gnss.errors",
-             {"gm_sigma_pos_m", "gm_tau_pos_s", "gm_sigma_vel_m_s", "gm_tau_vel_s", "outlier_probability",
-              "outlier_size_m", "latency_s", "outages_s"});
+             {"gm_sigma_pos_m", "gm_tau_pos_s", "gm_sigma_vel_m_s", "gm_tau_vel_s",
+              "outlier_probability", "outlier_size_m", "latency_s", "outages_s"});
       GnssErrorParams& x = s.gnss.errors;
       x.gm_sigma_pos = r.Vec3(e, "gm_sigma_pos_m", "gnss.errors", x.gm_sigma_pos);
       x.gm_tau_pos = r.Number(e, "gm_tau_pos_s", "gnss.errors", x.gm_tau_pos);
@@ -102,11 +109,13 @@ Scenario LoadScenario(const std::string& path) {
       x.outlier_size = r.Number(e, "outlier_size_m", "gnss.errors", 0.0);
       x.latency = r.Number(e, "latency_s", "gnss.errors", 0.0);
       if (const YAML::Node o = e["outages_s"]) {
-        if (!o.IsSequence()) r.Fail(o, "gnss.errors.outages_s: expected a list of [start, end] pairs (s)");
+        if (!o.IsSequence())
+          r.Fail(o, "gnss.errors.outages_s: expected a list of [start, end] pairs (s)");
         for (std::size_t i = 0; i < o.size(); ++i) {
           if (!o[i].IsSequence() || o[i].size() != 2)
             r.Fail(o[i], "gnss.errors.outages_s: expected [start, end] (s from the start)");
-          const double a = r.ToNumber(o[i][0], "gnss.errors.outages_s"), b = r.ToNumber(o[i][1], "gnss.errors.outages_s");
+          const double a = r.ToNumber(o[i][0], "gnss.errors.outages_s"),
+                       b = r.ToNumber(o[i][1], "gnss.errors.outages_s");
           if (!(b > a)) r.Fail(o[i], "gnss.errors.outages_s: an outage needs start < end");
           x.outages.emplace_back(a, b);
         }
@@ -128,8 +137,8 @@ Scenario LoadScenario(const std::string& path) {
 
   if (const YAML::Node w = root["sea_state"]) {
     r.Keys(w, "sea_state",
-           {"number", "hs_m", "tp_s", "spectrum", "gamma", "direction_deg", "components", "seed", "roll_period_s",
-            "roll_damping", "vessel_length_m", "vessel_beam_m"});
+           {"number", "hs_m", "tp_s", "spectrum", "gamma", "direction_deg", "components", "seed",
+            "roll_period_s", "roll_damping", "vessel_length_m", "vessel_beam_m"});
     s.has_waves = true;
     if (w["number"]) {
       const double n = r.Number(w, "number", "sea_state");
@@ -152,7 +161,8 @@ Scenario LoadScenario(const std::string& path) {
     }
     s.sea.gamma = r.Number(w, "gamma", "sea_state", s.sea.gamma);
     s.sea.direction = r.Number(w, "direction_deg", "sea_state", s.sea.direction / kDeg) * kDeg;
-    s.sea.num_components = static_cast<int>(r.Number(w, "components", "sea_state", s.sea.num_components));
+    s.sea.num_components =
+        static_cast<int>(r.Number(w, "components", "sea_state", s.sea.num_components));
     s.wave_seed = static_cast<std::uint64_t>(r.Number(w, "seed", "sea_state", 0.0));
     s.sea.vessel.roll_period = r.Number(w, "roll_period_s", "sea_state", s.sea.vessel.roll_period);
     s.sea.vessel.roll_damping = r.Number(w, "roll_damping", "sea_state", s.sea.vessel.roll_damping);
@@ -187,10 +197,13 @@ Scenario LoadScenario(const std::string& path) {
       g.turn_angle = r.Number(n, "angle_deg", where) * kDeg;
       if (n["rate_deg_s"]) g.turn_rate = r.Number(n, "rate_deg_s", where) * kDeg;
       if (n["radius_m"]) g.turn_radius = r.Number(n, "radius_m", where);
-      if (n["rate_deg_s"] && n["radius_m"]) r.Fail(n, where + ": give rate_deg_s or radius_m, not both");
-      if (!n["rate_deg_s"] && !n["radius_m"]) r.Fail(n, where + ": a turn needs rate_deg_s or radius_m");
+      if (n["rate_deg_s"] && n["radius_m"])
+        r.Fail(n, where + ": give rate_deg_s or radius_m, not both");
+      if (!n["rate_deg_s"] && !n["radius_m"])
+        r.Fail(n, where + ": a turn needs rate_deg_s or radius_m");
       if ((n["rate_deg_s"] && g.turn_rate <= 0.0) || (n["radius_m"] && g.turn_radius <= 0.0))
-        r.Fail(n, where + ": rate_deg_s / radius_m must be > 0 (the sign of angle_deg gives the side)");
+        r.Fail(n, where +
+                      ": rate_deg_s / radius_m must be > 0 (the sign of angle_deg gives the side)");
       g.ramp = r.Number(n, "ramp_s", where, g.ramp);
     } else {
       r.Fail(n, where + ": unknown type '" + type + "' (expected speed, cruise or turn)");

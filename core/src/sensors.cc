@@ -9,25 +9,27 @@
 namespace seanav {
 namespace {
 
-constexpr double kDegPerHour = earth::kDegToRad / 3600.0;      // deg/h -> rad/s
-constexpr double kDegPerSqrtHour = earth::kDegToRad / 60.0;    // deg/sqrt(h) -> rad/sqrt(s)
-constexpr double kMg = 9.80665e-3;                             // milli-g -> m/s^2
+constexpr double kDegPerHour = earth::kDegToRad / 3600.0;    // deg/h -> rad/s
+constexpr double kDegPerSqrtHour = earth::kDegToRad / 60.0;  // deg/sqrt(h) -> rad/sqrt(s)
+constexpr double kMg = 9.80665e-3;                           // milli-g -> m/s^2
 
 bool FiniteNonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
 
 }  // namespace
 
 std::string ImuNoiseParams::Validate() const {
-  const double all[] = {gyro_noise, accel_noise, gyro_bias_rw, accel_bias_rw, gyro_bias_sigma,
-                        accel_bias_sigma};
-  const char* names[] = {"gyro_noise", "accel_noise", "gyro_bias_rw", "accel_bias_rw",
-                         "gyro_bias_sigma", "accel_bias_sigma"};
+  const double all[] = {gyro_noise,    accel_noise,     gyro_bias_rw,
+                        accel_bias_rw, gyro_bias_sigma, accel_bias_sigma};
+  const char* names[] = {"gyro_noise",    "accel_noise",     "gyro_bias_rw",
+                         "accel_bias_rw", "gyro_bias_sigma", "accel_bias_sigma"};
   for (int i = 0; i < 6; ++i)
     if (!FiniteNonNegative(all[i])) return std::string(names[i]) + " must be finite and >= 0";
   return {};
 }
 
-std::vector<std::string> ImuGradeNames() { return {"perfect", "consumer", "industrial", "tactical", "navigation"}; }
+std::vector<std::string> ImuGradeNames() {
+  return {"perfect", "consumer", "industrial", "tactical", "navigation"};
+}
 
 // Grade presets. Sources: Groves (2013) Sec. 4.4 and Table 4.1 (grades and their typical
 // figures); datasheets of representative parts: consumer InvenSense MPU-9250 / Bosch BMI088
@@ -45,11 +47,12 @@ ImuGrade ImuGradePreset(const std::string& name) {
   if (name == "perfect") {
     g.description = "no errors at all (round-trip tests)";
   } else if (name == "consumer") {
-    g.description = "consumer MEMS: ARW 1 deg/sqrt(h), gyro bias 200 deg/h, accel bias 10 mg, scale 0.3 %";
+    g.description =
+        "consumer MEMS: ARW 1 deg/sqrt(h), gyro bias 200 deg/h, accel bias 10 mg, scale 0.3 %";
     m.gyro_noise = 1.0 * kDegPerSqrtHour;
-    m.accel_noise = 0.25 / 60.0;                        // 0.25 m/s/sqrt(h) (~400 ug/sqrt(Hz))
-    m.gyro_bias_rw = 20.0 * kDegPerHour / 60.0;         // 20 deg/h per sqrt(h)
-    m.accel_bias_rw = 1.0 * kMg / 60.0;                 // 1 mg per sqrt(h)
+    m.accel_noise = 0.25 / 60.0;                 // 0.25 m/s/sqrt(h) (~400 ug/sqrt(Hz))
+    m.gyro_bias_rw = 20.0 * kDegPerHour / 60.0;  // 20 deg/h per sqrt(h)
+    m.accel_bias_rw = 1.0 * kMg / 60.0;          // 1 mg per sqrt(h)
     m.gyro_bias_sigma = 200.0 * kDegPerHour;
     m.accel_bias_sigma = 10.0 * kMg;
     r.gyro_scale_sigma = r.accel_scale_sigma = 3000e-6;  // up to 1e4 ppm at 3 sigma
@@ -59,11 +62,12 @@ ImuGrade ImuGradePreset(const std::string& name) {
     r.gyro_bias_gm = {30.0 * kDegPerHour, 100.0};
     r.gyro_bias_instability = 20.0 * kDegPerHour;
     r.accel_bias_instability = 0.5 * kMg;
-    r.gyro_quantization = 1.3e-6;  // 16 bit over +-250 deg/s, as an angle increment at 100 Hz
+    r.gyro_quantization = 1.3e-6;   // 16 bit over +-250 deg/s, as an angle increment at 100 Hz
     r.accel_quantization = 5.9e-6;  // 16 bit over +-2 g, as a velocity increment at 100 Hz
   } else if (name == "industrial") {
-    g.description = "industrial MEMS: ARW 0.15 deg/sqrt(h), VRW 0.1 m/s/sqrt(h), gyro bias 10 deg/h, "
-                    "instability 3 deg/h, accel bias 1 mg, scale 500 ppm";
+    g.description =
+        "industrial MEMS: ARW 0.15 deg/sqrt(h), VRW 0.1 m/s/sqrt(h), gyro bias 10 deg/h, "
+        "instability 3 deg/h, accel bias 1 mg, scale 500 ppm";
     m.gyro_noise = 0.15 * kDegPerSqrtHour;      // 4.36e-5 rad/sqrt(s)
     m.accel_noise = 0.1 / 60.0;                 // 1.67e-3 m/s/sqrt(s)
     m.gyro_bias_rw = 2.0 * kDegPerHour / 60.0;  // 2 deg/h per sqrt(h) = 1.62e-7 rad/s/sqrt(s)
@@ -77,7 +81,8 @@ ImuGrade ImuGradePreset(const std::string& name) {
     r.gyro_bias_instability = 3.0 * kDegPerHour;
     r.accel_bias_instability = 0.05 * kMg;
   } else if (name == "tactical") {
-    g.description = "tactical: ARW 0.03 deg/sqrt(h), gyro bias 1 deg/h, accel bias 1 mg, scale 300 ppm";
+    g.description =
+        "tactical: ARW 0.03 deg/sqrt(h), gyro bias 1 deg/h, accel bias 1 mg, scale 300 ppm";
     m.gyro_noise = 0.03 * kDegPerSqrtHour;
     m.accel_noise = 0.03 / 60.0;
     m.gyro_bias_rw = 0.1 * kDegPerHour / 60.0;
@@ -114,14 +119,24 @@ ImuGrade ImuGradePreset(const std::string& name) {
 }
 
 std::string RealisticImuParams::Validate() const {
-  const double all[] = {gyro_scale_sigma, accel_scale_sigma, gyro_misalignment_sigma, accel_misalignment_sigma,
-                        accel_vertical_coupling_sigma, gyro_g_sensitivity_sigma, gyro_bias_gm.sigma,
-                        accel_bias_gm.sigma, gyro_bias_instability, accel_bias_instability, gyro_quantization,
+  const double all[] = {gyro_scale_sigma,
+                        accel_scale_sigma,
+                        gyro_misalignment_sigma,
+                        accel_misalignment_sigma,
+                        accel_vertical_coupling_sigma,
+                        gyro_g_sensitivity_sigma,
+                        gyro_bias_gm.sigma,
+                        accel_bias_gm.sigma,
+                        gyro_bias_instability,
+                        accel_bias_instability,
+                        gyro_quantization,
                         accel_quantization};
   for (double x : all)
     if (!FiniteNonNegative(x)) return "realistic IMU parameters must be finite and >= 0";
-  if (!(gyro_bias_gm.tau > 0.0) || !(accel_bias_gm.tau > 0.0)) return "Gauss-Markov tau must be > 0";
-  if (!(flicker_tau_min > 0.0) || !(flicker_tau_max > flicker_tau_min)) return "flicker taus: 0 < min < max";
+  if (!(gyro_bias_gm.tau > 0.0) || !(accel_bias_gm.tau > 0.0))
+    return "Gauss-Markov tau must be > 0";
+  if (!(flicker_tau_min > 0.0) || !(flicker_tau_max > flicker_tau_min))
+    return "flicker taus: 0 < min < max";
   return {};
 }
 
@@ -181,7 +196,8 @@ Eigen::Matrix3d OffDiagonal(double sigma, Rng* rng) {
   return N;
 }
 
-Eigen::Vector3d GaussMarkovStep(const GaussMarkovParams& p, double dt, const Eigen::Vector3d& x, Rng* rng) {
+Eigen::Vector3d GaussMarkovStep(const GaussMarkovParams& p, double dt, const Eigen::Vector3d& x,
+                                Rng* rng) {
   if (p.sigma == 0.0) return Eigen::Vector3d::Zero();
   const double a = std::exp(-dt / p.tau);
   return a * x + (p.sigma * std::sqrt(1.0 - a * a)) * rng->Normal3();
@@ -198,10 +214,11 @@ Eigen::Vector3d Quantize(const Eigen::Vector3d& inc, double lsb, Eigen::Vector3d
 
 }  // namespace
 
-RealisticImuErrors::RealisticImuErrors(const ImuNoiseParams& base, const RealisticImuParams& r, double dt,
-                                       std::uint64_t seed)
+RealisticImuErrors::RealisticImuErrors(const ImuNoiseParams& base, const RealisticImuParams& r,
+                                       double dt, std::uint64_t seed)
     : p_(base), r_(r), dt_(dt), rng_(seed) {
-  if (const std::string e = base.Validate(); !e.empty()) throw std::invalid_argument("IMU noise parameters: " + e);
+  if (const std::string e = base.Validate(); !e.empty())
+    throw std::invalid_argument("IMU noise parameters: " + e);
   if (const std::string e = r.Validate(); !e.empty()) throw std::invalid_argument(e);
   if (!(dt > 0.0)) throw std::invalid_argument("IMU interval must be > 0 s");
   // Draw order is part of the data set's definition: keep it.
@@ -213,7 +230,8 @@ RealisticImuErrors::RealisticImuErrors(const ImuNoiseParams& base, const Realist
   accel_misalignment = OffDiagonal(r_.accel_misalignment_sigma, &rng_);
   accel_vertical_coupling = r_.accel_vertical_coupling_sigma * rng_.Normal3();
   accel_vertical_coupling(2) = 0.0;
-  gyro_g_sensitivity = r_.gyro_g_sensitivity_sigma * Eigen::Matrix3d::NullaryExpr([&] { return rng_.Normal(); });
+  gyro_g_sensitivity =
+      r_.gyro_g_sensitivity_sigma * Eigen::Matrix3d::NullaryExpr([&] { return rng_.Normal(); });
   gm_g_ = r_.gyro_bias_gm.sigma * rng_.Normal3();
   gm_a_ = r_.accel_bias_gm.sigma * rng_.Normal3();
   flicker_g_ = FlickerBias(r_.gyro_bias_instability, r_.flicker_tau_min, r_.flicker_tau_max);
@@ -238,12 +256,17 @@ ImuSample RealisticImuErrors::Apply(const ImuSample& perfect) {
   const Eigen::Vector3d v_g = (p_.gyro_noise / sq) * rng_.Normal3();
   const Eigen::Vector3d v_a = (p_.accel_noise / sq) * rng_.Normal3();
   ImuSample m = perfect;
-  // f_meas = (I + dK_a) (f + N_a f + k_c f_z + b_a + v_a); w_meas = (I + dK_g) (w + S_g f + b_g + v_g)
+  // f_meas = (I + dK_a) (f + N_a f + k_c f_z + b_a + v_a); w_meas = (I + dK_g) (w + S_g f + b_g +
+  // v_g)
   m.f_b = (Eigen::Vector3d::Ones() + accel_scale)
-              .cwiseProduct(f + accel_misalignment * f + accel_vertical_coupling * f(2) + accel_bias() + v_a);
-  m.w_b = (Eigen::Vector3d::Ones() + gyro_scale).cwiseProduct(w + gyro_g_sensitivity * f + gyro_bias() + v_g);
-  if (r_.gyro_quantization > 0.0) m.w_b = Quantize(m.w_b * dt_, r_.gyro_quantization, &q_res_theta_) / dt_;
-  if (r_.accel_quantization > 0.0) m.f_b = Quantize(m.f_b * dt_, r_.accel_quantization, &q_res_v_) / dt_;
+              .cwiseProduct(f + accel_misalignment * f + accel_vertical_coupling * f(2) +
+                            accel_bias() + v_a);
+  m.w_b = (Eigen::Vector3d::Ones() + gyro_scale)
+              .cwiseProduct(w + gyro_g_sensitivity * f + gyro_bias() + v_g);
+  if (r_.gyro_quantization > 0.0)
+    m.w_b = Quantize(m.w_b * dt_, r_.gyro_quantization, &q_res_theta_) / dt_;
+  if (r_.accel_quantization > 0.0)
+    m.f_b = Quantize(m.f_b * dt_, r_.accel_quantization, &q_res_v_) / dt_;
   return m;
 }
 
@@ -252,7 +275,8 @@ std::string GnssErrorParams::Validate() const {
     if (!FiniteNonNegative(gm_sigma_pos(i)) || !FiniteNonNegative(gm_sigma_vel(i)))
       return "gnss Gauss-Markov sigmas must be finite and >= 0";
   if (!(gm_tau_pos > 0.0) || !(gm_tau_vel > 0.0)) return "gnss Gauss-Markov tau must be > 0 s";
-  if (!(outlier_probability >= 0.0 && outlier_probability <= 1.0)) return "gnss outlier probability must be in [0, 1]";
+  if (!(outlier_probability >= 0.0 && outlier_probability <= 1.0))
+    return "gnss outlier probability must be in [0, 1]";
   if (!FiniteNonNegative(outlier_size)) return "gnss outlier size must be >= 0";
   if (!FiniteNonNegative(latency) || latency > 1.0) return "gnss latency must be in [0, 1] s";
   for (const auto& o : outages)
@@ -287,8 +311,10 @@ std::string GnssParams::Validate() const {
   if (!lever_arm_b.allFinite()) return "gnss lever arm must be finite";
   if (const std::string e = errors.Validate(); !e.empty()) return e;
   for (int i = 0; i < 3; ++i) {
-    if (!(sigma_pos(i) > 0.0) || !std::isfinite(sigma_pos(i))) return "gnss position sigmas must be finite and > 0";
-    if (!(sigma_vel(i) > 0.0) || !std::isfinite(sigma_vel(i))) return "gnss velocity sigmas must be finite and > 0";
+    if (!(sigma_pos(i) > 0.0) || !std::isfinite(sigma_pos(i)))
+      return "gnss position sigmas must be finite and > 0";
+    if (!(sigma_vel(i) > 0.0) || !std::isfinite(sigma_vel(i)))
+      return "gnss velocity sigmas must be finite and > 0";
   }
   return {};
 }

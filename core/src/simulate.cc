@@ -21,16 +21,19 @@ Truth MakeTruth(const Scenario& sc) {
   std::shared_ptr<const WaveMotion> waves;
   if (sc.has_waves && sc.sea.significant_height > 0.0)
     waves = std::make_shared<WaveMotion>(sc.sea, StreamSeed(sc.name, sc.wave_seed, "waves"));
-  return Truth(sc.MakeVoyage(), sc.earth, earth.FromGeodetic(sc.earth.origin), SecondsToNs(sc.start_time), waves,
-               sc.imu_offset_b);
+  return Truth(sc.MakeVoyage(), sc.earth, earth.FromGeodetic(sc.earth.origin),
+               SecondsToNs(sc.start_time), waves, sc.imu_offset_b);
 }
 
 namespace {
 
-TimeNs ImuInterval(const Scenario& sc) { return static_cast<TimeNs>(std::llround(1e9 / sc.imu_rate_hz)); }
+TimeNs ImuInterval(const Scenario& sc) {
+  return static_cast<TimeNs>(std::llround(1e9 / sc.imu_rate_hz));
+}
 
 Scenario Checked(const Scenario& sc) {
-  if (const std::string e = sc.Validate(); !e.empty()) throw std::invalid_argument("scenario " + sc.name + ": " + e);
+  if (const std::string e = sc.Validate(); !e.empty())
+    throw std::invalid_argument("scenario " + sc.name + ": " + e);
   return sc;
 }
 
@@ -115,7 +118,8 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
   std::unique_ptr<MatchedImuErrors> matched;
   std::unique_ptr<RealisticImuErrors> real;
   if (realistic) {
-    real = std::make_unique<RealisticImuErrors>(grade.matched, grade.realistic, NsToSeconds(dt), imu_seed);
+    real = std::make_unique<RealisticImuErrors>(grade.matched, grade.realistic, NsToSeconds(dt),
+                                                imu_seed);
   } else {
     matched = std::make_unique<MatchedImuErrors>(grade.matched, NsToSeconds(dt), imu_seed);
   }
@@ -129,9 +133,15 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     info.imu_drawn.accel_vertical_coupling = real->accel_vertical_coupling;
     info.imu_drawn.gyro_g_sensitivity = real->gyro_g_sensitivity;
   }
-  auto apply = [&](const ImuSample& perfect) { return real ? real->Apply(perfect) : matched->Apply(perfect); };
-  auto gyro_bias = [&]() -> Eigen::Vector3d { return real ? real->gyro_bias() : matched->gyro_bias(); };
-  auto accel_bias = [&]() -> Eigen::Vector3d { return real ? real->accel_bias() : matched->accel_bias(); };
+  auto apply = [&](const ImuSample& perfect) {
+    return real ? real->Apply(perfect) : matched->Apply(perfect);
+  };
+  auto gyro_bias = [&]() -> Eigen::Vector3d {
+    return real ? real->gyro_bias() : matched->gyro_bias();
+  };
+  auto accel_bias = [&]() -> Eigen::Vector3d {
+    return real ? real->accel_bias() : matched->accel_bias();
+  };
   Rng gnss_rng(StreamSeed(sc.name, opt.seed, kStreamGnss));
   const Eigen::Vector3d& lever = sc.gnss.lever_arm_b;
   const GnssErrorParams& ge = sc.gnss.errors;
@@ -161,7 +171,8 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     gm_p = ge.gm_sigma_pos.cwiseProduct(gnss_rng.Normal3());
     gm_v = ge.gm_sigma_vel.cwiseProduct(gnss_rng.Normal3());
   }
-  const double a_p = std::exp(-gnss_dt_s / ge.gm_tau_pos), a_v = std::exp(-gnss_dt_s / ge.gm_tau_vel);
+  const double a_p = std::exp(-gnss_dt_s / ge.gm_tau_pos),
+               a_v = std::exp(-gnss_dt_s / ge.gm_tau_vel);
   const long progress_every = std::max(1L, n_imu / 100);
   for (long k = 1; k <= n_imu; ++k) {
     const TimeNs t = t0 + k * dt;
@@ -173,14 +184,17 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
       bool outlier = false;
       Eigen::Vector3d n_o = Eigen::Vector3d::Zero();
       if (realistic) {
-        gm_p = a_p * gm_p + std::sqrt(1.0 - a_p * a_p) * ge.gm_sigma_pos.cwiseProduct(gnss_rng.Normal3());
-        gm_v = a_v * gm_v + std::sqrt(1.0 - a_v * a_v) * ge.gm_sigma_vel.cwiseProduct(gnss_rng.Normal3());
+        gm_p = a_p * gm_p +
+               std::sqrt(1.0 - a_p * a_p) * ge.gm_sigma_pos.cwiseProduct(gnss_rng.Normal3());
+        gm_v = a_v * gm_v +
+               std::sqrt(1.0 - a_v * a_v) * ge.gm_sigma_vel.cwiseProduct(gnss_rng.Normal3());
         outlier = gnss_rng.Uniform() < ge.outlier_probability;
         n_o = ge.outlier_size * gnss_rng.Normal3();
       }
       const double t_rel = NsToSeconds(t_gnss - t0);
       bool in_outage = false;
-      for (const auto& o : ge.outages) in_outage = in_outage || (t_rel >= o.first && t_rel < o.second);
+      for (const auto& o : ge.outages)
+        in_outage = in_outage || (t_rel >= o.first && t_rel < o.second);
       if (!in_outage) {
         // Latency: the fix stamped t_gnss measures the antenna at t_gnss - latency.
         const TimeNs t_meas = realistic ? t_gnss - SecondsToNs(ge.latency) : t_gnss;
@@ -191,23 +205,28 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
         if (realistic) dp += gm_p + (outlier ? n_o : Eigen::Vector3d::Zero());
         f.pos = earth.ToGeodetic(earth.Displace(truth.AntennaPosition(x, lever), dp));
         // The receiver's reported sigma: white and correlated parts together.
-        f.sigma_pos = realistic ? (sc.gnss.sigma_pos.cwiseAbs2() + ge.gm_sigma_pos.cwiseAbs2()).cwiseSqrt()
-                                : sc.gnss.sigma_pos;
+        f.sigma_pos =
+            realistic ? (sc.gnss.sigma_pos.cwiseAbs2() + ge.gm_sigma_pos.cwiseAbs2()).cwiseSqrt()
+                      : sc.gnss.sigma_pos;
         if (sc.gnss.velocity) {
           f.has_velocity = true;
-          f.v_n = truth.AntennaVelocity(x, lever) + n_v.cwiseProduct(sc.gnss.sigma_vel) + (realistic ? gm_v : Eigen::Vector3d::Zero());
-          f.sigma_vel = realistic ? (sc.gnss.sigma_vel.cwiseAbs2() + ge.gm_sigma_vel.cwiseAbs2()).cwiseSqrt()
-                                  : sc.gnss.sigma_vel;
+          f.v_n = truth.AntennaVelocity(x, lever) + n_v.cwiseProduct(sc.gnss.sigma_vel) +
+                  (realistic ? gm_v : Eigen::Vector3d::Zero());
+          f.sigma_vel =
+              realistic ? (sc.gnss.sigma_vel.cwiseAbs2() + ge.gm_sigma_vel.cwiseAbs2()).cwiseSqrt()
+                        : sc.gnss.sigma_vel;
         }
         d.gnss.push_back(f);
       }
       t_gnss += gnss_dt;
     }
     if (k % truth_every == 0) d.truth.push_back(truth_record(cache.At(t)));
-    if (opt.progress && k % progress_every == 0) opt.progress(static_cast<double>(k) / static_cast<double>(n_imu));
+    if (opt.progress && k % progress_every == 0)
+      opt.progress(static_cast<double>(k) / static_cast<double>(n_imu));
   }
   // The truth spans the whole data set: a last row at the last IMU row if the rate missed it.
-  if (!d.imu.empty() && d.truth.back().t != d.imu.back().t) d.truth.push_back(truth_record(cache.At(d.imu.back().t)));
+  if (!d.imu.empty() && d.truth.back().t != d.imu.back().t)
+    d.truth.push_back(truth_record(cache.At(d.imu.back().t)));
   return d;
 }
 

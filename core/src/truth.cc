@@ -7,8 +7,9 @@
 #include "seanav/core/so3.h"
 
 namespace seanav {
-Truth::Truth(Voyage voyage, const EarthModelOptions& earth, const Eigen::Vector3d& start_pos, TimeNs t0,
-             std::shared_ptr<const WaveMotion> waves, const Eigen::Vector3d& imu_offset_b)
+Truth::Truth(Voyage voyage, const EarthModelOptions& earth, const Eigen::Vector3d& start_pos,
+             TimeNs t0, std::shared_ptr<const WaveMotion> waves,
+             const Eigen::Vector3d& imu_offset_b)
     : voyage_(std::move(voyage)),
       earth_(earth),
       start_pos_(start_pos),
@@ -40,7 +41,8 @@ Truth::State Truth::PosDot(const State& x, double s) const {
     return d;
   }
   const earth::RadiiT<double> r = earth::Radii(x(0));
-  d.head<3>() = Eigen::Vector3d(v(0) / (r.meridian + x(2)), v(1) / ((r.prime_vertical + x(2)) * std::cos(x(0))), -v(2));
+  d.head<3>() = Eigen::Vector3d(v(0) / (r.meridian + x(2)),
+                                v(1) / ((r.prime_vertical + x(2)) * std::cos(x(0))), -v(2));
   return d;
 }
 
@@ -63,7 +65,8 @@ Truth::State Truth::Position(double s) const {
   while (static_cast<long>(knots_.size()) <= knot) {
     State p = knots_.back();
     const long base = (static_cast<long>(knots_.size()) - 1) * kKnotSteps;
-    for (long j = 0; j < kKnotSteps; ++j) p = Rk4(p, static_cast<double>(base + j) * kGridStep, kGridStep);
+    for (long j = 0; j < kKnotSteps; ++j)
+      p = Rk4(p, static_cast<double>(base + j) * kGridStep, kGridStep);
     knots_.push_back(p);
   }
   if (cursor_index_ > k || cursor_index_ < knot * kKnotSteps) {
@@ -110,9 +113,10 @@ TruthState Truth::AtSeconds(double s) const {
                                    .toRotationMatrix();
   const double fd = ed(0), td = ed(1), pd = ed(2);
   x.w_nb_b = Eigen::Vector3d(fd - pd * st, td * cf + pd * sf * ct, -td * sf + pd * cf * ct);
-  const Eigen::Vector3d w_dot(edd(0) - edd(2) * st - pd * td * ct,
-                              edd(1) * cf - td * fd * sf + edd(2) * sf * ct + pd * (fd * cf * ct - td * sf * st),
-                              -edd(1) * sf - td * fd * cf + edd(2) * cf * ct + pd * (-fd * sf * ct - td * cf * st));
+  const Eigen::Vector3d w_dot(
+      edd(0) - edd(2) * st - pd * td * ct,
+      edd(1) * cf - td * fd * sf + edd(2) * sf * ct + pd * (fd * cf * ct - td * sf * st),
+      -edd(1) * sf - td * fd * cf + edd(2) * cf * ct + pd * (-fd * sf * ct - td * cf * st));
   x.q_nb = Eigen::Quaterniond(C_nb);
   if (x.q_nb.w() < 0.0) x.q_nb.coeffs() *= -1.0;
   if (!imu_offset_b_.isZero()) {
@@ -139,8 +143,8 @@ TruthState Truth::AtSeconds(double s) const {
 ImuSample Truth::MeanImu(TimeNs t_begin, TimeNs t_end) const {
   // 5-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun, Table 25.4).
   // Ascending, so the position cursor only moves forward.
-  static constexpr double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
-                                   0.9061798459386640};
+  static constexpr double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                   0.5384693101056831, 0.9061798459386640};
   static constexpr double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
                                    0.4786286704993665, 0.2369268850561891};
   const double a = NsToSeconds(t_begin - t0_), b = NsToSeconds(t_end - t0_);

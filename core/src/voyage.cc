@@ -40,9 +40,12 @@ void RampShape(double s, double T, double R, double* integral, double* shape, do
 
 const char* SegmentTypeName(Segment::Type t) {
   switch (t) {
-    case Segment::Type::kSpeed: return "speed";
-    case Segment::Type::kCruise: return "cruise";
-    case Segment::Type::kTurn: return "turn";
+    case Segment::Type::kSpeed:
+      return "speed";
+    case Segment::Type::kCruise:
+      return "cruise";
+    case Segment::Type::kTurn:
+      return "turn";
   }
   return "?";
 }
@@ -51,7 +54,8 @@ Voyage::Voyage(double initial_speed, double initial_heading, std::vector<Segment
     : segs_(std::move(segments)), initial_speed_(initial_speed), initial_heading_(initial_heading) {
   if (!(initial_speed >= 0.0) || !std::isfinite(initial_speed))
     throw std::invalid_argument("initial speed must be finite and >= 0 m/s");
-  if (!std::isfinite(initial_heading)) throw std::invalid_argument("initial heading must be finite");
+  if (!std::isfinite(initial_heading))
+    throw std::invalid_argument("initial heading must be finite");
   double t = 0.0, u = initial_speed, psi = initial_heading;
   boundaries_.push_back(0.0);
   for (std::size_t i = 0; i < segs_.size(); ++i) {
@@ -76,8 +80,8 @@ Voyage::Voyage(double initial_speed, double initial_heading, std::vector<Segment
           throw std::invalid_argument(Where(s, i) + ": give exactly one of rate and radius (> 0)");
         if (has_radius) {
           if (u <= 0.0)
-            throw std::invalid_argument(Where(s, i) +
-                                        ": a turn at a radius needs a speed > 0 (change speed first)");
+            throw std::invalid_argument(
+                Where(s, i) + ": a turn at a radius needs a speed > 0 (change speed first)");
           s.turn_rate = u / s.turn_radius;
         }
         if (!std::isfinite(s.turn_rate))
@@ -114,8 +118,9 @@ TrackPoint Voyage::At(double s) const {
     p.heading = heading0_.back() + (last.type == Segment::Type::kTurn ? last.turn_angle : 0.0);
     return p;
   }
-  const std::size_t i =
-      static_cast<std::size_t>(std::upper_bound(starts_.begin(), starts_.end(), s) - starts_.begin()) - 1;
+  const std::size_t i = static_cast<std::size_t>(
+                            std::upper_bound(starts_.begin(), starts_.end(), s) - starts_.begin()) -
+                        1;
   const Segment& g = segs_[i];
   const double tau = s - starts_[i];
   const double T = g.duration;

@@ -55,7 +55,8 @@ void HullAverages(const J& u, J* sinc, J* g) {
                u2 * (Const(1.0 / 280.0) + u2 * (Const(-1.0 / 15120.0) + (1.0 / 1330560.0) * u2)));
   }
   if (a < 0.1) {
-    *sinc = Const(1.0) + u2 * (Const(-1.0 / 6.0) + u2 * (Const(1.0 / 120.0) + (-1.0 / 5040.0) * u2));
+    *sinc =
+        Const(1.0) + u2 * (Const(-1.0 / 6.0) + u2 * (Const(1.0 / 120.0) + (-1.0 / 5040.0) * u2));
     return;
   }
   J su, cu;
@@ -146,8 +147,8 @@ SeaState SeaStatePreset(int n) {
     int n;
     double hs, tp;
   };
-  static const Row kRows[] = {{2, 0.30, 7.5},  {3, 0.875, 7.5},  {4, 1.875, 8.8}, {5, 3.25, 9.7},
-                              {6, 5.0, 12.4},  {7, 7.5, 15.0},   {8, 11.5, 16.4}};
+  static const Row kRows[] = {{2, 0.30, 7.5}, {3, 0.875, 7.5}, {4, 1.875, 8.8}, {5, 3.25, 9.7},
+                              {6, 5.0, 12.4}, {7, 7.5, 15.0},  {8, 11.5, 16.4}};
   for (const Row& r : kRows) {
     if (r.n != n) continue;
     SeaState s;
@@ -156,7 +157,8 @@ SeaState SeaStatePreset(int n) {
     s.spectrum = SeaState::Spectrum::kPiersonMoskowitz;
     return s;
   }
-  throw std::invalid_argument("sea state preset " + std::to_string(n) + " unknown: 2 to 8 are defined");
+  throw std::invalid_argument("sea state preset " + std::to_string(n) +
+                              " unknown: 2 to 8 are defined");
 }
 
 double WaveSpectrum(const SeaState& sea, double omega) {
@@ -221,7 +223,8 @@ WaveState WaveMotion::At(double t, const WaveTrack& tr) const {
   const J beta{sea_.direction - tr.heading, -tr.heading_rate, -tr.heading_accel};
   J cb, sb;
   SinCos(beta, &sb, &cb);
-  const double wr = kTwoPi / v.roll_period, wq = kTwoPi / v.pitch_period, wh = kTwoPi / v.heave_period;
+  const double wr = kTwoPi / v.roll_period, wq = kTwoPi / v.pitch_period,
+               wh = kTwoPi / v.heave_period;
   const C minus_j{Const(0.0), Const(-1.0)};
 
   J elev, heave, pitch, roll, surge, sway, yaw;
@@ -244,10 +247,13 @@ WaveState WaveMotion::At(double t, const WaveTrack& tr) const {
     // Heave (down): minus the elevation averaged over the waterplane, through the heave response.
     heave = heave + RealPart((-a * (s_len * s_beam)) * SecondOrder(w_e, wh, v.heave_damping), e);
     // Pitch (bow up): the wave slope along x_b, -j kx, averaged over the length.
-    pitch = pitch + RealPart((a * (kx * g_len)) * (minus_j * SecondOrder(w_e, wq, v.pitch_damping)), e);
+    pitch =
+        pitch + RealPart((a * (kx * g_len)) * (minus_j * SecondOrder(w_e, wq, v.pitch_damping)), e);
     // Roll (starboard down): minus the slope along y_b (starboard up when the surface rises
     // to starboard), averaged over the beam, times the effective-slope factor.
-    roll = roll + RealPart((-a * v.roll_gain * (ky * g_beam)) * (minus_j * SecondOrder(w_e, wr, v.roll_damping)), e);
+    roll = roll + RealPart((-a * v.roll_gain * (ky * g_beam)) *
+                               (minus_j * SecondOrder(w_e, wr, v.roll_damping)),
+                           e);
     // Surge, sway: the horizontal orbital displacement Re{-j a e^{j phi}} along the wave
     // direction, projected on x_b and y_b and averaged over the length.
     const J orbital = a * s_len;

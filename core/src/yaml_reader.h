@@ -3,13 +3,13 @@
 // exception type thrown (ScenarioError, DataError).
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
 #include <cmath>
 #include <set>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Core>
-#include <yaml-cpp/yaml.h>
 
 namespace seanav::internal {
 
@@ -28,7 +28,8 @@ class YamlReader {
   [[noreturn]] void Fail(const std::string& msg) const { throw Error(file_ + ": " + msg); }
 
   /// Rejects keys not in `allowed`.
-  void Keys(const YAML::Node& map, const std::string& where, const std::set<std::string>& allowed) const {
+  void Keys(const YAML::Node& map, const std::string& where,
+            const std::set<std::string>& allowed) const {
     if (!map.IsMap()) Fail(map, where + ": expected a mapping");
     for (const auto& kv : map) {
       const std::string k = kv.first.as<std::string>();
@@ -60,11 +61,13 @@ class YamlReader {
   double Number(const YAML::Node& map, const std::string& key, const std::string& where) const {
     return ToNumber(Get(map, key, where), where + "." + key);
   }
-  double Number(const YAML::Node& map, const std::string& key, const std::string& where, double def) const {
+  double Number(const YAML::Node& map, const std::string& key, const std::string& where,
+                double def) const {
     const YAML::Node n = map[key];
     return n ? ToNumber(n, where + "." + key) : def;
   }
-  Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key, const std::string& where) const {
+  Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key,
+                       const std::string& where) const {
     return ToVec3(Get(map, key, where), where + "." + key);
   }
   Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key, const std::string& where,
@@ -83,7 +86,8 @@ class YamlReader {
     if (!n.IsScalar()) Fail(n, where + "." + key + ": expected a string");
     return n.Scalar();
   }
-  bool Bool(const YAML::Node& map, const std::string& key, const std::string& where, bool def) const {
+  bool Bool(const YAML::Node& map, const std::string& key, const std::string& where,
+            bool def) const {
     const YAML::Node n = map[key];
     if (!n) return def;
     try {

@@ -1,8 +1,7 @@
 #include "seanav/factors/imu_factor.h"
 
-#include <stdexcept>
-
 #include <Eigen/Cholesky>
+#include <stdexcept>
 
 #include "seanav/factors/so3_manifold.h"
 
@@ -58,7 +57,8 @@ ImuFactor::ImuFactor(const Preintegrator& pim) : pim_(pim) {
   sqrt_info_.bottomLeftCorner<6, 9>().setZero();  // exactly zero already; Evaluate relies on it
 }
 
-bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
+                         double** jacobians) const {
   const ImuState si = MapState(parameters), sj = MapState(parameters + 5);
   const bool want_jac = jacobians != nullptr;
   ImuResidualJacobians J;
@@ -71,7 +71,8 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, dou
     // covariance is), so S J takes two triangular products.
     auto whiten = [this](const Matrix15d& Jt) {
       Matrix15d W;
-      W.topRows<9>().noalias() = sqrt_info_.topLeftCorner<9, 9>().triangularView<Eigen::Lower>() * Jt.topRows<9>();
+      W.topRows<9>().noalias() =
+          sqrt_info_.topLeftCorner<9, 9>().triangularView<Eigen::Lower>() * Jt.topRows<9>();
       W.bottomRows<6>().noalias() =
           sqrt_info_.bottomRightCorner<6, 6>().triangularView<Eigen::Lower>() * Jt.bottomRows<6>();
       return W;

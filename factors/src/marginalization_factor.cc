@@ -16,17 +16,20 @@ int TangentSize(const MarginalizationFactor::Block& b) {
 
 }  // namespace
 
-MarginalizationFactor* MarginalizationFactor::Create(std::vector<Block> blocks, const Eigen::VectorXd& r0,
+MarginalizationFactor* MarginalizationFactor::Create(std::vector<Block> blocks,
+                                                     const Eigen::VectorXd& r0,
                                                      const Eigen::MatrixXd& J) {
   int tangent = 0;
   for (const Block& b : blocks) {
     if (b.x_lin.empty() || (b.manifold && b.manifold->AmbientSize() != AmbientSize(b))) {
-      throw std::invalid_argument("MarginalizationFactor::Create: empty block or manifold size mismatch");
+      throw std::invalid_argument(
+          "MarginalizationFactor::Create: empty block or manifold size mismatch");
     }
     tangent += TangentSize(b);
   }
   if (blocks.empty() || r0.size() == 0 || J.rows() != r0.size() || J.cols() != tangent) {
-    throw std::invalid_argument("MarginalizationFactor::Create: J must be r0.size() x (sum of tangent sizes)");
+    throw std::invalid_argument(
+        "MarginalizationFactor::Create: J must be r0.size() x (sum of tangent sizes)");
   }
   return new MarginalizationFactor(std::move(blocks), r0, J);
 }
@@ -51,7 +54,8 @@ bool MarginalizationFactor::Evaluate(double const* const* parameters, double* re
     const Block& b = blocks_[k];
     const int n = TangentSize(b);
     if (b.manifold) {
-      if (!b.manifold->Minus(parameters[k], b.x_lin.data(), dx.data() + tangent_offset_[k])) return false;
+      if (!b.manifold->Minus(parameters[k], b.x_lin.data(), dx.data() + tangent_offset_[k]))
+        return false;
     } else {
       for (int i = 0; i < n; ++i) dx(tangent_offset_[k] + i) = parameters[k][i] - b.x_lin[i];
     }

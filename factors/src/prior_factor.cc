@@ -1,8 +1,7 @@
 #include "seanav/factors/prior_factor.h"
 
-#include <stdexcept>
-
 #include <Eigen/Cholesky>
+#include <stdexcept>
 
 #include "seanav/core/so3.h"
 #include "seanav/factors/so3_manifold.h"
@@ -19,10 +18,12 @@ PriorFactor* PriorFactor::Create(const ImuState& prior, const Matrix15d& covaria
   return new PriorFactor(p, llt.matrixL().solve(Matrix15d::Identity()));
 }
 
-bool PriorFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool PriorFactor::Evaluate(double const* const* parameters, double* residuals,
+                           double** jacobians) const {
   const Eigen::Map<const Eigen::Vector3d> r(parameters[0]), v(parameters[2]), bg(parameters[3]),
       ba(parameters[4]);
-  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(parameters[1])).normalized();
+  const Eigen::Quaterniond q =
+      Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(parameters[1])).normalized();
   const Eigen::Vector3d dtheta = so3::LogQuat(Eigen::Quaterniond(prior_.q.conjugate() * q));
   Vector15d e;
   e << r - prior_.r, dtheta, v - prior_.v, bg - prior_.bias.gyro, ba - prior_.bias.accel;

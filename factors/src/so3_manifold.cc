@@ -1,9 +1,8 @@
 #include "seanav/factors/so3_manifold.h"
 
-#include <cmath>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "seanav/core/so3.h"
 

@@ -1,10 +1,9 @@
 #include "seanav/solvers/eskf.h"
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include <boost/math/distributions/chi_squared.hpp>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/gnss_measurement.h"
@@ -24,8 +23,10 @@ std::string FilterOptions::Validate() const {
   if (const std::string e = mechanization.Validate(); !e.empty()) return e;
   if (!noise_from_dataset)
     if (const std::string e = noise.Validate(); !e.empty()) return e;
-  if (!(covariance_interval >= 0.0) || covariance_interval > 1.0) return "covariance_interval must be in [0, 1] s";
-  if (!(gate_probability >= 0.0) || !(gate_probability < 1.0)) return "gate_probability must be in [0, 1)";
+  if (!(covariance_interval >= 0.0) || covariance_interval > 1.0)
+    return "covariance_interval must be in [0, 1] s";
+  if (!(gate_probability >= 0.0) || !(gate_probability < 1.0))
+    return "gate_probability must be in [0, 1)";
   if (record_for_smoother && !updates) return "record_for_smoother needs updates";
   return {};
 }
@@ -34,13 +35,13 @@ FilterOptions EskfOptions() { return FilterOptions{}; }
 
 FilterOptions PaperEkfOptions() {
   FilterOptions o;
-  o.force_flat_earth = true;     // the paper works in a flat-Earth NED frame
-  o.covariance_interval = 0.0;   // P = Phi P Phi^T + Q at every IMU step
-  o.second_order = false;        // Phi = I + F dt, Q = Qc dt
-  o.use_velocity = false;        // GPS position updates only
-  o.use_lever_arm = false;       // the paper's antenna is at the IMU
-  o.joseph = false;              // P = (I - K H) P
-  o.gate_probability = 0.0;      // no innovation gate
+  o.force_flat_earth = true;    // the paper works in a flat-Earth NED frame
+  o.covariance_interval = 0.0;  // P = Phi P Phi^T + Q at every IMU step
+  o.second_order = false;       // Phi = I + F dt, Q = Qc dt
+  o.use_velocity = false;       // GPS position updates only
+  o.use_lever_arm = false;      // the paper's antenna is at the IMU
+  o.joseph = false;             // P = (I - K H) P
+  o.gate_probability = 0.0;     // no innovation gate
   return o;
 }
 
@@ -54,17 +55,21 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
                                    const NominalState& initial, const ErrorCovariance& P0,
                                    const Eigen::Vector3d& lever_arm_b)
     : opt_(options),
-      ins_([&] {
-        MechanizationOptions m = options.mechanization;
-        m.earth = earth;
-        return m;
-      }(), initial.nav),
+      ins_(
+          [&] {
+            MechanizationOptions m = options.mechanization;
+            m.earth = earth;
+            return m;
+          }(),
+          initial.nav),
       x_(initial),
       P_(P0),
       lever_(options.use_lever_arm ? lever_arm_b : Eigen::Vector3d::Zero()) {
-  if (const std::string e = opt_.Validate(); !e.empty()) throw std::invalid_argument("filter options: " + e);
+  if (const std::string e = opt_.Validate(); !e.empty())
+    throw std::invalid_argument("filter options: " + e);
   const ImuNoiseParams& n = opt_.noise;
-  if (const std::string e = n.Validate(); !e.empty()) throw std::invalid_argument("filter noise: " + e);
+  if (const std::string e = n.Validate(); !e.empty())
+    throw std::invalid_argument("filter noise: " + e);
   Qc_.block<3, 3>(kVel, kVel).diagonal().setConstant(n.accel_noise * n.accel_noise);
   Qc_.block<3, 3>(kAtt, kAtt).diagonal().setConstant(n.gyro_noise * n.gyro_noise);
   Qc_.block<3, 3>(kBg, kBg).diagonal().setConstant(n.gyro_bias_rw * n.gyro_bias_rw);
@@ -73,7 +78,8 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
     gate_ = boost::math::quantile(boost::math::chi_squared(3.0), opt_.gate_probability);
 }
 
-ErrorCovariance ErrorStateFilter::ErrorDynamics(const Eigen::Vector3d& f_n, const Eigen::Matrix3d& C_nb) const {
+ErrorCovariance ErrorStateFilter::ErrorDynamics(const Eigen::Vector3d& f_n,
+                                                const Eigen::Matrix3d& C_nb) const {
   Mat15 F = Mat15::Zero();
   F.block<3, 3>(kPos, kVel).setIdentity();
   F.block<3, 3>(kVel, kAtt) = -so3::Hat(f_n);
@@ -99,7 +105,7 @@ ErrorCovariance ErrorStateFilter::ErrorDynamics(const Eigen::Vector3d& f_n, cons
   Wie_p(0, 0) = -W * sL / RN;
   Wie_p(2, 0) = -W * cL / RN;
   Wen_p(2, 0) = -v(1) / (RE * cL * cL) / RN;
-  Wen_p(0, 2) = v(1) / (RE * RE);    // d(vE/RE)/dh = -vE/RE^2, dh = -dp_D
+  Wen_p(0, 2) = v(1) / (RE * RE);  // d(vE/RE)/dh = -vE/RE^2, dh = -dp_D
   Wen_p(1, 2) = -v(0) / (RN * RN);
   Wen_p(2, 2) = -v(1) * tL / (RE * RE);
   F.block<3, 3>(kAtt, kAtt) = -so3::Hat(Eigen::Vector3d(w_ie + w_en));
@@ -150,7 +156,8 @@ void ErrorStateFilter::FlushCovariance() {
   acc_dv_n_.setZero();
 }
 
-Innovation ErrorStateFilter::Update(const GnssLinearization& L, const Eigen::Vector3d& sigma, Innovation::Kind kind) {
+Innovation ErrorStateFilter::Update(const GnssLinearization& L, const Eigen::Vector3d& sigma,
+                                    Innovation::Kind kind) {
   FlushCovariance();
   Innovation in;
   in.t = x_.nav.t;
@@ -211,18 +218,22 @@ void ErrorStateFilter::Inject(const Vec15& dx) {
   ins_.SetState(x_.nav);
 }
 
-Innovation ErrorStateFilter::UpdatePosition(const earth::Geodetic& z, const Eigen::Vector3d& sigma) {
+Innovation ErrorStateFilter::UpdatePosition(const earth::Geodetic& z,
+                                            const Eigen::Vector3d& sigma) {
   FlushCovariance();
-  return Update(LinearizeGnssPosition(earth(), x_.nav, lever_, z), sigma, Innovation::Kind::kPosition);
+  return Update(LinearizeGnssPosition(earth(), x_.nav, lever_, z), sigma,
+                Innovation::Kind::kPosition);
 }
 
-Innovation ErrorStateFilter::UpdateVelocity(const Eigen::Vector3d& z_v, const Eigen::Vector3d& sigma) {
+Innovation ErrorStateFilter::UpdateVelocity(const Eigen::Vector3d& z_v,
+                                            const Eigen::Vector3d& sigma) {
   FlushCovariance();
-  return Update(LinearizeGnssVelocity(earth(), x_.nav, lever_, last_w_ib_b_, z_v), sigma, Innovation::Kind::kVelocity);
+  return Update(LinearizeGnssVelocity(earth(), x_.nav, lever_, last_w_ib_b_, z_v), sigma,
+                Innovation::Kind::kVelocity);
 }
 
-void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth, NominalState* x,
-                        ErrorCovariance* P0) {
+void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth,
+                        NominalState* x, ErrorCovariance* P0) {
   const EarthModel earth(processing_earth);
   const InitialEstimate& e = d.info.initial;
   x->nav.t = e.t;
@@ -238,7 +249,6 @@ void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_ea
   P0->block<3, 3>(kBg, kBg).diagonal() = e.sigma_b_g.cwiseAbs2();
   P0->block<3, 3>(kBa, kBa).diagonal() = e.sigma_b_a.cwiseAbs2();
 }
-
 
 StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x) {
   StateEstimate e;
@@ -260,7 +270,8 @@ EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const E
   return e;
 }
 
-Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector<SmootherEpoch>* smoother) {
+Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
+                     std::vector<SmootherEpoch>* smoother) {
   FilterOptions opt = options;
   if (opt.noise_from_dataset) opt.noise = d.info.imu_noise;
   opt.noise_from_dataset = false;
@@ -306,7 +317,8 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector
       }
       if (opt.updates) {
         if (opt.use_position) out.innovations.push_back(f.UpdatePosition(fix.pos, fix.sigma_pos));
-        if (opt.use_velocity && fix.has_velocity) out.innovations.push_back(f.UpdateVelocity(fix.v_n, fix.sigma_vel));
+        if (opt.use_velocity && fix.has_velocity)
+          out.innovations.push_back(f.UpdateVelocity(fix.v_n, fix.sigma_vel));
       }
       if (smoother) {
         se.updated = f.state();

@@ -65,7 +65,9 @@ class Rts : public Estimator {
     for (std::size_t k = 0; k < rec.size(); ++k)
       e[k] = {rec[k].predicted, rec[k].updated, rec[k].P_predicted, rec[k].P_updated, rec[k].Phi};
     // Error a [-] b and state x [+] dx in the filter's convention (true minus estimate).
-    auto minus = [&](const NominalState& a, const NominalState& b) { return ErrorBetween(earth, a, b); };
+    auto minus = [&](const NominalState& a, const NominalState& b) {
+      return ErrorBetween(earth, a, b);
+    };
     auto plus = [&](const NominalState& x, const Vec15& dx) { return Retract(earth, x, dx); };
     std::vector<NominalState> xs;
     std::vector<ErrorCovariance> Ps;
@@ -133,17 +135,21 @@ FilterOptions WithDense(FilterOptions o, const EstimatorOptions& e) {
 
 const std::vector<EstimatorInfo>& Estimators() {
   static const std::vector<EstimatorInfo> list = {
-      {"ins", "dead reckoning from the initial estimate (the paper's INS curve), covariance propagated",
+      {"ins",
+       "dead reckoning from the initial estimate (the paper's INS curve), covariance propagated",
        [](const EstimatorOptions& o) {
          return std::make_unique<FilterEstimator>("ins", WithDense(InsOptions(), o));
        }},
       {"gnss", "the GNSS fixes alone (the paper's GPS curve), scored against the antenna's truth",
        [](const EstimatorOptions&) { return std::make_unique<GnssOnly>(); }},
-      {"paper_ekf", "the paper's loosely coupled EKF: flat-Earth NED, 1 Hz position updates, P = (I - K H) P",
+      {"paper_ekf",
+       "the paper's loosely coupled EKF: flat-Earth NED, 1 Hz position updates, P = (I - K H) P",
        [](const EstimatorOptions& o) {
          return std::make_unique<FilterEstimator>("paper_ekf", WithDense(PaperEkfOptions(), o));
        }},
-      {"eskf", "15-state error-state EKF: WGS-84, lever arm, Joseph update, position+velocity, chi-square gate",
+      {"eskf",
+       "15-state error-state EKF: WGS-84, lever arm, Joseph update, position+velocity, chi-square "
+       "gate",
        [](const EstimatorOptions& o) {
          return std::make_unique<FilterEstimator>("eskf", WithDense(EskfOptions(), o));
        }},

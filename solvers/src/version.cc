@@ -1,6 +1,7 @@
 #include "seanav/solvers/version.h"
 
 #include <ceres/version.h>
+
 #include <Eigen/Core>
 
 namespace seanav {

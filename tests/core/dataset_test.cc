@@ -2,11 +2,11 @@
 // (the message must name the file, the line and the column).
 #include "seanav/core/dataset.h"
 
-#include <filesystem>
-#include <fstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "seanav/core/simulate.h"
 
@@ -23,8 +23,9 @@ std::string ScenarioPath(const std::string& name) {
 class DatasetFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = (fs::temp_directory_path() / ("seanav_dataset_test_" + std::to_string(::getpid()) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name()))
+    dir_ = (fs::temp_directory_path() /
+            ("seanav_dataset_test_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name()))
                .string();
     fs::remove_all(dir_);
     Scenario sc = LoadScenario(ScenarioPath("harbour"));
@@ -84,7 +85,8 @@ TEST_F(DatasetFiles, RoundTripIsExact) {
   double worst = 0.0;
   for (std::size_t i = 0; i < r.truth.size(); ++i) {
     worst = std::max(worst, earth::NedDifference(r.truth[i].pos, data_.truth[i].pos).norm());
-    worst = std::max(worst, earth::NedDifference(r.truth[i].antenna, data_.truth[i].antenna).norm());
+    worst =
+        std::max(worst, earth::NedDifference(r.truth[i].antenna, data_.truth[i].antenna).norm());
     ASSERT_EQ(r.truth[i].v_n, data_.truth[i].v_n);
     ASSERT_EQ(r.truth[i].b_a, data_.truth[i].b_a);
   }
@@ -113,7 +115,9 @@ TEST(DatasetRealistic, ErrorModelAndDrawnErrorsRoundTrip) {
   so.model = "realistic";
   so.imu_grade = "consumer";
   const Dataset d = Simulate(sc, so);
-  const std::string dir = (fs::temp_directory_path() / ("seanav_dataset_realistic_" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (fs::temp_directory_path() / ("seanav_dataset_realistic_" + std::to_string(::getpid())))
+          .string();
   WriteDataset(d, dir);
   const Dataset r = ReadDataset(dir);
   fs::remove_all(dir);
@@ -142,8 +146,10 @@ TEST_F(DatasetFiles, MissingFiles) {
 }
 
 TEST_F(DatasetFiles, WrongHeader) {
-  EditLine("imu.csv", 1, "t_s,gyro_x_rad_s,gyro_y_deg_s,gyro_z_rad_s,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2");
-  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:1:3: header: expected 'gyro_y_rad_s', got 'gyro_y_deg_s'"));
+  EditLine("imu.csv", 1,
+           "t_s,gyro_x_rad_s,gyro_y_deg_s,gyro_z_rad_s,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2");
+  EXPECT_THAT(ReadError(),
+              HasSubstr("imu.csv:1:3: header: expected 'gyro_y_rad_s', got 'gyro_y_deg_s'"));
 }
 
 TEST_F(DatasetFiles, WrongColumnCount) {
@@ -160,7 +166,8 @@ TEST_F(DatasetFiles, NotANumber) {
 
 TEST_F(DatasetFiles, NaNIsRefused) {
   EditLine("imu.csv", 9, "0.080000000,nan,0,0,0,0,-9.8");
-  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:9:2 (gyro_x_rad_s): expected a finite number, got 'nan'"));
+  EXPECT_THAT(ReadError(),
+              HasSubstr("imu.csv:9:2 (gyro_x_rad_s): expected a finite number, got 'nan'"));
 }
 
 TEST_F(DatasetFiles, TimeGoingBackwardsOrRepeating) {
@@ -176,13 +183,15 @@ TEST_F(DatasetFiles, TimeGoingBackwardsOrRepeating) {
 TEST_F(DatasetFiles, MalformedTime) {
   std::string l = Line("imu.csv", 2);
   EditLine("imu.csv", 2, "0.0100000001" + l.substr(l.find(',')));
-  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:2:1 (t_s): expected a time in seconds with at most 9 decimals"));
+  EXPECT_THAT(ReadError(),
+              HasSubstr("imu.csv:2:1 (t_s): expected a time in seconds with at most 9 decimals"));
 }
 
 TEST_F(DatasetFiles, TruncatedFileIsNoticed) {
   const int n = static_cast<int>(data_.gnss.size()) + 1;
   EditLine("gnss.csv", n, "<delete>");
-  EXPECT_THAT(ReadError(), HasSubstr("gnss.csv: " + std::to_string(n - 2) + " data rows, but dataset.yaml says"));
+  EXPECT_THAT(ReadError(), HasSubstr("gnss.csv: " + std::to_string(n - 2) +
+                                     " data rows, but dataset.yaml says"));
 }
 
 TEST_F(DatasetFiles, BlankLineInside) {
@@ -215,7 +224,9 @@ TEST_F(DatasetFiles, BadSigmaAndBadYaml) {
 class ScenarioFiles : public ::testing::Test {
  protected:
   std::string Error(const std::string& text) {
-    const std::string p = (fs::temp_directory_path() / ("seanav_scenario_test_" + std::to_string(::getpid()) + ".yaml")).string();
+    const std::string p = (fs::temp_directory_path() /
+                           ("seanav_scenario_test_" + std::to_string(::getpid()) + ".yaml"))
+                              .string();
     std::ofstream(p, std::ios::trunc) << text;
     try {
       LoadScenario(p);
@@ -233,8 +244,10 @@ TEST_F(ScenarioFiles, ErrorsNameTheLine) {
   EXPECT_EQ(Error(head_ + "segments:\n  - {type: cruise, duration_s: 10}\n"), "no error");
   EXPECT_THAT(Error(head_ + "segmnts:\n  - {type: cruise, duration_s: 10}\n"),
               HasSubstr(":4: scenario: unknown key 'segmnts'"));
-  EXPECT_THAT(Error(head_ + "segments:\n  - {type: cruise, duration_s: 10}\n  - {type: spin, duration_s: 1}\n"),
-              HasSubstr(":6: segments[2]: unknown type 'spin'"));
+  EXPECT_THAT(
+      Error(head_ +
+            "segments:\n  - {type: cruise, duration_s: 10}\n  - {type: spin, duration_s: 1}\n"),
+      HasSubstr(":6: segments[2]: unknown type 'spin'"));
   EXPECT_THAT(Error(head_ + "segments:\n  - {type: turn, angle_deg: 90}\n"),
               HasSubstr(":5: segments[1]: a turn needs rate_deg_s or radius_m"));
   EXPECT_THAT(Error(head_ + "segments:\n  - {type: speed, to_m_s: 3, duration_s: ten}\n"),

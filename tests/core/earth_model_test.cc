@@ -1,9 +1,9 @@
 // EarthModel: the same position algebra in both modes, and the linearized gravity's error bound.
 #include "seanav/core/earth_model.h"
 
-#include <cstdio>
-
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "seanav_test/numerical.h"
 
@@ -25,7 +25,8 @@ TEST(EarthModel, DisplaceAndDifferenceAreInversesInBothModes) {
   for (bool flat : {false, true}) {
     const EarthModel em = Model(flat);
     for (int i = 0; i < 200; ++i) {
-      const earth::Geodetic g{0.6 + rng.Uniform(-0.01, 0.01), -0.3 + rng.Uniform(-0.01, 0.01), rng.Uniform(-10, 100)};
+      const earth::Geodetic g{0.6 + rng.Uniform(-0.01, 0.01), -0.3 + rng.Uniform(-0.01, 0.01),
+                              rng.Uniform(-10, 100)};
       const Vector3d pos = em.FromGeodetic(g);
       const Vector3d dp = rng.UniformVec3(-5000, 5000);
       const Vector3d moved = em.Displace(pos, dp);
@@ -42,7 +43,8 @@ TEST(EarthModel, FlatModeHasConstantGravityAndNoRotation) {
   EXPECT_NEAR(g0(2), earth::NormalGravityNed(0.6, 15.0).norm(), 1e-12);
   EXPECT_TRUE(MatricesNear(em.Gravity(Vector3d(1000, 2000, -50)), g0, 0.0));
   EXPECT_TRUE(MatricesNear(em.EarthRate(Vector3d(1, 2, 3)), Vector3d::Zero(), 0.0));
-  EXPECT_TRUE(MatricesNear(em.TransportRate(Vector3d(1, 2, 3), Vector3d(10, 0, 0)), Vector3d::Zero(), 0.0));
+  EXPECT_TRUE(
+      MatricesNear(em.TransportRate(Vector3d(1, 2, 3), Vector3d(10, 0, 0)), Vector3d::Zero(), 0.0));
   EarthModelOptions o;
   o.flat_earth = true;
   o.flat_gravity = -1.0;

@@ -2,13 +2,13 @@
 // kinematic definitions where GeographicLib has no counterpart (Earth and transport rates).
 #include "seanav/core/earth.h"
 
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include <GeographicLib/Ellipsoid.hpp>
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
 #include <GeographicLib/NormalGravity.hpp>
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include "seanav/core/so3.h"
 #include "seanav_test/numerical.h"
@@ -44,7 +44,8 @@ TEST(Earth, GravityEverywhereMatchesGeographicLib) {
     ASSERT_LT((ours - ref).norm() / ref.norm(), 1e-12) << "lat " << lat << " h " << h;
   }
   for (double lat : {-90.0, 0.0, 90.0}) {
-    EXPECT_LT((NormalGravityNed(lat * kDeg, 0.0) - GeographicLibGravityNed(lat, 0.0)).norm(), 1e-11);
+    EXPECT_LT((NormalGravityNed(lat * kDeg, 0.0) - GeographicLibGravityNed(lat, 0.0)).norm(),
+              1e-11);
   }
 }
 
@@ -56,7 +57,8 @@ TEST(Earth, SomiglianaIsExactOnTheSurfaceAndItsSeriesIsClose) {
     EXPECT_NEAR(SomiglianaGravity(lat * kDeg), ref, 1e-11 * ref);
     // The second-order series in h: within its documented accuracy (1.1e-8 relative at 1 km).
     const Vector3d exact = GeographicLibGravityNed(lat, 1000.0);
-    EXPECT_NEAR(SomiglianaGravityWithHeight(lat * kDeg, 1000.0), exact.norm(), 1.1e-8 * exact.norm());
+    EXPECT_NEAR(SomiglianaGravityWithHeight(lat * kDeg, 1000.0), exact.norm(),
+                1.1e-8 * exact.norm());
   }
 }
 
@@ -157,7 +159,8 @@ TEST(Earth, TransportRateMatchesTheTurningOfTheNedFrame) {
   const auto& gc = GeographicLib::Geocentric::WGS84();
   test::Random rng(15);
   for (int i = 0; i < 50; ++i) {
-    const double lat0 = rng.Uniform(-80, 80), lon0 = rng.Uniform(-180, 180), h0 = rng.Uniform(0, 3000);
+    const double lat0 = rng.Uniform(-80, 80), lon0 = rng.Uniform(-180, 180),
+                 h0 = rng.Uniform(0, 3000);
     const Vector3d v_n = rng.UniformVec3(-300, 300);
     double X, Y, Z;
     gc.Forward(lat0, lon0, h0, X, Y, Z);
@@ -172,7 +175,8 @@ TEST(Earth, TransportRateMatchesTheTurningOfTheNedFrame) {
     const Eigen::Matrix3d dC = (C_at(dt) - C_at(-dt)) / (2 * dt);
     const Vector3d w_ref = so3::Vee(C0.transpose() * dC);
     const Vector3d w = TransportRateNed(lat0 * kDeg, h0, v_n);
-    EXPECT_LT((w - w_ref).norm(), 1e-10 + 1e-6 * w.norm()) << w.transpose() << "\n" << w_ref.transpose();
+    EXPECT_LT((w - w_ref).norm(), 1e-10 + 1e-6 * w.norm()) << w.transpose() << "\n"
+                                                           << w_ref.transpose();
   }
 }
 

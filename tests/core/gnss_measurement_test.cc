@@ -27,10 +27,11 @@ struct Case {
 };
 
 // h(x (+) dx) in the world frame, with dx as Jets; returns antenna position and velocity in w.
-void Predict(const EarthModel& earth, const Case& c, const Eigen::Matrix<J, 15, 1>& dx, V3<J>* p_ant,
-             V3<J>* v_ant) {
+void Predict(const EarthModel& earth, const Case& c, const Eigen::Matrix<J, 15, 1>& dx,
+             V3<J>* p_ant, V3<J>* v_ant) {
   const WorldState w = ToWorld(earth, c.x);
-  const V3<J> dp = dx.segment<3>(0), dv = dx.segment<3>(3), phi = dx.segment<3>(6), dbg = dx.segment<3>(9);
+  const V3<J> dp = dx.segment<3>(0), dv = dx.segment<3>(3), phi = dx.segment<3>(6),
+              dbg = dx.segment<3>(9);
   const V3<J> p_w = w.p_w.cast<J>() + w.C_wn.cast<J>() * dp;
   M3<J> C_wn_true = w.C_wn.cast<J>();
   if (!earth.flat()) {
@@ -52,7 +53,9 @@ std::vector<Case> Cases() {
     for (int i = 0; i < 5; ++i) {
       Case c;
       c.flat = flat;
-      c.x.pos = flat ? Eigen::Vector3d(rnd.UniformVec3(-1000, 1000)) : Eigen::Vector3d(rnd.Uniform(-1.2, 1.2), rnd.Uniform(-3, 3), rnd.Uniform(-10, 100));
+      c.x.pos =
+          flat ? Eigen::Vector3d(rnd.UniformVec3(-1000, 1000))
+               : Eigen::Vector3d(rnd.Uniform(-1.2, 1.2), rnd.Uniform(-3, 3), rnd.Uniform(-10, 100));
       c.x.v_n = rnd.UniformVec3(-10, 10);
       c.x.q_nb = so3::ExpQuat(Eigen::Vector3d(rnd.UniformVec3(-3, 3)));
       c.lever = rnd.UniformVec3(-5, 5);
@@ -76,7 +79,8 @@ TEST(GnssMeasurement, AnalyticJacobiansMatchJetDerivativesOfTheModel) {
     // Measurements exactly at the prediction: y = 0, and dy/ddx = d(C_nw h)/ddx = H.
     Eigen::Vector3d p0;
     for (int r = 0; r < 3; ++r) p0(r) = p_ant(r).a;
-    const earth::Geodetic z = c.flat ? earth.tangent_plane().FromNed(p0) : earth::EcefToGeodetic(p0);
+    const earth::Geodetic z =
+        c.flat ? earth.tangent_plane().FromNed(p0) : earth::EcefToGeodetic(p0);
     Eigen::Matrix3d C_aw = Eigen::Matrix3d::Identity();
     if (!c.flat) C_aw = earth::RotationEcefFromNed(z.lat, z.lon).transpose();
     Eigen::Matrix<double, 3, 15> Hp, Hv;

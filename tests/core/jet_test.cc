@@ -41,7 +41,8 @@ void ExpectJetMatchesDouble(FJ fj, FD fd, const Vector3d& x, double tol, double 
   JetEvaluate<M>(fj, x, &v, &J);
   EXPECT_TRUE(MatricesNear(v, fd(x), 1e-15, 2e-13)) << "value at " << x.transpose();
   auto f = [&](const Eigen::VectorXd& d) -> Eigen::VectorXd { return fd(x + Vector3d(d)); };
-  EXPECT_TRUE(MatricesNear(J, test::NumericalJacobian(f, 3, h), tol, tol)) << "derivative at " << x.transpose();
+  EXPECT_TRUE(MatricesNear(J, test::NumericalJacobian(f, 3, h), tol, tol))
+      << "derivative at " << x.transpose();
 }
 
 TEST(Jet, So3FunctionsMatchDouble) {
@@ -49,22 +50,23 @@ TEST(Jet, So3FunctionsMatchDouble) {
   for (int i = 0; i < 20; ++i) {
     // Generic angles and tiny ones (the Taylor branches must carry derivatives too).
     const Vector3d phi = (i % 4 == 0 ? 1e-5 : rng.Uniform(0.1, 3.0)) * rng.UnitVec3();
-    ExpectJetMatchesDouble<9>([](const auto& p) { return Flatten(so3::Exp(p)); },
-                              [](const Vector3d& p) -> Eigen::VectorXd { return Flatten(so3::Exp(p)); },
-                              phi, 1e-8);
-    ExpectJetMatchesDouble<3>([](const auto& p) { return so3::Log(so3::Exp(p)); },
-                              [](const Vector3d& p) -> Eigen::VectorXd { return so3::Log(so3::Exp(p)); },
-                              phi, 1e-7);
-    ExpectJetMatchesDouble<9>([](const auto& p) { return Flatten(so3::RightJacobian(p)); },
-                              [](const Vector3d& p) -> Eigen::VectorXd { return Flatten(so3::RightJacobian(p)); },
-                              phi, 1e-8);
+    ExpectJetMatchesDouble<9>(
+        [](const auto& p) { return Flatten(so3::Exp(p)); },
+        [](const Vector3d& p) -> Eigen::VectorXd { return Flatten(so3::Exp(p)); }, phi, 1e-8);
+    ExpectJetMatchesDouble<3>(
+        [](const auto& p) { return so3::Log(so3::Exp(p)); },
+        [](const Vector3d& p) -> Eigen::VectorXd { return so3::Log(so3::Exp(p)); }, phi, 1e-7);
+    ExpectJetMatchesDouble<9>(
+        [](const auto& p) { return Flatten(so3::RightJacobian(p)); },
+        [](const Vector3d& p) -> Eigen::VectorXd { return Flatten(so3::RightJacobian(p)); }, phi,
+        1e-8);
     ExpectJetMatchesDouble<9>(
         [](const auto& p) { return Flatten(so3::RightJacobianInverse(p)); },
-        [](const Vector3d& p) -> Eigen::VectorXd { return Flatten(so3::RightJacobianInverse(p)); }, phi,
-        1e-7);
-    ExpectJetMatchesDouble<4>([](const auto& p) { return so3::ExpQuat(p).coeffs(); },
-                              [](const Vector3d& p) -> Eigen::VectorXd { return so3::ExpQuat(p).coeffs(); },
-                              phi, 1e-8);
+        [](const Vector3d& p) -> Eigen::VectorXd { return Flatten(so3::RightJacobianInverse(p)); },
+        phi, 1e-7);
+    ExpectJetMatchesDouble<4>(
+        [](const auto& p) { return so3::ExpQuat(p).coeffs(); },
+        [](const Vector3d& p) -> Eigen::VectorXd { return so3::ExpQuat(p).coeffs(); }, phi, 1e-8);
   }
   // Euler angles of a rotation built from Euler angles.
   ExpectJetMatchesDouble<3>(
@@ -87,7 +89,9 @@ TEST(Jet, EarthFunctionsMatchDouble) {
         using T = typename std::decay_t<decltype(x)>::Scalar;
         return earth::GeodeticToEcef(earth::GeodeticT<T>{x(0), x(1), x(2)});
       },
-      [](const Vector3d& x) -> Eigen::VectorXd { return earth::GeodeticToEcef(earth::Geodetic{x(0), x(1), x(2)}); },
+      [](const Vector3d& x) -> Eigen::VectorXd {
+        return earth::GeodeticToEcef(earth::Geodetic{x(0), x(1), x(2)});
+      },
       llh, 1e-5);
   const Vector3d r_e = earth::GeodeticToEcef(earth::Geodetic{llh(0), llh(1), llh(2)});
   ExpectJetMatchesDouble<3>(
@@ -103,12 +107,12 @@ TEST(Jet, EarthFunctionsMatchDouble) {
       r_e, 1e-7, /*h=*/1e-2);  // ECEF inputs are ~6e6 m: a step of 1 cm, not 1 um
   ExpectJetMatchesDouble<3>(
       [](const auto& r) { return earth::NormalGravityEcef(r); },
-      [](const Vector3d& r) -> Eigen::VectorXd { return earth::NormalGravityEcef<double>(r); },
-      r_e, 1e-11, /*h=*/1.0);  // gravity gradient ~3e-6 /s^2: differences over 2 m
+      [](const Vector3d& r) -> Eigen::VectorXd { return earth::NormalGravityEcef<double>(r); }, r_e,
+      1e-11, /*h=*/1.0);  // gravity gradient ~3e-6 /s^2: differences over 2 m
   ExpectJetMatchesDouble<3>(
       [](const auto& x) { return earth::NormalGravityNed(x(0), x(2)); },
-      [](const Vector3d& x) -> Eigen::VectorXd { return earth::NormalGravityNed(x(0), x(2)); },
-      llh, 1e-8);
+      [](const Vector3d& x) -> Eigen::VectorXd { return earth::NormalGravityNed(x(0), x(2)); }, llh,
+      1e-8);
 }
 
 }  // namespace

@@ -4,12 +4,12 @@
 // Lines starting "[figure]" are the drift figures quoted in the closing notes.
 #include "seanav/core/mechanization.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
@@ -18,10 +18,10 @@
 namespace seanav {
 namespace {
 
+using earth::Geodetic;
 using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
-using earth::Geodetic;
 
 constexpr double kDeg = earth::kDegToRad;
 constexpr TimeNs kDt100Hz = 10'000'000;
@@ -59,8 +59,9 @@ NavState StateAt(const Geodetic& g, const Vector3d& v_n, const Quaterniond& q_nb
 
 // Runs `steps` intervals of 10 ms with readings from `reading(t0, t1)` (mean rate, mean force),
 // calling `observe(state)` after each step.
-void RunImu(Strapdown* ins, int steps, const std::function<std::pair<Vector3d, Vector3d>(double, double)>& reading,
-         const std::function<void(const NavState&)>& observe = nullptr, TimeNs dt = kDt100Hz) {
+void RunImu(Strapdown* ins, int steps,
+            const std::function<std::pair<Vector3d, Vector3d>(double, double)>& reading,
+            const std::function<void(const NavState&)>& observe = nullptr, TimeNs dt = kDt100Hz) {
   for (int k = 0; k < steps; ++k) {
     const double t0 = NsToSeconds(ins->state().t), t1 = NsToSeconds(ins->state().t + dt);
     const auto [w, f] = reading(t0, t1);
@@ -79,21 +80,25 @@ struct Stationary {
   Quaterniond q_nb = so3::QuatFromEuler(30.0 * kDeg, 2.0 * kDeg, -3.0 * kDeg);
   std::pair<Vector3d, Vector3d> operator()(double, double) const {
     const Matrix3d C_bn = q_nb.toRotationMatrix().transpose();
-    return {C_bn * earth::EarthRateNed(where.lat), -C_bn * earth::NormalGravityNed(where.lat, where.h)};
+    return {C_bn * earth::EarthRateNed(where.lat),
+            -C_bn * earth::NormalGravityNed(where.lat, where.h)};
   }
 };
 
 TEST(Mechanization, StationaryOneHourHorizontalDriftBelow1cm) {
   const Stationary truth;
-  Strapdown ins(FullEarth(VerticalChannel::kHold), StateAt(truth.where, Vector3d::Zero(), truth.q_nb));
+  Strapdown ins(FullEarth(VerticalChannel::kHold),
+                StateAt(truth.where, Vector3d::Zero(), truth.q_nb));
   RunImu(&ins, 360000, truth);
   const EarthModel& em = ins.earth();
   const Vector3d err = em.Difference(ins.state().pos, em.FromGeodetic(truth.where));
   const double horiz = err.head<2>().norm();
-  std::printf("[figure] stationary 45 deg, 1 h, 100 Hz, height held: horizontal drift %.3e m, "
-              "velocity %.3e m/s, attitude %.3e rad\n",
-              horiz, ins.state().v_n.norm(),
-              so3::Log(truth.q_nb.toRotationMatrix().transpose() * ins.state().q_nb.toRotationMatrix()).norm());
+  std::printf(
+      "[figure] stationary 45 deg, 1 h, 100 Hz, height held: horizontal drift %.3e m, "
+      "velocity %.3e m/s, attitude %.3e rad\n",
+      horiz, ins.state().v_n.norm(),
+      so3::Log(truth.q_nb.toRotationMatrix().transpose() * ins.state().q_nb.toRotationMatrix())
+          .norm());
   EXPECT_LT(horiz, 0.01);
 }
 
@@ -111,9 +116,10 @@ TEST(Mechanization, FreeVerticalChannelGrowsWithTheoreticalEFoldingTime) {
   const double R = std::sqrt(r.meridian * r.prime_vertical);
   const double g = earth::NormalGravityNed(truth.where.lat, truth.where.h).norm();
   const double tau_theory = std::sqrt(R / (2.0 * g));
-  std::printf("[figure] free vertical channel, dh0 = 1 m: dh(1 h) = %.1f m, e-folding %.1f s vs "
-              "sqrt(R/2g) = %.1f s (%.2f%%)\n",
-              dh, tau_measured, tau_theory, 100.0 * (tau_measured / tau_theory - 1.0));
+  std::printf(
+      "[figure] free vertical channel, dh0 = 1 m: dh(1 h) = %.1f m, e-folding %.1f s vs "
+      "sqrt(R/2g) = %.1f s (%.2f%%)\n",
+      dh, tau_measured, tau_theory, 100.0 * (tau_measured / tau_theory - 1.0));
   EXPECT_GT(dh, 100.0);
   EXPECT_NEAR(tau_measured / tau_theory, 1.0, 0.02);
 }
@@ -134,10 +140,12 @@ TEST(Mechanization, NorthVelocityErrorExcitesSchulerOscillation) {
   });
   ASSERT_GE(crossings.size(), 5u);
   // Half periods between successive zero crossings of the north velocity error.
-  const double period_min = 2.0 * (crossings.back() - crossings.front()) / (crossings.size() - 1) / 60.0;
-  std::printf("[figure] Schuler: 0.1 m/s north velocity error, 4 h: period %.2f min (theory 84.4), "
-              "%zu zero crossings, max north error %.0f m\n",
-              period_min, crossings.size(), max_north);
+  const double period_min =
+      2.0 * (crossings.back() - crossings.front()) / (crossings.size() - 1) / 60.0;
+  std::printf(
+      "[figure] Schuler: 0.1 m/s north velocity error, 4 h: period %.2f min (theory 84.4), "
+      "%zu zero crossings, max north error %.0f m\n",
+      period_min, crossings.size(), max_north);
   EXPECT_NEAR(period_min, 84.4, 0.844);
   // Amplitude of the position oscillation: v0 / w_s = 0.1 / 1.24e-3 = 81 m.
   EXPECT_NEAR(max_north, 81.0, 10.0);
@@ -158,7 +166,8 @@ struct ConstantVelocity {
     };
     auto f = [&](double t) -> Vector3d {
       const Geodetic g = path(t);
-      const Vector3d wie = earth::EarthRateNed(g.lat), wen = earth::TransportRateNed(g.lat, g.h, v_n);
+      const Vector3d wie = earth::EarthRateNed(g.lat),
+                     wen = earth::TransportRateNed(g.lat, g.h, v_n);
       return C_bn * ((2.0 * wie + wen).cross(v_n) - earth::NormalGravityNed(g.lat, g.h));
     };
     return {MeanOver(w, t0, t1), MeanOver(f, t0, t1)};
@@ -169,14 +178,17 @@ TEST(Mechanization, ConstantVelocityDueEastMatchesClosedForm) {
   const Geodetic p0{40.0 * kDeg, 5.0 * kDeg, 10.0};
   const double ve = 10.0;  // m/s
   const double R = earth::Radii(p0.lat).prime_vertical + p0.h;
-  ConstantVelocity truth{[&](double t) { return Geodetic{p0.lat, p0.lon + ve * t / (R * std::cos(p0.lat)), p0.h}; },
+  ConstantVelocity truth{[&](double t) {
+                           return Geodetic{p0.lat, p0.lon + ve * t / (R * std::cos(p0.lat)), p0.h};
+                         },
                          Vector3d(0, ve, 0), so3::QuatFromEuler(90.0 * kDeg, 0.0, 0.0)};
   Strapdown ins(FullEarth(VerticalChannel::kHold), StateAt(p0, truth.v_n, truth.q_nb));
   RunImu(&ins, 360000, truth);
   const EarthModel& em = ins.earth();
   const Vector3d err = em.Difference(ins.state().pos, em.FromGeodetic(truth.path(3600.0)));
-  std::printf("[figure] due east 10 m/s, 1 h: position error %.3e m (N %.2e, E %.2e), velocity %.2e m/s\n",
-              err.norm(), err(0), err(1), (ins.state().v_n - truth.v_n).norm());
+  std::printf(
+      "[figure] due east 10 m/s, 1 h: position error %.3e m (N %.2e, E %.2e), velocity %.2e m/s\n",
+      err.norm(), err(0), err(1), (ins.state().v_n - truth.v_n).norm());
   EXPECT_LT(err.norm(), 0.01);  // stated tolerance: 1 cm after 36 km
 }
 
@@ -201,14 +213,17 @@ TEST(Mechanization, ConstantVelocityDueNorthMatchesFinelyIntegratedReference) {
     return (2 * u * u * u - 3 * u * u + 1) * l0 + (u * u * u - 2 * u * u + u) * d0 +
            (-2 * u * u * u + 3 * u * u) * l1 + (u * u * u - u * u) * d1;
   };
-  ConstantVelocity truth{[&](double t) { return Geodetic{lat_at(t), p0.lon, p0.h}; }, Vector3d(vn, 0, 0),
-                         Quaterniond::Identity()};
+  ConstantVelocity truth{[&](double t) {
+                           return Geodetic{lat_at(t), p0.lon, p0.h};
+                         },
+                         Vector3d(vn, 0, 0), Quaterniond::Identity()};
   Strapdown ins(FullEarth(VerticalChannel::kHold), StateAt(p0, truth.v_n, truth.q_nb));
   RunImu(&ins, 360000, truth);
   const EarthModel& em = ins.earth();
   const Vector3d err = em.Difference(ins.state().pos, em.FromGeodetic(truth.path(3600.0)));
-  std::printf("[figure] due north 10 m/s, 1 h: position error %.3e m (N %.2e, E %.2e), velocity %.2e m/s\n",
-              err.norm(), err(0), err(1), (ins.state().v_n - truth.v_n).norm());
+  std::printf(
+      "[figure] due north 10 m/s, 1 h: position error %.3e m (N %.2e, E %.2e), velocity %.2e m/s\n",
+      err.norm(), err(0), err(1), (ins.state().v_n - truth.v_n).norm());
   EXPECT_LT(err.norm(), 0.01);
 }
 
@@ -222,7 +237,8 @@ double ConingAttitudeError(double rate_hz, bool coning) {
   // The return type is spelled out: `auto` would return an Eigen product expression that
   // refers to temporaries destroyed at the return (it read garbage in the Debug build).
   auto R_true = [&](double t) -> Eigen::Matrix3d {
-    return so3::Exp(Vector3d(0, 0, W * t)) * so3::Exp(Vector3d(b, 0, 0)) * so3::Exp(Vector3d(0, 0, -W * t));
+    return so3::Exp(Vector3d(0, 0, W * t)) * so3::Exp(Vector3d(b, 0, 0)) *
+           so3::Exp(Vector3d(0, 0, -W * t));
   };
   NavState s0;
   s0.q_nb = Quaterniond(R_true(0.0));
@@ -233,7 +249,8 @@ double ConingAttitudeError(double rate_hz, bool coning) {
     ImuIncrement inc;
     inc.dt = dt;
     inc.dtheta = Vector3d(std::sin(b) * (std::cos(W * t1) - std::cos(W * t0)),
-                          std::sin(b) * (std::sin(W * t1) - std::sin(W * t0)), W * (std::cos(b) - 1.0) * (t1 - t0));
+                          std::sin(b) * (std::sin(W * t1) - std::sin(W * t0)),
+                          W * (std::cos(b) - 1.0) * (t1 - t0));
     ins.Step(inc);
   }
   return so3::Log(R_true(duration).transpose() * ins.state().q_nb.toRotationMatrix()).norm();
@@ -243,10 +260,11 @@ TEST(Mechanization, ConingCorrectionRaisesTheOrderFromTwoToFour) {
   const double off100 = ConingAttitudeError(100, false), off200 = ConingAttitudeError(200, false);
   const double on100 = ConingAttitudeError(100, true), on200 = ConingAttitudeError(200, true);
   const double order_off = std::log2(off100 / off200), order_on = std::log2(on100 / on200);
-  std::printf("[figure] coning (2 Hz, half-angle 0.1 rad, 60 s): attitude error without correction "
-              "%.2e rad (100 Hz) %.2e (200 Hz), order %.2f; with two-sample correction %.2e, %.2e, "
-              "order %.2f\n",
-              off100, off200, order_off, on100, on200, order_on);
+  std::printf(
+      "[figure] coning (2 Hz, half-angle 0.1 rad, 60 s): attitude error without correction "
+      "%.2e rad (100 Hz) %.2e (200 Hz), order %.2f; with two-sample correction %.2e, %.2e, "
+      "order %.2f\n",
+      off100, off200, order_off, on100, on200, order_on);
   EXPECT_NEAR(order_off, 2.0, 0.2);
   EXPECT_NEAR(order_on, 4.0, 0.3);
   EXPECT_LT(on100, off100 / 100.0);
@@ -277,13 +295,16 @@ double ScullingVelocityError(double rate_hz, bool sculling) {
 }
 
 TEST(Mechanization, ScullingCorrectionRaisesTheOrder) {
-  const double off100 = ScullingVelocityError(100, false), off200 = ScullingVelocityError(200, false);
+  const double off100 = ScullingVelocityError(100, false),
+               off200 = ScullingVelocityError(200, false);
   const double on100 = ScullingVelocityError(100, true), on200 = ScullingVelocityError(200, true);
   const double order_off = std::log2(off100 / off200), order_on = std::log2(on100 / on200);
-  std::printf("[figure] sculling (2 Hz, 0.1 rad, 1 m/s^2, 60 s, true v_z 2.99 m/s): velocity error without correction "
-              "%.2e m/s (100 Hz) %.2e (200 Hz), order %.2f; with two-sample correction %.2e, %.2e, "
-              "order %.2f\n",
-              off100, off200, order_off, on100, on200, order_on);
+  std::printf(
+      "[figure] sculling (2 Hz, 0.1 rad, 1 m/s^2, 60 s, true v_z 2.99 m/s): velocity error without "
+      "correction "
+      "%.2e m/s (100 Hz) %.2e (200 Hz), order %.2f; with two-sample correction %.2e, %.2e, "
+      "order %.2f\n",
+      off100, off200, order_off, on100, on200, order_on);
   EXPECT_NEAR(order_off, 2.0, 0.2);
   EXPECT_GT(order_on, 3.7);
   EXPECT_LT(on100, off100 / 100.0);
@@ -341,7 +362,8 @@ TEST(Mechanization, SplittingAStepMatchesOneStep) {
   // agreement is to the step's second-order slow-term error, not to rounding.
   NavState e0 = s0;
   e0.pos = Vector3d(0.7, 0.2, 50.0);
-  const NavState c = RunSplit(MechanizationOptions{}, e0, false), d = RunSplit(MechanizationOptions{}, e0, true);
+  const NavState c = RunSplit(MechanizationOptions{}, e0, false),
+                 d = RunSplit(MechanizationOptions{}, e0, true);
   const EarthModel em{EarthModelOptions{}};
   EXPECT_LT(em.Difference(c.pos, d.pos).norm(), 1e-9);
   EXPECT_LT((c.v_n - d.v_n).norm(), 1e-9);

@@ -3,6 +3,10 @@
 // values from tables, Gaussian samples drawn with our own Box-Muller, AR(1) sequences.
 #include "seanav/core/metrics.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -12,10 +16,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Cholesky>
-#include <GeographicLib/LocalCartesian.hpp>
-#include <gtest/gtest.h>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
@@ -265,8 +265,7 @@ TEST(Metrics, NeesOfGaussianErrorsHasMean3) {
   EXPECT_NEAR(sum.mean_nees_att, 3.0, tol);
   // An estimator reporting half the covariance: mean NEES 6, far outside.
   const GaussianRun over = MakeGaussianRun(11, 2000, Pp, Pv, Pa, 0.5);
-  EXPECT_NEAR(Summarize(ComputeErrors(over.traj, over.truth, FlatEarth())).mean_nees_pos, 6.0,
-              0.4);
+  EXPECT_NEAR(Summarize(ComputeErrors(over.traj, over.truth, FlatEarth())).mean_nees_pos, 6.0, 0.4);
 }
 
 TEST(Metrics, ChiSquareBoundsOfTheAverage) {
@@ -367,14 +366,14 @@ TEST(Metrics, SummaryOfKnownErrors) {
   EXPECT_NEAR(s.east.max, 0.0, 1e-9);
   EXPECT_NEAR(s.vel3d.rms, 0.5, 1e-12);
   EXPECT_NEAR(s.yaw.rms, 0.01 * std::sqrt(3.5), 1e-12);  // 0, .01, .02, .03 rad
-  EXPECT_TRUE(std::isnan(s.mean_nees_pos));  // no covariance
+  EXPECT_TRUE(std::isnan(s.mean_nees_pos));              // no covariance
   EXPECT_EQ(s.n_nees_pos, 0u);
 }
 
 TEST(Metrics, InterpolationReproducesLinearMotionExactly) {
   // WGS-84: straight-line motion in ECEF, constant rate about a fixed axis, linear velocity.
   const Vector3d r0 = earth::GeodeticToEcef(earth::Geodetic{0.8, 0.3, 20.0});
-  const Vector3d u(12.0, -7.0, 3.0);  // m/s in ECEF
+  const Vector3d u(12.0, -7.0, 3.0);               // m/s in ECEF
   const Vector3d w = Vector3d(0.01, -0.02, 0.05);  // rad/s, in n
   const Quaterniond q0 = Ypr(2.5, 0.1, -0.2);
   const Vector3d v0(1, 2, 3), a(0.1, -0.2, 0.3);
@@ -394,8 +393,8 @@ TEST(Metrics, InterpolationReproducesLinearMotionExactly) {
   EXPECT_TRUE(interpolated);
   EXPECT_EQ(m.t, x.t);
   EXPECT_TRUE(test::MatricesNear(earth::GeodeticToEcef(m.pos), earth::GeodeticToEcef(x.pos), 1e-6));
-  EXPECT_TRUE(test::MatricesNear(earth::GeodeticToEcef(m.antenna),
-                                 earth::GeodeticToEcef(x.antenna), 1e-6));
+  EXPECT_TRUE(
+      test::MatricesNear(earth::GeodeticToEcef(m.antenna), earth::GeodeticToEcef(x.antenna), 1e-6));
   EXPECT_TRUE(test::MatricesNear(m.v_n, x.v_n, 1e-12));
   EXPECT_NEAR(m.q_nb.angularDistance(x.q_nb), 0.0, 1e-12);
   // An exact time match returns the row itself.
@@ -652,12 +651,12 @@ TEST(Metrics, SummaryTableAndErrorCsv) {
   EXPECT_NE(header.find("h_rms_m"), std::string::npos);
   EXPECT_NE(header.find("nees_att"), std::string::npos);
   EXPECT_EQ(row1.rfind("ekf ", 0), 0u);
-  EXPECT_NE(row1.find("1.235"), std::string::npos);   // h RMS, 3 decimals
-  EXPECT_NE(row1.find("2.000"), std::string::npos);   // yaw RMS in deg
-  EXPECT_NE(row1.find("3.05"), std::string::npos);    // NEES att
+  EXPECT_NE(row1.find("1.235"), std::string::npos);  // h RMS, 3 decimals
+  EXPECT_NE(row1.find("2.000"), std::string::npos);  // yaw RMS in deg
+  EXPECT_NE(row1.find("3.05"), std::string::npos);   // NEES att
   EXPECT_EQ(row2.rfind("gnss_only_long_name", 0), 0u);
-  EXPECT_EQ(row2.back(), '-');                        // missing NEES
-  EXPECT_EQ(header.size(), row1.size());              // aligned columns
+  EXPECT_EQ(row2.back(), '-');            // missing NEES
+  EXPECT_EQ(header.size(), row1.size());  // aligned columns
   EXPECT_EQ(row1.size(), row2.size());
 
   // CSV: header with units, one row per epoch, NaN as "nan", Euler errors in degrees.

@@ -6,13 +6,13 @@
 // docs/preintegration.md.
 #include "seanav/core/preintegration.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
@@ -71,10 +71,12 @@ struct WaveMotion {
     return Vector3d(0.0, -0.192 * std::sin(0.8 * t), 0.162 * std::sin(0.9 * t + 0.3));
   }
   Vector3d phi(double t) const {
-    return amp * Vector3d(0.15 * std::sin(1.3 * t), 0.1 * std::sin(0.9 * t + 1.0), 0.05 * std::sin(0.4 * t));
+    return amp * Vector3d(0.15 * std::sin(1.3 * t), 0.1 * std::sin(0.9 * t + 1.0),
+                          0.05 * std::sin(0.4 * t));
   }
   Vector3d phi_dot(double t) const {
-    return amp * Vector3d(0.195 * std::cos(1.3 * t), 0.09 * std::cos(0.9 * t + 1.0), 0.02 * std::cos(0.4 * t));
+    return amp * Vector3d(0.195 * std::cos(1.3 * t), 0.09 * std::cos(0.9 * t + 1.0),
+                          0.02 * std::cos(0.4 * t));
   }
   Matrix3d R_nb(double t) const { return so3::Exp(phi(t)) * R0; }
   Matrix3d R_eb(double t) const { return C_en() * R_nb(t); }
@@ -84,7 +86,8 @@ struct WaveMotion {
     return flat ? Vector3d(0.0, 0.0, gravity_flat) : earth::NormalGravityEcef(r);
   }
   Vector3d w_b(double t) const {
-    return R_nb(t).transpose() * (so3::LeftJacobian(phi(t)) * phi_dot(t)) + R_eb(t).transpose() * w_ie();
+    return R_nb(t).transpose() * (so3::LeftJacobian(phi(t)) * phi_dot(t)) +
+           R_eb(t).transpose() * w_ie();
   }
   Vector3d f_b(double t) const {
     const Vector3d a_e = C_en() * a_n(t);
@@ -155,7 +158,8 @@ TEST(Preintegration, FlatConstantRateAndForceMatchClosedFormAndRk4) {
   Vector3d v = si.v, p = si.r;
   const int m = 20000;
   const double h = T / m;
-  auto deriv = [&](const Matrix3d& Rk, const Vector3d& vk, Matrix3d* dRk, Vector3d* dvk, Vector3d* dpk) {
+  auto deriv = [&](const Matrix3d& Rk, const Vector3d& vk, Matrix3d* dRk, Vector3d* dvk,
+                   Vector3d* dpk) {
     *dRk = Rk * so3::Hat(w);
     *dvk = Rk * f + g;
     *dpk = vk;
@@ -176,9 +180,10 @@ TEST(Preintegration, FlatConstantRateAndForceMatchClosedFormAndRk4) {
   sj.v = v;
   sj.r = p;
   const Vector15d res = ImuResidual(pim, si, sj);
-  std::printf("[figure] flat constant rate, 1 s at 100 Hz: residual at RK4 truth |rot| %.2e rad, "
-              "|vel| %.2e m/s, |pos| %.2e m\n",
-              res.segment<3>(0).norm(), res.segment<3>(3).norm(), res.segment<3>(6).norm());
+  std::printf(
+      "[figure] flat constant rate, 1 s at 100 Hz: residual at RK4 truth |rot| %.2e rad, "
+      "|vel| %.2e m/s, |pos| %.2e m\n",
+      res.segment<3>(0).norm(), res.segment<3>(3).norm(), res.segment<3>(6).norm());
   EXPECT_LT(res.segment<3>(0).norm(), 1e-9);
   EXPECT_LT(res.segment<3>(3).norm(), 1e-9 * dv.norm());
   EXPECT_LT(res.segment<3>(6).norm(), 1e-9 * (p - si.r).norm());
@@ -221,10 +226,11 @@ TEST(Preintegration, StationaryOnRotatingEarthHasZeroResidual) {
     pim.Integrate(inc);
   }
   const Vector15d res = ImuResidual(pim, s, s);
-  std::printf("[figure] stationary 45 deg, 1 s: residual |rot| %.2e rad, |vel| %.2e m/s, |pos| %.2e m "
-              "(Earth rotation turns gravity by %.1e rad over the interval)\n",
-              res.segment<3>(0).norm(), res.segment<3>(3).norm(), res.segment<3>(6).norm(),
-              earth::wgs84::kOmegaIe * std::cos(where.lat));
+  std::printf(
+      "[figure] stationary 45 deg, 1 s: residual |rot| %.2e rad, |vel| %.2e m/s, |pos| %.2e m "
+      "(Earth rotation turns gravity by %.1e rad over the interval)\n",
+      res.segment<3>(0).norm(), res.segment<3>(3).norm(), res.segment<3>(6).norm(),
+      earth::wgs84::kOmegaIe * std::cos(where.lat));
   EXPECT_LT(res.segment<3>(0).norm(), 1e-12);
   EXPECT_LT(res.segment<3>(3).norm(), 1e-10);
   EXPECT_LT(res.segment<3>(6).norm(), 1e-10);
@@ -243,17 +249,19 @@ TEST(Preintegration, WaveMotionResidualConvergesAtSecondOrderInEcef) {
     IntegrateMotion(m, t0, T, kNsPerSecond / rates[k], &pim);
     const Vector15d res = ImuResidual(pim, m.State(t0), m.State(t0 + T));
     for (int c = 0; c < 3; ++c) e[c][k] = res.segment<3>(3 * c).norm();
-    std::printf("[figure] wave motion ECEF, 1 s factor at %3d Hz: residual |rot| %.3e rad, |vel| %.3e m/s, "
-                "|pos| %.3e m\n",
-                rates[k], e[0][k], e[1][k], e[2][k]);
+    std::printf(
+        "[figure] wave motion ECEF, 1 s factor at %3d Hz: residual |rot| %.3e rad, |vel| %.3e m/s, "
+        "|pos| %.3e m\n",
+        rates[k], e[0][k], e[1][k], e[2][k]);
   }
   const char* names[3] = {"rotation", "velocity", "position"};
   for (int c = 0; c < 3; ++c) {
     const double o1 = std::log2(e[c][0] / e[c][1]), o2 = std::log2(e[c][1] / e[c][2]),
                  o3 = std::log2(e[c][2] / e[c][3]);
-    std::printf("[figure] convergence order of the %s residual: %.2f (50->100), %.2f (100->200), "
-                "%.2f (200->400 Hz)\n",
-                names[c], o1, o2, o3);
+    std::printf(
+        "[figure] convergence order of the %s residual: %.2f (50->100), %.2f (100->200), "
+        "%.2f (200->400 Hz)\n",
+        names[c], o1, o2, o3);
     EXPECT_NEAR(o1, 2.0, 0.25) << names[c];
     EXPECT_NEAR(o2, 2.0, 0.25) << names[c];
     EXPECT_NEAR(o3, 2.0, 0.25) << names[c];
@@ -286,9 +294,10 @@ TEST(Preintegration, StartOfSampleIntegratorIsFarWorseInWaves) {
   const double naive = (v - pim.deltas().dv).norm();
   const double ours = ImuResidual(pim, m.State(t0), m.State(t0 + T)).segment<3>(3).norm();
   const double sigma_v = 1e-3 * std::sqrt(T);
-  std::printf("[figure] 1 s at 100 Hz in waves: start-of-sample integrator velocity error %.2e m/s "
-              "(%.2f sigma), ours %.2e m/s (%.3f sigma)\n",
-              naive, naive / sigma_v, ours, ours / sigma_v);
+  std::printf(
+      "[figure] 1 s at 100 Hz in waves: start-of-sample integrator velocity error %.2e m/s "
+      "(%.2f sigma), ours %.2e m/s (%.3f sigma)\n",
+      naive, naive / sigma_v, ours, ours / sigma_v);
   EXPECT_GT(naive, 20.0 * ours);
 }
 
@@ -307,9 +316,11 @@ TEST(Preintegration, GravityInterpolationErrorIsSmall) {
       r[k] = ImuResidual(pim, m.State(t0), m.State(t0 + T));
     }
     const Vector15d r0 = (4.0 * r[1] - r[0]) / 3.0;
-    std::printf("[figure] rate-independent residual (gravity interpolation), %.0f s factor: |vel| %.2e m/s, "
-                "|pos| %.2e m (|rot| %.1e rad)\n",
-                T, r0.segment<3>(3).norm(), r0.segment<3>(6).norm(), r0.head<3>().norm());
+    std::printf(
+        "[figure] rate-independent residual (gravity interpolation), %.0f s factor: |vel| %.2e "
+        "m/s, "
+        "|pos| %.2e m (|rot| %.1e rad)\n",
+        T, r0.segment<3>(3).norm(), r0.segment<3>(6).norm(), r0.head<3>().norm());
     EXPECT_LT(r0.segment<3>(3).norm(), 2e-7 * T * T * T);
     EXPECT_LT(r0.segment<3>(6).norm(), 2e-7 * T * T * T * T);
     EXPECT_LT(r0.head<3>().norm(), 1e-12);
@@ -330,8 +341,10 @@ TEST(Preintegration, WaveMotionResidualConvergesAtSecondOrderFlat) {
     IntegrateMotion(m, t0, T, kNsPerSecond / (100 << k), &pim);
     ev[k] = ImuResidual(pim, m.State(t0), m.State(t0 + T)).segment<6>(3).norm();
   }
-  std::printf("[figure] wave motion flat, 1 s: |vel, pos residual| %.3e (100 Hz), %.3e (200 Hz), order %.2f\n",
-              ev[0], ev[1], std::log2(ev[0] / ev[1]));
+  std::printf(
+      "[figure] wave motion flat, 1 s: |vel, pos residual| %.3e (100 Hz), %.3e (200 Hz), order "
+      "%.2f\n",
+      ev[0], ev[1], std::log2(ev[0] / ev[1]));
   EXPECT_NEAR(std::log2(ev[0] / ev[1]), 2.0, 0.25);
 }
 
@@ -359,7 +372,8 @@ TEST(Preintegration, BiasJacobiansAreFirstOrderExact) {
   b0.accel = Vector3d(0.05, -0.02, 0.03);
   Preintegrator pim(o, b0);
   IntegrateMotion(m, 1.0, 2.0, 10'000'000, &pim, b0);
-  const Vector3d dir_g = Vector3d(1.0, -2.0, 0.5).normalized(), dir_a = Vector3d(-0.3, 1.0, 2.0).normalized();
+  const Vector3d dir_g = Vector3d(1.0, -2.0, 0.5).normalized(),
+                 dir_a = Vector3d(-0.3, 1.0, 2.0).normalized();
   auto perturbed = [&](double eps_g, double eps_a) {
     ImuBias b = b0;
     b.gyro += eps_g * dir_g;
@@ -367,14 +381,18 @@ TEST(Preintegration, BiasJacobiansAreFirstOrderExact) {
     return b;
   };
   // Gyro bias: the deltas are nonlinear in it, so the error must fall 4x when the step halves.
-  const double eg1 = FirstOrderError(pim, perturbed(1e-2, 0.0)), eg2 = FirstOrderError(pim, perturbed(5e-3, 0.0));
+  const double eg1 = FirstOrderError(pim, perturbed(1e-2, 0.0)),
+               eg2 = FirstOrderError(pim, perturbed(5e-3, 0.0));
   // Both together (the cross terms are second order too).
-  const double ec1 = FirstOrderError(pim, perturbed(1e-2, 0.1)), ec2 = FirstOrderError(pim, perturbed(5e-3, 0.05));
+  const double ec1 = FirstOrderError(pim, perturbed(1e-2, 0.1)),
+               ec2 = FirstOrderError(pim, perturbed(5e-3, 0.05));
   // Accelerometer bias alone: the deltas are linear in it, the correction is exact.
   const double ea = FirstOrderError(pim, perturbed(0.0, 0.1));
-  std::printf("[figure] bias correction vs re-integration, 2 s: gyro 1e-2 -> %.3e, 5e-3 -> %.3e (ratio %.2f); "
-              "gyro+accel %.3e -> %.3e (ratio %.2f); accel alone 0.1 m/s^2 -> %.1e\n",
-              eg1, eg2, eg1 / eg2, ec1, ec2, ec1 / ec2, ea);
+  std::printf(
+      "[figure] bias correction vs re-integration, 2 s: gyro 1e-2 -> %.3e, 5e-3 -> %.3e (ratio "
+      "%.2f); "
+      "gyro+accel %.3e -> %.3e (ratio %.2f); accel alone 0.1 m/s^2 -> %.1e\n",
+      eg1, eg2, eg1 / eg2, ec1, ec2, ec1 / ec2, ea);
   EXPECT_NEAR(eg1 / eg2, 4.0, 0.4);
   EXPECT_NEAR(ec1 / ec2, 4.0, 0.4);
   EXPECT_LT(ea, 1e-11);
@@ -436,7 +454,8 @@ TEST(Preintegration, MonteCarloCovarianceMatchesPropagated) {
 
   const int runs = 10000;
   Gauss gauss(2024);
-  const double sg = o.gyro_noise_density * std::sqrt(0.01), sa = o.accel_noise_density * std::sqrt(0.01);
+  const double sg = o.gyro_noise_density * std::sqrt(0.01),
+               sa = o.accel_noise_density * std::sqrt(0.01);
   Matrix9d S = Matrix9d::Zero();
   double nees_sum = 0.0;
   for (int r = 0; r < runs; ++r) {
@@ -448,8 +467,8 @@ TEST(Preintegration, MonteCarloCovarianceMatchesPropagated) {
       pim.Integrate(inc);
     }
     Eigen::Matrix<double, 9, 1> e;
-    e << so3::Log(Matrix3d(ref.deltas().dR.transpose() * pim.deltas().dR)), pim.deltas().dv - ref.deltas().dv,
-        pim.deltas().dp - ref.deltas().dp;
+    e << so3::Log(Matrix3d(ref.deltas().dR.transpose() * pim.deltas().dR)),
+        pim.deltas().dv - ref.deltas().dv, pim.deltas().dp - ref.deltas().dp;
     const Eigen::Matrix<double, 9, 1> w = llt.matrixL().solve(e);  // whitened
     S += w * w.transpose();
     nees_sum += w.squaredNorm();
@@ -459,9 +478,10 @@ TEST(Preintegration, MonteCarloCovarianceMatchesPropagated) {
   // Mean of `runs` chi-square(9) draws: 9 +- 2.576 sqrt(18 / runs) at 99%.
   const double half = 2.576 * std::sqrt(18.0 / runs);
   const double dev = (S - Matrix9d::Identity()).cwiseAbs().maxCoeff();
-  std::printf("[figure] Monte Carlo, %d runs of 1 s at 100 Hz: average NEES %.3f (99%% bounds %.3f..%.3f, "
-              "dof 9); whitened sample covariance max |S - I| = %.3f (sampling sd %.3f)\n",
-              runs, nees, 9.0 - half, 9.0 + half, dev, std::sqrt(2.0 / runs));
+  std::printf(
+      "[figure] Monte Carlo, %d runs of 1 s at 100 Hz: average NEES %.3f (99%% bounds %.3f..%.3f, "
+      "dof 9); whitened sample covariance max |S - I| = %.3f (sampling sd %.3f)\n",
+      runs, nees, 9.0 - half, 9.0 + half, dev, std::sqrt(2.0 / runs));
   EXPECT_NEAR(nees, 9.0, half);
   EXPECT_LT(dev, 5.0 * std::sqrt(2.0 / runs));
 }
@@ -487,12 +507,14 @@ void CheckResidualJacobians(const PreintegrationOptions& o) {
   for (int trial = 0; trial < 5; ++trial) {
     ImuState si = m.State(0.5), sj = m.State(1.5);
     // Away from the truth and from the bias linearization point.
-    si = Perturbed(si, (Vector15d() << rng.UniformVec3(-5, 5), rng.UniformVec3(-0.2, 0.2),
-                        rng.UniformVec3(-1, 1), rng.UniformVec3(-1e-3, 1e-3), rng.UniformVec3(-0.03, 0.03))
-                           .finished());
-    sj = Perturbed(sj, (Vector15d() << rng.UniformVec3(-5, 5), rng.UniformVec3(-0.2, 0.2),
-                        rng.UniformVec3(-1, 1), rng.UniformVec3(-1e-3, 1e-3), rng.UniformVec3(-0.03, 0.03))
-                           .finished());
+    si = Perturbed(
+        si, (Vector15d() << rng.UniformVec3(-5, 5), rng.UniformVec3(-0.2, 0.2),
+             rng.UniformVec3(-1, 1), rng.UniformVec3(-1e-3, 1e-3), rng.UniformVec3(-0.03, 0.03))
+                .finished());
+    sj = Perturbed(
+        sj, (Vector15d() << rng.UniformVec3(-5, 5), rng.UniformVec3(-0.2, 0.2),
+             rng.UniformVec3(-1, 1), rng.UniformVec3(-1e-3, 1e-3), rng.UniformVec3(-0.03, 0.03))
+                .finished());
     ImuResidualJacobians J;
     const Vector15d r0 = ImuResidual(pim, pim.deltas(), si, sj, &J);
     // Positions are ~6e6 m: step them by 1 m (scale 1e6 on h = 1e-6) so rounding stays ~1e-9.
@@ -521,21 +543,28 @@ void CheckResidualJacobians(const PreintegrationOptions& o) {
 }
 
 TEST(Preintegration, ResidualJacobiansMatchCentralDifferencesEcef) { CheckResidualJacobians({}); }
-TEST(Preintegration, ResidualJacobiansMatchCentralDifferencesFlat) { CheckResidualJacobians(FlatOptions()); }
+TEST(Preintegration, ResidualJacobiansMatchCentralDifferencesFlat) {
+  CheckResidualJacobians(FlatOptions());
+}
 
 TEST(Preintegration, GravitationGradientMatchesCentralDifferences) {
-  for (const earth::Geodetic& g : {earth::Geodetic{0.0, 0.3, 0.0}, earth::Geodetic{45.0 * kDeg, -2.0, 500.0},
-                                   earth::Geodetic{89.0 * kDeg, 1.0, 10000.0}}) {
+  for (const earth::Geodetic& g :
+       {earth::Geodetic{0.0, 0.3, 0.0}, earth::Geodetic{45.0 * kDeg, -2.0, 500.0},
+        earth::Geodetic{89.0 * kDeg, 1.0, 10000.0}}) {
     const Vector3d r = earth::GeodeticToEcef(g);
     Matrix3d grad, grad_num;
     GravitationEcef(r, &grad);
     GravitationEcef(r, &grad_num, GravityGradient::kNumerical);
     // Independent: the shared central-difference helper with a 1 m step.
     const Eigen::MatrixXd N = test::NumericalJacobian(
-        [&](const Eigen::VectorXd& d) { return Eigen::VectorXd(GravitationEcef(r + 1e6 * Vector3d(d))); }, 3);
-    std::printf("[figure] gravitation gradient at lat %.0f deg, h %.0f m: |J2 - numerical| %.1e 1/s^2 "
-                "(of %.1e)\n",
-                g.lat / kDeg, g.h, (grad - N / 1e6).cwiseAbs().maxCoeff(), grad.cwiseAbs().maxCoeff());
+        [&](const Eigen::VectorXd& d) {
+          return Eigen::VectorXd(GravitationEcef(r + 1e6 * Vector3d(d)));
+        },
+        3);
+    std::printf(
+        "[figure] gravitation gradient at lat %.0f deg, h %.0f m: |J2 - numerical| %.1e 1/s^2 "
+        "(of %.1e)\n",
+        g.lat / kDeg, g.h, (grad - N / 1e6).cwiseAbs().maxCoeff(), grad.cwiseAbs().maxCoeff());
     // J2 only: the normal field's higher zonal terms leave ~1e-10 1/s^2.
     EXPECT_TRUE(MatricesNear(grad, N / 1e6, 2e-10)) << "lat " << g.lat;
     EXPECT_TRUE(MatricesNear(grad_num, N / 1e6, 1e-13)) << "lat " << g.lat;

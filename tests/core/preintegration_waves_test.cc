@@ -4,14 +4,14 @@
 // preset. The residual is then the integrator's systematic error alone (the truth's IMU rows are
 // exact means over their intervals), in units of the factor's noise. "[figure]" lines are quoted
 // in docs/preintegration.md.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <Eigen/Cholesky>
-#include <gtest/gtest.h>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/preintegration.h"
@@ -28,7 +28,8 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 const Scenario& Coastal() {
-  static const Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/coastal.yaml");
+  static const Scenario sc =
+      LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/coastal.yaml");
   return sc;
 }
 
@@ -133,18 +134,22 @@ TEST(PreintegrationWaves, CoastalIndustrialWhitenedResidualAtTruthIsSmall) {
   }
   const double nf = static_cast<double>(n_factors);
   const double mean_ours = sum_ours / nf, mean_naive = sum_naive / nf;
-  std::printf("[figure] coastal (sea state 4, IMU 5.4 m off the rotation centre), %ld factors of 1 s at "
-              "100 Hz, industrial noise model, residual at the true states\n",
-              n_factors);
-  std::printf("[figure]   ours: mean |S r|^2 per factor %.3e (per element: /15 %.3e, /9 %.3e), max %.3e\n",
-              mean_ours, mean_ours / 15.0, mean_ours / 9.0, max_ours);
-  std::printf("[figure]   start-of-sample: mean |S r|^2 per factor %.3e (per element: /15 %.3e, /9 %.3e), "
-              "max %.3e; RMS whitened norm %.2f sigma\n",
-              mean_naive, mean_naive / 15.0, mean_naive / 9.0, max_naive, std::sqrt(mean_naive));
-  std::printf("[figure]   ours, RMS residual: rot %.2e rad, vel %.2e m/s, pos %.2e m; mean 1-sigma per "
-              "axis: rot %.2e rad, vel %.2e m/s, pos %.2e m\n",
-              std::sqrt(sum_rot2 / nf), std::sqrt(sum_vel2 / nf), std::sqrt(sum_pos2 / nf), sum_sigma_rot / nf,
-              sum_sigma_vel / nf, sum_sigma_pos / nf);
+  std::printf(
+      "[figure] coastal (sea state 4, IMU 5.4 m off the rotation centre), %ld factors of 1 s at "
+      "100 Hz, industrial noise model, residual at the true states\n",
+      n_factors);
+  std::printf(
+      "[figure]   ours: mean |S r|^2 per factor %.3e (per element: /15 %.3e, /9 %.3e), max %.3e\n",
+      mean_ours, mean_ours / 15.0, mean_ours / 9.0, max_ours);
+  std::printf(
+      "[figure]   start-of-sample: mean |S r|^2 per factor %.3e (per element: /15 %.3e, /9 %.3e), "
+      "max %.3e; RMS whitened norm %.2f sigma\n",
+      mean_naive, mean_naive / 15.0, mean_naive / 9.0, max_naive, std::sqrt(mean_naive));
+  std::printf(
+      "[figure]   ours, RMS residual: rot %.2e rad, vel %.2e m/s, pos %.2e m; mean 1-sigma per "
+      "axis: rot %.2e rad, vel %.2e m/s, pos %.2e m\n",
+      std::sqrt(sum_rot2 / nf), std::sqrt(sum_vel2 / nf), std::sqrt(sum_pos2 / nf),
+      sum_sigma_rot / nf, sum_sigma_vel / nf, sum_sigma_pos / nf);
   // The bound, on the strictest reading (sum over the elements, not per element).
   EXPECT_LT(mean_ours, 0.15);
   EXPECT_GT(mean_naive, 10.0 * mean_ours);
@@ -169,14 +174,16 @@ TEST(PreintegrationWaves, CoastalResidualConvergesAtSecondOrder) {
   const int rates[4] = {50, 100, 200, 400};
   const long n_factors = 180;
   // res[k][n]: residual of factor n at rate k.
-  std::vector<std::vector<Vector15d>> res(4, std::vector<Vector15d>(static_cast<std::size_t>(n_factors)));
+  std::vector<std::vector<Vector15d>> res(
+      4, std::vector<Vector15d>(static_cast<std::size_t>(n_factors)));
   std::vector<Eigen::Matrix<double, 9, 9>> Linv(static_cast<std::size_t>(n_factors));
   for (int k = 0; k < 4; ++k) {
     const TimeNs dt = kNsPerSecond / rates[k];
     for (long n = 0; n < n_factors; ++n) {
       const TimeNs ti = truth.t0() + n * kNsPerSecond, tj = ti + kNsPerSecond;
       Preintegrator pim(o);
-      for (TimeNs t = ti; t < tj; t += dt) pim.Integrate(ImuIncrement::FromSample(truth.MeanImu(t, t + dt), t));
+      for (TimeNs t = ti; t < tj; t += dt)
+        pim.Integrate(ImuIncrement::FromSample(truth.MeanImu(t, t + dt), t));
       res[static_cast<std::size_t>(k)][static_cast<std::size_t>(n)] =
           ImuResidual(pim, StateFromTruth(truth.At(ti)), StateFromTruth(truth.At(tj)));
       if (rates[k] == 100) {
@@ -205,12 +212,15 @@ TEST(PreintegrationWaves, CoastalResidualConvergesAtSecondOrder) {
       if (k < 3) D[k] = std::sqrt(sd / static_cast<double>(n_factors));
     }
     F = std::sqrt(F / static_cast<double>(n_factors));
-    const double o1 = std::log2(E[0] / E[1]), o2 = std::log2(E[1] / E[2]), o3 = std::log2(E[2] / E[3]);
+    const double o1 = std::log2(E[0] / E[1]), o2 = std::log2(E[1] / E[2]),
+                 o3 = std::log2(E[2] / E[3]);
     const double d1 = std::log2(D[0] / D[1]), d2 = std::log2(D[1] / D[2]);
-    std::printf("[figure] coastal, first %ld s, RMS %s residual at 50/100/200/400 Hz: %.3e / %.3e / %.3e / %.3e, "
-                "order %.2f, %.2f, %.2f; differences 50-100/100-200/200-400 Hz %.3e / %.3e / %.3e, order "
-                "%.2f, %.2f; rate-independent floor %.2e\n",
-                n_factors, names[c], E[0], E[1], E[2], E[3], o1, o2, o3, D[0], D[1], D[2], d1, d2, F);
+    std::printf(
+        "[figure] coastal, first %ld s, RMS %s residual at 50/100/200/400 Hz: %.3e / %.3e / %.3e / "
+        "%.3e, "
+        "order %.2f, %.2f, %.2f; differences 50-100/100-200/200-400 Hz %.3e / %.3e / %.3e, order "
+        "%.2f, %.2f; rate-independent floor %.2e\n",
+        n_factors, names[c], E[0], E[1], E[2], E[3], o1, o2, o3, D[0], D[1], D[2], d1, d2, F);
     EXPECT_GE(d1, 1.8) << names[c];
     EXPECT_GE(d2, 1.8) << names[c];
     if (c == 0) {

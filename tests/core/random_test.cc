@@ -2,10 +2,10 @@
 // the normal transform, so the first outputs are pinned).
 #include "seanav/core/random.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <set>
-
-#include <gtest/gtest.h>
 
 namespace seanav {
 namespace {

@@ -5,9 +5,9 @@
 // latency). Lines "[figure]" are quoted in the closing notes.
 #include "seanav/core/sensors.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "seanav/core/allan.h"
 #include "seanav/core/metrics.h"
@@ -35,8 +35,10 @@ TEST(RealisticImu, EachTermHasItsClosedForm) {
     r.gyro_scale_sigma = r.accel_scale_sigma = 1e-3;
     RealisticImuErrors e(none, r, kDt, 1);
     const ImuSample m = e.Apply(Static(w, f));
-    EXPECT_TRUE(test::MatricesNear(m.w_b, w.cwiseProduct(Eigen::Vector3d::Ones() + e.gyro_scale), 1e-15));
-    EXPECT_TRUE(test::MatricesNear(m.f_b, f.cwiseProduct(Eigen::Vector3d::Ones() + e.accel_scale), 1e-14));
+    EXPECT_TRUE(
+        test::MatricesNear(m.w_b, w.cwiseProduct(Eigen::Vector3d::Ones() + e.gyro_scale), 1e-15));
+    EXPECT_TRUE(
+        test::MatricesNear(m.f_b, f.cwiseProduct(Eigen::Vector3d::Ones() + e.accel_scale), 1e-14));
     EXPECT_GT(e.gyro_scale.norm(), 1e-5);
   }
   {  // misalignment on gravity at rest: f_meas = (I + N) f, N off-diagonal
@@ -99,7 +101,8 @@ std::vector<double> Axis(const std::vector<Eigen::Vector3d>& v, int i) {
 // T = 100 s, and its minimum gives the bias instability of the flicker terms.
 TEST(RealisticImu, AllanDeviationRecoversArwVrwAndBiasInstability) {
   const ImuGrade g = ImuGradePreset("industrial");
-  RealisticImuParams r;  // the bias terms of the grade, the constant errors off (they bias the mean only)
+  RealisticImuParams
+      r;  // the bias terms of the grade, the constant errors off (they bias the mean only)
   r.gyro_bias_instability = g.realistic.gyro_bias_instability;
   r.accel_bias_instability = g.realistic.accel_bias_instability;
   ImuNoiseParams n = g.matched;
@@ -117,7 +120,8 @@ TEST(RealisticImu, AllanDeviationRecoversArwVrwAndBiasInstability) {
   const FlickerBias fg(r.gyro_bias_instability, r.flicker_tau_min, r.flicker_tau_max);
   const FlickerBias fa(r.accel_bias_instability, r.flicker_tau_min, r.flicker_tau_max);
   for (int i = 0; i < 3; ++i) {
-    const AllanCurve cg = OverlappingAllanDeviation(Axis(gyro, i), kDt), ca = OverlappingAllanDeviation(Axis(accel, i), kDt);
+    const AllanCurve cg = OverlappingAllanDeviation(Axis(gyro, i), kDt),
+                     ca = OverlappingAllanDeviation(Axis(accel, i), kDt);
     const AllanParameters pg = ReadAllanParameters(cg), pa = ReadAllanParameters(ca);
     // The curve at the tau nearest 100 s against the closed form (sampling error there:
     // 1/sqrt(2 (216 - 1)) = 4.8%; bound 4 of them).
@@ -125,14 +129,18 @@ TEST(RealisticImu, AllanDeviationRecoversArwVrwAndBiasInstability) {
     for (std::size_t k = 0; k < cg.tau.size(); ++k)
       if (std::abs(std::log(cg.tau[k] / 100.0)) < std::abs(std::log(cg.tau[j] / 100.0))) j = k;
     const double T = cg.tau[j];
-    const double want_g = std::sqrt(n.gyro_noise * n.gyro_noise / T + std::pow(fg.AllanDeviation(T), 2));
-    const double want_a = std::sqrt(n.accel_noise * n.accel_noise / T + std::pow(fa.AllanDeviation(T), 2));
+    const double want_g =
+        std::sqrt(n.gyro_noise * n.gyro_noise / T + std::pow(fg.AllanDeviation(T), 2));
+    const double want_a =
+        std::sqrt(n.accel_noise * n.accel_noise / T + std::pow(fa.AllanDeviation(T), 2));
     EXPECT_NEAR(cg.adev[j] / want_g, 1.0, 0.2) << "gyro axis " << i << " at " << T << " s";
     EXPECT_NEAR(ca.adev[j] / want_a, 1.0, 0.2) << "accel axis " << i << " at " << T << " s";
-    std::printf("[figure] realistic industrial, axis %d: gyro N %.4e (set %.4e), B %.3e (set %.3e); accel N %.4e "
-                "(set %.4e), B %.3e (set %.3e)\n",
-                i, pg.white, n.gyro_noise, pg.bias_instability, r.gyro_bias_instability, pa.white, n.accel_noise,
-                pa.bias_instability, r.accel_bias_instability);
+    std::printf(
+        "[figure] realistic industrial, axis %d: gyro N %.4e (set %.4e), B %.3e (set %.3e); accel "
+        "N %.4e "
+        "(set %.4e), B %.3e (set %.3e)\n",
+        i, pg.white, n.gyro_noise, pg.bias_instability, r.gyro_bias_instability, pa.white,
+        n.accel_noise, pa.bias_instability, r.accel_bias_instability);
     EXPECT_NEAR(pg.white / n.gyro_noise, 1.0, 0.03);
     EXPECT_NEAR(pa.white / n.accel_noise, 1.0, 0.03);
     // Bias instability from the Allan minimum: the closed-form floor is 0.664 B within the
@@ -153,8 +161,10 @@ TEST(RealisticImu, FlickerFloorInClosedForm) {
     lo = std::min(lo, f.AllanDeviation(T));
     hi = std::max(hi, f.AllanDeviation(T));
   }
-  std::printf("[figure] flicker bias, B = 1e-5: Allan deviation between %.3e and %.3e over 5-800 s (0.664 B = %.3e)\n",
-              lo, hi, 0.664 * B);
+  std::printf(
+      "[figure] flicker bias, B = 1e-5: Allan deviation between %.3e and %.3e over 5-800 s (0.664 "
+      "B = %.3e)\n",
+      lo, hi, 0.664 * B);
   EXPECT_GT(lo, 0.75 * 0.664 * B);
   EXPECT_LT(hi, 1.25 * 0.664 * B);
   // A single Gauss-Markov term has no floor: from its peak (~1.89 tau) it halves within a decade.
@@ -166,16 +176,20 @@ TEST(RealisticImu, GaussMarkovBiasHasItsSigmaAndTimeConstant) {
   RealisticImuParams r;
   r.gyro_bias_gm = {1e-4, 20.0};
   RealisticImuErrors e(ImuNoiseParams{}, r, kDt, 7);
-  const int N = 2'000'000;  // 20000 s = 1000 tau: sampling error of the variance ~ sqrt(2 * 2 tau / T) = 6%
-  const int lag = 2000;     // 20 s = tau
+  const int N =
+      2'000'000;  // 20000 s = 1000 tau: sampling error of the variance ~ sqrt(2 * 2 tau / T) = 6%
+  const int lag = 2000;  // 20 s = tau
   std::vector<double> x(N);
   for (int k = 0; k < N; ++k) x[static_cast<std::size_t>(k)] = e.Apply(ImuSample{}).w_b(0);
   double s2 = 0, c = 0;
   for (int k = 0; k < N; ++k) s2 += x[static_cast<std::size_t>(k)] * x[static_cast<std::size_t>(k)];
-  for (int k = 0; k + lag < N; ++k) c += x[static_cast<std::size_t>(k)] * x[static_cast<std::size_t>(k + lag)];
+  for (int k = 0; k + lag < N; ++k)
+    c += x[static_cast<std::size_t>(k)] * x[static_cast<std::size_t>(k + lag)];
   const double var = s2 / N, rho = c / (N - lag) / var;
-  std::printf("[figure] Gauss-Markov bias: sigma %.4e (set 1e-4), autocorrelation at tau %.3f (theory %.3f)\n",
-              std::sqrt(var), rho, std::exp(-1.0));
+  std::printf(
+      "[figure] Gauss-Markov bias: sigma %.4e (set 1e-4), autocorrelation at tau %.3f (theory "
+      "%.3f)\n",
+      std::sqrt(var), rho, std::exp(-1.0));
   EXPECT_NEAR(std::sqrt(var) / 1e-4, 1.0, 0.1);
   EXPECT_NEAR(rho, std::exp(-1.0), 0.08);
 }
@@ -186,7 +200,7 @@ std::string ScenarioPath(const std::string& name) {
 
 TEST(RealisticGnss, CorrelatedErrorOutagesOutliersAndLatency) {
   Scenario sc = LoadScenario(ScenarioPath("coastal"));
-  sc.has_waves = false;  // only the GNSS matters here
+  sc.has_waves = false;                                   // only the GNSS matters here
   sc.gnss.sigma_pos = Eigen::Vector3d(0.01, 0.01, 0.01);  // white noise nearly off
   sc.gnss.errors.gm_sigma_pos = Eigen::Vector3d(2.0, 2.0, 3.0);
   sc.gnss.errors.gm_tau_pos = 30.0;
@@ -207,7 +221,8 @@ TEST(RealisticGnss, CorrelatedErrorOutagesOutliersAndLatency) {
     for (const GnssFix& f : d.gnss) {
       const double t = NsToSeconds(f.t - d.info.initial.t);
       inside += (t >= 100 && t < 160) || (t >= 1000 && t < 1300);
-      const Eigen::Vector3d e = earth::NedDifference(f.pos, metrics::TruthAt(d.truth, f.t, d.info.earth).antenna);
+      const Eigen::Vector3d e =
+          earth::NedDifference(f.pos, metrics::TruthAt(d.truth, f.t, d.info.earth).antenna);
       s2 += e.array().square();
       if (t_prev != 0 && f.t - t_prev == kNsPerSecond) {
         c1 += e(0) * prev(0);
@@ -222,8 +237,10 @@ TEST(RealisticGnss, CorrelatedErrorOutagesOutliersAndLatency) {
   EXPECT_EQ(inside, 0u);
   const Eigen::Array3d sigma = (s2 / static_cast<double>(n)).sqrt();
   const double rho1 = c1 / c0;
-  std::printf("[figure] GNSS Gauss-Markov: sigma %.3f %.3f %.3f m (set 2 2 3), lag-1 s correlation %.4f (theory %.4f)\n",
-              sigma(0), sigma(1), sigma(2), rho1, std::exp(-1.0 / 30.0));
+  std::printf(
+      "[figure] GNSS Gauss-Markov: sigma %.3f %.3f %.3f m (set 2 2 3), lag-1 s correlation %.4f "
+      "(theory %.4f)\n",
+      sigma(0), sigma(1), sigma(2), rho1, std::exp(-1.0 / 30.0));
   EXPECT_NEAR(sigma(0) / 2.0, 1.0, 0.1);
   EXPECT_NEAR(sigma(2) / 3.0, 1.0, 0.1);
   EXPECT_NEAR(rho1, std::exp(-1.0 / 30.0), 0.01);
@@ -238,7 +255,9 @@ TEST(RealisticGnss, CorrelatedErrorOutagesOutliersAndLatency) {
   const Dataset d2 = Simulate(so2, so);
   std::size_t far = 0;
   for (const GnssFix& f : d2.gnss)
-    far += earth::NedDifference(f.pos, metrics::TruthAt(d2.truth, f.t, d2.info.earth).antenna).norm() > 8.0;
+    far +=
+        earth::NedDifference(f.pos, metrics::TruthAt(d2.truth, f.t, d2.info.earth).antenna).norm() >
+        8.0;
   const double frac = static_cast<double>(far) / static_cast<double>(d2.gnss.size());
   // P(outlier and |3-D N(0, 50^2)| > 8 m) = 0.05 * 0.996; binomial sd over 1800 fixes 0.5%.
   EXPECT_NEAR(frac, 0.05, 0.02);
@@ -251,8 +270,12 @@ TEST(RealisticGnss, CorrelatedErrorOutagesOutliersAndLatency) {
   so.truth_rate_hz = 10.0;
   const Dataset d3 = Simulate(so3, so);
   const GnssFix& f = d3.gnss[500];
-  const double lag_err = earth::NedDifference(f.pos, metrics::TruthAt(d3.truth, f.t - 200'000'000, d3.info.earth).antenna).norm();
-  const double no_lag_err = earth::NedDifference(f.pos, metrics::TruthAt(d3.truth, f.t, d3.info.earth).antenna).norm();
+  const double lag_err =
+      earth::NedDifference(f.pos,
+                           metrics::TruthAt(d3.truth, f.t - 200'000'000, d3.info.earth).antenna)
+          .norm();
+  const double no_lag_err =
+      earth::NedDifference(f.pos, metrics::TruthAt(d3.truth, f.t, d3.info.earth).antenna).norm();
   EXPECT_LT(lag_err, 1e-4);
   EXPECT_GT(no_lag_err, 1.0);  // 8 m/s x 0.2 s
 }

@@ -3,10 +3,10 @@
 // quoted in the closing notes.
 #include "seanav/core/simulate.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "seanav/core/mechanization.h"
 
@@ -37,7 +37,8 @@ void RoundTrip(const std::string& name, double* horiz, double* vert, double* dur
     ins.Step(ImuIncrement::FromSample(s, t_prev));
     t_prev = s.t;
     if (j < d.truth.size() && d.truth[j].t == s.t) {
-      const Eigen::Vector3d e = earth.Difference(ins.state().pos, earth.FromGeodetic(d.truth[j].pos));
+      const Eigen::Vector3d e =
+          earth.Difference(ins.state().pos, earth.FromGeodetic(d.truth[j].pos));
       *horiz = std::max(*horiz, e.head<2>().norm());
       *vert = std::max(*vert, std::abs(e(2)));
       ++j;
@@ -57,12 +58,13 @@ TEST(Simulate, PerfectImuThroughTheMechanizationReproducesTheTruth) {
   // error in the specific force alone gives 1.6 m after 30 min). coastal has sea state 4 and
   // the IMU 5.4 m from the rotation centre: there the truth leaves out terms of order
   // |offset| v / R (~1e-6 m/s, the turn of the n-frame across the offset), measured 3.2 mm.
-  for (const Case c : {Case{"paper_straight", 1e-4}, Case{"paper_turn", 1e-4}, Case{"harbour", 1e-3},
-                       Case{"coastal", 1e-2}}) {
+  for (const Case c : {Case{"paper_straight", 1e-4}, Case{"paper_turn", 1e-4},
+                       Case{"harbour", 1e-3}, Case{"coastal", 1e-2}}) {
     double h, v, T;
     RoundTrip(c.name, &h, &v, &T);
-    std::printf("[figure] perfect IMU round trip %-15s %6.0f s: max horizontal %.2e m, vertical %.2e m\n", c.name,
-                T, h, v);
+    std::printf(
+        "[figure] perfect IMU round trip %-15s %6.0f s: max horizontal %.2e m, vertical %.2e m\n",
+        c.name, T, h, v);
     EXPECT_LT(h, c.max_horizontal) << c.name;
     EXPECT_LT(v, 1e-3) << c.name;
   }
@@ -87,9 +89,11 @@ TEST(Simulate, WhiteNoiseDensityIsRecovered) {
   }
   const Eigen::Array3d gyro_density = ((sw2 / n - (sw / n).square()).sqrt()) * std::sqrt(dt);
   const Eigen::Array3d accel_density = ((sf2 / n - (sf / n).square()).sqrt()) * std::sqrt(dt);
-  std::printf("[figure] recovered gyro density %.4e %.4e %.4e (set %.4e); accel %.4e %.4e %.4e (set %.4e)\n",
-              gyro_density(0), gyro_density(1), gyro_density(2), p.gyro_noise, accel_density(0), accel_density(1),
-              accel_density(2), p.accel_noise);
+  std::printf(
+      "[figure] recovered gyro density %.4e %.4e %.4e (set %.4e); accel %.4e %.4e %.4e (set "
+      "%.4e)\n",
+      gyro_density(0), gyro_density(1), gyro_density(2), p.gyro_noise, accel_density(0),
+      accel_density(1), accel_density(2), p.accel_noise);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(gyro_density(i) / p.gyro_noise, 1.0, 0.03);
     EXPECT_NEAR(accel_density(i) / p.accel_noise, 1.0, 0.03);
@@ -117,8 +121,9 @@ TEST(Simulate, BiasRandomWalkGrowsAsItsDensitySays) {
   const double T = steps * dt;
   const double want_g = p.gyro_bias_sigma * p.gyro_bias_sigma + p.gyro_bias_rw * p.gyro_bias_rw * T;
   const double want_a = p.accel_bias_rw * p.accel_bias_rw * T;
-  std::printf("[figure] bias variance after %.0f s: gyro %.4e (theory %.4e), accel %.4e (theory %.4e)\n", T, vg,
-              want_g, va, want_a);
+  std::printf(
+      "[figure] bias variance after %.0f s: gyro %.4e (theory %.4e), accel %.4e (theory %.4e)\n", T,
+      vg, want_g, va, want_a);
   // 3 axes pooled: 12000 samples, relative sampling error sqrt(2/12000) = 1.3%.
   EXPECT_NEAR(vg / want_g, 1.0, 4 * 0.013);
   EXPECT_NEAR(va / want_a, 1.0, 4 * 0.013);
@@ -142,8 +147,11 @@ TEST(Simulate, GnssErrorsHaveTheirSigmaAtTheAntenna) {
     ++n;
   }
   const Eigen::Array3d sigma = (s2 / static_cast<double>(n)).sqrt();
-  std::printf("[figure] GNSS position error sigma N %.3f E %.3f D %.3f m over %zu fixes (set %.1f %.1f %.1f)\n",
-              sigma(0), sigma(1), sigma(2), n, sc.gnss.sigma_pos(0), sc.gnss.sigma_pos(1), sc.gnss.sigma_pos(2));
+  std::printf(
+      "[figure] GNSS position error sigma N %.3f E %.3f D %.3f m over %zu fixes (set %.1f %.1f "
+      "%.1f)\n",
+      sigma(0), sigma(1), sigma(2), n, sc.gnss.sigma_pos(0), sc.gnss.sigma_pos(1),
+      sc.gnss.sigma_pos(2));
   // n = 846: the relative sampling error of a sigma is 1/sqrt(2n) = 2.4%; bound 4 of them.
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(sigma(i) / sc.gnss.sigma_pos(i), 1.0, 4 * 0.024);
 }

@@ -3,10 +3,10 @@
 // gimbal lock.
 #include "seanav/core/so3.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "seanav_test/numerical.h"
 
@@ -26,8 +26,8 @@ using test::NumericalJacobian;
 std::vector<Vector3d> SampleRotationVectors(std::uint64_t seed, int n) {
   test::Random rng(seed);
   std::vector<Vector3d> out;
-  const double angles[] = {0.0, 1e-12, 1e-9, 1e-6, 1e-4, 1e-3, 0.1, 1.0, 2.0, 3.0,
-                           M_PI - 1e-3, M_PI - 1e-6, M_PI - 1e-9};
+  const double angles[] = {0.0, 1e-12, 1e-9, 1e-6,        1e-4,        1e-3,       0.1,
+                           1.0, 2.0,   3.0,  M_PI - 1e-3, M_PI - 1e-6, M_PI - 1e-9};
   for (double a : angles) out.push_back(a * rng.UnitVec3());
   for (int i = 0; i < n; ++i) out.push_back(rng.Uniform(0.0, M_PI - 1e-3) * rng.UnitVec3());
   return out;
@@ -182,7 +182,8 @@ TEST(So3, EulerKnownValues) {
 TEST(So3, EulerRoundTripAndGimbalLock) {
   test::Random rng(8);
   for (int i = 0; i < 500; ++i) {
-    const double y = rng.Uniform(-M_PI, M_PI), p = rng.Uniform(-1.5, 1.5), r = rng.Uniform(-M_PI, M_PI);
+    const double y = rng.Uniform(-M_PI, M_PI), p = rng.Uniform(-1.5, 1.5),
+                 r = rng.Uniform(-M_PI, M_PI);
     const auto e = so3::EulerFromMatrix(so3::MatrixFromEuler(y, p, r));
     EXPECT_NEAR(so3::WrapAngle(e.yaw - y), 0.0, 1e-13);
     EXPECT_NEAR(e.pitch, p, 1e-13);

@@ -3,11 +3,11 @@
 // differences for the antenna velocity.
 #include "seanav/core/truth.h"
 
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/Rhumb.hpp>
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
@@ -36,14 +36,16 @@ EarthModelOptions Flat() {
 TEST(Truth, CruiseIsTheRhumbLineOfGeographicLib) {
   // 8 m/s at heading 30 deg for 1 h from 59.5 N: a rhumb line of 28.8 km.
   const double u = 8.0, psi = 30.0;
-  const Truth truth(Voyage(u, psi * kDeg, {Cruise(3600)}), Wgs84(), {59.5 * kDeg, 10.6 * kDeg, 0.0}, 0);
+  const Truth truth(Voyage(u, psi * kDeg, {Cruise(3600)}), Wgs84(), {59.5 * kDeg, 10.6 * kDeg, 0.0},
+                    0);
   const GeographicLib::Rhumb& rhumb = GeographicLib::Rhumb::WGS84();
   double worst = 0.0;
   for (double t : {1.0, 60.0, 600.0, 1234.5, 3600.0}) {
     double lat2, lon2;
     rhumb.Direct(59.5, 10.6, psi, u * t, lat2, lon2);
     const TruthState x = truth.At(SecondsToNs(t));
-    const Eigen::Vector3d d = earth::NedDifference({x.pos(0), x.pos(1), x.pos(2)}, {lat2 * kDeg, lon2 * kDeg, 0.0});
+    const Eigen::Vector3d d =
+        earth::NedDifference({x.pos(0), x.pos(1), x.pos(2)}, {lat2 * kDeg, lon2 * kDeg, 0.0});
     worst = std::max(worst, d.norm());
   }
   std::printf("[figure] truth vs GeographicLib rhumb line, 28.8 km: %.2e m\n", worst);
@@ -68,14 +70,16 @@ TEST(Truth, FlatEarthTurnIsACircleWithTheClosedFormReadings) {
   turn.turn_angle = 360 * kDeg;
   turn.turn_rate = 3 * kDeg;
   const double u = 5.0, r = 3 * kDeg, R = u / r;
-  const Truth truth(Voyage(u, 0.0, {Cruise(10), turn, Cruise(10)}), Flat(), Eigen::Vector3d::Zero(), 0);
+  const Truth truth(Voyage(u, 0.0, {Cruise(10), turn, Cruise(10)}), Flat(), Eigen::Vector3d::Zero(),
+                    0);
   const double g = EarthModel(Flat()).Gravity(Eigen::Vector3d::Zero())(2);
   Eigen::Vector2d centre0 = Eigen::Vector2d::Zero();
   for (double t = 20.0; t <= 120.0; t += 10.0) {
     const TruthState x = truth.At(SecondsToNs(t));
     const double psi = std::atan2(x.v_n(1), x.v_n(0));
     // Centre: to starboard of the velocity at distance R.
-    const Eigen::Vector2d centre = x.pos.head<2>() + R * Eigen::Vector2d(-std::sin(psi), std::cos(psi));
+    const Eigen::Vector2d centre =
+        x.pos.head<2>() + R * Eigen::Vector2d(-std::sin(psi), std::cos(psi));
     if (t == 20.0) centre0 = centre;
     EXPECT_LT((centre - centre0).norm(), 1e-8) << t;
     const ImuSample m = truth.MeanImu(SecondsToNs(t) - 10'000'000, SecondsToNs(t));
@@ -101,7 +105,8 @@ TEST(Truth, AntennaVelocityIsTheDerivativeOfItsPosition) {
   const Eigen::Vector3d lever(2.0, -1.0, -6.0);
   for (const EarthModelOptions& eo : {Wgs84(), Flat()}) {
     const EarthModel earth(eo);
-    const Truth truth(Voyage(6.0, 0.0, {Cruise(5), turn}), eo, earth.FromGeodetic({60 * kDeg, 5 * kDeg, 0.0}), 0);
+    const Truth truth(Voyage(6.0, 0.0, {Cruise(5), turn}), eo,
+                      earth.FromGeodetic({60 * kDeg, 5 * kDeg, 0.0}), 0);
     for (double t : {3.0, 12.0, 17.0, 25.0}) {
       // Fourth-order central difference with h = 0.05 s: truncation ~ h^4/30 |v^(5)| < 1e-10 m/s;
       // round-off ~ (1.4e-9 m, the resolution of a latitude in rad) / h = 3e-8 m/s. The frame
@@ -109,7 +114,9 @@ TEST(Truth, AntennaVelocityIsTheDerivativeOfItsPosition) {
       const double h = 0.05;
       const TruthState x = truth.At(SecondsToNs(t));
       const Eigen::Vector3d p0 = truth.AntennaPosition(x, lever);
-      auto at = [&](double dt) { return earth.Difference(truth.AntennaPosition(truth.AtSeconds(t + dt), lever), p0); };
+      auto at = [&](double dt) {
+        return earth.Difference(truth.AntennaPosition(truth.AtSeconds(t + dt), lever), p0);
+      };
       const Eigen::Vector3d fd = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
       EXPECT_TRUE(test::MatricesNear(truth.AntennaVelocity(x, lever), fd, 1e-7)) << t;
     }

@@ -1,9 +1,9 @@
 // Voyage profiles: closed-form end values, continuity, derivatives by finite differences.
 #include "seanav/core/voyage.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace seanav {
 namespace {
@@ -41,7 +41,8 @@ Segment TurnRadius(double angle_deg, double radius) {
 
 Voyage Mixed() {
   return Voyage(0.0, 10 * kDeg,
-                {Cruise(10), Speed(4.0, 40), TurnRate(90, 3), Cruise(20), TurnRadius(-135, 50), Speed(1.0, 25),
+                {Cruise(10), Speed(4.0, 40), TurnRate(90, 3), Cruise(20), TurnRadius(-135, 50),
+                 Speed(1.0, 25),
                  TurnRate(30, 5, 10)});  // the last: |A|/r = 6 s < ramp 10 s, so the ramp shrinks
 }
 

@@ -3,6 +3,8 @@
 // jittered bins, determinism. "[figure]" lines print the measured numbers (docs/waves.md).
 #include "seanav/core/waves.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,8 +13,6 @@
 #include <functional>
 #include <stdexcept>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "seanav/core/voyage.h"
 
@@ -68,7 +68,8 @@ struct Periodogram {
   }
 };
 
-Periodogram MakePeriodogram(const std::vector<double>& x, double dt, double w_max, double half_band) {
+Periodogram MakePeriodogram(const std::vector<double>& x, double dt, double w_max,
+                            double half_band) {
   const std::size_t n = x.size();
   const double t_len = static_cast<double>(n) * dt;
   Periodogram p;
@@ -90,7 +91,8 @@ Periodogram MakePeriodogram(const std::vector<double>& x, double dt, double w_ma
   p.smooth.assign(p.energy.size(), 0.0);
   for (int j = 0; j < m; ++j) {
     double s = 0.0;
-    for (int l = std::max(0, j - half); l <= std::min(m - 1, j + half); ++l) s += p.energy[static_cast<std::size_t>(l)];
+    for (int l = std::max(0, j - half); l <= std::min(m - 1, j + half); ++l)
+      s += p.energy[static_cast<std::size_t>(l)];
     p.smooth[static_cast<std::size_t>(j)] = s / ((2 * half + 1) * dw);
   }
   return p;
@@ -102,19 +104,22 @@ TEST(Waves, StationaryRecordRecoversHsAndTp) {
     sea.spectrum = spec;
     const WaveMotion waves(sea, 42);
     const double dt = 0.5;
-    const std::vector<double> zeta =
-        Record(3 * 3600.0, dt, [&](double t) { return waves.At(t, Straight(sea, 0.0, 0.0, t)).elevation.value; });
-    const std::vector<double> heave =
-        Record(3 * 3600.0, dt, [&](double t) { return waves.At(t, Straight(sea, 0.0, 0.0, t)).heave.value; });
+    const std::vector<double> zeta = Record(3 * 3600.0, dt, [&](double t) {
+      return waves.At(t, Straight(sea, 0.0, 0.0, t)).elevation.value;
+    });
+    const std::vector<double> heave = Record(3 * 3600.0, dt, [&](double t) {
+      return waves.At(t, Straight(sea, 0.0, 0.0, t)).heave.value;
+    });
     const Periodogram p = MakePeriodogram(zeta, dt, 4.0, 0.05);
     const double hs = 4.0 * std::sqrt(p.m0());
     const double tp = 2.0 * M_PI / p.PeakOmega();
     const double hs_heave = 4.0 * std::sqrt(Variance(heave));
     const char* name = spec == SeaState::Spectrum::kJonswap ? "JONSWAP 3.3" : "PM";
-    std::printf("[figure] %s Hs %.3f m Tp %.1f s, 3 h record at rest: elevation Hs %.3f m (%.1f %%), "
-                "spectral peak %.2f s; heave Hs %.3f m\n",
-                name, sea.significant_height, sea.peak_period, hs,
-                100.0 * (hs / sea.significant_height - 1.0), tp, hs_heave);
+    std::printf(
+        "[figure] %s Hs %.3f m Tp %.1f s, 3 h record at rest: elevation Hs %.3f m (%.1f %%), "
+        "spectral peak %.2f s; heave Hs %.3f m\n",
+        name, sea.significant_height, sea.peak_period, hs,
+        100.0 * (hs / sea.significant_height - 1.0), tp, hs_heave);
     EXPECT_NEAR(hs, sea.significant_height, 0.03 * sea.significant_height) << name;
     EXPECT_NEAR(tp, sea.peak_period, 0.1 * sea.peak_period) << name;
     // The record's variance and the periodogram agree (Parseval): checks the estimator itself.
@@ -134,7 +139,8 @@ TEST(Waves, EncounterFrequencyShiftsUpInHeadSeasAndDownInFollowingSeas) {
     const char* name;
     double speed, heading;  // heading: beta = chi - psi, chi = 0
   };
-  const Case cases[] = {{"at rest", 0.0, 0.0}, {"head seas 5 m/s", 5.0, M_PI}, {"following seas 3 m/s", 3.0, 0.0}};
+  const Case cases[] = {
+      {"at rest", 0.0, 0.0}, {"head seas 5 m/s", 5.0, M_PI}, {"following seas 3 m/s", 3.0, 0.0}};
   for (const Case& c : cases) {
     const std::vector<double> zeta = Record(2 * 3600.0, dt, [&](double t) {
       return waves.At(t, Straight(sea, c.speed, c.heading, t)).elevation.value;
@@ -149,9 +155,10 @@ TEST(Waves, EncounterFrequencyShiftsUpInHeadSeasAndDownInFollowingSeas) {
       den += w.amplitude * w.amplitude;
     }
     const double mean_expected = num / den, mean_measured = p.m1() / p.m0();
-    std::printf("[figure] encounter, %s: spectral peak %.3f rad/s (w_p - w_p^2 U cos(b)/g = %.3f), "
-                "mean |w_e| %.3f rad/s (components: %.3f)\n",
-                c.name, p.PeakOmega(), we_peak_expected, mean_measured, mean_expected);
+    std::printf(
+        "[figure] encounter, %s: spectral peak %.3f rad/s (w_p - w_p^2 U cos(b)/g = %.3f), "
+        "mean |w_e| %.3f rad/s (components: %.3f)\n",
+        c.name, p.PeakOmega(), we_peak_expected, mean_measured, mean_expected);
     EXPECT_NEAR(p.PeakOmega(), we_peak_expected, 0.1 * we_peak_expected) << c.name;
     EXPECT_NEAR(mean_measured, mean_expected, 0.02 * mean_expected) << c.name;
   }
@@ -187,15 +194,20 @@ TEST(Waves, LongWavesAreFollowedWithTheRightSigns) {
         return waves.At(t, moved).elevation.value;
       };
       const double b = beta_deg * kDeg;
-      const double slope_x = (zeta_at(delta * std::cos(b)) - zeta_at(-delta * std::cos(b))) / (2 * delta);
-      const double slope_y = (zeta_at(delta * std::sin(b)) - zeta_at(-delta * std::sin(b))) / (2 * delta);
+      const double slope_x =
+          (zeta_at(delta * std::cos(b)) - zeta_at(-delta * std::cos(b))) / (2 * delta);
+      const double slope_y =
+          (zeta_at(delta * std::sin(b)) - zeta_at(-delta * std::sin(b))) / (2 * delta);
       const double slope_scale = c.amplitude * c.k;
       EXPECT_NEAR(w.heave.value, -w.elevation.value, 0.03 * c.amplitude) << beta_deg;
       EXPECT_NEAR(w.pitch.value, over(sea.vessel.pitch_period, sea.vessel.pitch_damping) * slope_x,
-                  0.03 * slope_scale) << beta_deg;
-      EXPECT_NEAR(w.roll.value,
-                  -sea.vessel.roll_gain * over(sea.vessel.roll_period, sea.vessel.roll_damping) * slope_y,
-                  0.03 * slope_scale) << beta_deg;
+                  0.03 * slope_scale)
+          << beta_deg;
+      EXPECT_NEAR(
+          w.roll.value,
+          -sea.vessel.roll_gain * over(sea.vessel.roll_period, sea.vessel.roll_damping) * slope_y,
+          0.03 * slope_scale)
+          << beta_deg;
     }
   }
 }
@@ -239,27 +251,31 @@ TEST(Waves, DerivativesMatchFiniteDifferences) {
   };
   double worst_rate = 0.0, worst_accel = 0.0;
   for (const double drift : {-4.0, 8.0})
-  for (const double t0 : {5.0, 123.4, 777.7, 1500.0}) {
-    const WaveState w0 = waves.At(t0, Manoeuvre(t0, drift));
-    for (int i = 0; i < 7; ++i) {
-      const auto f = [&](Get g) {
-        return [&, g](double t) { return g(dof(waves.At(t, Manoeuvre(t, drift)), i)); };
-      };
-      const double h = 0.02;
-      const double fd_rate = Diff8(f(value), t0, h);
-      const double fd_accel = Diff8(f(rate), t0, h);
-      const double scale_rate = std::max(1e-3, std::abs(dof(w0, i).rate));
-      const double scale_accel = std::max(1e-3, std::abs(dof(w0, i).accel));
-      const double er = std::abs(fd_rate - dof(w0, i).rate) / scale_rate;
-      const double ea = std::abs(fd_accel - dof(w0, i).accel) / scale_accel;
-      worst_rate = std::max(worst_rate, er);
-      worst_accel = std::max(worst_accel, ea);
-      EXPECT_LT(er, 1e-7) << names[i] << " drift " << drift << " rate at " << t0 << ": " << dof(w0, i).rate << " fd " << fd_rate;
-      EXPECT_LT(ea, 1e-7) << names[i] << " drift " << drift << " accel at " << t0 << ": " << dof(w0, i).accel << " fd " << fd_accel;
+    for (const double t0 : {5.0, 123.4, 777.7, 1500.0}) {
+      const WaveState w0 = waves.At(t0, Manoeuvre(t0, drift));
+      for (int i = 0; i < 7; ++i) {
+        const auto f = [&](Get g) {
+          return [&, g](double t) { return g(dof(waves.At(t, Manoeuvre(t, drift)), i)); };
+        };
+        const double h = 0.02;
+        const double fd_rate = Diff8(f(value), t0, h);
+        const double fd_accel = Diff8(f(rate), t0, h);
+        const double scale_rate = std::max(1e-3, std::abs(dof(w0, i).rate));
+        const double scale_accel = std::max(1e-3, std::abs(dof(w0, i).accel));
+        const double er = std::abs(fd_rate - dof(w0, i).rate) / scale_rate;
+        const double ea = std::abs(fd_accel - dof(w0, i).accel) / scale_accel;
+        worst_rate = std::max(worst_rate, er);
+        worst_accel = std::max(worst_accel, ea);
+        EXPECT_LT(er, 1e-7) << names[i] << " drift " << drift << " rate at " << t0 << ": "
+                            << dof(w0, i).rate << " fd " << fd_rate;
+        EXPECT_LT(ea, 1e-7) << names[i] << " drift " << drift << " accel at " << t0 << ": "
+                            << dof(w0, i).accel << " fd " << fd_accel;
+      }
     }
-  }
-  std::printf("[figure] derivatives vs 8th-order central differences (h = 0.02 s), manoeuvring tracks "
-              "(s' ~ -4 and +8 m/s), worst relative error: rate %.1e, accel %.1e\n", worst_rate, worst_accel);
+  std::printf(
+      "[figure] derivatives vs 8th-order central differences (h = 0.02 s), manoeuvring tracks "
+      "(s' ~ -4 and +8 m/s), worst relative error: rate %.1e, accel %.1e\n",
+      worst_rate, worst_accel);
 }
 
 TEST(Waves, TrackFromVoyageHasConsistentDerivatives) {
@@ -281,13 +297,16 @@ TEST(Waves, TrackFromVoyageHasConsistentDerivatives) {
   for (const double t : {8.0, 30.0, 80.0}) {  // ramp, plateau, speed change
     const WaveTrack w = tr(t);
     const double h = 0.01;
-    const double e1 = std::abs(Diff8([&](double s) { return tr(s).s_along_rate; }, t, h) - w.s_along_accel);
-    const double e2 = std::abs(Diff8([&](double s) { return tr(s).s_along_accel; }, t, h) - w.s_along_jerk);
+    const double e1 =
+        std::abs(Diff8([&](double s) { return tr(s).s_along_rate; }, t, h) - w.s_along_accel);
+    const double e2 =
+        std::abs(Diff8([&](double s) { return tr(s).s_along_accel; }, t, h) - w.s_along_jerk);
     worst = std::max({worst, e1, e2});
     EXPECT_LT(e1, 1e-9) << t;
     EXPECT_LT(e2, 1e-9) << t;
   }
-  std::printf("[figure] Track() from a Voyage: worst |fd - analytic| of s'' and s''' %.1e\n", worst);
+  std::printf("[figure] Track() from a Voyage: worst |fd - analytic| of s'' and s''' %.1e\n",
+              worst);
 }
 
 // Along a real Voyage (speed change, turn with ramps) the motion is C2: the accelerations are
@@ -313,9 +332,10 @@ TEST(Waves, AccelerationsAreContinuousAlongAVoyage) {
   // s(t) = int_0^t U cos(chi - psi) dt, 5-point Gauss-Legendre on 0.1 s panels (exact to rounding
   // for these smooth profiles), panels ending at t.
   const auto s_at = [&](double t) {
-    const double x[] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
-    const double wt[] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
-                         0.2369268850561891};
+    const double x[] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                        0.9061798459386640};
+    const double wt[] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                         0.4786286704993665, 0.2369268850561891};
     const int n = static_cast<int>(std::ceil(t / 0.1));
     const double h = t / n;
     double s = 0.0;
@@ -334,16 +354,20 @@ TEST(Waves, AccelerationsAreContinuousAlongAVoyage) {
     const double eps = 1e-9;
     const WaveState l = waves.At(b - eps, waves.Track(voyage.At(b - eps), s_at(b - eps)));
     const WaveState r = waves.At(b + eps, waves.Track(voyage.At(b + eps), s_at(b + eps)));
-    const double dl[] = {l.roll.accel, l.pitch.accel, l.yaw.accel, l.surge.accel, l.sway.accel, l.heave.accel};
-    const double dr[] = {r.roll.accel, r.pitch.accel, r.yaw.accel, r.surge.accel, r.sway.accel, r.heave.accel};
+    const double dl[] = {l.roll.accel,  l.pitch.accel, l.yaw.accel,
+                         l.surge.accel, l.sway.accel,  l.heave.accel};
+    const double dr[] = {r.roll.accel,  r.pitch.accel, r.yaw.accel,
+                         r.surge.accel, r.sway.accel,  r.heave.accel};
     for (int i = 0; i < 6; ++i) {
       worst = std::max(worst, std::abs(dl[i] - dr[i]));
       scale = std::max(scale, std::abs(dl[i]));
       EXPECT_NEAR(dl[i], dr[i], 1e-6) << "dof " << i << " at boundary " << b;
     }
   }
-  std::printf("[figure] along a voyage: largest jump of an acceleration across a segment boundary "
-              "(+-1e-9 s) %.1e, largest acceleration there %.1e\n", worst, scale);
+  std::printf(
+      "[figure] along a voyage: largest jump of an acceleration across a segment boundary "
+      "(+-1e-9 s) %.1e, largest acceleration there %.1e\n",
+      worst, scale);
   EXPECT_GT(scale, 1e-3);  // the check looks at something non-trivial
 }
 
@@ -354,8 +378,10 @@ TEST(Waves, CostPerEvaluation) {
   const int n = 20000;
   for (int i = 0; i < n; ++i) sink += waves.At(0.01 * i, Manoeuvre(0.01 * i)).roll.accel;
   const double us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() / n;
-  std::printf("[figure] At() with 60 components: %.2f us per call (release build; checksum %.3g)\n", us, sink);
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
+      n;
+  std::printf("[figure] At() with 60 components: %.2f us per call (release build; checksum %.3g)\n",
+              us, sink);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
@@ -406,11 +432,13 @@ TEST(Waves, SeaState4GivesDegreesOfRollAndPitch) {
     }
     const Stats r = StatsOf(roll, roll_d), p = StatsOf(pitch, pitch_d), h = StatsOf(heave, heave_d),
                 y = StatsOf(yaw, yaw_d);
-    std::printf("[figure] SS4 (Hs 1.875 m, Tp 8.8 s) beta %4.0f deg, U %.0f m/s: significant amplitude "
-                "(2 sigma) roll %.2f deg (Tz %.1f s), pitch %.2f deg (Tz %.1f s), heave %.2f m (Tz %.1f s), "
-                "yaw %.2f deg\n",
-                c.beta_deg, c.speed, r.sig_amp / kDeg, r.tz, p.sig_amp / kDeg, p.tz, h.sig_amp, h.tz,
-                y.sig_amp / kDeg);
+    std::printf(
+        "[figure] SS4 (Hs 1.875 m, Tp 8.8 s) beta %4.0f deg, U %.0f m/s: significant amplitude "
+        "(2 sigma) roll %.2f deg (Tz %.1f s), pitch %.2f deg (Tz %.1f s), heave %.2f m (Tz %.1f "
+        "s), "
+        "yaw %.2f deg\n",
+        c.beta_deg, c.speed, r.sig_amp / kDeg, r.tz, p.sig_amp / kDeg, p.tz, h.sig_amp, h.tz,
+        y.sig_amp / kDeg);
     // At rest the periods are the waves' and the roll resonance's: 6-15 s. Underway in bow
     // seas the encounter frequency is higher (pitch Tz ~ 5.8 s at 5 m/s): 4-15 s there.
     const double tz_min = c.speed == 0.0 ? 6.0 : 4.0;
@@ -457,8 +485,10 @@ TEST(Waves, JitteredBinsDoNotRepeat) {
   const double jittered = MaxAutocorrelationAtRepeat(WaveMotion(sea, 9), &repeat);
   sea.jitter_frequencies = false;
   const double uniform = MaxAutocorrelationAtRepeat(WaveMotion(sea, 9), &repeat);
-  std::printf("[figure] max |autocorrelation| of the elevation within 15 s of 2 pi / d_omega = %.1f s: "
-              "jittered %.2f, uniform grid %.2f\n", repeat, jittered, uniform);
+  std::printf(
+      "[figure] max |autocorrelation| of the elevation within 15 s of 2 pi / d_omega = %.1f s: "
+      "jittered %.2f, uniform grid %.2f\n",
+      repeat, jittered, uniform);
   EXPECT_GT(uniform, 0.9);  // the check can fail: a uniform grid repeats
   EXPECT_LT(jittered, 0.5);
 }
@@ -518,7 +548,8 @@ TEST(Waves, ValidationAndPresets) {
   const double wp = 2.0 * M_PI / j.peak_period;
   EXPECT_GT(WaveSpectrum(j, wp), WaveSpectrum(j, 0.95 * wp));
   EXPECT_GT(WaveSpectrum(j, wp), WaveSpectrum(j, 1.05 * wp));
-  EXPECT_NEAR(WaveSpectrum(j, wp) / WaveSpectrum(SeaStatePreset(4), wp), (1 - 0.287 * std::log(3.3)) * 3.3, 1e-12);
+  EXPECT_NEAR(WaveSpectrum(j, wp) / WaveSpectrum(SeaStatePreset(4), wp),
+              (1 - 0.287 * std::log(3.3)) * 3.3, 1e-12);
 }
 
 }  // namespace

@@ -2,13 +2,13 @@
 // short noise-free IMU record on a closed-form turning, heaving motion in ECEF.
 #pragma once
 
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <vector>
-
-#include <ceres/gradient_checker.h>
-#include <gtest/gtest.h>
-#include <Eigen/Core>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/preintegration.h"
@@ -72,7 +72,8 @@ inline Preintegrator OneSecond(const PreintegrationOptions& o, const ImuBias& li
     const double t = 0.01 * k;
     ImuIncrement inc;
     inc.dt = 10'000'000;
-    inc.dtheta = 0.01 * Eigen::Vector3d(0.1 * std::sin(2.0 * t), -0.05, 0.2 + 0.1 * std::cos(3.0 * t));
+    inc.dtheta =
+        0.01 * Eigen::Vector3d(0.1 * std::sin(2.0 * t), -0.05, 0.2 + 0.1 * std::cos(3.0 * t));
     inc.dv = 0.01 * Eigen::Vector3d(0.3 * std::cos(t), 0.1, -9.8 + 0.5 * std::sin(1.5 * t));
     pim.Integrate(inc);
   }

@@ -3,11 +3,11 @@
 // predicted state from a perturbed start.
 #include "seanav/factors/imu_factor.h"
 
-#include <memory>
-
 #include <ceres/ceres.h>
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
+
+#include <memory>
 
 #include "factor_test_util.h"
 #include "seanav/factors/prior_factor.h"
@@ -57,13 +57,16 @@ TEST(ImuFactor, GradientCheckerEcefExactGravityGradient) {
 // The default J2 gradient is ~1e-10 1/s^2 off, which shows only in the small velocity- and
 // position-by-position entries: checked at 1e-2 here, and the two variants must agree
 // elsewhere exactly (below).
-TEST(ImuFactor, GradientCheckerEcefJ2GravityGradient) { CheckGradients(PreintegrationOptions{}, 11, 1e-2); }
+TEST(ImuFactor, GradientCheckerEcefJ2GravityGradient) {
+  CheckGradients(PreintegrationOptions{}, 11, 1e-2);
+}
 
 TEST(ImuFactor, J2AndExactGravityGradientJacobiansDifferOnlyInPositionColumns) {
   test::Random rng(13);
   PreintegrationOptions exact;
   exact.gravity_gradient = GravityGradient::kNumerical;
-  const Preintegrator pj2 = test_util::OneSecond(PreintegrationOptions{}), pex = test_util::OneSecond(exact);
+  const Preintegrator pj2 = test_util::OneSecond(PreintegrationOptions{}),
+                      pex = test_util::OneSecond(exact);
   const ImuState si = test_util::RandomState(&rng);
   const ImuState sj = PredictState(pj2, si);
   ImuResidualJacobians a, b;
@@ -145,7 +148,8 @@ TEST(ImuFactor, SolveRecoversThePrediction) {
   const ImuState sol = bj.State();
   EXPECT_LT((sol.r - truth_j.r).norm(), 1e-6) << summary.BriefReport();
   EXPECT_LT((sol.v - truth_j.v).norm(), 1e-8);
-  EXPECT_LT(so3::LogQuat(Eigen::Quaterniond(truth_j.q.conjugate() * sol.q.normalized())).norm(), 1e-9);
+  EXPECT_LT(so3::LogQuat(Eigen::Quaterniond(truth_j.q.conjugate() * sol.q.normalized())).norm(),
+            1e-9);
   EXPECT_LE(summary.iterations.size(), 8u) << summary.BriefReport();
 }
 

@@ -2,18 +2,17 @@
 // with our quaternion manifold, a Euclidean block and a Ceres manifold (numeric fallback).
 #include "seanav/factors/marginalization_factor.h"
 
-#include <memory>
-
 #include <ceres/ceres.h>
 #include <ceres/gradient_checker.h>
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "factor_test_util.h"
+#include "seanav/core/so3.h"
 #include "seanav/factors/imu_factor.h"
 #include "seanav/factors/prior_factor.h"
-
-#include "seanav/core/so3.h"
 #include "seanav/factors/so3_manifold.h"
 #include "seanav_test/numerical.h"
 
@@ -69,7 +68,8 @@ TEST(MarginalizationFactor, GradientChecker) {
     Prior s(&rng);
     const std::vector<const ceres::Manifold*> manifolds = {&s.qm, nullptr, &s.eq};
     Eigen::Vector4d q, q2;
-    const Eigen::Vector3d d1 = rng.Uniform(0, 1.0) * rng.UnitVec3(), d2 = rng.Uniform(0, 1.0) * rng.UnitVec3();
+    const Eigen::Vector3d d1 = rng.Uniform(0, 1.0) * rng.UnitVec3(),
+                          d2 = rng.Uniform(0, 1.0) * rng.UnitVec3();
     s.qm.Plus(s.q_lin.data(), d1.data(), q.data());
     s.eq.Plus(s.q2_lin.data(), d2.data(), q2.data());
     Eigen::Vector3d p = s.p_lin + rng.UniformVec3(-5, 5);
@@ -97,7 +97,8 @@ TEST(MarginalizationFactor, MarginalizingAStateKeepsTheOptimum) {
   prior0.r += Eigen::Vector3d(0.3, -0.2, 0.1);
   prior0.v += Eigen::Vector3d(0.05, 0.02, -0.01);
   Matrix15d prior_cov = Matrix15d::Identity();
-  prior_cov.diagonal() << 1, 1, 1, 1e-4, 1e-4, 1e-4, 0.01, 0.01, 0.01, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4, 1e-4;
+  prior_cov.diagonal() << 1, 1, 1, 1e-4, 1e-4, 1e-4, 0.01, 0.01, 0.01, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4,
+      1e-4;
   RightQuaternionManifold qm;
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -114,7 +115,8 @@ TEST(MarginalizationFactor, MarginalizingAStateKeepsTheOptimum) {
   std::vector<double*> p01v = p0, p12v = p1;
   p01v.insert(p01v.end(), p1.begin(), p1.end());
   p12v.insert(p12v.end(), p2.begin(), p2.end());
-  ceres::ResidualBlockId prior_id = full.AddResidualBlock(PriorFactor::Create(prior0, prior_cov), nullptr, p0);
+  ceres::ResidualBlockId prior_id =
+      full.AddResidualBlock(PriorFactor::Create(prior0, prior_cov), nullptr, p0);
   ceres::ResidualBlockId imu01_id = full.AddResidualBlock(ImuFactor::Create(p01), nullptr, p01v);
   full.AddResidualBlock(ImuFactor::Create(p12), nullptr, p12v);
   for (double* q : {b0.q.data(), b1.q.data(), b2.q.data()}) full.SetManifold(q, &qm);
@@ -138,7 +140,8 @@ TEST(MarginalizationFactor, MarginalizingAStateKeepsTheOptimum) {
   const Eigen::MatrixXd H = Jd.transpose() * Jd;
   const Eigen::VectorXd g = Jd.transpose() * rv;
   const Eigen::MatrixXd H00inv = H.topLeftCorner(15, 15).inverse();
-  const Eigen::MatrixXd Hm = H.bottomRightCorner(15, 15) - H.bottomLeftCorner(15, 15) * H00inv * H.topRightCorner(15, 15);
+  const Eigen::MatrixXd Hm =
+      H.bottomRightCorner(15, 15) - H.bottomLeftCorner(15, 15) * H00inv * H.topRightCorner(15, 15);
   const Eigen::VectorXd gm = g.tail(15) - H.bottomLeftCorner(15, 15) * H00inv * g.head(15);
   // Square-root form: Hm = L L^T, J = L^T, r0 = L^-1 gm (so J^T r0 = gm, J^T J = Hm).
   const Eigen::LLT<Eigen::MatrixXd> llt(Hm);
@@ -171,7 +174,8 @@ TEST(MarginalizationFactor, MarginalizingAStateKeepsTheOptimum) {
   EXPECT_LT((red1.r - opt1.r).norm(), 1e-6) << summary.BriefReport();
   EXPECT_LT((red2.r - opt2.r).norm(), 1e-6);
   EXPECT_LT((red2.v - opt2.v).norm(), 1e-7);
-  EXPECT_LT(so3::LogQuat(Eigen::Quaterniond(opt2.q.conjugate() * red2.q.normalized())).norm(), 1e-8);
+  EXPECT_LT(so3::LogQuat(Eigen::Quaterniond(opt2.q.conjugate() * red2.q.normalized())).norm(),
+            1e-8);
   EXPECT_LT((red2.bias.gyro - opt2.bias.gyro).norm(), 1e-9);
   // And the optimum differs from the truth (the prior was off), so this was not trivial.
   EXPECT_GT((opt1.r - truth1.r).norm(), 0.05);
@@ -180,12 +184,14 @@ TEST(MarginalizationFactor, MarginalizingAStateKeepsTheOptimum) {
 TEST(MarginalizationFactor, CreateRejectsSizeMismatch) {
   std::vector<MarginalizationFactor::Block> blocks(1);
   blocks[0].x_lin = {1.0, 2.0, 3.0};
-  EXPECT_THROW(MarginalizationFactor::Create(blocks, Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Zero(2, 4)),
-               std::invalid_argument);
+  EXPECT_THROW(
+      MarginalizationFactor::Create(blocks, Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Zero(2, 4)),
+      std::invalid_argument);
   RightQuaternionManifold qm;
   blocks[0].manifold = &qm;  // ambient 4 != 3
-  EXPECT_THROW(MarginalizationFactor::Create(blocks, Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Zero(2, 3)),
-               std::invalid_argument);
+  EXPECT_THROW(
+      MarginalizationFactor::Create(blocks, Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Zero(2, 3)),
+      std::invalid_argument);
 }
 
 }  // namespace

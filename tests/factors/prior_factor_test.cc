@@ -1,10 +1,10 @@
 // PriorFactor: GradientChecker with our manifold, zero at the prior, whitening.
 #include "seanav/factors/prior_factor.h"
 
-#include <memory>
-
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
+
+#include <memory>
 
 #include "factor_test_util.h"
 #include "seanav/factors/so3_manifold.h"
@@ -65,7 +65,8 @@ TEST(PriorFactor, ResidualIsWhitenedTangentDifference) {
 
 TEST(PriorFactor, RejectsBadCovariance) {
   test::Random rng(23);
-  EXPECT_THROW(PriorFactor::Create(test_util::RandomState(&rng), -Matrix15d::Identity()), std::invalid_argument);
+  EXPECT_THROW(PriorFactor::Create(test_util::RandomState(&rng), -Matrix15d::Identity()),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -36,7 +36,8 @@ TEST(RightQuaternionManifold, PlusIsRightMultiplicationByTheFullAngle) {
   const Eigen::Vector3d d(0.0, 0.0, 0.1);  // 0.1 rad about body z
   Eigen::Quaterniond out;
   ASSERT_TRUE(m.Plus(q.coeffs().data(), d.data(), out.coeffs().data()));
-  const Eigen::Matrix3d expected = q.toRotationMatrix() * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
+  const Eigen::Matrix3d expected =
+      q.toRotationMatrix() * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
   EXPECT_TRUE(test::MatricesNear(out.toRotationMatrix(), expected, 1e-15));
   // And Minus recovers it.
   Eigen::Vector3d back;

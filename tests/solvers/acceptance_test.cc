@@ -1,10 +1,10 @@
 // The filters' acceptance checks (issue 6) with fixed seeds: the paper's claim on its two
 // manoeuvres, and consistency of eskf and rts over 50 model-matched coastal runs. Lines
 // "[figure]" are quoted in the closing notes.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "seanav/core/metrics.h"
 #include "seanav/core/simulate.h"
@@ -32,11 +32,13 @@ TEST_P(PaperScenario, InsDriftsIntegrationBeatsGpsSmootherBeatsFilter) {
     return metrics::Summarize(e).horizontal.rms;
   };
   double ins_final;
-  const double ins = h_rms("ins", &ins_final), gps = h_rms("gnss"), paper = h_rms("paper_ekf"), eskf = h_rms("eskf"),
-               rts = h_rms("rts");
-  std::printf("[figure] %s seed 0 horizontal RMS: ins %.1f (final %.1f), gnss %.3f, paper_ekf %.3f (%.2f of gnss), "
-              "eskf %.3f (%.2f), rts %.3f m\n",
-              GetParam(), ins, ins_final, gps, paper, paper / gps, eskf, eskf / gps, rts);
+  const double ins = h_rms("ins", &ins_final), gps = h_rms("gnss"), paper = h_rms("paper_ekf"),
+               eskf = h_rms("eskf"), rts = h_rms("rts");
+  std::printf(
+      "[figure] %s seed 0 horizontal RMS: ins %.1f (final %.1f), gnss %.3f, paper_ekf %.3f (%.2f "
+      "of gnss), "
+      "eskf %.3f (%.2f), rts %.3f m\n",
+      GetParam(), ins, ins_final, gps, paper, paper / gps, eskf, eskf / gps, rts);
   EXPECT_GT(ins_final, 10.0 * gps);  // INS alone drifts
   EXPECT_LE(paper, 0.6 * gps);
   EXPECT_LE(eskf, 0.6 * gps);
@@ -48,7 +50,7 @@ INSTANTIATE_TEST_SUITE_P(Filters, PaperScenario, ::testing::Values("paper_straig
 // [2.36, 3.72] for at least 90% of the epochs, and the NIS likewise.
 TEST(Consistency, EskfAndRtsOnFiftyCoastalRuns) {
   const Scenario sc = Load("coastal");  // sea state 4: the filters see wave motion
-  const VoyageCache cache(sc);           // the voyage once; each run draws only its errors
+  const VoyageCache cache(sc);          // the voyage once; each run draws only its errors
   const int runs = 50;
   std::vector<metrics::ErrorSeries> eskf, rts;
   std::vector<std::vector<Innovation>> innovations;
@@ -70,19 +72,23 @@ TEST(Consistency, EskfAndRtsOnFiftyCoastalRuns) {
   for (const auto* mc : {&eskf, &rts}) {
     const metrics::MonteCarloResult m = metrics::AggregateRuns(*mc);
     const char* name = mc == &eskf ? "eskf" : "rts";
-    std::printf("[figure] coastal, %d runs, %s: mean NEES pos %.2f vel %.2f att %.2f; epochs inside [%.2f, %.2f]: "
-                "pos %.1f%% vel %.1f%% att %.1f%%\n",
-                runs, name, m.pos.overall_mean, m.vel.overall_mean, m.att.overall_mean, m.bounds.lo, m.bounds.hi,
-                100 * m.pos.frac_inside, 100 * m.vel.frac_inside, 100 * m.att.frac_inside);
+    std::printf(
+        "[figure] coastal, %d runs, %s: mean NEES pos %.2f vel %.2f att %.2f; epochs inside [%.2f, "
+        "%.2f]: "
+        "pos %.1f%% vel %.1f%% att %.1f%%\n",
+        runs, name, m.pos.overall_mean, m.vel.overall_mean, m.att.overall_mean, m.bounds.lo,
+        m.bounds.hi, 100 * m.pos.frac_inside, 100 * m.vel.frac_inside, 100 * m.att.frac_inside);
     EXPECT_NEAR(m.bounds.lo, 2.36, 0.005);
     EXPECT_NEAR(m.bounds.hi, 3.72, 0.005);
     EXPECT_GE(m.pos.frac_inside, 0.9) << name;
     EXPECT_GE(m.vel.frac_inside, 0.9) << name;
     EXPECT_GE(m.att.frac_inside, 0.9) << name;
   }
-  std::printf("[figure] coastal, %d runs, eskf NIS: position mean %.2f, %.1f%% inside; velocity mean %.2f, %.1f%% inside\n",
-              runs, nis.position.overall_mean, 100 * nis.position.frac_inside, nis.velocity.overall_mean,
-              100 * nis.velocity.frac_inside);
+  std::printf(
+      "[figure] coastal, %d runs, eskf NIS: position mean %.2f, %.1f%% inside; velocity mean %.2f, "
+      "%.1f%% inside\n",
+      runs, nis.position.overall_mean, 100 * nis.position.frac_inside, nis.velocity.overall_mean,
+      100 * nis.velocity.frac_inside);
   EXPECT_GE(nis.position.frac_inside, 0.9);
   EXPECT_GE(nis.velocity.frac_inside, 0.9);
 }

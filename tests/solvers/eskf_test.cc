@@ -2,9 +2,9 @@
 // sub-interval covariance propagation against per-sample propagation, and the output contract.
 #include "seanav/solvers/eskf.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "seanav/core/simulate.h"
 #include "seanav/core/so3.h"
@@ -29,15 +29,16 @@ Vec15 Minus(const EarthModel& earth, const NominalState& a, const NominalState& 
   Vec15 d;
   d.segment<3>(0) = earth.Difference(a.nav.pos, b.nav.pos);
   d.segment<3>(3) = a.nav.v_n - b.nav.v_n;
-  d.segment<3>(6) = so3::Log(Eigen::Matrix3d(a.nav.q_nb.toRotationMatrix() * b.nav.q_nb.toRotationMatrix().transpose()));
+  d.segment<3>(6) = so3::Log(
+      Eigen::Matrix3d(a.nav.q_nb.toRotationMatrix() * b.nav.q_nb.toRotationMatrix().transpose()));
   d.segment<3>(9) = a.b_g - b.b_g;
   d.segment<3>(12) = a.b_a - b.b_a;
   return d;
 }
 
 // Propagates a true state (whose biases are the true ones) through `n` raw samples.
-NominalState PropagateTrue(const MechanizationOptions& mo, const NominalState& x, const ImuSample& raw, int n,
-                           TimeNs dt) {
+NominalState PropagateTrue(const MechanizationOptions& mo, const NominalState& x,
+                           const ImuSample& raw, int n, TimeNs dt) {
   Strapdown ins(mo, x.nav);
   for (int k = 0; k < n; ++k) {
     ImuIncrement inc;
@@ -123,13 +124,17 @@ TEST(Eskf, SubIntervalCovarianceMatchesPerSamplePropagation) {
   ASSERT_EQ(ta.epochs.size(), tb.epochs.size());
   double worst_sigma = 0.0, worst_pos = 0.0;
   for (std::size_t k = 0; k < ta.epochs.size(); ++k) {
-    const Eigen::Matrix<double, 15, 1> sa = ta.epochs[k].P.diagonal().cwiseSqrt(), sb = tb.epochs[k].P.diagonal().cwiseSqrt();
+    const Eigen::Matrix<double, 15, 1> sa = ta.epochs[k].P.diagonal().cwiseSqrt(),
+                                       sb = tb.epochs[k].P.diagonal().cwiseSqrt();
     worst_sigma = std::max(worst_sigma, ((sa - sb).array() / sb.array()).abs().maxCoeff());
-    worst_pos = std::max(worst_pos, earth::NedDifference(ta.epochs[k].pos, tb.epochs[k].pos).norm());
+    worst_pos =
+        std::max(worst_pos, earth::NedDifference(ta.epochs[k].pos, tb.epochs[k].pos).norm());
   }
-  std::printf("[figure] 0.1 s covariance sub-intervals vs per sample, harbour: worst sigma difference %.2e relative, "
-              "worst position difference %.2e m\n",
-              worst_sigma, worst_pos);
+  std::printf(
+      "[figure] 0.1 s covariance sub-intervals vs per sample, harbour: worst sigma difference %.2e "
+      "relative, "
+      "worst position difference %.2e m\n",
+      worst_sigma, worst_pos);
   EXPECT_LT(worst_sigma, 0.01);
   EXPECT_LT(worst_pos, 0.01);
 }

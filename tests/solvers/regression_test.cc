@@ -4,13 +4,13 @@
 //       SEANAV_UPDATE_BASELINES=1 build/release/bin/solvers_regression_test
 //     and say why in the commit.
 //  2. Absolute bounds written here, which a baseline update cannot move.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
-
-#include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include "seanav/core/csv.h"
 #include "seanav/core/metrics.h"
@@ -32,14 +32,21 @@ struct Case {
 };
 
 const Case kCases[] = {
-    {"paper_straight", "paper_ekf", 3.0, 5.0}, {"paper_straight", "eskf", 3.0, 5.0}, {"paper_straight", "rts", 1.5, 5.0},
-    {"paper_turn", "paper_ekf", 3.0, 3.0},     {"paper_turn", "eskf", 3.0, 3.0},     {"paper_turn", "rts", 1.2, 3.0},
-    {"harbour", "eskf", 1.0, 2.0},             {"harbour", "rts", 0.6, 1.0},         {"coastal", "eskf", 1.0, 3.0},
+    {"paper_straight", "paper_ekf", 3.0, 5.0},
+    {"paper_straight", "eskf", 3.0, 5.0},
+    {"paper_straight", "rts", 1.5, 5.0},
+    {"paper_turn", "paper_ekf", 3.0, 3.0},
+    {"paper_turn", "eskf", 3.0, 3.0},
+    {"paper_turn", "rts", 1.2, 3.0},
+    {"harbour", "eskf", 1.0, 2.0},
+    {"harbour", "rts", 0.6, 1.0},
+    {"coastal", "eskf", 1.0, 3.0},
     {"coastal", "rts", 0.6, 1.0},
 };
 
 std::map<std::string, double> Measure(const Dataset& d, const std::string& estimator) {
-  const metrics::Summary s = metrics::Summarize(metrics::ComputeErrors(MakeEstimator(estimator)->Run(d), d));
+  const metrics::Summary s =
+      metrics::Summarize(metrics::ComputeErrors(MakeEstimator(estimator)->Run(d), d));
   return {{"h_rms_m", s.horizontal.rms},
           {"h_p95_m", s.horizontal.p95},
           {"d_rms_m", s.down.rms},
@@ -52,7 +59,8 @@ TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
   const bool update = std::getenv("SEANAV_UPDATE_BASELINES") != nullptr;
   YAML::Node base;
   if (!update) {
-    ASSERT_TRUE(std::ifstream(kBaselineFile).good()) << kBaselineFile << " missing; create it with SEANAV_UPDATE_BASELINES=1";
+    ASSERT_TRUE(std::ifstream(kBaselineFile).good())
+        << kBaselineFile << " missing; create it with SEANAV_UPDATE_BASELINES=1";
     base = YAML::LoadFile(kBaselineFile);
   }
   const double rel_tol = update ? 0.0 : base["relative_tolerance"].as<double>();
@@ -64,12 +72,17 @@ TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
       SimulationOptions so;
       so.seed = 0;
       so.truth_rate_hz = 1.0;
-      data[c.scenario] = Simulate(LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/" + c.scenario + ".yaml"), so);
+      data[c.scenario] = Simulate(
+          LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/" + c.scenario + ".yaml"),
+          so);
     }
     const std::map<std::string, double> m = Measure(data[c.scenario], c.estimator);
     const std::string key = std::string(c.scenario) + "/" + c.estimator + "/seed0";
-    std::printf("[figure] %-28s h_rms %.3f m  h_p95 %.3f m  vel_rms %.4f m/s  yaw_rms %.3f deg  NEES pos %.2f\n",
-                key.c_str(), m.at("h_rms_m"), m.at("h_p95_m"), m.at("vel_rms_m_s"), m.at("yaw_rms_deg"), m.at("nees_pos"));
+    std::printf(
+        "[figure] %-28s h_rms %.3f m  h_p95 %.3f m  vel_rms %.4f m/s  yaw_rms %.3f deg  NEES pos "
+        "%.2f\n",
+        key.c_str(), m.at("h_rms_m"), m.at("h_p95_m"), m.at("vel_rms_m_s"), m.at("yaw_rms_deg"),
+        m.at("nees_pos"));
     EXPECT_LT(m.at("h_rms_m"), c.max_h_rms) << key << ": absolute bound";
     EXPECT_LT(m.at("yaw_rms_deg"), c.max_yaw_rms_deg) << key << ": absolute bound";
     for (const auto& [name, value] : m) {
@@ -85,8 +98,10 @@ TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
   }
   if (update) {
     YAML::Emitter em;
-    em << YAML::Comment("Filter accuracy baselines, fixed seed 0, written by tests/solvers/regression_test.cc "
-                        "with SEANAV_UPDATE_BASELINES=1. Absolute bounds live in the test.")
+    em << YAML::Comment(
+              "Filter accuracy baselines, fixed seed 0, written by "
+              "tests/solvers/regression_test.cc "
+              "with SEANAV_UPDATE_BASELINES=1. Absolute bounds live in the test.")
        << out;
     std::ofstream(kBaselineFile, std::ios::trunc) << em.c_str() << "\n";
     std::printf("wrote %s\n", kBaselineFile.c_str());

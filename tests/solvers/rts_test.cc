@@ -2,10 +2,10 @@
 // here and the exact batch solution (the information-form least squares over all states).
 #include "seanav/solvers/rts.h"
 
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include "seanav/core/random.h"
 #include "seanav_test/numerical.h"
@@ -29,8 +29,8 @@ Chain MakeChain(int n) {
   Chain c;
   const double dt = 1.0;
   c.A.setIdentity();
-  c.A(0, 2) = c.A(1, 3) = dt;     // 2-D constant velocity
-  c.A(2, 3) = 0.05;               // a little coupling so the chain is not separable
+  c.A(0, 2) = c.A(1, 3) = dt;  // 2-D constant velocity
+  c.A(2, 3) = 0.05;            // a little coupling so the chain is not separable
   c.Q = Mat::Identity() * 0.01;
   c.Q(0, 0) = c.Q(1, 1) = 0.002;
   c.P0 = Mat::Identity() * 4.0;
@@ -39,7 +39,8 @@ Chain MakeChain(int n) {
   c.R = Eigen::Matrix2d::Identity() * 2.25;
   c.x0 = Vec(1.0, -2.0, 0.5, 0.3);
   Rng rng(123);
-  Vec x = c.x0 + Eigen::LLT<Mat>(c.P0).matrixL() * Vec(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal());
+  Vec x = c.x0 + Eigen::LLT<Mat>(c.P0).matrixL() *
+                     Vec(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal());
   c.z.resize(static_cast<std::size_t>(n));
   const Mat Lq = Eigen::LLT<Mat>(c.Q).matrixL();
   for (int k = 1; k < n; ++k) {
@@ -70,8 +71,9 @@ TEST(Rts, LinearChainEqualsTextbookRtsAndTheBatchSolution) {
   }
   std::vector<Vec> xs;
   std::vector<Mat> Ps;
-  RtsSmooth<Vec, N>(e, [](const Vec& a, const Vec& b) -> Vec { return a - b; },
-                    [](const Vec& x, const Vec& d) -> Vec { return x + d; }, &xs, &Ps);
+  RtsSmooth<Vec, N>(
+      e, [](const Vec& a, const Vec& b) -> Vec { return a - b; },
+      [](const Vec& x, const Vec& d) -> Vec { return x + d; }, &xs, &Ps);
 
   // Textbook RTS (Rauch, Tung, Striebel 1965), written out with its own gain.
   std::vector<Vec> xt(static_cast<std::size_t>(n));
@@ -112,8 +114,10 @@ TEST(Rts, LinearChainEqualsTextbookRtsAndTheBatchSolution) {
     dx_b = std::max(dx_b, (xs[uk] - xb.segment<N>(N * k)).cwiseAbs().maxCoeff());
     dP_b = std::max(dP_b, (Ps[uk] - Pb.block<N, N>(N * k, N * k)).cwiseAbs().maxCoeff());
   }
-  std::printf("[figure] linear chain, 60 epochs: |rts - textbook| %.1e (x) %.1e (P); |rts - batch| %.1e (x) %.1e (P)\n",
-              dx_t, dP_t, dx_b, dP_b);
+  std::printf(
+      "[figure] linear chain, 60 epochs: |rts - textbook| %.1e (x) %.1e (P); |rts - batch| %.1e "
+      "(x) %.1e (P)\n",
+      dx_t, dP_t, dx_b, dP_b);
   EXPECT_LT(dx_t, 1e-9);
   EXPECT_LT(dP_t, 1e-9);
   EXPECT_LT(dx_b, 1e-9);

@@ -2,14 +2,14 @@
 // that print both matrices when they differ (so a failing Jacobian test shows what is wrong).
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
 #include <cmath>
 #include <functional>
 #include <random>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Core>
-#include <gtest/gtest.h>
 
 namespace seanav::test {
 
@@ -17,8 +17,9 @@ namespace seanav::test {
 /// Put the manifold into f: to differentiate y = g(R) with respect to a right perturbation of R,
 /// pass f(d) = Log(g(R)^T g(R Exp(d))) (or a plain difference for vector outputs). Truncation
 /// error is O(h^2 f'''); h = 1e-6 gives about 1e-9 on well-scaled functions.
-inline Eigen::MatrixXd NumericalJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                         int input_dim, double h = 1e-6) {
+inline Eigen::MatrixXd NumericalJacobian(
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, int input_dim,
+    double h = 1e-6) {
   const Eigen::VectorXd f0 = f(Eigen::VectorXd::Zero(input_dim));
   Eigen::MatrixXd J(f0.size(), input_dim);
   for (int i = 0; i < input_dim; ++i) {
@@ -42,14 +43,15 @@ inline std::string Print(const Eigen::MatrixXd& M) {
 inline ::testing::AssertionResult MatricesNear(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                                                double abs_tol, double rel_tol = 0.0) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) {
-    return ::testing::AssertionFailure() << "size " << a.rows() << "x" << a.cols() << " vs "
-                                         << b.rows() << "x" << b.cols();
+    return ::testing::AssertionFailure()
+           << "size " << a.rows() << "x" << a.cols() << " vs " << b.rows() << "x" << b.cols();
   }
   const double err = (a - b).cwiseAbs().maxCoeff();
   const double tol = abs_tol + rel_tol * b.cwiseAbs().maxCoeff();
   if (err <= tol && std::isfinite(err)) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "max |a - b| = " << err << " > " << tol << "\na =\n"
-                                       << Print(a) << "\nb =\n" << Print(b) << "\na - b =\n"
+                                       << Print(a) << "\nb =\n"
+                                       << Print(b) << "\na - b =\n"
                                        << Print(a - b);
 }
 

@@ -2,12 +2,11 @@
 // data) truth.csv. Format in docs/dataset_format.md. Everything every estimator reads.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "seanav/core/csv.h"
 #include "seanav/core/earth.h"
@@ -49,22 +48,22 @@ struct InitialEstimate {
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
   Eigen::Vector3d b_g = Eigen::Vector3d::Zero();
   Eigen::Vector3d b_a = Eigen::Vector3d::Zero();
-  InitialSigmas sigma;                                 ///< position, velocity, attitude
+  InitialSigmas sigma;                                  ///< position, velocity, attitude
   Eigen::Vector3d sigma_b_g = Eigen::Vector3d::Zero();  ///< rad/s
   Eigen::Vector3d sigma_b_a = Eigen::Vector3d::Zero();  ///< m/s^2
 };
 
 struct DatasetInfo {
   std::string name;
-  std::string scenario;     ///< scenario name ("" for a real log)
+  std::string scenario;  ///< scenario name ("" for a real log)
   std::string description;
-  std::string model;        ///< "matched", "realistic", or "real"
+  std::string model;  ///< "matched", "realistic", or "real"
   std::string imu_grade;
   std::uint64_t seed = 0;
   EarthModelOptions earth;  ///< the Earth model the data were made in / should be processed in
   double imu_rate_hz = 100.0;
-  ImuNoiseParams imu_noise;  ///< the estimators' IMU noise parameters
-  GnssParams gnss;           ///< rate, lever arm and nominal sigmas
+  ImuNoiseParams imu_noise;    ///< the estimators' IMU noise parameters
+  GnssParams gnss;             ///< rate, lever arm and nominal sigmas
   double truth_rate_hz = 0.0;  ///< 0 if no truth
   InitialEstimate initial;
   /// Realistic mode: the error model's parameters and the constant errors drawn for this run,
@@ -74,7 +73,8 @@ struct DatasetInfo {
   RealisticImuParams imu_realistic;
   struct DrawnErrors {
     Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero(), accel_scale = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d gyro_misalignment = Eigen::Matrix3d::Zero(), accel_misalignment = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d gyro_misalignment = Eigen::Matrix3d::Zero(),
+                    accel_misalignment = Eigen::Matrix3d::Zero();
     Eigen::Vector3d accel_vertical_coupling = Eigen::Vector3d::Zero();
     Eigen::Matrix3d gyro_g_sensitivity = Eigen::Matrix3d::Zero();
   } imu_drawn;
@@ -82,7 +82,7 @@ struct DatasetInfo {
 
 struct Dataset {
   DatasetInfo info;
-  std::vector<ImuSample> imu;    ///< rows: mean rate and specific force over (t - dt, t]
+  std::vector<ImuSample> imu;  ///< rows: mean rate and specific force over (t - dt, t]
   std::vector<GnssFix> gnss;
   std::vector<TruthRecord> truth;  ///< empty for real logs
 

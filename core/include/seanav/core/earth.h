@@ -6,24 +6,23 @@
 // above the ellipsoid in m.
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace seanav::earth {
 
 /// WGS-84 defining and derived constants. Source: NIMA TR8350.2, 3rd ed. (2000), Tables 3.1-3.4.
 namespace wgs84 {
-inline constexpr double kA = 6378137.0;              ///< semi-major axis (m)
-inline constexpr double kF = 1.0 / 298.257223563;    ///< flattening
-inline constexpr double kOmegaIe = 7.292115e-5;      ///< Earth rotation rate (rad/s)
-inline constexpr double kGM = 3.986004418e14;        ///< gravitational constant (m^3/s^2)
-inline constexpr double kB = kA * (1.0 - kF);        ///< semi-minor axis (m)
-inline constexpr double kE2 = kF * (2.0 - kF);       ///< first eccentricity squared
-inline constexpr double kEp2 = kE2 / (1.0 - kE2);    ///< second eccentricity squared
-inline constexpr double kGammaE = 9.7803253359;      ///< normal gravity at the equator (m/s^2)
+inline constexpr double kA = 6378137.0;                   ///< semi-major axis (m)
+inline constexpr double kF = 1.0 / 298.257223563;         ///< flattening
+inline constexpr double kOmegaIe = 7.292115e-5;           ///< Earth rotation rate (rad/s)
+inline constexpr double kGM = 3.986004418e14;             ///< gravitational constant (m^3/s^2)
+inline constexpr double kB = kA * (1.0 - kF);             ///< semi-minor axis (m)
+inline constexpr double kE2 = kF * (2.0 - kF);            ///< first eccentricity squared
+inline constexpr double kEp2 = kE2 / (1.0 - kE2);         ///< second eccentricity squared
+inline constexpr double kGammaE = 9.7803253359;           ///< normal gravity at the equator (m/s^2)
 inline constexpr double kSomiglianaK = 0.00193185265241;  ///< k = b gamma_p / (a gamma_e) - 1
-inline constexpr double kM = 0.00344978650684;       ///< m = omega^2 a^2 b / GM
+inline constexpr double kM = 0.00344978650684;            ///< m = omega^2 a^2 b / GM
 }  // namespace wgs84
 
 template <typename T>
@@ -136,8 +135,7 @@ T SomiglianaGravity(const T& lat) {
   using std::sin;
   using std::sqrt;
   const T s2 = sin(lat) * sin(lat);
-  return T(wgs84::kGammaE) * (T(1) + T(wgs84::kSomiglianaK) * s2) /
-         sqrt(T(1) - T(wgs84::kE2) * s2);
+  return T(wgs84::kGammaE) * (T(1) + T(wgs84::kSomiglianaK) * s2) / sqrt(T(1) - T(wgs84::kE2) * s2);
 }
 
 /// Somigliana with the usual second-order height correction (TR8350.2 Eq. 4-3):
@@ -150,15 +148,15 @@ T SomiglianaGravityWithHeight(const T& lat, const T& h) {
   using std::sin;
   const T s2 = sin(lat) * sin(lat);
   const double a = wgs84::kA, f = wgs84::kF;
-  return SomiglianaGravity(lat) *
-         (T(1) - T(2.0 / a) * (T(1 + f + wgs84::kM) - T(2 * f) * s2) * h + T(3.0 / (a * a)) * h * h);
+  return SomiglianaGravity(lat) * (T(1) - T(2.0 / a) * (T(1 + f + wgs84::kM) - T(2 * f) * s2) * h +
+                                   T(3.0 / (a * a)) * h * h);
 }
 
 namespace internal {
-/// q(u) = 1/2 [(1 + 3 u^2/E^2) atan(E/u) - 3 u/E] and q'(u) = 3 (1 + u^2/E^2)(1 - u/E atan(E/u)) - 1
-/// of the normal gravity field, as series in x = E/u (x < 0.083 near the Earth). The closed
-/// forms subtract numbers ~40 to get ~1e-4 and keep only ~1e-10 relative; the series (from
-/// atan x = sum (-1)^j x^(2j+1)/(2j+1)) are
+/// q(u) = 1/2 [(1 + 3 u^2/E^2) atan(E/u) - 3 u/E] and q'(u) = 3 (1 + u^2/E^2)(1 - u/E atan(E/u)) -
+/// 1 of the normal gravity field, as series in x = E/u (x < 0.083 near the Earth). The closed forms
+/// subtract numbers ~40 to get ~1e-4 and keep only ~1e-10 relative; the series (from atan x = sum
+/// (-1)^j x^(2j+1)/(2j+1)) are
 ///   q  = sum_{k>=1} (-1)^(k+1) 2k x^(2k+1) / ((2k+1)(2k+3)),
 ///   q' = sum_{k>=1} (-1)^(k+1) 6 x^(2k)   / ((2k+1)(2k+3)),
 /// and 12 terms leave x^24 < 1e-26 of the first.

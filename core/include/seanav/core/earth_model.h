@@ -7,10 +7,9 @@
 // but use ToGeodetic / FromGeodetic / Difference / Displace, which mean the same in both modes.
 #pragma once
 
+#include <Eigen/Core>
 #include <limits>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "seanav/core/earth.h"
 

@@ -4,11 +4,10 @@
 // estimator is scored the same way.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
+#include <vector>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/time.h"
@@ -17,11 +16,11 @@ namespace seanav {
 
 /// Error-state dimension and block offsets (docs/conventions.md, "Error states").
 inline constexpr int kErrorStateDim = 15;
-inline constexpr int kPos = 0;   ///< dp_n, m north, east, down
-inline constexpr int kVel = 3;   ///< dv_n, m/s
-inline constexpr int kAtt = 6;   ///< phi_n, rad (C_nb = Exp(phi_n) C_nb_est)
-inline constexpr int kBg = 9;    ///< gyro bias error, rad/s
-inline constexpr int kBa = 12;   ///< accel bias error, m/s^2
+inline constexpr int kPos = 0;  ///< dp_n, m north, east, down
+inline constexpr int kVel = 3;  ///< dv_n, m/s
+inline constexpr int kAtt = 6;  ///< phi_n, rad (C_nb = Exp(phi_n) C_nb_est)
+inline constexpr int kBg = 9;   ///< gyro bias error, rad/s
+inline constexpr int kBa = 12;  ///< accel bias error, m/s^2
 
 using ErrorCovariance = Eigen::Matrix<double, kErrorStateDim, kErrorStateDim>;
 
@@ -30,8 +29,8 @@ using ErrorCovariance = Eigen::Matrix<double, kErrorStateDim, kErrorStateDim>;
 /// GNSS-only solution has no attitude and no biases).
 struct StateEstimate {
   TimeNs t = 0;
-  earth::Geodetic pos;   ///< lat, lon (rad), h (m) of the IMU (of the antenna if the
-                         ///< trajectory's `antenna_positions` is set)
+  earth::Geodetic pos;  ///< lat, lon (rad), h (m) of the IMU (of the antenna if the
+                        ///< trajectory's `antenna_positions` is set)
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();  ///< m/s
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
   Eigen::Vector3d b_g = Eigen::Vector3d::Zero();  ///< rad/s

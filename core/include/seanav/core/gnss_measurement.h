@@ -17,14 +17,17 @@
 namespace seanav {
 
 template <typename T>
-Eigen::Matrix<T, 3, 1> AntennaPosition(const Eigen::Matrix<T, 3, 1>& p_w, const Eigen::Matrix<T, 3, 3>& R_wb,
+Eigen::Matrix<T, 3, 1> AntennaPosition(const Eigen::Matrix<T, 3, 1>& p_w,
+                                       const Eigen::Matrix<T, 3, 3>& R_wb,
                                        const Eigen::Vector3d& l_b) {
   return p_w + R_wb * l_b.cast<T>();
 }
 
 template <typename T>
-Eigen::Matrix<T, 3, 1> AntennaVelocity(const Eigen::Matrix<T, 3, 1>& v_w, const Eigen::Matrix<T, 3, 3>& R_wb,
-                                       const Eigen::Matrix<T, 3, 1>& w_eb_b, const Eigen::Vector3d& l_b) {
+Eigen::Matrix<T, 3, 1> AntennaVelocity(const Eigen::Matrix<T, 3, 1>& v_w,
+                                       const Eigen::Matrix<T, 3, 3>& R_wb,
+                                       const Eigen::Matrix<T, 3, 1>& w_eb_b,
+                                       const Eigen::Vector3d& l_b) {
   return v_w + R_wb * w_eb_b.cross(l_b.cast<T>());
 }
 
@@ -37,13 +40,14 @@ struct GnssLinearization {
 };
 
 /// Position fix z (antenna lat, lon rad, h m). w_eb_b is not needed for position.
-GnssLinearization LinearizeGnssPosition(const EarthModel& earth, const NavState& x, const Eigen::Vector3d& l_b,
-                                        const earth::Geodetic& z);
+GnssLinearization LinearizeGnssPosition(const EarthModel& earth, const NavState& x,
+                                        const Eigen::Vector3d& l_b, const earth::Geodetic& z);
 
 /// Velocity fix z_v (antenna, NED at the antenna, m/s). w_ib_b: the bias-corrected gyro rate
 /// (rad/s) at the fix time; w_eb_b = w_ib_b - C_bn w_ie_n.
-GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState& x, const Eigen::Vector3d& l_b,
-                                        const Eigen::Vector3d& w_ib_b, const Eigen::Vector3d& z_v);
+GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState& x,
+                                        const Eigen::Vector3d& l_b, const Eigen::Vector3d& w_ib_b,
+                                        const Eigen::Vector3d& z_v);
 
 /// The world-frame quantities of a NavState: p_w (ECEF or flat NED), R_wb, and C_wn (C_en at
 /// the position, or I in flat mode).

@@ -17,10 +17,9 @@
 // step split at a measurement time stays consistent).
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
 
 #include "seanav/core/earth_model.h"
 #include "seanav/core/imu.h"
@@ -34,17 +33,18 @@ struct NavState {
   /// Position: (lat rad, lon rad, h m) in the full Earth model, NED metres from the origin in
   /// flat-Earth mode. Read it through EarthModel (ToGeodetic, Difference) to stay mode-agnostic.
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();                ///< m/s, velocity w.r.t. Earth, in n
-  Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();     ///< body to navigation
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();             ///< m/s, velocity w.r.t. Earth, in n
+  Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();  ///< body to navigation
 };
 
 enum class VerticalChannel {
   kFree,  ///< integrate height and down velocity (unstable: errors grow with e-folding sqrt(R/2g))
-  kHold,  ///< hold height at its value when the hold began and the down velocity at 0 (a ship at sea level)
+  kHold,  ///< hold height at its value when the hold began and the down velocity at 0 (a ship at
+          ///< sea level)
 };
 
 struct MechanizationOptions {
-  EarthModelOptions earth;                           ///< full WGS-84 (default) or flat Earth
+  EarthModelOptions earth;                            ///< full WGS-84 (default) or flat Earth
   VerticalChannel vertical = VerticalChannel::kFree;  ///< see VerticalChannel
   bool coning_correction = true;    ///< two-sample coning term (off only for studies and tests)
   bool sculling_correction = true;  ///< two-sample sculling term (off only for studies and tests)

@@ -14,12 +14,11 @@
 // DataError (core/csv.h).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <iosfwd>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seanav/core/dataset.h"
 #include "seanav/core/earth_model.h"
@@ -56,15 +55,15 @@ TruthRecord TruthAt(const std::vector<TruthRecord>& truth, TimeNs t,
 struct EpochError {
   TimeNs t = 0;
   bool interpolated = false;  ///< true if the truth was interpolated between two rows
-  Eigen::Vector3d dp_n = Eigen::Vector3d::Zero();  ///< true - est, m north, east, down
-  double horizontal = 0.0;                         ///< |dp_n(0:1)|, m
-  double norm3d = 0.0;                             ///< |dp_n|, m
-  Eigen::Vector3d dv_n = Eigen::Vector3d::Zero();  ///< true - est, m/s
-  double vel_norm = 0.0;                           ///< |dv_n|, m/s
+  Eigen::Vector3d dp_n = Eigen::Vector3d::Zero();   ///< true - est, m north, east, down
+  double horizontal = 0.0;                          ///< |dp_n(0:1)|, m
+  double norm3d = 0.0;                              ///< |dp_n|, m
+  Eigen::Vector3d dv_n = Eigen::Vector3d::Zero();   ///< true - est, m/s
+  double vel_norm = 0.0;                            ///< |dv_n|, m/s
   Eigen::Vector3d phi_n = Eigen::Vector3d::Zero();  ///< Log(C_true C_est^T), rad
-  double roll = 0.0;   ///< roll_true - roll_est wrapped to (-pi, pi], rad (ZYX Euler angles)
-  double pitch = 0.0;  ///< pitch_true - pitch_est, rad
-  double yaw = 0.0;    ///< yaw_true - yaw_est wrapped to (-pi, pi], rad
+  double roll = 0.0;      ///< roll_true - roll_est wrapped to (-pi, pi], rad (ZYX Euler angles)
+  double pitch = 0.0;     ///< pitch_true - pitch_est, rad
+  double yaw = 0.0;       ///< yaw_true - yaw_est wrapped to (-pi, pi], rad
   double nees_pos = 0.0;  ///< dp^T P_pos^-1 dp (3 dof)
   double nees_vel = 0.0;  ///< dv^T P_vel^-1 dv (3 dof)
   double nees_att = 0.0;  ///< phi^T P_att^-1 phi (3 dof)
@@ -122,8 +121,8 @@ double Percentile(std::vector<double> values, double p);
 struct Stats {
   std::size_t n = 0;  ///< number of finite values used
   double rms = 0.0;
-  double max = 0.0;   ///< max |x|
-  double p95 = 0.0;   ///< Percentile(|x|, 0.95)
+  double max = 0.0;  ///< max |x|
+  double p95 = 0.0;  ///< Percentile(|x|, 0.95)
 };
 Stats ComputeStats(const std::vector<double>& values);
 
@@ -168,18 +167,18 @@ Interval ChiSquareAverageBounds(int dof, int runs, double confidence = 0.95);
 
 /// One NEES block averaged over runs, epoch by epoch.
 struct AverageNees {
-  std::vector<double> mean;     ///< per epoch index: mean over runs (NaN if any run has NaN)
-  std::size_t n_finite = 0;     ///< epochs with a finite mean
-  double frac_inside = 0.0;     ///< fraction of those inside `bounds` (NaN if n_finite == 0)
-  double overall_mean = 0.0;    ///< mean of the finite per-epoch means (NaN if none)
+  std::vector<double> mean;   ///< per epoch index: mean over runs (NaN if any run has NaN)
+  std::size_t n_finite = 0;   ///< epochs with a finite mean
+  double frac_inside = 0.0;   ///< fraction of those inside `bounds` (NaN if n_finite == 0)
+  double overall_mean = 0.0;  ///< mean of the finite per-epoch means (NaN if none)
 };
 
 struct MonteCarloResult {
   std::size_t runs = 0;
-  std::vector<TimeNs> t;     ///< the common time grid
-  Interval bounds;           ///< ChiSquareAverageBounds(3, runs, 0.95)
+  std::vector<TimeNs> t;  ///< the common time grid
+  Interval bounds;        ///< ChiSquareAverageBounds(3, runs, 0.95)
   AverageNees pos, vel, att;
-  Summary pooled;            ///< Summarize(runs)
+  Summary pooled;  ///< Summarize(runs)
 };
 
 /// Aggregates Monte-Carlo runs of one estimator. All runs must have the same epoch times
@@ -208,11 +207,11 @@ struct NisOptions {
 /// approximately N(0, 1/n) (Bartlett), hence the band +-z/sqrt(n) (z = 1.96 at 95%); Mehra
 /// (1970, IEEE TAC 15(2)) uses this as the innovation whiteness test of a Kalman filter.
 struct Whiteness {
-  std::size_t n = 0;                ///< length of the sequence
-  int max_lag = 0;                  ///< lags computed (min(options.max_lag, n - 1))
-  double band = 0.0;                ///< z / sqrt(n)
+  std::size_t n = 0;                 ///< length of the sequence
+  int max_lag = 0;                   ///< lags computed (min(options.max_lag, n - 1))
+  double band = 0.0;                 ///< z / sqrt(n)
   std::vector<Eigen::Vector3d> acf;  ///< acf[l - 1] = r(l) per component, l = 1..max_lag
-  double frac_inside = 0.0;         ///< fraction of the 3 max_lag values with |r| <= band
+  double frac_inside = 0.0;          ///< fraction of the 3 max_lag values with |r| <= band
   /// Ljung-Box portmanteau statistic per component, Q = n (n + 2) sum_l r(l)^2 / (n - l), which
   /// is chi-square(max_lag) for a white sequence (Ljung & Box 1978, Biometrika 65(2)).
   Eigen::Vector3d ljung_box = Eigen::Vector3d::Zero();

@@ -20,11 +20,10 @@
 // 2e-7 m/s for T = 1 s and 1 m/s^2 of acceleration; docs/preintegration.md).
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
+#include <vector>
 
 #include "seanav/core/earth_model.h"
 #include "seanav/core/imu.h"
@@ -45,8 +44,9 @@ struct ImuBias {
 
 /// How the IMU residual's Jacobians get the gravitation gradient dG/dr (full model only).
 enum class GravityGradient {
-  kJ2,         ///< analytic point mass + J2: ~1e-10 1/s^2 (3e-5 relative) off the normal field, free
-  kNumerical,  ///< central differences (10 m) of the exact normal field: 6 more evaluations (~1.5 us)
+  kJ2,  ///< analytic point mass + J2: ~1e-10 1/s^2 (3e-5 relative) off the normal field, free
+  kNumerical,  ///< central differences (10 m) of the exact normal field: 6 more evaluations (~1.5
+               ///< us)
 };
 
 struct PreintegrationOptions {
@@ -83,11 +83,11 @@ struct DeltaRvp {
 /// The preintegrated deltas at one bias linearization point, with their first-order bias
 /// Jacobians. Tangent of dR on the right: dR(b) ~= dR Exp(J_R_bg (b_g - bias.gyro)).
 struct PreintegratedDeltas {
-  TimeNs dt = 0;                                        ///< ns, total interval
-  ImuBias bias;                                         ///< linearization point
-  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();     ///< R_b(i) b(j)
-  Eigen::Vector3d dv = Eigen::Vector3d::Zero();         ///< m/s, in b(i), gravity-free
-  Eigen::Vector3d dp = Eigen::Vector3d::Zero();         ///< m, in b(i), gravity-free
+  TimeNs dt = 0;                                     ///< ns, total interval
+  ImuBias bias;                                      ///< linearization point
+  Eigen::Matrix3d dR = Eigen::Matrix3d::Identity();  ///< R_b(i) b(j)
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero();      ///< m/s, in b(i), gravity-free
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();      ///< m, in b(i), gravity-free
   /// Rows [dphi (right tangent of dR), dv, dp], columns [b_g, b_a].
   Matrix96d J_bias = Matrix96d::Zero();
 
@@ -98,9 +98,9 @@ struct PreintegratedDeltas {
 
 /// A smoother state, ECEF (or flat-Earth NED).
 struct ImuState {
-  Eigen::Vector3d r = Eigen::Vector3d::Zero();                 ///< m, r_e
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();       ///< q_eb
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();                 ///< m/s, v_e
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();            ///< m, r_e
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< q_eb
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();            ///< m/s, v_e
   ImuBias bias;
 };
 

@@ -11,10 +11,9 @@
 //    sensor never changes the numbers another sensor draws.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string_view>
-
-#include <Eigen/Core>
 
 namespace seanav {
 

@@ -3,11 +3,10 @@
 // what was expected, and unknown keys are errors (a typo never silently falls back to a default).
 #pragma once
 
+#include <Eigen/Core>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/earth_model.h"
@@ -19,30 +18,31 @@ namespace seanav {
 
 /// 1-sigma of the initial estimate's errors, handed to the estimators with the data set.
 struct InitialSigmas {
-  Eigen::Vector3d pos = Eigen::Vector3d(2.0, 2.0, 3.0);     ///< m, north, east, down
-  Eigen::Vector3d vel = Eigen::Vector3d(0.1, 0.1, 0.1);     ///< m/s, north, east, down
+  Eigen::Vector3d pos = Eigen::Vector3d(2.0, 2.0, 3.0);  ///< m, north, east, down
+  Eigen::Vector3d vel = Eigen::Vector3d(0.1, 0.1, 0.1);  ///< m/s, north, east, down
   /// rad, the components of phi_n (north, east, down; docs/conventions.md): about roll and
   /// pitch for the first two, yaw for the last.
   Eigen::Vector3d att = Eigen::Vector3d(0.5, 0.5, 2.0) * earth::kDegToRad;
 };
 
 struct Scenario {
-  std::string name;         ///< from the file (must match the file's stem)
-  std::string description;  ///< one or two sentences
-  std::string excites;      ///< what the manoeuvres make observable (heading needs turns etc.)
-  std::string source;       ///< the file it came from ("" if built in code)
-  EarthModelOptions earth;  ///< flat or WGS-84; earth.origin is also the start position
-  double start_time = 0.0;  ///< s, time of the initial state
+  std::string name;              ///< from the file (must match the file's stem)
+  std::string description;       ///< one or two sentences
+  std::string excites;           ///< what the manoeuvres make observable (heading needs turns etc.)
+  std::string source;            ///< the file it came from ("" if built in code)
+  EarthModelOptions earth;       ///< flat or WGS-84; earth.origin is also the start position
+  double start_time = 0.0;       ///< s, time of the initial state
   double initial_speed = 0.0;    ///< m/s
   double initial_heading = 0.0;  ///< rad
   double imu_rate_hz = 100.0;
   GnssParams gnss;
   InitialSigmas initial_sigma;
   std::vector<Segment> segments;
-  bool has_waves = false;  ///< a sea_state block was given
-  SeaState sea;            ///< wave motion (docs/waves.md)
+  bool has_waves = false;       ///< a sea_state block was given
+  SeaState sea;                 ///< wave motion (docs/waves.md)
   std::uint64_t wave_seed = 0;  ///< the wave realization: part of the voyage, the same in every run
-  Eigen::Vector3d imu_offset_b = Eigen::Vector3d::Zero();  ///< IMU from the rotation centre (m, in b)
+  Eigen::Vector3d imu_offset_b =
+      Eigen::Vector3d::Zero();  ///< IMU from the rotation centre (m, in b)
 
   std::string Validate() const;  ///< empty if valid
   /// The voyage (throws std::invalid_argument for an invalid segment).

@@ -10,12 +10,11 @@
 // noise (GnssErrorParams).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seanav/core/imu.h"
 #include "seanav/core/random.h"
@@ -24,10 +23,10 @@ namespace seanav {
 
 /// Model-matched IMU error parameters; these are also the estimators' noise options.
 struct ImuNoiseParams {
-  double gyro_noise = 0.0;        ///< gyro white noise density (ARW), rad/s/sqrt(Hz) = rad/sqrt(s)
-  double accel_noise = 0.0;       ///< accel white noise density (VRW), m/s^2/sqrt(Hz) = m/s/sqrt(s)
-  double gyro_bias_rw = 0.0;      ///< gyro bias random-walk density, rad/s/sqrt(s) = rad/s^2/sqrt(Hz)
-  double accel_bias_rw = 0.0;     ///< accel bias random-walk density, m/s^2/sqrt(s) = m/s^3/sqrt(Hz)
+  double gyro_noise = 0.0;     ///< gyro white noise density (ARW), rad/s/sqrt(Hz) = rad/sqrt(s)
+  double accel_noise = 0.0;    ///< accel white noise density (VRW), m/s^2/sqrt(Hz) = m/s/sqrt(s)
+  double gyro_bias_rw = 0.0;   ///< gyro bias random-walk density, rad/s/sqrt(s) = rad/s^2/sqrt(Hz)
+  double accel_bias_rw = 0.0;  ///< accel bias random-walk density, m/s^2/sqrt(s) = m/s^3/sqrt(Hz)
   double gyro_bias_sigma = 0.0;   ///< 1-sigma turn-on gyro bias per axis (rad/s): the prior sigma
   double accel_bias_sigma = 0.0;  ///< 1-sigma turn-on accel bias per axis (m/s^2): the prior sigma
 
@@ -50,14 +49,15 @@ struct GaussMarkovParams {
 /// b are turn-on + random walk (ImuNoiseParams) + Gauss-Markov + a flicker-like bias
 /// instability; v is the white noise of ImuNoiseParams. Every term is off when its sigma is 0.
 struct RealisticImuParams {
-  double gyro_scale_sigma = 0.0;             ///< 1-sigma of each dK_g (dimensionless; 1e-6 = 1 ppm)
-  double accel_scale_sigma = 0.0;            ///< 1-sigma of each dK_a
-  double gyro_misalignment_sigma = 0.0;      ///< 1-sigma of each off-diagonal of N_g (rad)
-  double accel_misalignment_sigma = 0.0;     ///< 1-sigma of each off-diagonal of N_a (rad)
-  double accel_vertical_coupling_sigma = 0.0;  ///< 1-sigma of k_c for the x and y axes (dimensionless)
-  double gyro_g_sensitivity_sigma = 0.0;     ///< 1-sigma of each element of S_g ((rad/s)/(m/s^2))
-  GaussMarkovParams gyro_bias_gm;            ///< rad/s
-  GaussMarkovParams accel_bias_gm;           ///< m/s^2
+  double gyro_scale_sigma = 0.0;          ///< 1-sigma of each dK_g (dimensionless; 1e-6 = 1 ppm)
+  double accel_scale_sigma = 0.0;         ///< 1-sigma of each dK_a
+  double gyro_misalignment_sigma = 0.0;   ///< 1-sigma of each off-diagonal of N_g (rad)
+  double accel_misalignment_sigma = 0.0;  ///< 1-sigma of each off-diagonal of N_a (rad)
+  double accel_vertical_coupling_sigma =
+      0.0;                                ///< 1-sigma of k_c for the x and y axes (dimensionless)
+  double gyro_g_sensitivity_sigma = 0.0;  ///< 1-sigma of each element of S_g ((rad/s)/(m/s^2))
+  GaussMarkovParams gyro_bias_gm;         ///< rad/s
+  GaussMarkovParams accel_bias_gm;        ///< m/s^2
   /// Bias instability B (the Allan-deviation floor is 0.664 B): rad/s and m/s^2, made as a sum
   /// of Gauss-Markov terms with log-spaced correlation times in [flicker_tau_min, flicker_tau_max]
   /// (one Gauss-Markov bias alone gives a bump in the Allan curve, not a floor).
@@ -110,17 +110,18 @@ double GaussMarkovAllanVariance(double sigma, double tau, double T);
 /// Adds the realistic errors to perfect IMU rows, one row after another.
 class RealisticImuErrors {
  public:
-  RealisticImuErrors(const ImuNoiseParams& base, const RealisticImuParams& r, double dt, std::uint64_t seed);
+  RealisticImuErrors(const ImuNoiseParams& base, const RealisticImuParams& r, double dt,
+                     std::uint64_t seed);
   ImuSample Apply(const ImuSample& perfect);
 
   /// Total bias terms b_g, b_a of the last row (turn-on + random walk + Gauss-Markov + flicker).
   Eigen::Vector3d gyro_bias() const;
   Eigen::Vector3d accel_bias() const;
   // The constant errors drawn for this run.
-  Eigen::Vector3d gyro_scale, accel_scale;         ///< dK (dimensionless)
+  Eigen::Vector3d gyro_scale, accel_scale;                ///< dK (dimensionless)
   Eigen::Matrix3d gyro_misalignment, accel_misalignment;  ///< N (off-diagonal, rad)
-  Eigen::Vector3d accel_vertical_coupling;         ///< k_c (x, y; z is 0)
-  Eigen::Matrix3d gyro_g_sensitivity;              ///< S_g ((rad/s)/(m/s^2))
+  Eigen::Vector3d accel_vertical_coupling;                ///< k_c (x, y; z is 0)
+  Eigen::Matrix3d gyro_g_sensitivity;                     ///< S_g ((rad/s)/(m/s^2))
 
  private:
   ImuNoiseParams p_;
@@ -156,13 +157,14 @@ class MatchedImuErrors {
 
 /// GNSS errors beyond white noise (realistic mode; outages apply in both modes).
 struct GnssErrorParams {
-  Eigen::Vector3d gm_sigma_pos = Eigen::Vector3d::Zero();  ///< Gauss-Markov position error N, E, D (m)
-  double gm_tau_pos = 60.0;                                ///< its correlation time (s)
+  Eigen::Vector3d gm_sigma_pos =
+      Eigen::Vector3d::Zero();  ///< Gauss-Markov position error N, E, D (m)
+  double gm_tau_pos = 60.0;     ///< its correlation time (s)
   Eigen::Vector3d gm_sigma_vel = Eigen::Vector3d::Zero();  ///< Gauss-Markov velocity error (m/s)
   double gm_tau_vel = 10.0;                                ///< s
-  double outlier_probability = 0.0;  ///< per fix
-  double outlier_size = 0.0;         ///< 1-sigma per axis of an outlier's extra position error (m)
-  double latency = 0.0;              ///< s: a fix stamped t measures the antenna at t - latency
+  double outlier_probability = 0.0;                        ///< per fix
+  double outlier_size = 0.0;  ///< 1-sigma per axis of an outlier's extra position error (m)
+  double latency = 0.0;       ///< s: a fix stamped t measures the antenna at t - latency
   /// Windows [start, end) in s from the voyage start without fixes (both modes).
   std::vector<std::pair<double, double>> outages;
 
@@ -171,13 +173,13 @@ struct GnssErrorParams {
 
 /// GNSS receiver set-up and model-matched white errors.
 struct GnssParams {
-  double rate_hz = 1.0;          ///< fix rate (Hz)
-  double time_offset = 0.0;      ///< s, first fix at t0 + time_offset + 1/rate; in [0, 1/rate)
-  Eigen::Vector3d lever_arm_b = Eigen::Vector3d::Zero();  ///< antenna from the IMU, in b (m)
-  Eigen::Vector3d sigma_pos = Eigen::Vector3d(2.5, 2.5, 4.0);  ///< position noise N, E, D (m)
-  bool velocity = true;          ///< also output velocity
+  double rate_hz = 1.0;      ///< fix rate (Hz)
+  double time_offset = 0.0;  ///< s, first fix at t0 + time_offset + 1/rate; in [0, 1/rate)
+  Eigen::Vector3d lever_arm_b = Eigen::Vector3d::Zero();        ///< antenna from the IMU, in b (m)
+  Eigen::Vector3d sigma_pos = Eigen::Vector3d(2.5, 2.5, 4.0);   ///< position noise N, E, D (m)
+  bool velocity = true;                                         ///< also output velocity
   Eigen::Vector3d sigma_vel = Eigen::Vector3d(0.1, 0.1, 0.15);  ///< velocity noise N, E, D (m/s)
-  GnssErrorParams errors;        ///< realistic-mode errors and outages
+  GnssErrorParams errors;  ///< realistic-mode errors and outages
 
   std::string Validate() const;
 };

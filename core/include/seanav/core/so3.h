@@ -6,10 +6,9 @@
 // (Rodrigues, left/right Jacobians); Sola, "A micro Lie theory" (arXiv:1812.01537), Eqs. 143-146.
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace seanav::so3 {
 
@@ -124,7 +123,8 @@ Vec3<typename Derived::Scalar> Log(const Eigen::MatrixBase<Derived>& R) {
 }
 
 /// Right Jacobian: Exp(phi + d) ~= Exp(phi) Exp(Jr(phi) d).
-/// Jr = I - (1 - cos t)/t^2 [phi]x + (t - sin t)/t^3 [phi]x^2   (Barfoot Eq. 7.77a with phi -> -phi).
+/// Jr = I - (1 - cos t)/t^2 [phi]x + (t - sin t)/t^3 [phi]x^2   (Barfoot Eq. 7.77a with phi ->
+/// -phi).
 template <typename Derived>
 Mat3<typename Derived::Scalar> RightJacobian(const Eigen::MatrixBase<Derived>& phi) {
   using std::cos;
@@ -209,8 +209,8 @@ Mat3<typename Derived::Scalar> Gamma2(const Eigen::MatrixBase<Derived>& phi) {
 /// Left Jacobian and Gamma2 together, sharing the trigonometry (the mechanization needs both
 /// every step).
 template <typename Derived>
-void LeftJacobianAndGamma2(const Eigen::MatrixBase<Derived>& phi, Mat3<typename Derived::Scalar>* Jl,
-                           Mat3<typename Derived::Scalar>* G2) {
+void LeftJacobianAndGamma2(const Eigen::MatrixBase<Derived>& phi,
+                           Mat3<typename Derived::Scalar>* Jl, Mat3<typename Derived::Scalar>* G2) {
   using std::cos;
   using std::sin;
   using std::sqrt;

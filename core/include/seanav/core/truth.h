@@ -24,11 +24,10 @@
 // smooth profiles of a voyage).
 #pragma once
 
-#include <memory>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
+#include <vector>
 
 #include "seanav/core/earth_model.h"
 #include "seanav/core/imu.h"
@@ -41,14 +40,14 @@ namespace seanav {
 
 /// The true state of the IMU and its instantaneous sensed quantities.
 struct TruthState {
-  TimeNs t = 0;  ///< ns (for At(double) the nearest ns)
-  Eigen::Vector3d pos = Eigen::Vector3d::Zero();   ///< EarthModel convention (lat, lon, h or NED m)
-  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();   ///< m/s
-  Eigen::Vector3d a_n = Eigen::Vector3d::Zero();   ///< d(v_n)/dt, NED components (m/s^2)
+  TimeNs t = 0;                                   ///< ns (for At(double) the nearest ns)
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();  ///< EarthModel convention (lat, lon, h or NED m)
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();  ///< m/s
+  Eigen::Vector3d a_n = Eigen::Vector3d::Zero();  ///< d(v_n)/dt, NED components (m/s^2)
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
   Eigen::Vector3d w_nb_b = Eigen::Vector3d::Zero();  ///< rate of b w.r.t. n, in b (rad/s)
   Eigen::Vector3d w_ib_b = Eigen::Vector3d::Zero();  ///< what a perfect gyro senses (rad/s)
-  Eigen::Vector3d f_b = Eigen::Vector3d::Zero();     ///< what a perfect accelerometer senses (m/s^2)
+  Eigen::Vector3d f_b = Eigen::Vector3d::Zero();  ///< what a perfect accelerometer senses (m/s^2)
 
   NavState nav() const {
     NavState s;

@@ -32,12 +32,12 @@ struct Segment {
 
 /// Speed, heading and their first two time derivatives at one time.
 struct TrackPoint {
-  double speed = 0.0;        ///< m/s over ground, along the heading
-  double speed_dot = 0.0;    ///< m/s^2
-  double speed_ddot = 0.0;   ///< m/s^3
-  double heading = 0.0;      ///< rad, yaw from north towards east (not wrapped)
-  double yaw_rate = 0.0;     ///< rad/s, heading rate relative to the local level frame n
-  double yaw_accel = 0.0;    ///< rad/s^2
+  double speed = 0.0;       ///< m/s over ground, along the heading
+  double speed_dot = 0.0;   ///< m/s^2
+  double speed_ddot = 0.0;  ///< m/s^3
+  double heading = 0.0;     ///< rad, yaw from north towards east (not wrapped)
+  double yaw_rate = 0.0;    ///< rad/s, heading rate relative to the local level frame n
+  double yaw_accel = 0.0;   ///< rad/s^2
 };
 
 class Voyage {
@@ -61,9 +61,9 @@ class Voyage {
 
  private:
   std::vector<Segment> segs_;
-  std::vector<double> starts_;     ///< start time of each segment (s)
-  std::vector<double> speed0_;     ///< speed at each segment's start
-  std::vector<double> heading0_;   ///< heading at each segment's start
+  std::vector<double> starts_;    ///< start time of each segment (s)
+  std::vector<double> speed0_;    ///< speed at each segment's start
+  std::vector<double> heading0_;  ///< heading at each segment's start
   std::vector<double> boundaries_;
   double initial_speed_, initial_heading_;
 };

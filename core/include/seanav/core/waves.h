@@ -2,7 +2,8 @@
 // be added to the smooth track of the truth (docs/waves.md).
 //
 // Long-crested (unidirectional) linear deep-water waves, a sum of N regular components:
-//   zeta(x, t) = sum_i a_i cos(phi_i),   phi_i(t) = omega_i t - k_i s(t) + eps_i,  k_i = omega_i^2/g
+//   zeta(x, t) = sum_i a_i cos(phi_i),   phi_i(t) = omega_i t - k_i s(t) + eps_i,  k_i =
+//   omega_i^2/g
 // zeta the elevation (m, up) at the vessel's rotation centre, s(t) the vessel's displacement
 // along the wave propagation direction (m). The encounter frequency is the phase rate,
 //   omega_e,i = d(phi_i)/dt = omega_i - k_i ds/dt,   ds/dt = U cos(beta)
@@ -33,18 +34,19 @@ namespace seanav {
 
 /// The vessel's (simple, linear) response to the waves.
 struct WaveResponse {
-  double length = 60.0;          ///< m, waterline length L (averaging of heave, pitch, surge, sway, yaw)
-  double beam = 12.0;            ///< m, waterline beam B (averaging of heave and roll)
-  double roll_period = 10.0;     ///< s, roll natural period
-  double roll_damping = 0.1;     ///< roll damping ratio zeta (-), (0, 2]
-  double pitch_period = 5.5;     ///< s, pitch natural period
-  double pitch_damping = 0.35;   ///< pitch damping ratio (-), (0, 2]
-  double heave_period = 5.5;     ///< s, heave natural period
-  double heave_damping = 0.5;    ///< heave damping ratio (-), (0, 2]
-  double roll_gain = 0.7;        ///< effective-wave-slope factor for roll (-), >= 0 (typically 0.6-0.8; Lloyd, "Seakeeping")
-  double surge_gain = 0.5;       ///< fraction of the orbital displacement along the heading (-), >= 0
-  double sway_gain = 0.8;        ///< fraction of the orbital displacement across the heading (-), >= 0
-  double yaw_gain = 0.3;         ///< fraction of the orbital-displacement "yaw" along the hull (-), >= 0
+  double length = 60.0;  ///< m, waterline length L (averaging of heave, pitch, surge, sway, yaw)
+  double beam = 12.0;    ///< m, waterline beam B (averaging of heave and roll)
+  double roll_period = 10.0;    ///< s, roll natural period
+  double roll_damping = 0.1;    ///< roll damping ratio zeta (-), (0, 2]
+  double pitch_period = 5.5;    ///< s, pitch natural period
+  double pitch_damping = 0.35;  ///< pitch damping ratio (-), (0, 2]
+  double heave_period = 5.5;    ///< s, heave natural period
+  double heave_damping = 0.5;   ///< heave damping ratio (-), (0, 2]
+  double roll_gain = 0.7;   ///< effective-wave-slope factor for roll (-), >= 0 (typically 0.6-0.8;
+                            ///< Lloyd, "Seakeeping")
+  double surge_gain = 0.5;  ///< fraction of the orbital displacement along the heading (-), >= 0
+  double sway_gain = 0.8;   ///< fraction of the orbital displacement across the heading (-), >= 0
+  double yaw_gain = 0.3;    ///< fraction of the orbital-displacement "yaw" along the hull (-), >= 0
 
   std::string Validate() const;  ///< empty if valid
 };
@@ -56,11 +58,11 @@ struct SeaState {
   double significant_height = 1.875;  ///< m, Hs = 4 sqrt(m0), >= 0 (0 = calm: no motion)
   double peak_period = 8.8;           ///< s, Tp = 2 pi / omega_p, > 0
   Spectrum spectrum = Spectrum::kPiersonMoskowitz;
-  double gamma = 3.3;                 ///< JONSWAP peak enhancement (-), [1, 10]; unused for PM
-  double direction = 0.0;             ///< rad, chi: direction the waves travel TOWARDS, from north to east
-  int num_components = 60;            ///< N frequency components, [1, 10000]
-  double min_frequency_ratio = 0.5;   ///< lowest frequency / omega_p (-), > 0
-  double max_frequency_ratio = 4.0;   ///< highest frequency / omega_p (-), > min ratio
+  double gamma = 3.3;       ///< JONSWAP peak enhancement (-), [1, 10]; unused for PM
+  double direction = 0.0;   ///< rad, chi: direction the waves travel TOWARDS, from north to east
+  int num_components = 60;  ///< N frequency components, [1, 10000]
+  double min_frequency_ratio = 0.5;  ///< lowest frequency / omega_p (-), > 0
+  double max_frequency_ratio = 4.0;  ///< highest frequency / omega_p (-), > min ratio
   /// Each component's frequency uniform at random inside its bin (a uniform grid repeats every
   /// 2 pi / d_omega). false: bin centres (only for tests that show the repetition).
   bool jitter_frequencies = true;
@@ -86,12 +88,13 @@ double WaveSpectrum(const SeaState& sea, double omega);
 /// The vessel's horizontal track as the waves need it, with the derivatives the second time
 /// derivatives of the motion require.
 struct WaveTrack {
-  double s_along = 0.0;        ///< m, displacement along the wave direction from any fixed origin (N cos chi + E sin chi)
+  double s_along = 0.0;  ///< m, displacement along the wave direction from any fixed origin (N cos
+                         ///< chi + E sin chi)
   double s_along_rate = 0.0;   ///< m/s (U cos(beta) for a vessel moving along its heading)
   double s_along_accel = 0.0;  ///< m/s^2
-  double s_along_jerk = 0.0;   ///< m/s^3 (enters the accelerations through omega_e's rate of change)
-  double heading = 0.0;        ///< rad, psi
-  double heading_rate = 0.0;   ///< rad/s
+  double s_along_jerk = 0.0;  ///< m/s^3 (enters the accelerations through omega_e's rate of change)
+  double heading = 0.0;       ///< rad, psi
+  double heading_rate = 0.0;  ///< rad/s
   double heading_accel = 0.0;  ///< rad/s^2
 };
 
@@ -108,9 +111,9 @@ struct WaveDof {
 /// heading frame: surge along psi, sway to starboard (psi + 90 deg), heave down. Their
 /// derivatives are derivatives of these components (the frame turns with psi; see OffsetN).
 struct WaveState {
-  WaveDof roll, pitch, yaw;     ///< rad
-  WaveDof surge, sway, heave;   ///< m
-  WaveDof elevation;            ///< m, up: the undisturbed wave elevation at the rotation centre
+  WaveDof roll, pitch, yaw;    ///< rad
+  WaveDof surge, sway, heave;  ///< m
+  WaveDof elevation;           ///< m, up: the undisturbed wave elevation at the rotation centre
 };
 
 /// One regular wave component.

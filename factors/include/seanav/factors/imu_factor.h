@@ -24,7 +24,8 @@ class ImuFactor final : public ceres::SizedCostFunction<15, 3, 4, 3, 3, 3, 3, 4,
   /// residual covariance is not positive definite (a zero noise density, or no increments).
   static ImuFactor* Create(const Preintegrator& pim);
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
   /// Re-integrates the stored increments at a new bias linearization point. The whitening is
   /// kept, so the cost stays comparable across relinearizations. Not thread-safe against a

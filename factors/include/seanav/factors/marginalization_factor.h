@@ -8,11 +8,11 @@
 // x_lin)) for our RightQuaternionManifold (exact), central differences for other manifolds.
 #pragma once
 
-#include <vector>
-
 #include <ceres/cost_function.h>
 #include <ceres/manifold.h>
+
 #include <Eigen/Core>
+#include <vector>
 
 namespace seanav::factors {
 
@@ -28,12 +28,14 @@ class MarginalizationFactor final : public ceres::CostFunction {
   static MarginalizationFactor* Create(std::vector<Block> blocks, const Eigen::VectorXd& r0,
                                        const Eigen::MatrixXd& J);
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
   const std::vector<Block>& blocks() const { return blocks_; }
 
  private:
-  MarginalizationFactor(std::vector<Block> blocks, const Eigen::VectorXd& r0, const Eigen::MatrixXd& J);
+  MarginalizationFactor(std::vector<Block> blocks, const Eigen::VectorXd& r0,
+                        const Eigen::MatrixXd& J);
   std::vector<Block> blocks_;
   std::vector<int> tangent_offset_;
   Eigen::VectorXd r0_;

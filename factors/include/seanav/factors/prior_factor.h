@@ -16,13 +16,15 @@ class PriorFactor final : public ceres::SizedCostFunction<15, 3, 4, 3, 3, 3> {
   /// Throws std::invalid_argument if the covariance is not symmetric positive definite.
   static PriorFactor* Create(const ImuState& prior, const Matrix15d& covariance);
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
   const ImuState& prior() const { return prior_; }
   const Matrix15d& sqrt_information() const { return sqrt_info_; }
 
  private:
-  PriorFactor(const ImuState& prior, const Matrix15d& sqrt_info) : prior_(prior), sqrt_info_(sqrt_info) {}
+  PriorFactor(const ImuState& prior, const Matrix15d& sqrt_info)
+      : prior_(prior), sqrt_info_(sqrt_info) {}
   ImuState prior_;
   Matrix15d sqrt_info_;
 };

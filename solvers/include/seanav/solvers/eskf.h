@@ -23,10 +23,9 @@
 // propagation.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seanav/core/dataset.h"
 #include "seanav/core/estimate.h"
@@ -76,8 +75,10 @@ struct NominalState {
 /// The conventions' error-state retraction (true = estimate (+) error): position displaced by
 /// dp_n in the tangent plane, v + dv, C = Exp(phi_n) C, biases added; and its inverse, the error
 /// a (-) b. Shared by the filter's correction and the smoother's backward pass.
-NominalState Retract(const EarthModel& earth, const NominalState& x, const Eigen::Matrix<double, 15, 1>& dx);
-Eigen::Matrix<double, 15, 1> ErrorBetween(const EarthModel& earth, const NominalState& a, const NominalState& b);
+NominalState Retract(const EarthModel& earth, const NominalState& x,
+                     const Eigen::Matrix<double, 15, 1>& dx);
+Eigen::Matrix<double, 15, 1> ErrorBetween(const EarthModel& earth, const NominalState& a,
+                                          const NominalState& b);
 
 /// A nominal state as estimator output (geodetic position, q_nb with qw >= 0), without covariance.
 StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x);
@@ -96,8 +97,9 @@ struct SmootherEpoch {
 class ErrorStateFilter {
  public:
   /// `earth`: the Earth model of the processing; `lever_arm_b`: the antenna (m, in b).
-  ErrorStateFilter(const FilterOptions& options, const EarthModelOptions& earth, const NominalState& initial,
-                   const ErrorCovariance& P0, const Eigen::Vector3d& lever_arm_b);
+  ErrorStateFilter(const FilterOptions& options, const EarthModelOptions& earth,
+                   const NominalState& initial, const ErrorCovariance& P0,
+                   const Eigen::Vector3d& lever_arm_b);
 
   /// Propagates over one increment (raw, not bias-corrected).
   void Propagate(const ImuIncrement& inc);
@@ -118,7 +120,8 @@ class ErrorStateFilter {
   ErrorCovariance ErrorDynamics(const Eigen::Vector3d& f_n, const Eigen::Matrix3d& C_nb) const;
 
  private:
-  Innovation Update(const GnssLinearization& L, const Eigen::Vector3d& sigma, Innovation::Kind kind);
+  Innovation Update(const GnssLinearization& L, const Eigen::Vector3d& sigma,
+                    Innovation::Kind kind);
   void Inject(const Eigen::Matrix<double, 15, 1>& dx);
 
   FilterOptions opt_;
@@ -128,19 +131,20 @@ class ErrorStateFilter {
   Eigen::Matrix<double, 15, 15> Qc_ = Eigen::Matrix<double, 15, 15>::Zero();
   Eigen::Vector3d lever_;
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();  ///< bias-corrected (rad/s)
-  double acc_T_ = 0.0;                                        ///< s since the last flush
-  Eigen::Vector3d acc_dv_n_ = Eigen::Vector3d::Zero();        ///< integrated C_nb f dt
-  Eigen::Matrix3d C_start_ = Eigen::Matrix3d::Identity();     ///< C_nb at the sub-interval's start
-  double gate_ = 0.0;                                         ///< chi-square threshold
+  double acc_T_ = 0.0;                                     ///< s since the last flush
+  Eigen::Vector3d acc_dv_n_ = Eigen::Vector3d::Zero();     ///< integrated C_nb f dt
+  Eigen::Matrix3d C_start_ = Eigen::Matrix3d::Identity();  ///< C_nb at the sub-interval's start
+  double gate_ = 0.0;                                      ///< chi-square threshold
 };
 
 /// The initial nominal state and covariance of a data set (diag of its sigmas squared).
-void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth, NominalState* x,
-                        ErrorCovariance* P0);
+void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth,
+                        NominalState* x, ErrorCovariance* P0);
 
 /// Runs the filter over a data set: IMU rows in order, GNSS fixes at their exact times (a step
 /// is split at a fix time), output at the initial time and at every GNSS epoch.
-Trajectory RunFilter(const Dataset& d, const FilterOptions& options, std::vector<SmootherEpoch>* smoother = nullptr);
+Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
+                     std::vector<SmootherEpoch>* smoother = nullptr);
 
 /// Presets. `eskf`: the full filter. `paper_ekf`: the paper's loosely coupled EKF (flat Earth,
 /// position-only updates, per-sample first-order propagation, P = (I - K H) P, no gate, no lever

@@ -34,6 +34,7 @@ struct EstimatorInfo {
 /// All registered estimators, in a stable order.
 const std::vector<EstimatorInfo>& Estimators();
 /// Throws std::invalid_argument naming the known estimators for an unknown name.
-std::unique_ptr<Estimator> MakeEstimator(const std::string& name, const EstimatorOptions& options = {});
+std::unique_ptr<Estimator> MakeEstimator(const std::string& name,
+                                         const EstimatorOptions& options = {});
 
 }  // namespace seanav

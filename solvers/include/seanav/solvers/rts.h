@@ -12,11 +12,10 @@
 // the filter.
 #pragma once
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <functional>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Cholesky>
 
 namespace seanav {
 
@@ -25,14 +24,15 @@ namespace seanav {
 template <typename X, int N>
 struct RtsEpoch {
   X predicted, updated;
-  Eigen::Matrix<double, N, N> P_predicted, P_updated, Phi;  ///< Phi: from updated k-1 to predicted k
+  Eigen::Matrix<double, N, N> P_predicted, P_updated,
+      Phi;  ///< Phi: from updated k-1 to predicted k
 };
 
 template <typename X, int N>
 void RtsSmooth(const std::vector<RtsEpoch<X, N>>& e,
                const std::function<Eigen::Matrix<double, N, 1>(const X&, const X&)>& minus,
-               const std::function<X(const X&, const Eigen::Matrix<double, N, 1>&)>& plus, std::vector<X>* x_s,
-               std::vector<Eigen::Matrix<double, N, N>>* P_s) {
+               const std::function<X(const X&, const Eigen::Matrix<double, N, 1>&)>& plus,
+               std::vector<X>* x_s, std::vector<Eigen::Matrix<double, N, N>>* P_s) {
   using Mat = Eigen::Matrix<double, N, N>;
   const std::size_t n = e.size();
   x_s->clear();
