@@ -1,6 +1,7 @@
 # seanav: marine INS/GNSS navigation research toolkit.
-# Layout and dependency direction (never the other way):
-#   core (Eigen only) <- factors (Ceres) <- solvers <- benchmarks (executables)
+# Parts and the direction of their dependencies (docs/architecture.md; never the other way):
+#   core (Eigen) <- factors (Ceres) <- solvers <- benchmarks/tools (executables)
+#   core <- benchmarks/sim (the simulator), core <- benchmarks/eval (the evaluation)
 cmake_minimum_required(VERSION 3.21)
 project(seanav VERSION 0.1.0 LANGUAGES CXX)
 
@@ -20,7 +21,7 @@ else()
 endif()
 option(SEANAV_WERROR "Treat compiler warnings as errors" ${_seanav_werror_default})
 option(SEANAV_BUILD_TESTS "Build the test suite" ON)
-option(SEANAV_BUILD_BENCHMARKS "Build executables and benchmarks" ON)
+option(SEANAV_BUILD_BENCHMARKS "Build the seanav-* tools and the speed benchmarks" ON)
 
 # Never -march=native: Eigen's alignment must match Debian's Ceres build.
 set(SEANAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
@@ -38,18 +39,23 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 include(GNUInstallDirs)
 include(cmake/SeanavHelpers.cmake)
 
+# The strict YAML reader that core (dataset.yaml) and sim (scenarios) share; built into them,
+# never installed.
+add_library(seanav_yaml_reader INTERFACE)
+target_include_directories(seanav_yaml_reader INTERFACE ${PROJECT_SOURCE_DIR}/core/internal)
+target_link_libraries(seanav_yaml_reader INTERFACE yaml-cpp Eigen3::Eigen)
+
 add_subdirectory(core)
 add_subdirectory(factors)
 add_subdirectory(solvers)
-if(SEANAV_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
-endif()
+add_subdirectory(benchmarks)  # sim and eval always (the tests use them); tools and perf if SEANAV_BUILD_BENCHMARKS
 if(SEANAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
 
-# Installed package: find_package(seanav) gives seanav::core, seanav::factors, seanav::solvers.
+# Installed package: find_package(seanav) gives seanav::core, seanav::factors, seanav::solvers,
+# seanav::sim and seanav::eval.
 include(CMakePackageConfigHelpers)
 install(EXPORT seanavTargets NAMESPACE seanav::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seanav)

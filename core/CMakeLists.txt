@@ -1,23 +1,18 @@
-# seanav::core: Eigen-only maths, models, data sets. Never includes Ceres.
+# seanav::core: navigation maths and everything an estimator needs (states, noise and initial
+# sigmas, measurement models, data sets and their files). Eigen only in its interface; never
+# Ceres, the simulator or the evaluation (docs/architecture.md).
 seanav_add_library(core
   SOURCES
-    src/allan.cc
     src/csv.cc
     src/dataset.cc
     src/earth.cc
     src/earth_model.cc
     src/gnss_measurement.cc
     src/mechanization.cc
-    src/metrics.cc
+    src/noise.cc
     src/preintegration.cc
-    src/random.cc
-    src/scenario.cc
-    src/sensors.cc
-    src/simulate.cc
     src/trajectory_io.cc
-    src/truth.cc
-    src/voyage.cc
-    src/waves.cc
+    src/version.cc
   PUBLIC_DEPS Eigen3::Eigen
-  # Boost.Math (chi-square quantiles) is header-only and used only inside metrics.cc.
-  PRIVATE_DEPS yaml-cpp $<BUILD_INTERFACE:Boost::headers>)
+  PRIVATE_DEPS yaml-cpp $<BUILD_INTERFACE:seanav_yaml_reader>)
+target_compile_definitions(seanav_core PRIVATE SEANAV_VERSION="${PROJECT_VERSION}")

@@ -1,8 +1,8 @@
-# seanav::solvers: estimators (filters, smoothers) behind one interface.
+# seanav::solvers: estimators (filters, smoothers) behind one interface. Links Ceres (through
+# seanav::factors) only for the solvers that need it: the filters and the RTS smoother do not.
 seanav_add_library(solvers
   SOURCES
     src/eskf.cc
     src/estimator.cc
-    src/version.cc
-  PUBLIC_DEPS seanav::factors Boost::headers)
-target_compile_definitions(seanav_solvers PRIVATE SEANAV_VERSION="${PROJECT_VERSION}")
+  PUBLIC_DEPS seanav::core
+  PRIVATE_DEPS $<BUILD_INTERFACE:Boost::headers>)

@@ -1,4 +1,5 @@
-# Tests mirror the source folders: tests/core, tests/factors, tests/solvers.
+# Tests mirror the parts: tests/core, factors, solvers, sim (benchmarks/sim), eval
+# (benchmarks/eval), tools (the programs), install.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # GeographicLib is an independent oracle for the Earth model; Debian ships only a Find module.
@@ -30,6 +31,8 @@ endfunction()
 add_subdirectory(core)
 add_subdirectory(factors)
 add_subdirectory(solvers)
+add_subdirectory(sim)
+add_subdirectory(eval)
 
 # find_package(seanav) from an installed tree, in a separate project.
 add_test(NAME install.FindPackageConsumer

@@ -6,13 +6,14 @@
 #include <filesystem>
 
 #include "seanav/core/dataset.h"
-#include "seanav/core/simulate.h"
+#include "seanav/sim/simulate.h"
 #include "seanav/solvers/eskf.h"
 #include "seanav/solvers/estimator.h"
 
 namespace {
 
 using namespace seanav;
+using namespace seanav::sim;
 
 const Dataset& OneHour() {
   static const Dataset d = [] {

@@ -17,7 +17,7 @@ void StepBenchmark(benchmark::State& st, bool flat) {
   o.earth.flat_earth = flat;
   o.vertical = seanav::VerticalChannel::kHold;  // a ship at sea level: no runaway height
   NavState s0;
-  if (!flat) s0.pos = Eigen::Vector3d(0.7, 0.2, 10.0);
+  if (!flat) s0.pos_llh_or_ned = Eigen::Vector3d(0.7, 0.2, 10.0);
   s0.v_n = Eigen::Vector3d(5.0, 3.0, 0.0);
   Strapdown ins(o, s0);
   ImuIncrement inc;

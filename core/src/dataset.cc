@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "yaml_reader.h"
+#include "seanav/internal/yaml_reader.h"
 
 namespace seanav {
 namespace {
@@ -25,15 +25,39 @@ YAML::Node Vec(const Eigen::Vector3d& v) {
 // Numbers are written as their shortest exact text, so a YAML round trip is exact.
 YAML::Node Num(double x) { return YAML::Node(FormatDouble(x)); }
 
-YAML::Node Mat(const Eigen::Matrix3d& m) {  // row-major, 9 numbers
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) n.push_back(FormatDouble(m(i, j)));
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
+using YamlIn = internal::YamlReader<DataError>;
+
+const DatasetRecord* FindRecord(const DatasetInfo& i, const std::string& path) {
+  const DatasetRecord* found = nullptr;
+  for (const DatasetRecord& r : i.records) {
+    bool known = false;
+    for (const std::string& p : DatasetRecordPaths()) known = known || p == r.path;
+    if (!known) throw DataError("data set record at '" + r.path + "': not a record place");
+    if (r.path == path) {
+      if (found) throw DataError("data set record '" + path + "' given twice");
+      found = &r;
+    }
+  }
+  return found;
 }
 
-using YamlIn = internal::YamlReader<DataError>;
+YAML::Node RecordNode(const DatasetRecord& r, const DatasetInfo& i) {
+  try {
+    const YAML::Node n = YAML::Load(r.yaml);
+    if (!n.IsMap()) throw DataError("data set record '" + r.path + "': expected a mapping");
+    return n;
+  } catch (const YAML::Exception& e) {
+    throw DataError((i.source.empty() ? std::string("data set") : i.source) + ": record '" +
+                    r.path + "': not valid YAML: " + e.what());
+  }
+}
+
+DatasetRecord MakeRecord(const std::string& path, const YAML::Node& n, const YamlIn& in) {
+  if (!n.IsMap()) in.Fail(n, path + ": expected a mapping");
+  YAML::Emitter em;
+  em << n;
+  return DatasetRecord{path, em.c_str(), n.Mark().line + 1};
+}
 
 void CheckTime(const CsvReader& r, TimeNs t, TimeNs* prev, bool* have_prev) {
   if (*have_prev && t <= *prev)
@@ -92,11 +116,30 @@ const std::vector<std::string>& TruthColumns() {
   return c;
 }
 
+const std::vector<std::string>& DatasetRecordPaths() {
+  static const std::vector<std::string> p = {"imu_realistic", "gnss.errors"};
+  return p;
+}
+
+std::string GnssSetup::Validate() const {
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return "gnss rate must be > 0 Hz";
+  if (!(time_offset >= 0.0) || !(time_offset < 1.0 / rate_hz))
+    return "gnss time offset must be in [0, 1/rate)";
+  if (!lever_arm_b.allFinite()) return "gnss lever arm must be finite";
+  for (int i = 0; i < 3; ++i) {
+    if (!(sigma_pos(i) > 0.0) || !std::isfinite(sigma_pos(i)))
+      return "gnss position sigmas must be finite and > 0";
+    if (!(sigma_vel(i) > 0.0) || !std::isfinite(sigma_vel(i)))
+      return "gnss velocity sigmas must be finite and > 0";
+  }
+  return {};
+}
+
 NavState Dataset::InitialNavState() const {
   const EarthModel earth(info.earth);
   NavState s;
   s.t = info.initial.t;
-  s.pos = earth.FromGeodetic(info.initial.pos);
+  s.pos_llh_or_ned = earth.FromGeodetic(info.initial.pos);
   s.v_n = info.initial.v_n;
   s.q_nb = info.initial.q_nb;
   return s;
@@ -141,57 +184,10 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   g["velocity"] = i.gnss.velocity;
   g["sigma_pos_m"] = Vec(i.gnss.sigma_pos);
   g["sigma_vel_m_s"] = Vec(i.gnss.sigma_vel);
-  const GnssErrorParams& ge = i.gnss.errors;
-  if (!ge.gm_sigma_pos.isZero() || !ge.gm_sigma_vel.isZero() || ge.outlier_probability > 0 ||
-      ge.latency > 0 || !ge.outages.empty()) {
-    YAML::Node e;
-    e["gm_sigma_pos_m"] = Vec(ge.gm_sigma_pos);
-    e["gm_tau_pos_s"] = Num(ge.gm_tau_pos);
-    e["gm_sigma_vel_m_s"] = Vec(ge.gm_sigma_vel);
-    e["gm_tau_vel_s"] = Num(ge.gm_tau_vel);
-    e["outlier_probability"] = Num(ge.outlier_probability);
-    e["outlier_size_m"] = Num(ge.outlier_size);
-    e["latency_s"] = Num(ge.latency);
-    YAML::Node o(YAML::NodeType::Sequence);
-    for (const auto& w : ge.outages) {
-      YAML::Node p(YAML::NodeType::Sequence);
-      p.push_back(FormatDouble(w.first));
-      p.push_back(FormatDouble(w.second));
-      p.SetStyle(YAML::EmitterStyle::Flow);
-      o.push_back(p);
-    }
-    e["outages_s"] = o;
-    g["errors"] = e;
-  }
+  if (const DatasetRecord* r = FindRecord(i, "gnss.errors")) g["errors"] = RecordNode(*r, i);
   y["gnss"] = g;
-  if (i.has_realistic) {
-    const RealisticImuParams& r = i.imu_realistic;
-    YAML::Node re;
-    re["gyro_scale_sigma"] = Num(r.gyro_scale_sigma);
-    re["accel_scale_sigma"] = Num(r.accel_scale_sigma);
-    re["gyro_misalignment_sigma_rad"] = Num(r.gyro_misalignment_sigma);
-    re["accel_misalignment_sigma_rad"] = Num(r.accel_misalignment_sigma);
-    re["accel_vertical_coupling_sigma"] = Num(r.accel_vertical_coupling_sigma);
-    re["gyro_g_sensitivity_sigma_rad_s_per_m_s2"] = Num(r.gyro_g_sensitivity_sigma);
-    re["gyro_bias_gm_sigma_rad_s"] = Num(r.gyro_bias_gm.sigma);
-    re["gyro_bias_gm_tau_s"] = Num(r.gyro_bias_gm.tau);
-    re["accel_bias_gm_sigma_m_s2"] = Num(r.accel_bias_gm.sigma);
-    re["accel_bias_gm_tau_s"] = Num(r.accel_bias_gm.tau);
-    re["gyro_bias_instability_rad_s"] = Num(r.gyro_bias_instability);
-    re["accel_bias_instability_m_s2"] = Num(r.accel_bias_instability);
-    re["flicker_tau_min_s"] = Num(r.flicker_tau_min);
-    re["flicker_tau_max_s"] = Num(r.flicker_tau_max);
-    re["gyro_quantization_rad"] = Num(r.gyro_quantization);
-    re["accel_quantization_m_s"] = Num(r.accel_quantization);
-    const DatasetInfo::DrawnErrors& dr = i.imu_drawn;
-    re["drawn"]["gyro_scale"] = Vec(dr.gyro_scale);
-    re["drawn"]["accel_scale"] = Vec(dr.accel_scale);
-    re["drawn"]["gyro_misalignment_rad"] = Mat(dr.gyro_misalignment);
-    re["drawn"]["accel_misalignment_rad"] = Mat(dr.accel_misalignment);
-    re["drawn"]["accel_vertical_coupling"] = Vec(dr.accel_vertical_coupling);
-    re["drawn"]["gyro_g_sensitivity_rad_s_per_m_s2"] = Mat(dr.gyro_g_sensitivity);
-    y["imu_realistic"] = re;
-  }
+  if (const DatasetRecord* r = FindRecord(i, "imu_realistic"))
+    y["imu_realistic"] = RecordNode(*r, i);
   if (!d.truth.empty()) {
     y["truth"]["file"] = "truth.csv";
     y["truth"]["rows"] = d.truth.size();
@@ -328,62 +324,11 @@ Dataset ReadDataset(const std::string& dir) {
   i.gnss.sigma_pos = in.Vec3(g, "sigma_pos_m", "gnss");
   i.gnss.sigma_vel = in.Vec3(g, "sigma_vel_m_s", "gnss");
 
-  if (const YAML::Node e = g["errors"]) {
-    GnssErrorParams& ge = i.gnss.errors;
-    ge.gm_sigma_pos = in.Vec3(e, "gm_sigma_pos_m", "gnss.errors");
-    ge.gm_tau_pos = in.Number(e, "gm_tau_pos_s", "gnss.errors");
-    ge.gm_sigma_vel = in.Vec3(e, "gm_sigma_vel_m_s", "gnss.errors");
-    ge.gm_tau_vel = in.Number(e, "gm_tau_vel_s", "gnss.errors");
-    ge.outlier_probability = in.Number(e, "outlier_probability", "gnss.errors");
-    ge.outlier_size = in.Number(e, "outlier_size_m", "gnss.errors");
-    ge.latency = in.Number(e, "latency_s", "gnss.errors");
-    const YAML::Node outages = in.Get(e, "outages_s", "gnss.errors");
-    for (std::size_t k = 0; k < outages.size(); ++k) {
-      if (!outages[k].IsSequence() || outages[k].size() != 2)
-        in.Fail(outages[k], "gnss.errors.outages_s: expected [start, end]");
-      ge.outages.emplace_back(outages[k][0].as<double>(), outages[k][1].as<double>());
-    }
-    if (const std::string err = ge.Validate(); !err.empty()) in.Fail(e, "gnss.errors: " + err);
-  }
-  if (const YAML::Node re = y["imu_realistic"]) {
-    i.has_realistic = true;
-    RealisticImuParams& r = i.imu_realistic;
-    const std::string w = "imu_realistic";
-    r.gyro_scale_sigma = in.Number(re, "gyro_scale_sigma", w);
-    r.accel_scale_sigma = in.Number(re, "accel_scale_sigma", w);
-    r.gyro_misalignment_sigma = in.Number(re, "gyro_misalignment_sigma_rad", w);
-    r.accel_misalignment_sigma = in.Number(re, "accel_misalignment_sigma_rad", w);
-    r.accel_vertical_coupling_sigma = in.Number(re, "accel_vertical_coupling_sigma", w);
-    r.gyro_g_sensitivity_sigma = in.Number(re, "gyro_g_sensitivity_sigma_rad_s_per_m_s2", w);
-    r.gyro_bias_gm = {in.Number(re, "gyro_bias_gm_sigma_rad_s", w),
-                      in.Number(re, "gyro_bias_gm_tau_s", w)};
-    r.accel_bias_gm = {in.Number(re, "accel_bias_gm_sigma_m_s2", w),
-                       in.Number(re, "accel_bias_gm_tau_s", w)};
-    r.gyro_bias_instability = in.Number(re, "gyro_bias_instability_rad_s", w);
-    r.accel_bias_instability = in.Number(re, "accel_bias_instability_m_s2", w);
-    r.flicker_tau_min = in.Number(re, "flicker_tau_min_s", w);
-    r.flicker_tau_max = in.Number(re, "flicker_tau_max_s", w);
-    r.gyro_quantization = in.Number(re, "gyro_quantization_rad", w);
-    r.accel_quantization = in.Number(re, "accel_quantization_m_s", w);
-    if (const std::string err = r.Validate(); !err.empty()) in.Fail(re, "imu_realistic: " + err);
-    const YAML::Node dr = in.Get(re, "drawn", w);
-    auto mat = [&](const char* key) {
-      const YAML::Node n = in.Get(dr, key, w + ".drawn");
-      if (!n.IsSequence() || n.size() != 9)
-        in.Fail(n, w + ".drawn." + key + ": expected 9 numbers (row-major)");
-      Eigen::Matrix3d m;
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) m(a, b) = n[static_cast<std::size_t>(3 * a + b)].as<double>();
-      return m;
-    };
-    DatasetInfo::DrawnErrors& d_ = i.imu_drawn;
-    d_.gyro_scale = in.Vec3(dr, "gyro_scale", w + ".drawn");
-    d_.accel_scale = in.Vec3(dr, "accel_scale", w + ".drawn");
-    d_.gyro_misalignment = mat("gyro_misalignment_rad");
-    d_.accel_misalignment = mat("accel_misalignment_rad");
-    d_.accel_vertical_coupling = in.Vec3(dr, "accel_vertical_coupling", w + ".drawn");
-    d_.gyro_g_sensitivity = mat("gyro_g_sensitivity_rad_s_per_m_s2");
-  }
+  i.source = yaml_path;
+  // The simulator's records: kept as they are (sim/provenance.h reads them).
+  if (const YAML::Node e = g["errors"]) i.records.push_back(MakeRecord("gnss.errors", e, in));
+  if (const YAML::Node re = y["imu_realistic"])
+    i.records.push_back(MakeRecord("imu_realistic", re, in));
 
   const YAML::Node ini = in.Get(y, "initial", "dataset");
   InitialEstimate& e = i.initial;

@@ -8,11 +8,12 @@ namespace seanav {
 WorldState ToWorld(const EarthModel& earth, const NavState& x) {
   WorldState w;
   if (earth.flat()) {
-    w.p_w = x.pos;
+    w.p_w = x.pos_llh_or_ned;
     w.C_wn.setIdentity();
   } else {
-    w.p_w = earth::GeodeticToEcef(earth::Geodetic{x.pos(0), x.pos(1), x.pos(2)});
-    w.C_wn = earth::RotationEcefFromNed(x.pos(0), x.pos(1));
+    w.p_w = earth::GeodeticToEcef(
+        earth::Geodetic{x.pos_llh_or_ned(0), x.pos_llh_or_ned(1), x.pos_llh_or_ned(2)});
+    w.C_wn = earth::RotationEcefFromNed(x.pos_llh_or_ned(0), x.pos_llh_or_ned(1));
   }
   w.R_wb = w.C_wn * x.q_nb.toRotationMatrix();
   return w;
@@ -51,7 +52,7 @@ GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState&
                                         const Eigen::Vector3d& z_v) {
   const WorldState w = ToWorld(earth, x);
   const Eigen::Matrix3d C_nb = x.q_nb.toRotationMatrix();
-  const Eigen::Vector3d w_eb_b = w_ib_b - C_nb.transpose() * earth.EarthRate(x.pos);
+  const Eigen::Vector3d w_eb_b = w_ib_b - C_nb.transpose() * earth.EarthRate(x.pos_llh_or_ned);
   const Eigen::Vector3d v_w = w.C_wn * x.v_n;
   const Eigen::Vector3d v_ant = AntennaVelocity<double>(v_w, w.R_wb, w_eb_b, l_b);
   const Eigen::Matrix3d C_aw = NedAt(earth, AntennaPosition<double>(w.p_w, w.R_wb, l_b));
@@ -62,7 +63,7 @@ GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState&
   // phi turns the lever-arm term R_wb (w_eb_b x l) and, through w_eb_b = w_ib_b - C_bn w_ie_n,
   // the Earth rate seen in b: d(C_nb (w_eb_b x l)) = -[C_nb (w_eb_b x l)]x phi + [C_nb l]x
   // [w_ie_n]x phi.
-  const Eigen::Vector3d w_ie_n = earth.EarthRate(x.pos);
+  const Eigen::Vector3d w_ie_n = earth.EarthRate(x.pos_llh_or_ned);
   L.H.block<3, 3>(0, 6) = -M * (so3::Hat(Eigen::Vector3d(C_nb * w_eb_b.cross(l_b))) -
                                 so3::Hat(Eigen::Vector3d(C_nb * l_b)) * so3::Hat(w_ie_n));
   // w_eb_b true = measured - b_g true = estimate - db_g: d(w x l) = -db_g x l = [l]x db_g.

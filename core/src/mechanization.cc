@@ -20,13 +20,13 @@ Strapdown::Strapdown(const MechanizationOptions& options, const NavState& initia
     throw std::invalid_argument("MechanizationOptions: " + e);
   }
   state_.q_nb.normalize();
-  held_height_ = state_.pos(2);
+  held_height_ = state_.pos_llh_or_ned(2);
 }
 
 void Strapdown::SetState(const NavState& s) {
   state_ = s;
   state_.q_nb.normalize();
-  held_height_ = state_.pos(2);
+  held_height_ = state_.pos_llh_or_ned(2);
 }
 
 void Strapdown::Step(const ImuIncrement& inc) {
@@ -57,7 +57,7 @@ void Strapdown::Step(const ImuIncrement& inc) {
 
   const Eigen::Matrix3d C0 = state_.q_nb.toRotationMatrix();
   const Eigen::Vector3d v0 = state_.v_n;
-  const Eigen::Vector3d pos0 = state_.pos;
+  const Eigen::Vector3d pos0 = state_.pos_llh_or_ned;
   const bool flat = earth_.flat();
 
   // Slow terms (gravity, Earth and transport rates, Coriolis) at mid-interval, from position and
@@ -116,7 +116,7 @@ void Strapdown::Step(const ImuIncrement& inc) {
   // Attitude: body rotation (with coning) on the right, navigation-frame rotation on the left.
   state_.q_nb = (q_n * state_.q_nb * so3::ExpQuat(Eigen::Vector3d(alpha + beta))).normalized();
   state_.v_n = v1;
-  state_.pos = pos1;
+  state_.pos_llh_or_ned = pos1;
   state_.t += inc.dt;
 
   prev_dv_n_total_ = v1 - v0;

@@ -86,7 +86,7 @@ ErrorCovariance ErrorStateFilter::ErrorDynamics(const Eigen::Vector3d& f_n,
   F.block<3, 3>(kVel, kBa) = -C_nb;
   F.block<3, 3>(kAtt, kBg) = -C_nb;
   if (earth().flat()) return F;
-  const Eigen::Vector3d& p = x_.nav.pos;
+  const Eigen::Vector3d& p = x_.nav.pos_llh_or_ned;
   const Eigen::Vector3d& v = x_.nav.v_n;
   const double lat = p(0), h = p(2);
   const earth::RadiiT<double> r = earth::Radii(lat);
@@ -189,7 +189,7 @@ Innovation ErrorStateFilter::Update(const GnssLinearization& L, const Eigen::Vec
 
 NominalState Retract(const EarthModel& earth, const NominalState& x, const Vec15& dx) {
   NominalState y = x;
-  y.nav.pos = earth.Displace(x.nav.pos, dx.segment<3>(kPos));
+  y.nav.pos_llh_or_ned = earth.Displace(x.nav.pos_llh_or_ned, dx.segment<3>(kPos));
   y.nav.v_n += dx.segment<3>(kVel);
   y.nav.q_nb = (so3::ExpQuat(Eigen::Vector3d(dx.segment<3>(kAtt))) * x.nav.q_nb).normalized();
   y.b_g += dx.segment<3>(kBg);
@@ -199,7 +199,7 @@ NominalState Retract(const EarthModel& earth, const NominalState& x, const Vec15
 
 Vec15 ErrorBetween(const EarthModel& earth, const NominalState& a, const NominalState& b) {
   Vec15 dx;
-  dx.segment<3>(kPos) = earth.Difference(a.nav.pos, b.nav.pos);
+  dx.segment<3>(kPos) = earth.Difference(a.nav.pos_llh_or_ned, b.nav.pos_llh_or_ned);
   dx.segment<3>(kVel) = a.nav.v_n - b.nav.v_n;
   dx.segment<3>(kAtt) = so3::LogQuat(Eigen::Quaterniond(a.nav.q_nb * b.nav.q_nb.conjugate()));
   dx.segment<3>(kBg) = a.b_g - b.b_g;
@@ -237,7 +237,7 @@ void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_ea
   const EarthModel earth(processing_earth);
   const InitialEstimate& e = d.info.initial;
   x->nav.t = e.t;
-  x->nav.pos = earth.FromGeodetic(e.pos);
+  x->nav.pos_llh_or_ned = earth.FromGeodetic(e.pos);
   x->nav.v_n = e.v_n;
   x->nav.q_nb = e.q_nb;
   x->b_g = e.b_g;
@@ -253,7 +253,7 @@ void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_ea
 StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x) {
   StateEstimate e;
   e.t = x.nav.t;
-  e.pos = earth.ToGeodetic(x.nav.pos);
+  e.pos = earth.ToGeodetic(x.nav.pos_llh_or_ned);
   e.v_n = x.nav.v_n;
   e.q_nb = x.nav.q_nb;
   if (e.q_nb.w() < 0.0) e.q_nb.coeffs() *= -1.0;

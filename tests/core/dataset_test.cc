@@ -8,10 +8,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "seanav/core/simulate.h"
+#include "seanav/sim/provenance.h"
+#include "seanav/sim/simulate.h"
 
 namespace seanav {
 namespace {
+
+using namespace seanav::sim;
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -108,9 +111,9 @@ TEST_F(DatasetFiles, RoundTripIsExact) {
 TEST(DatasetRealistic, ErrorModelAndDrawnErrorsRoundTrip) {
   Scenario sc = LoadScenario(ScenarioPath("harbour"));
   sc.segments.resize(2);
-  sc.gnss.errors.gm_sigma_pos = Eigen::Vector3d(0.5, 0.6, 1.0);
-  sc.gnss.errors.outages = {{10.0, 20.0}};
-  sc.gnss.errors.latency = 0.05;
+  sc.gnss_errors.gm_sigma_pos = Eigen::Vector3d(0.5, 0.6, 1.0);
+  sc.gnss_errors.outages = {{10.0, 20.0}};
+  sc.gnss_errors.latency = 0.05;
   SimulationOptions so;
   so.model = "realistic";
   so.imu_grade = "consumer";
@@ -121,19 +124,34 @@ TEST(DatasetRealistic, ErrorModelAndDrawnErrorsRoundTrip) {
   WriteDataset(d, dir);
   const Dataset r = ReadDataset(dir);
   fs::remove_all(dir);
-  ASSERT_TRUE(r.info.has_realistic);
-  EXPECT_EQ(r.info.imu_realistic.gyro_scale_sigma, d.info.imu_realistic.gyro_scale_sigma);
-  EXPECT_EQ(r.info.imu_realistic.gyro_bias_instability, d.info.imu_realistic.gyro_bias_instability);
-  EXPECT_EQ(r.info.imu_drawn.accel_misalignment, d.info.imu_drawn.accel_misalignment);
-  EXPECT_EQ(r.info.imu_drawn.gyro_g_sensitivity, d.info.imu_drawn.gyro_g_sensitivity);
-  EXPECT_GT(r.info.imu_drawn.gyro_scale.norm(), 0.0);  // consumer: 3000 ppm sigma
-  EXPECT_EQ(r.info.gnss.errors.gm_sigma_pos, sc.gnss.errors.gm_sigma_pos);
-  ASSERT_EQ(r.info.gnss.errors.outages.size(), 1u);
-  EXPECT_EQ(r.info.gnss.errors.outages[0].second, 20.0);
-  EXPECT_EQ(r.info.gnss.errors.latency, 0.05);
+  // Core keeps the simulator's record verbatim; the simulator reads it back.
+  ASSERT_EQ(r.info.records.size(), d.info.records.size());
+  for (std::size_t k = 0; k < r.info.records.size(); ++k) {
+    EXPECT_EQ(r.info.records[k].path, d.info.records[k].path);
+    EXPECT_GT(r.info.records[k].line, 0);
+  }
+  const Provenance pr = ReadProvenance(r.info), pd = ReadProvenance(d.info);
+  ASSERT_TRUE(pr.has_realistic_imu);
+  EXPECT_EQ(pr.imu.gyro_scale_sigma, pd.imu.gyro_scale_sigma);
+  EXPECT_EQ(pr.imu.gyro_bias_instability, pd.imu.gyro_bias_instability);
+  EXPECT_EQ(pr.drawn.accel_misalignment, pd.drawn.accel_misalignment);
+  EXPECT_EQ(pr.drawn.gyro_g_sensitivity, pd.drawn.gyro_g_sensitivity);
+  EXPECT_GT(pr.drawn.gyro_scale.norm(), 0.0);  // consumer: 3000 ppm sigma
+  ASSERT_TRUE(pr.has_gnss_errors);
+  EXPECT_EQ(pr.gnss.gm_sigma_pos, sc.gnss_errors.gm_sigma_pos);
+  ASSERT_EQ(pr.gnss.outages.size(), 1u);
+  EXPECT_EQ(pr.gnss.outages[0].second, 20.0);
+  EXPECT_EQ(pr.gnss.latency, 0.05);
+  // Written again, the records are the same bytes.
+  const std::string dir2 = dir + "_again";
+  WriteDataset(r, dir2);
+  const Dataset r2 = ReadDataset(dir2);
+  fs::remove_all(dir2);
+  for (std::size_t k = 0; k < r.info.records.size(); ++k)
+    EXPECT_EQ(r2.info.records[k].yaml, r.info.records[k].yaml);
   // The matched data set has no realistic section.
   so.model = "matched";
-  EXPECT_FALSE(Simulate(sc, so).info.has_realistic);
+  EXPECT_FALSE(ReadProvenance(Simulate(sc, so).info).has_realistic_imu);
 }
 
 TEST_F(DatasetFiles, MissingFiles) {

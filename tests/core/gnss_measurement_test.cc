@@ -53,7 +53,7 @@ std::vector<Case> Cases() {
     for (int i = 0; i < 5; ++i) {
       Case c;
       c.flat = flat;
-      c.x.pos =
+      c.x.pos_llh_or_ned =
           flat ? Eigen::Vector3d(rnd.UniformVec3(-1000, 1000))
                : Eigen::Vector3d(rnd.Uniform(-1.2, 1.2), rnd.Uniform(-3, 3), rnd.Uniform(-10, 100));
       c.x.v_n = rnd.UniformVec3(-10, 10);

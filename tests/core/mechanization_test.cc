@@ -51,7 +51,7 @@ MechanizationOptions FlatNoGravity() {
 
 NavState StateAt(const Geodetic& g, const Vector3d& v_n, const Quaterniond& q_nb) {
   NavState s;
-  s.pos = Vector3d(g.lat, g.lon, g.h);
+  s.pos_llh_or_ned = Vector3d(g.lat, g.lon, g.h);
   s.v_n = v_n;
   s.q_nb = q_nb;
   return s;
@@ -91,7 +91,7 @@ TEST(Mechanization, StationaryOneHourHorizontalDriftBelow1cm) {
                 StateAt(truth.where, Vector3d::Zero(), truth.q_nb));
   RunImu(&ins, 360000, truth);
   const EarthModel& em = ins.earth();
-  const Vector3d err = em.Difference(ins.state().pos, em.FromGeodetic(truth.where));
+  const Vector3d err = em.Difference(ins.state().pos_llh_or_ned, em.FromGeodetic(truth.where));
   const double horiz = err.head<2>().norm();
   std::printf(
       "[figure] stationary 45 deg, 1 h, 100 Hz, height held: horizontal drift %.3e m, "
@@ -109,7 +109,7 @@ TEST(Mechanization, FreeVerticalChannelGrowsWithTheoreticalEFoldingTime) {
   start.h += dh0;
   Strapdown ins(FullEarth(VerticalChannel::kFree), StateAt(start, Vector3d::Zero(), truth.q_nb));
   RunImu(&ins, 360000, truth);  // 1 h
-  const double dh = ins.state().pos(2) - truth.where.h;
+  const double dh = ins.state().pos_llh_or_ned(2) - truth.where.h;
   // Linearized: dh'' = (2 g / R) dh, so dh(t) = dh0 cosh(t / tau).
   const double tau_measured = 3600.0 / std::acosh(dh / dh0);
   const auto r = earth::Radii(truth.where.lat);
@@ -136,7 +136,7 @@ TEST(Mechanization, NorthVelocityErrorExcitesSchulerOscillation) {
     if ((prev_v > 0) != (v > 0)) crossings.push_back(prev_t + (t - prev_t) * prev_v / (prev_v - v));
     prev_v = v;
     prev_t = t;
-    max_north = std::max(max_north, std::abs(s.pos(0) - truth.where.lat) * 6.4e6);
+    max_north = std::max(max_north, std::abs(s.pos_llh_or_ned(0) - truth.where.lat) * 6.4e6);
   });
   ASSERT_GE(crossings.size(), 5u);
   // Half periods between successive zero crossings of the north velocity error.
@@ -185,7 +185,8 @@ TEST(Mechanization, ConstantVelocityDueEastMatchesClosedForm) {
   Strapdown ins(FullEarth(VerticalChannel::kHold), StateAt(p0, truth.v_n, truth.q_nb));
   RunImu(&ins, 360000, truth);
   const EarthModel& em = ins.earth();
-  const Vector3d err = em.Difference(ins.state().pos, em.FromGeodetic(truth.path(3600.0)));
+  const Vector3d err =
+      em.Difference(ins.state().pos_llh_or_ned, em.FromGeodetic(truth.path(3600.0)));
   std::printf(
       "[figure] due east 10 m/s, 1 h: position error %.3e m (N %.2e, E %.2e), velocity %.2e m/s\n",
       err.norm(), err(0), err(1), (ins.state().v_n - truth.v_n).norm());
@@ -220,7 +221,8 @@ TEST(Mechanization, ConstantVelocityDueNorthMatchesFinelyIntegratedReference) {
   Strapdown ins(FullEarth(VerticalChannel::kHold), StateAt(p0, truth.v_n, truth.q_nb));
   RunImu(&ins, 360000, truth);
   const EarthModel& em = ins.earth();
-  const Vector3d err = em.Difference(ins.state().pos, em.FromGeodetic(truth.path(3600.0)));
+  const Vector3d err =
+      em.Difference(ins.state().pos_llh_or_ned, em.FromGeodetic(truth.path(3600.0)));
   std::printf(
       "[figure] due north 10 m/s, 1 h: position error %.3e m (N %.2e, E %.2e), velocity %.2e m/s\n",
       err.norm(), err(0), err(1), (ins.state().v_n - truth.v_n).norm());
@@ -324,7 +326,8 @@ TEST(Mechanization, ConstantRateMotionIsReproducedToRounding) {
   const Vector3d wt = w * t;
   EXPECT_TRUE(test::MatricesNear(ins.state().q_nb.toRotationMatrix(), R0 * so3::Exp(wt), 1e-12));
   EXPECT_TRUE(test::MatricesNear(ins.state().v_n, R0 * t * so3::LeftJacobian(wt) * f, 1e-11));
-  EXPECT_TRUE(test::MatricesNear(ins.state().pos, R0 * t * t * so3::Gamma2(wt) * f, 1e-9));
+  EXPECT_TRUE(
+      test::MatricesNear(ins.state().pos_llh_or_ned, R0 * t * t * so3::Gamma2(wt) * f, 1e-9));
 }
 
 // Splitting an interval at an interior time and finishing it equals one step when the
@@ -355,17 +358,17 @@ TEST(Mechanization, SplittingAStepMatchesOneStep) {
   flat.earth.flat_earth = true;
   const NavState a = RunSplit(flat, s0, false), b = RunSplit(flat, s0, true);
   EXPECT_EQ(a.t, b.t);
-  EXPECT_TRUE(test::MatricesNear(a.pos, b.pos, 1e-12));
+  EXPECT_TRUE(test::MatricesNear(a.pos_llh_or_ned, b.pos_llh_or_ned, 1e-12));
   EXPECT_TRUE(test::MatricesNear(a.v_n, b.v_n, 1e-13));
   EXPECT_TRUE(test::MatricesNear(a.q_nb.toRotationMatrix(), b.q_nb.toRotationMatrix(), 1e-15));
   // Full Earth: gravity, Earth and transport rates are sampled at different mid points, so the
   // agreement is to the step's second-order slow-term error, not to rounding.
   NavState e0 = s0;
-  e0.pos = Vector3d(0.7, 0.2, 50.0);
+  e0.pos_llh_or_ned = Vector3d(0.7, 0.2, 50.0);
   const NavState c = RunSplit(MechanizationOptions{}, e0, false),
                  d = RunSplit(MechanizationOptions{}, e0, true);
   const EarthModel em{EarthModelOptions{}};
-  EXPECT_LT(em.Difference(c.pos, d.pos).norm(), 1e-9);
+  EXPECT_LT(em.Difference(c.pos_llh_or_ned, d.pos_llh_or_ned).norm(), 1e-9);
   EXPECT_LT((c.v_n - d.v_n).norm(), 1e-9);
 }
 

@@ -15,14 +15,16 @@
 
 #include "seanav/core/earth.h"
 #include "seanav/core/preintegration.h"
-#include "seanav/core/scenario.h"
-#include "seanav/core/sensors.h"
-#include "seanav/core/simulate.h"
 #include "seanav/core/so3.h"
-#include "seanav/core/truth.h"
+#include "seanav/sim/scenario.h"
+#include "seanav/sim/sensors.h"
+#include "seanav/sim/simulate.h"
+#include "seanav/sim/truth.h"
 
 namespace seanav {
 namespace {
+
+using namespace seanav::sim;
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
@@ -41,7 +43,7 @@ const VoyageCache& CoastalCache() {
 
 // The smoother state at the truth: r_e, v_e = C_en v_n, q_eb = C_en q_nb, biases zero.
 ImuState StateFromTruth(const TruthState& x) {
-  const earth::Geodetic g{x.pos(0), x.pos(1), x.pos(2)};
+  const earth::Geodetic g{x.pos_llh_or_ned(0), x.pos_llh_or_ned(1), x.pos_llh_or_ned(2)};
   const Matrix3d C_en = earth::RotationEcefFromNed(g.lat, g.lon);
   ImuState s;
   s.r = earth::GeodeticToEcef(g);

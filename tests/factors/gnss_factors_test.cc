@@ -204,14 +204,14 @@ TEST(GnssFactors, SolvesThePositionFromThreeAttitudes) {
 NavState ToNavState(const ImuState& s, bool flat) {
   NavState n;
   if (flat) {
-    n.pos = s.r;
+    n.pos_llh_or_ned = s.r;
     n.v_n = s.v;
     n.q_nb = s.q;
     return n;
   }
   const earth::Geodetic g = earth::EcefToGeodetic(s.r);
   const Eigen::Matrix3d C_ne = earth::RotationEcefFromNed(g.lat, g.lon).transpose();
-  n.pos = Eigen::Vector3d(g.lat, g.lon, g.h);
+  n.pos_llh_or_ned = Eigen::Vector3d(g.lat, g.lon, g.h);
   n.v_n = C_ne * s.v;
   n.q_nb = Eigen::Quaterniond(C_ne) * s.q;
   return n;

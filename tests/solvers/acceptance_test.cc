@@ -6,12 +6,14 @@
 #include <cmath>
 #include <string>
 
-#include "seanav/core/metrics.h"
-#include "seanav/core/simulate.h"
+#include "seanav/eval/metrics.h"
+#include "seanav/sim/simulate.h"
 #include "seanav/solvers/estimator.h"
 
 namespace seanav {
 namespace {
+
+using namespace seanav::sim;
 
 Scenario Load(const std::string& name) {
   return LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/" + name + ".yaml");
@@ -27,9 +29,9 @@ TEST_P(PaperScenario, InsDriftsIntegrationBeatsGpsSmootherBeatsFilter) {
   so.seed = 0;
   const Dataset d = Simulate(sc, so);
   auto h_rms = [&](const char* name, double* final_error = nullptr) {
-    const metrics::ErrorSeries e = metrics::ComputeErrors(MakeEstimator(name)->Run(d), d);
+    const eval::ErrorSeries e = eval::ComputeErrors(MakeEstimator(name)->Run(d), d);
     if (final_error) *final_error = e.epochs.back().horizontal;
-    return metrics::Summarize(e).horizontal.rms;
+    return eval::Summarize(e).horizontal.rms;
   };
   double ins_final;
   const double ins = h_rms("ins", &ins_final), gps = h_rms("gnss"), paper = h_rms("paper_ekf"),
@@ -52,7 +54,7 @@ TEST(Consistency, EskfAndRtsOnFiftyCoastalRuns) {
   const Scenario sc = Load("coastal");  // sea state 4: the filters see wave motion
   const VoyageCache cache(sc);          // the voyage once; each run draws only its errors
   const int runs = 50;
-  std::vector<metrics::ErrorSeries> eskf, rts;
+  std::vector<eval::ErrorSeries> eskf, rts;
   std::vector<std::vector<Innovation>> innovations;
   for (int r = 0; r < runs; ++r) {
     SimulationOptions so;
@@ -60,17 +62,17 @@ TEST(Consistency, EskfAndRtsOnFiftyCoastalRuns) {
     so.truth_rate_hz = 1.0;
     const Dataset d = Simulate(cache, so);
     const Trajectory te = MakeEstimator("eskf")->Run(d);
-    eskf.push_back(metrics::ComputeErrors(te, d));
+    eskf.push_back(eval::ComputeErrors(te, d));
     innovations.push_back(te.innovations);
-    rts.push_back(metrics::ComputeErrors(MakeEstimator("rts")->Run(d), d));
+    rts.push_back(eval::ComputeErrors(MakeEstimator("rts")->Run(d), d));
   }
   // The gate rejects about 0.1% of the updates, differently in each run: score the NIS of all
   // updates, as the model predicts them.
-  metrics::NisOptions no;
+  eval::NisOptions no;
   no.include_rejected = true;
-  const metrics::MonteCarloNis nis = metrics::AggregateNis(innovations, no);
+  const eval::MonteCarloNis nis = eval::AggregateNis(innovations, no);
   for (const auto* mc : {&eskf, &rts}) {
-    const metrics::MonteCarloResult m = metrics::AggregateRuns(*mc);
+    const eval::MonteCarloResult m = eval::AggregateRuns(*mc);
     const char* name = mc == &eskf ? "eskf" : "rts";
     std::printf(
         "[figure] coastal, %d runs, %s: mean NEES pos %.2f vel %.2f att %.2f; epochs inside [%.2f, "

@@ -6,19 +6,21 @@
 
 #include <cmath>
 
-#include "seanav/core/simulate.h"
 #include "seanav/core/so3.h"
+#include "seanav/sim/simulate.h"
 #include "seanav_test/numerical.h"
 
 namespace seanav {
 namespace {
+
+using namespace seanav::sim;
 
 using Vec15 = Eigen::Matrix<double, 15, 1>;
 
 // The conventions' retraction, written here independently of the solvers' own.
 NominalState Plus(const EarthModel& earth, const NominalState& x, const Vec15& d) {
   NominalState y = x;
-  y.nav.pos = earth.Displace(x.nav.pos, d.segment<3>(0));
+  y.nav.pos_llh_or_ned = earth.Displace(x.nav.pos_llh_or_ned, d.segment<3>(0));
   y.nav.v_n += d.segment<3>(3);
   y.nav.q_nb = so3::ExpQuat(Eigen::Vector3d(d.segment<3>(6))) * x.nav.q_nb;
   y.b_g += d.segment<3>(9);
@@ -27,7 +29,7 @@ NominalState Plus(const EarthModel& earth, const NominalState& x, const Vec15& d
 }
 Vec15 Minus(const EarthModel& earth, const NominalState& a, const NominalState& b) {
   Vec15 d;
-  d.segment<3>(0) = earth.Difference(a.nav.pos, b.nav.pos);
+  d.segment<3>(0) = earth.Difference(a.nav.pos_llh_or_ned, b.nav.pos_llh_or_ned);
   d.segment<3>(3) = a.nav.v_n - b.nav.v_n;
   d.segment<3>(6) = so3::Log(
       Eigen::Matrix3d(a.nav.q_nb.toRotationMatrix() * b.nav.q_nb.toRotationMatrix().transpose()));
@@ -65,13 +67,13 @@ TEST_P(Transition, MatchesFiniteDifferencesOfTheMechanization) {
   mo.earth = eo;
   const EarthModel earth(eo);
   NominalState x;
-  x.nav.pos = earth.FromGeodetic({50 * earth::kDegToRad, 3 * earth::kDegToRad, 20.0});
+  x.nav.pos_llh_or_ned = earth.FromGeodetic({50 * earth::kDegToRad, 3 * earth::kDegToRad, 20.0});
   x.nav.v_n = Eigen::Vector3d(8.0, 3.0, 0.2);
   x.nav.q_nb = so3::ExpQuat(Eigen::Vector3d(0.05, -0.03, 1.2));
   x.b_g = Eigen::Vector3d(1e-5, -2e-5, 3e-5);
   x.b_a = Eigen::Vector3d(0.01, -0.02, 0.015);
   // A raw sample: gravity reaction plus a turn and an acceleration.
-  const Eigen::Vector3d g_n = earth.Gravity(x.nav.pos);
+  const Eigen::Vector3d g_n = earth.Gravity(x.nav.pos_llh_or_ned);
   ImuSample raw;
   raw.w_b = Eigen::Vector3d(0.01, -0.02, 0.05) + x.b_g;
   raw.f_b = x.nav.q_nb.conjugate() * (-g_n) + Eigen::Vector3d(0.5, -0.3, 0.1) + x.b_a;

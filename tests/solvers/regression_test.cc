@@ -13,12 +13,14 @@
 #include <map>
 
 #include "seanav/core/csv.h"
-#include "seanav/core/metrics.h"
-#include "seanav/core/simulate.h"
+#include "seanav/eval/metrics.h"
+#include "seanav/sim/simulate.h"
 #include "seanav/solvers/estimator.h"
 
 namespace seanav {
 namespace {
+
+using namespace seanav::sim;
 
 const std::string kBaselineFile = std::string(SEANAV_SOURCE_DIR) + "/data/baselines/filters.yaml";
 
@@ -45,8 +47,7 @@ const Case kCases[] = {
 };
 
 std::map<std::string, double> Measure(const Dataset& d, const std::string& estimator) {
-  const metrics::Summary s =
-      metrics::Summarize(metrics::ComputeErrors(MakeEstimator(estimator)->Run(d), d));
+  const eval::Summary s = eval::Summarize(eval::ComputeErrors(MakeEstimator(estimator)->Run(d), d));
   return {{"h_rms_m", s.horizontal.rms},
           {"h_p95_m", s.horizontal.p95},
           {"d_rms_m", s.down.rms},

@@ -7,11 +7,13 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "seanav/core/random.h"
+#include "seanav/sim/random.h"
 #include "seanav_test/numerical.h"
 
 namespace seanav {
 namespace {
+
+using namespace seanav::sim;
 
 constexpr int N = 4;
 using Vec = Eigen::Matrix<double, N, 1>;

@@ -13,11 +13,23 @@
 #include "seanav/core/earth_model.h"
 #include "seanav/core/imu.h"
 #include "seanav/core/mechanization.h"
-#include "seanav/core/scenario.h"
-#include "seanav/core/sensors.h"
+#include "seanav/core/noise.h"
 #include "seanav/core/time.h"
 
 namespace seanav {
+
+/// The GNSS receiver as the data set describes it: rate, antenna lever arm and nominal
+/// (model-matched) sigmas. Each fix carries its own sigmas as well.
+struct GnssSetup {
+  double rate_hz = 1.0;      ///< fix rate (Hz)
+  double time_offset = 0.0;  ///< s, first fix at t0 + time_offset + 1/rate; in [0, 1/rate)
+  Eigen::Vector3d lever_arm_b = Eigen::Vector3d::Zero();        ///< antenna from the IMU, in b (m)
+  Eigen::Vector3d sigma_pos = Eigen::Vector3d(2.5, 2.5, 4.0);   ///< position noise N, E, D (m)
+  bool velocity = true;                                         ///< fixes also carry velocity
+  Eigen::Vector3d sigma_vel = Eigen::Vector3d(0.1, 0.1, 0.15);  ///< velocity noise N, E, D (m/s)
+
+  std::string Validate() const;  ///< empty if valid
+};
 
 /// One GNSS fix of the antenna.
 struct GnssFix {
@@ -53,6 +65,17 @@ struct InitialEstimate {
   Eigen::Vector3d sigma_b_a = Eigen::Vector3d::Zero();  ///< m/s^2
 };
 
+/// A section of dataset.yaml kept verbatim (DatasetInfo::records).
+struct DatasetRecord {
+  std::string
+      path;  ///< where it sits: one of DatasetRecordPaths() ("imu_realistic", "gnss.errors")
+  std::string yaml;  ///< its YAML text (a mapping)
+  int line = 0;      ///< 1-based line where it starts in DatasetInfo::source (0: made in memory)
+};
+
+/// The places in dataset.yaml that hold records: top-level `imu_realistic` and `gnss.errors`.
+const std::vector<std::string>& DatasetRecordPaths();
+
 struct DatasetInfo {
   std::string name;
   std::string scenario;  ///< scenario name ("" for a real log)
@@ -63,21 +86,15 @@ struct DatasetInfo {
   EarthModelOptions earth;  ///< the Earth model the data were made in / should be processed in
   double imu_rate_hz = 100.0;
   ImuNoiseParams imu_noise;    ///< the estimators' IMU noise parameters
-  GnssParams gnss;             ///< rate, lever arm and nominal sigmas
+  GnssSetup gnss;              ///< rate, lever arm and nominal sigmas
   double truth_rate_hz = 0.0;  ///< 0 if no truth
   InitialEstimate initial;
-  /// Realistic mode: the error model's parameters and the constant errors drawn for this run,
-  /// for the record (the estimators are told only imu_noise). The GNSS error parameters are in
-  /// gnss.errors.
-  bool has_realistic = false;
-  RealisticImuParams imu_realistic;
-  struct DrawnErrors {
-    Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero(), accel_scale = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d gyro_misalignment = Eigen::Matrix3d::Zero(),
-                    accel_misalignment = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d accel_vertical_coupling = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d gyro_g_sensitivity = Eigen::Matrix3d::Zero();
-  } imu_drawn;
+  /// Sections of dataset.yaml that core keeps verbatim and never reads: the simulator's record
+  /// of how the data were made (realistic error model, the errors drawn, GNSS errors and
+  /// outages; sim/provenance.h reads and writes them). The estimators do not see them.
+  std::vector<DatasetRecord> records;
+  /// The dataset.yaml this was read from ("" if made in memory), for error messages.
+  std::string source;
 };
 
 struct Dataset {

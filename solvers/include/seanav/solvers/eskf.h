@@ -31,7 +31,7 @@
 #include "seanav/core/estimate.h"
 #include "seanav/core/gnss_measurement.h"
 #include "seanav/core/mechanization.h"
-#include "seanav/core/sensors.h"
+#include "seanav/core/noise.h"
 
 namespace seanav {
 

@@ -1,0 +1,60 @@
+// Scenario files (data/scenarios/*.yaml): a voyage, its Earth model and its sensors' set-up.
+// The format is documented in docs/voyages.md; a reader error names the file, the line and
+// what was expected, and unknown keys are errors (a typo never silently falls back to a default).
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "seanav/core/dataset.h"
+#include "seanav/core/earth.h"
+#include "seanav/core/earth_model.h"
+#include "seanav/core/noise.h"
+#include "seanav/sim/sensors.h"
+#include "seanav/sim/voyage.h"
+#include "seanav/sim/waves.h"
+
+namespace seanav::sim {
+
+struct Scenario {
+  std::string name;              ///< from the file (must match the file's stem)
+  std::string description;       ///< one or two sentences
+  std::string excites;           ///< what the manoeuvres make observable (heading needs turns etc.)
+  std::string source;            ///< the file it came from ("" if built in code)
+  EarthModelOptions earth;       ///< flat or WGS-84; earth.origin is also the start position
+  double start_time = 0.0;       ///< s, time of the initial state
+  double initial_speed = 0.0;    ///< m/s
+  double initial_heading = 0.0;  ///< rad
+  double imu_rate_hz = 100.0;
+  GnssSetup gnss;  ///< receiver: rate, lever arm, nominal sigmas (as in the data set)
+  GnssErrorParams
+      gnss_errors;  ///< realistic-mode GNSS errors and outages (scenario key gnss.errors)
+  InitialSigmas initial_sigma;
+  std::vector<Segment> segments;
+  bool has_waves = false;       ///< a sea_state block was given
+  SeaState sea;                 ///< wave motion (docs/waves.md)
+  std::uint64_t wave_seed = 0;  ///< the wave realization: part of the voyage, the same in every run
+  Eigen::Vector3d imu_offset_b =
+      Eigen::Vector3d::Zero();  ///< IMU from the rotation centre (m, in b)
+
+  std::string Validate() const;  ///< empty if valid
+  /// The voyage (throws std::invalid_argument for an invalid segment).
+  Voyage MakeVoyage() const { return Voyage(initial_speed, initial_heading, segments); }
+};
+
+/// A scenario file error: what() is "file:line: message".
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads a scenario file. Throws ScenarioError.
+Scenario LoadScenario(const std::string& path);
+
+/// Resolves a scenario argument: an existing path, or a name looked up as NAME.yaml in the given
+/// directories (in order). Throws ScenarioError listing where it looked.
+std::string FindScenario(const std::string& name_or_path, const std::vector<std::string>& dirs);
+
+}  // namespace seanav::sim

@@ -1,0 +1,116 @@
+// seanav-run: one estimator on one data set; writes its estimate and prints its metrics.
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app_common.h"
+#include "seanav/core/dataset.h"
+#include "seanav/core/trajectory_io.h"
+#include "seanav/eval/metrics.h"
+#include "seanav/sim/provenance.h"
+#include "seanav/solvers/estimator.h"
+
+namespace po = boost::program_options;
+using namespace seanav;
+
+int main(int argc, char** argv) {
+  std::string name, dataset, out;
+  po::options_description opts(
+      "seanav-run: run one estimator on a data set (docs/estimators.md)\n\n"
+      "Usage: seanav-run --estimator NAME --dataset DIR [--out DIR] [--dense]\n"
+      "       seanav-run --list\n\n"
+      "Writes DIR/estimate.csv (epochs with 1-sigma), innovations.csv, errors.csv (if the data\n"
+      "set has a truth) and, with --dense, estimate_dense.csv; prints the metrics.\n\nOptions");
+  opts.add_options()("help,h", "print this help")("version", "print the version")(
+      "list", "list the estimators")("estimator,e", po::value(&name),
+                                     "estimator name (see --list)")(
+      "dataset,d", po::value(&dataset), "data set folder (docs/dataset_format.md)")(
+      "out,o", po::value(&out), "output folder (created); without it nothing is written")(
+      "dense", "also output the state at every IMU row");
+  po::variables_map vm;
+  if (const int rc = app::ParseCommandLine("seanav-run", argc, argv, opts, &vm); rc >= 0) return rc;
+  if (vm.count("list")) {
+    for (const EstimatorInfo& e : Estimators())
+      std::printf("%-10s %s\n", e.name.c_str(), e.description.c_str());
+    return 0;
+  }
+  if (name.empty() || dataset.empty()) {
+    std::cerr << "seanav-run: --estimator and --dataset are required (see --help)\n";
+    return 2;
+  }
+  try {
+    EstimatorOptions eo;
+    eo.dense_output = vm.count("dense") > 0;
+    const auto est = MakeEstimator(name, eo);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Dataset d = ReadDataset(dataset);
+    // The simulator's record is not the estimators' business, but a broken one is an error.
+    (void)sim::ReadProvenance(d.info);
+    const auto t1 = std::chrono::steady_clock::now();
+    const Trajectory t = est->Run(d);
+    const auto t2 = std::chrono::steady_clock::now();
+    const double read_s = std::chrono::duration<double>(t1 - t0).count();
+    const double run_s = std::chrono::duration<double>(t2 - t1).count();
+    const double span = d.imu.empty() ? 0.0 : NsToSeconds(d.imu.back().t - d.info.initial.t);
+    std::printf("data set    %s: %zu IMU rows, %zu GNSS fixes, %.1f s\n", d.info.name.c_str(),
+                d.imu.size(), d.gnss.size(), span);
+    std::printf("estimator   %s: %zu epochs; read %.3f s, estimate %.3f s (%.0f x real time)\n",
+                name.c_str(), t.epochs.size(), read_s, run_s, run_s > 0 ? span / run_s : 0.0);
+    std::size_t rejected = 0;
+    for (const Innovation& in : t.innovations) rejected += in.rejected;
+    if (!t.innovations.empty())
+      std::printf("updates     %zu GNSS updates, %zu rejected by the chi-square gate\n",
+                  t.innovations.size(), rejected);
+    if (!out.empty()) {
+      std::filesystem::create_directories(out);
+      WriteEstimateCsv(out + "/estimate.csv", t);
+      if (!t.innovations.empty()) WriteInnovationsCsv(out + "/innovations.csv", t);
+      if (eo.dense_output) WriteDenseCsv(out + "/estimate_dense.csv", t);
+    }
+    if (!d.truth.empty()) {
+      const eval::ErrorSeries e = eval::ComputeErrors(t, d);
+      if (!out.empty()) eval::WriteErrorCsv(e, out + "/errors.csv");
+      std::printf("\n");
+      eval::PrintSummaryTable(std::cout, {eval::Summarize(e)});
+      // GNSS outages: the largest error inside each and the error at its end (needs the dense
+      // output, since a filter has no epochs inside a gap).
+      if (d.gnss.size() > 1) {
+        std::vector<eval::Outage> outages = eval::FindOutages(
+            eval::FixTimes(d.gnss), static_cast<TimeNs>(std::llround(1e9 / d.info.gnss.rate_hz)));
+        if (!outages.empty() && !eo.dense_output) {
+          std::printf("%zu GNSS outages; run with --dense to score them\n", outages.size());
+        } else if (!outages.empty()) {
+          eval::ScoreOutages(eval::ComputeDenseErrors(t, d), &outages);
+          for (const eval::Outage& o : outages)
+            std::printf(
+                "outage %8.1f s .. %8.1f s (%6.1f s): max horizontal error %.2f m, at its end %.2f "
+                "m\n",
+                NsToSeconds(o.start), NsToSeconds(o.end), o.duration_s, o.max_horizontal,
+                o.end_horizontal);
+        }
+      }
+    } else {
+      std::printf("(no truth in the data set: no error metrics)\n");
+    }
+    if (!t.innovations.empty()) {
+      const eval::NisResult nis = eval::ComputeNis(t.innovations);
+      for (const auto* k : {&nis.position, &nis.velocity}) {
+        if (k->count == 0) continue;
+        std::printf(
+            "NIS %-9s mean %.2f (3 expected), %.1f%% inside [%.2f, %.2f], whiteness: %.0f%% of "
+            "lags in band%s\n",
+            k == &nis.position ? "position" : "velocity", k->mean_nis, 100.0 * k->frac_inside,
+            k->bounds.lo, k->bounds.hi, 100.0 * k->whiteness.frac_inside,
+            k->whiteness.white ? "" : " (Ljung-Box: not white)");
+      }
+    }
+    if (!out.empty()) std::printf("wrote       %s/\n", out.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "seanav-run: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

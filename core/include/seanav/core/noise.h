@@ -1,0 +1,37 @@
+// What the estimators are told about their sensors' errors and their start: the IMU noise model
+// they assume (docs/conventions.md, "Sensor models") and the 1-sigma of the initial estimate's
+// errors. Data sets carry both (dataset.yaml `imu` and `initial`); the simulator draws its
+// model-matched errors from the same parameters.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "seanav/core/earth.h"
+
+namespace seanav {
+
+/// The estimators' IMU error model: white noise and bias random walks, plus the turn-on bias
+/// sigma (the bias prior). Measured = true + bias + white noise; db/dt = white.
+struct ImuNoiseParams {
+  double gyro_noise = 0.0;     ///< gyro white noise density (ARW), rad/s/sqrt(Hz) = rad/sqrt(s)
+  double accel_noise = 0.0;    ///< accel white noise density (VRW), m/s^2/sqrt(Hz) = m/s/sqrt(s)
+  double gyro_bias_rw = 0.0;   ///< gyro bias random-walk density, rad/s/sqrt(s) = rad/s^2/sqrt(Hz)
+  double accel_bias_rw = 0.0;  ///< accel bias random-walk density, m/s^2/sqrt(s) = m/s^3/sqrt(Hz)
+  double gyro_bias_sigma = 0.0;   ///< 1-sigma turn-on gyro bias per axis (rad/s): the prior sigma
+  double accel_bias_sigma = 0.0;  ///< 1-sigma turn-on accel bias per axis (m/s^2): the prior sigma
+
+  std::string Validate() const;  ///< empty if valid (all finite and >= 0)
+};
+
+/// 1-sigma of the initial estimate's errors (position, velocity, attitude), in the filter's
+/// error-state convention (docs/conventions.md, "Error states").
+struct InitialSigmas {
+  Eigen::Vector3d pos = Eigen::Vector3d(2.0, 2.0, 3.0);  ///< m, north, east, down
+  Eigen::Vector3d vel = Eigen::Vector3d(0.1, 0.1, 0.1);  ///< m/s, north, east, down
+  /// rad, the components of phi_n (north, east, down; docs/conventions.md): about roll and
+  /// pitch for the first two, yaw for the last.
+  Eigen::Vector3d att = Eigen::Vector3d(0.5, 0.5, 2.0) * earth::kDegToRad;
+};
+
+}  // namespace seanav

@@ -1,0 +1,117 @@
+// Internal (not installed; core and sim build with it): strict reading of seanav's YAML files
+// (scenarios, dataset.yaml and its records). Every error names the file and, where yaml-cpp
+// knows it, the line, and says what was expected. Error is the exception type thrown
+// (ScenarioError, DataError).
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace seanav::internal {
+
+template <typename Error>
+class YamlReader {
+ public:
+  /// line_offset: added to yaml-cpp's line numbers, for text that starts at that line of `file`
+  /// (a section kept apart, as dataset.yaml's records).
+  explicit YamlReader(std::string file, int line_offset = 0)
+      : file_(std::move(file)), line_offset_(line_offset) {}
+
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
+    std::ostringstream o;
+    o << file_;
+    if (n.IsDefined() && n.Mark().line >= 0) o << ':' << n.Mark().line + 1 + line_offset_;
+    o << ": " << msg;
+    throw Error(o.str());
+  }
+  [[noreturn]] void Fail(const std::string& msg) const { throw Error(file_ + ": " + msg); }
+
+  /// Rejects keys not in `allowed`.
+  void Keys(const YAML::Node& map, const std::string& where,
+            const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) Fail(map, where + ": expected a mapping");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        Fail(kv.first, where + ": unknown key '" + k + "' (expected one of: " + list + ")");
+      }
+    }
+  }
+  /// The value at `key`; an error if it is missing.
+  YAML::Node Get(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    if (!map.IsMap()) Fail(map, where + ": expected a mapping");
+    const YAML::Node n = map[key];
+    if (!n) Fail(map, where + ": missing '" + key + "'");
+    return n;
+  }
+  double ToNumber(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) Fail(n, what + ": expected a number");
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(n, what + ": expected a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) Fail(n, what + ": expected a finite number");
+    return v;
+  }
+  double Number(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    return ToNumber(Get(map, key, where), where + "." + key);
+  }
+  double Number(const YAML::Node& map, const std::string& key, const std::string& where,
+                double def) const {
+    const YAML::Node n = map[key];
+    return n ? ToNumber(n, where + "." + key) : def;
+  }
+  Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key,
+                       const std::string& where) const {
+    return ToVec3(Get(map, key, where), where + "." + key);
+  }
+  Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key, const std::string& where,
+                       const Eigen::Vector3d& def) const {
+    const YAML::Node n = map[key];
+    return n ? ToVec3(n, where + "." + key) : def;
+  }
+  /// A scalar as text; "" if absent and not required.
+  std::string String(const YAML::Node& map, const std::string& key, const std::string& where,
+                     bool required = true) const {
+    const YAML::Node n = map[key];
+    if (!n) {
+      if (required) Fail(map, where + ": missing '" + key + "'");
+      return {};
+    }
+    if (!n.IsScalar()) Fail(n, where + "." + key + ": expected a string");
+    return n.Scalar();
+  }
+  bool Bool(const YAML::Node& map, const std::string& key, const std::string& where,
+            bool def) const {
+    const YAML::Node n = map[key];
+    if (!n) return def;
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      Fail(n, where + "." + key + ": expected true or false");
+    }
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  Eigen::Vector3d ToVec3(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsSequence() || n.size() != 3) Fail(n, what + ": expected a list of 3 numbers");
+    Eigen::Vector3d v;
+    for (std::size_t i = 0; i < 3; ++i) v(static_cast<int>(i)) = ToNumber(n[i], what);
+    return v;
+  }
+
+  std::string file_;
+  int line_offset_ = 0;
+};
+
+}  // namespace seanav::internal

@@ -1,0 +1,2 @@
+seanav_add_test(eval_metrics_test SOURCES metrics_test.cc DEPS seanav::eval seanav_geographiclib)
+seanav_add_test(eval_allan_test SOURCES allan_test.cc DEPS seanav::eval seanav::sim)

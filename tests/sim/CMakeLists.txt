@@ -1,0 +1,6 @@
+seanav_add_test(sim_random_test SOURCES random_test.cc DEPS seanav::sim)
+seanav_add_test(sim_voyage_test SOURCES voyage_test.cc DEPS seanav::sim)
+seanav_add_test(sim_truth_test SOURCES truth_test.cc DEPS seanav::sim seanav_geographiclib)
+seanav_add_test(sim_simulate_test SOURCES simulate_test.cc DEPS seanav::sim)
+seanav_add_test(sim_waves_test SOURCES waves_test.cc DEPS seanav::sim)
+seanav_add_test(sim_sensors_test SOURCES sensors_test.cc DEPS seanav::sim seanav::eval)
