@@ -11,6 +11,7 @@ seanav_add_library(core
     src/mechanization.cc
     src/noise.cc
     src/preintegration.cc
+    src/state.cc
     src/trajectory_io.cc
     src/version.cc
   PUBLIC_DEPS Eigen3::Eigen

@@ -54,18 +54,18 @@ void FactorBenchmark(benchmark::State& st, const PreintegrationOptions& o, bool 
   for (int k = 0; k < 100; ++k) pim.Integrate(WaveIncrement(k));
   std::unique_ptr<seanav::factors::ImuFactor> f(seanav::factors::ImuFactor::Create(pim));
   ImuState si;
-  si.r = o.earth.flat_earth
-             ? Eigen::Vector3d(100, 200, -3)
-             : seanav::earth::GeodeticToEcef(seanav::earth::Geodetic{0.7, 0.2, 10.0});
-  si.q = seanav::so3::QuatFromEuler(0.3, 0.02, -0.05);
-  si.v = Eigen::Vector3d(5, 2, 0);
+  si.p_w = o.earth.flat_earth
+               ? Eigen::Vector3d(100, 200, -3)
+               : seanav::earth::GeodeticToEcef(seanav::earth::Geodetic{0.7, 0.2, 10.0});
+  si.q_wb = seanav::so3::QuatFromEuler(0.3, 0.02, -0.05);
+  si.v_w = Eigen::Vector3d(5, 2, 0);
   ImuState sj = seanav::PredictState(pim, si);
-  sj.r += Eigen::Vector3d(0.1, -0.1, 0.05);
+  sj.p_w += Eigen::Vector3d(0.1, -0.1, 0.05);
   std::array<std::array<double, 4>, 10> blocks{};
   auto put = [&](const ImuState& s, int o0) {
-    Eigen::Map<Eigen::Vector3d>(blocks[o0].data()) = s.r;
-    Eigen::Map<Eigen::Vector4d>(blocks[o0 + 1].data()) = s.q.coeffs();
-    Eigen::Map<Eigen::Vector3d>(blocks[o0 + 2].data()) = s.v;
+    Eigen::Map<Eigen::Vector3d>(blocks[o0].data()) = s.p_w;
+    Eigen::Map<Eigen::Vector4d>(blocks[o0 + 1].data()) = s.q_wb.coeffs();
+    Eigen::Map<Eigen::Vector3d>(blocks[o0 + 2].data()) = s.v_w;
     Eigen::Map<Eigen::Vector3d>(blocks[o0 + 3].data()) = s.bias.gyro;
     Eigen::Map<Eigen::Vector3d>(blocks[o0 + 4].data()) = s.bias.accel;
   };

@@ -145,6 +145,24 @@ NavState Dataset::InitialNavState() const {
   return s;
 }
 
+void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth,
+                        NominalState* x, ErrorCovariance* P0) {
+  const EarthModel earth(processing_earth);
+  const InitialEstimate& e = d.info.initial;
+  x->nav.t = e.t;
+  x->nav.pos_llh_or_ned = earth.FromGeodetic(e.pos);
+  x->nav.v_n = e.v_n;
+  x->nav.q_nb = e.q_nb;
+  x->b_g = e.b_g;
+  x->b_a = e.b_a;
+  P0->setZero();
+  P0->block<3, 3>(kPos, kPos).diagonal() = e.sigma.pos.cwiseAbs2();
+  P0->block<3, 3>(kVel, kVel).diagonal() = e.sigma.vel.cwiseAbs2();
+  P0->block<3, 3>(kAtt, kAtt).diagonal() = e.sigma.att.cwiseAbs2();
+  P0->block<3, 3>(kBg, kBg).diagonal() = e.sigma_b_g.cwiseAbs2();
+  P0->block<3, 3>(kBa, kBa).diagonal() = e.sigma_b_a.cwiseAbs2();
+}
+
 void WriteDataset(const Dataset& d, const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);

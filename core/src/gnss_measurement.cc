@@ -5,20 +5,6 @@
 
 namespace seanav {
 
-WorldState ToWorld(const EarthModel& earth, const NavState& x) {
-  WorldState w;
-  if (earth.flat()) {
-    w.p_w = x.pos_llh_or_ned;
-    w.C_wn.setIdentity();
-  } else {
-    w.p_w = earth::GeodeticToEcef(
-        earth::Geodetic{x.pos_llh_or_ned(0), x.pos_llh_or_ned(1), x.pos_llh_or_ned(2)});
-    w.C_wn = earth::RotationEcefFromNed(x.pos_llh_or_ned(0), x.pos_llh_or_ned(1));
-  }
-  w.R_wb = w.C_wn * x.q_nb.toRotationMatrix();
-  return w;
-}
-
 namespace {
 
 // C_nw at the point p_w (the n-frame at the antenna): transpose of C_en there, or I.

@@ -354,19 +354,19 @@ Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& delta
   const double T = NsToSeconds(deltas.dt);
   const EarthRotation er = EarthRotationOver(pim.flat(), T);
   const Vector3d& w = er.w;
-  const Matrix3d Ri = s_i.q.toRotationMatrix(), Rj = s_j.q.toRotationMatrix();
+  const Matrix3d Ri = s_i.q_wb.toRotationMatrix(), Rj = s_j.q_wb.toRotationMatrix();
   const Matrix3d Rit = Ri.transpose();
   Matrix3d dGi, dGj;
   Matrix3d* pdGi = jacobians ? &dGi : nullptr;
   Matrix3d* pdGj = jacobians ? &dGj : nullptr;
-  const Vector3d Gi = GravitationAt(pim, s_i.r, pdGi), Gj = GravitationAt(pim, s_j.r, pdGj);
+  const Vector3d Gi = GravitationAt(pim, s_i.p_w, pdGi), Gj = GravitationAt(pim, s_j.p_w, pdGj);
   // Gravitation integrals with G_e linear in time between the states (docs: "Gravity").
   const Vector3d Gv = T * (er.G2 * Gi + (er.Jl - er.G2) * Gj);
   const Vector3d Gp = T * T * (er.G3 * Gi + (er.G2 - er.G3) * Gj);
   // In the inertial frame I = e(t_i); E r_j - r_i written as (E - I) r_j + (r_j - r_i).
-  const Vector3d dr = er.EmI * s_j.r + (s_j.r - s_i.r);
-  const Vector3d V = (s_j.v - s_i.v) + er.EmI * s_j.v + w.cross(dr) - Gv;
-  const Vector3d P = dr - (s_i.v + w.cross(s_i.r)) * T - Gp;
+  const Vector3d dr = er.EmI * s_j.p_w + (s_j.p_w - s_i.p_w);
+  const Vector3d V = (s_j.v_w - s_i.v_w) + er.EmI * s_j.v_w + w.cross(dr) - Gv;
+  const Vector3d P = dr - (s_i.v_w + w.cross(s_i.p_w)) * T - Gp;
 
   const Vector3d dbg = s_i.bias.gyro - deltas.bias.gyro, dba = s_i.bias.accel - deltas.bias.accel;
   const Vector3d phi_b = deltas.J_bias.block<3, 3>(0, 0) * dbg;
@@ -430,23 +430,23 @@ ImuState PredictState(const Preintegrator& pim, const ImuState& s_i) {
   const DeltaRvp d = lin.Corrected(s_i.bias);
   const double T = NsToSeconds(lin.dt);
   const EarthRotation er = EarthRotationOver(pim.flat(), T);
-  const Matrix3d Ri = s_i.q.toRotationMatrix();
+  const Matrix3d Ri = s_i.q_wb.toRotationMatrix();
   const Matrix3d Et = er.E.transpose();
-  const Vector3d vI = s_i.v + er.w.cross(s_i.r);  // inertial velocity at t_i, in I = e(t_i)
-  const Vector3d Gi = GravitationAt(pim, s_i.r, nullptr);
+  const Vector3d vI = s_i.v_w + er.w.cross(s_i.p_w);  // inertial velocity at t_i, in I = e(t_i)
+  const Vector3d Gi = GravitationAt(pim, s_i.p_w, nullptr);
   ImuState s_j;
   s_j.bias = s_i.bias;
-  s_j.q = so3::QuatFromMatrix(Matrix3d(Et * Ri * d.dR));
+  s_j.q_wb = so3::QuatFromMatrix(Matrix3d(Et * Ri * d.dR));
   // r_j depends on G(r_j) through the gravitation integral: fixed-point iteration, contracting
   // by ~|grad G| T^2 / 6 (5e-7 for T = 1 s) per pass.
   Vector3d Gj = Gi;
-  const Vector3d base = s_i.r + vI * T + Ri * d.dp;
+  const Vector3d base = s_i.p_w + vI * T + Ri * d.dp;
   for (int it = 0; it < 3; ++it) {
-    s_j.r = Et * (base + T * T * (er.G3 * Gi + (er.G2 - er.G3) * Gj));
-    Gj = GravitationAt(pim, s_j.r, nullptr);
+    s_j.p_w = Et * (base + T * T * (er.G3 * Gi + (er.G2 - er.G3) * Gj));
+    Gj = GravitationAt(pim, s_j.p_w, nullptr);
   }
-  s_j.r = Et * (base + T * T * (er.G3 * Gi + (er.G2 - er.G3) * Gj));
-  s_j.v = Et * (vI + Ri * d.dv + T * (er.G2 * Gi + (er.Jl - er.G2) * Gj)) - er.w.cross(s_j.r);
+  s_j.p_w = Et * (base + T * T * (er.G3 * Gi + (er.G2 - er.G3) * Gj));
+  s_j.v_w = Et * (vI + Ri * d.dv + T * (er.G2 * Gi + (er.Jl - er.G2) * Gj)) - er.w.cross(s_j.p_w);
   return s_j;
 }
 

@@ -11,11 +11,11 @@ namespace {
 
 ImuState MapState(double const* const* p) {
   ImuState s;
-  s.r = Eigen::Map<const Eigen::Vector3d>(p[0]);
+  s.p_w = Eigen::Map<const Eigen::Vector3d>(p[0]);
   // Normalized so that the residual does not depend on the quaternion's scale (Ceres' numeric
   // probes leave the unit sphere); the manifold keeps it unit in a solve.
-  s.q = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(p[1])).normalized();
-  s.v = Eigen::Map<const Eigen::Vector3d>(p[2]);
+  s.q_wb = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(p[1])).normalized();
+  s.v_w = Eigen::Map<const Eigen::Vector3d>(p[2]);
   s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(p[3]);
   s.bias.accel = Eigen::Map<const Eigen::Vector3d>(p[4]);
   return s;

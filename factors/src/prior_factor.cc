@@ -14,7 +14,7 @@ PriorFactor* PriorFactor::Create(const ImuState& prior, const Matrix15d& covaria
     throw std::invalid_argument("PriorFactor::Create: covariance not symmetric positive definite");
   }
   ImuState p = prior;
-  p.q.normalize();
+  p.q_wb.normalize();
   return new PriorFactor(p, llt.matrixL().solve(Matrix15d::Identity()));
 }
 
@@ -24,9 +24,9 @@ bool PriorFactor::Evaluate(double const* const* parameters, double* residuals,
       ba(parameters[4]);
   const Eigen::Quaterniond q =
       Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(parameters[1])).normalized();
-  const Eigen::Vector3d dtheta = so3::LogQuat(Eigen::Quaterniond(prior_.q.conjugate() * q));
+  const Eigen::Vector3d dtheta = so3::LogQuat(Eigen::Quaterniond(prior_.q_wb.conjugate() * q));
   Vector15d e;
-  e << r - prior_.r, dtheta, v - prior_.v, bg - prior_.bias.gyro, ba - prior_.bias.accel;
+  e << r - prior_.p_w, dtheta, v - prior_.v_w, bg - prior_.bias.gyro, ba - prior_.bias.accel;
   Eigen::Map<Vector15d> res(residuals);
   res = sqrt_info_ * e;
   if (!jacobians) return true;

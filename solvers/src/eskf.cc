@@ -187,26 +187,6 @@ Innovation ErrorStateFilter::Update(const GnssLinearization& L, const Eigen::Vec
   return in;
 }
 
-NominalState Retract(const EarthModel& earth, const NominalState& x, const Vec15& dx) {
-  NominalState y = x;
-  y.nav.pos_llh_or_ned = earth.Displace(x.nav.pos_llh_or_ned, dx.segment<3>(kPos));
-  y.nav.v_n += dx.segment<3>(kVel);
-  y.nav.q_nb = (so3::ExpQuat(Eigen::Vector3d(dx.segment<3>(kAtt))) * x.nav.q_nb).normalized();
-  y.b_g += dx.segment<3>(kBg);
-  y.b_a += dx.segment<3>(kBa);
-  return y;
-}
-
-Vec15 ErrorBetween(const EarthModel& earth, const NominalState& a, const NominalState& b) {
-  Vec15 dx;
-  dx.segment<3>(kPos) = earth.Difference(a.nav.pos_llh_or_ned, b.nav.pos_llh_or_ned);
-  dx.segment<3>(kVel) = a.nav.v_n - b.nav.v_n;
-  dx.segment<3>(kAtt) = so3::LogQuat(Eigen::Quaterniond(a.nav.q_nb * b.nav.q_nb.conjugate()));
-  dx.segment<3>(kBg) = a.b_g - b.b_g;
-  dx.segment<3>(kBa) = a.b_a - b.b_a;
-  return dx;
-}
-
 void ErrorStateFilter::Inject(const Vec15& dx) {
   x_ = Retract(earth(), x_, dx);
   // Reset: the new error phi' = phi - dphi is first-order exact; the second-order reset
@@ -230,44 +210,6 @@ Innovation ErrorStateFilter::UpdateVelocity(const Eigen::Vector3d& z_v,
   FlushCovariance();
   return Update(LinearizeGnssVelocity(earth(), x_.nav, lever_, last_w_ib_b_, z_v), sigma,
                 Innovation::Kind::kVelocity);
-}
-
-void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth,
-                        NominalState* x, ErrorCovariance* P0) {
-  const EarthModel earth(processing_earth);
-  const InitialEstimate& e = d.info.initial;
-  x->nav.t = e.t;
-  x->nav.pos_llh_or_ned = earth.FromGeodetic(e.pos);
-  x->nav.v_n = e.v_n;
-  x->nav.q_nb = e.q_nb;
-  x->b_g = e.b_g;
-  x->b_a = e.b_a;
-  P0->setZero();
-  P0->block<3, 3>(kPos, kPos).diagonal() = e.sigma.pos.cwiseAbs2();
-  P0->block<3, 3>(kVel, kVel).diagonal() = e.sigma.vel.cwiseAbs2();
-  P0->block<3, 3>(kAtt, kAtt).diagonal() = e.sigma.att.cwiseAbs2();
-  P0->block<3, 3>(kBg, kBg).diagonal() = e.sigma_b_g.cwiseAbs2();
-  P0->block<3, 3>(kBa, kBa).diagonal() = e.sigma_b_a.cwiseAbs2();
-}
-
-StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x) {
-  StateEstimate e;
-  e.t = x.nav.t;
-  e.pos = earth.ToGeodetic(x.nav.pos_llh_or_ned);
-  e.v_n = x.nav.v_n;
-  e.q_nb = x.nav.q_nb;
-  if (e.q_nb.w() < 0.0) e.q_nb.coeffs() *= -1.0;
-  e.b_g = x.b_g;
-  e.b_a = x.b_a;
-  return e;
-}
-
-EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const ErrorCovariance& P) {
-  EstimateEpoch e;
-  static_cast<StateEstimate&>(e) = ToEstimate(earth, x);
-  e.P = P;
-  e.has_covariance = true;
-  return e;
 }
 
 Trajectory RunFilter(const Dataset& d, const FilterOptions& options,

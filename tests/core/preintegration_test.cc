@@ -95,9 +95,9 @@ struct WaveMotion {
   }
   ImuState State(double t) const {
     ImuState s;
-    s.r = r_e(t);
-    s.q = so3::QuatFromMatrix(R_eb(t));
-    s.v = v_e(t);
+    s.p_w = r_e(t);
+    s.q_wb = so3::QuatFromMatrix(R_eb(t));
+    s.v_w = v_e(t);
     return s;
   }
   // Exact increments over (t0, t0 + dt].
@@ -150,12 +150,12 @@ TEST(Preintegration, FlatConstantRateAndForceMatchClosedFormAndRk4) {
 
   // Independent reference: RK4 of dR/dt = R [w]x, dv/dt = R f + g, dp/dt = v in the NED plane.
   ImuState si;
-  si.r = Vector3d(10.0, -20.0, 3.0);
-  si.q = so3::QuatFromEuler(0.5, 0.1, -0.2);
-  si.v = Vector3d(4.0, 1.0, -0.5);
+  si.p_w = Vector3d(10.0, -20.0, 3.0);
+  si.q_wb = so3::QuatFromEuler(0.5, 0.1, -0.2);
+  si.v_w = Vector3d(4.0, 1.0, -0.5);
   const Vector3d g = pim.flat_gravity();
-  Matrix3d R = si.q.toRotationMatrix();
-  Vector3d v = si.v, p = si.r;
+  Matrix3d R = si.q_wb.toRotationMatrix();
+  Vector3d v = si.v_w, p = si.p_w;
   const int m = 20000;
   const double h = T / m;
   auto deriv = [&](const Matrix3d& Rk, const Vector3d& vk, Matrix3d* dRk, Vector3d* dvk,
@@ -176,9 +176,9 @@ TEST(Preintegration, FlatConstantRateAndForceMatchClosedFormAndRk4) {
     p += h / 6.0 * (k1p + 2 * k2p + 2 * k3p + k4p);
   }
   ImuState sj;
-  sj.q = so3::QuatFromMatrix(R);
-  sj.v = v;
-  sj.r = p;
+  sj.q_wb = so3::QuatFromMatrix(R);
+  sj.v_w = v;
+  sj.p_w = p;
   const Vector15d res = ImuResidual(pim, si, sj);
   std::printf(
       "[figure] flat constant rate, 1 s at 100 Hz: residual at RK4 truth |rot| %.2e rad, "
@@ -186,7 +186,7 @@ TEST(Preintegration, FlatConstantRateAndForceMatchClosedFormAndRk4) {
       res.segment<3>(0).norm(), res.segment<3>(3).norm(), res.segment<3>(6).norm());
   EXPECT_LT(res.segment<3>(0).norm(), 1e-9);
   EXPECT_LT(res.segment<3>(3).norm(), 1e-9 * dv.norm());
-  EXPECT_LT(res.segment<3>(6).norm(), 1e-9 * (p - si.r).norm());
+  EXPECT_LT(res.segment<3>(6).norm(), 1e-9 * (p - si.p_w).norm());
 }
 
 TEST(Preintegration, SplittingIncrementsChangesNothingForConstantRate) {
@@ -211,12 +211,13 @@ TEST(Preintegration, SplittingIncrementsChangesNothingForConstantRate) {
 TEST(Preintegration, StationaryOnRotatingEarthHasZeroResidual) {
   const earth::Geodetic where{45.0 * kDeg, 10.0 * kDeg, 20.0};
   ImuState s;
-  s.r = earth::GeodeticToEcef(where);
-  s.q = so3::QuatFromMatrix(Matrix3d(earth::RotationEcefFromNed(where.lat, where.lon) *
-                                     so3::MatrixFromEuler(30.0 * kDeg, 2.0 * kDeg, -3.0 * kDeg)));
-  const Matrix3d R_be = s.q.toRotationMatrix().transpose();
+  s.p_w = earth::GeodeticToEcef(where);
+  s.q_wb =
+      so3::QuatFromMatrix(Matrix3d(earth::RotationEcefFromNed(where.lat, where.lon) *
+                                   so3::MatrixFromEuler(30.0 * kDeg, 2.0 * kDeg, -3.0 * kDeg)));
+  const Matrix3d R_be = s.q_wb.toRotationMatrix().transpose();
   const Vector3d w_b = R_be * Vector3d(0, 0, earth::wgs84::kOmegaIe);
-  const Vector3d f_b = -R_be * earth::NormalGravityEcef(s.r);
+  const Vector3d f_b = -R_be * earth::NormalGravityEcef(s.p_w);
   Preintegrator pim(PreintegrationOptions{});
   for (int k = 0; k < 100; ++k) {
     ImuIncrement inc;
@@ -490,9 +491,9 @@ TEST(Preintegration, MonteCarloCovarianceMatchesPropagated) {
 
 ImuState Perturbed(const ImuState& s, const Eigen::VectorXd& d) {
   ImuState o = s;
-  o.r += d.segment<3>(0);
-  o.q = s.q * so3::ExpQuat(Vector3d(d.segment<3>(3)));
-  o.v += d.segment<3>(6);
+  o.p_w += d.segment<3>(0);
+  o.q_wb = s.q_wb * so3::ExpQuat(Vector3d(d.segment<3>(3)));
+  o.v_w += d.segment<3>(6);
   o.bias.gyro += d.segment<3>(9);
   o.bias.accel += d.segment<3>(12);
   return o;

@@ -46,9 +46,9 @@ ImuState StateFromTruth(const TruthState& x) {
   const earth::Geodetic g{x.pos_llh_or_ned(0), x.pos_llh_or_ned(1), x.pos_llh_or_ned(2)};
   const Matrix3d C_en = earth::RotationEcefFromNed(g.lat, g.lon);
   ImuState s;
-  s.r = earth::GeodeticToEcef(g);
-  s.v = C_en * x.v_n;
-  s.q = so3::QuatFromMatrix(Matrix3d(C_en * x.q_nb.toRotationMatrix()));
+  s.p_w = earth::GeodeticToEcef(g);
+  s.v_w = C_en * x.v_n;
+  s.q_wb = so3::QuatFromMatrix(Matrix3d(C_en * x.q_nb.toRotationMatrix()));
   return s;
 }
 

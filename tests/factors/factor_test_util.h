@@ -34,17 +34,17 @@ struct StateBlocks {
   std::array<double, 3> r, v, bg, ba;
   std::array<double, 4> q;
   explicit StateBlocks(const ImuState& s) {
-    Eigen::Map<Eigen::Vector3d>(r.data()) = s.r;
-    Eigen::Map<Eigen::Vector4d>(q.data()) = s.q.coeffs();
-    Eigen::Map<Eigen::Vector3d>(v.data()) = s.v;
+    Eigen::Map<Eigen::Vector3d>(r.data()) = s.p_w;
+    Eigen::Map<Eigen::Vector4d>(q.data()) = s.q_wb.coeffs();
+    Eigen::Map<Eigen::Vector3d>(v.data()) = s.v_w;
     Eigen::Map<Eigen::Vector3d>(bg.data()) = s.bias.gyro;
     Eigen::Map<Eigen::Vector3d>(ba.data()) = s.bias.accel;
   }
   ImuState State() const {
     ImuState s;
-    s.r = Eigen::Map<const Eigen::Vector3d>(r.data());
-    s.q = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(q.data()));
-    s.v = Eigen::Map<const Eigen::Vector3d>(v.data());
+    s.p_w = Eigen::Map<const Eigen::Vector3d>(r.data());
+    s.q_wb = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(q.data()));
+    s.v_w = Eigen::Map<const Eigen::Vector3d>(v.data());
     s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(bg.data());
     s.bias.accel = Eigen::Map<const Eigen::Vector3d>(ba.data());
     return s;
@@ -56,9 +56,9 @@ struct StateBlocks {
 inline ImuState RandomState(test::Random* rng) {
   earth::Geodetic g{rng->Uniform(-1.2, 1.2), rng->Uniform(-3.0, 3.0), rng->Uniform(-50, 200)};
   ImuState s;
-  s.r = earth::GeodeticToEcef(g);
-  s.q = so3::ExpQuat(Eigen::Vector3d(rng->Uniform(0, 3.0) * rng->UnitVec3()));
-  s.v = rng->UniformVec3(-10, 10);
+  s.p_w = earth::GeodeticToEcef(g);
+  s.q_wb = so3::ExpQuat(Eigen::Vector3d(rng->Uniform(0, 3.0) * rng->UnitVec3()));
+  s.v_w = rng->UniformVec3(-10, 10);
   s.bias.gyro = rng->UniformVec3(-0.01, 0.01);
   s.bias.accel = rng->UniformVec3(-0.2, 0.2);
   return s;

@@ -26,7 +26,7 @@ const Eigen::Vector3d kWie(0.0, 0.0, earth::wgs84::kOmegaIe);
 // A flat-plane state: p_n within 2 km of the origin, q_nb, v_n, b_g (same blocks as ECEF).
 ImuState RandomFlatState(test::Random* rng) {
   ImuState s = test_util::RandomState(rng);
-  s.r = rng->UniformVec3(-2000, 2000);
+  s.p_w = rng->UniformVec3(-2000, 2000);
   return s;
 }
 
@@ -44,11 +44,11 @@ std::vector<double*> VelBlocks(StateBlocks* b) { return {b->q.data(), b->v.data(
 // Plain-Eigen truth of a state's antenna (not through core's templates): the lever arm rotated
 // into w, and the antenna velocity as v + (R w_eb_b) x (R l_b).
 Eigen::Vector3d PlainAntenna(const ImuState& s, const Eigen::Vector3d& l_b) {
-  return s.r + s.q._transformVector(l_b);
+  return s.p_w + s.q_wb._transformVector(l_b);
 }
 Eigen::Vector3d PlainAntennaVelocity(const ImuState& s, const Eigen::Vector3d& w_eb_b,
                                      const Eigen::Vector3d& l_b) {
-  return s.v + (s.q * w_eb_b).cross(s.q * l_b);
+  return s.v_w + (s.q_wb * w_eb_b).cross(s.q_wb * l_b);
 }
 
 TEST(GnssFactors, GradientChecker) {
@@ -60,7 +60,7 @@ TEST(GnssFactors, GradientChecker) {
     for (int trial = 0; trial < 10; ++trial) {
       const ImuState x = flat ? RandomFlatState(&rng) : test_util::RandomState(&rng);
       const Eigen::Vector3d l_b = rng.UniformVec3(-3, 3);
-      const Eigen::Vector3d zp = x.r + rng.UniformVec3(-10, 10);
+      const Eigen::Vector3d zp = x.p_w + rng.UniformVec3(-10, 10);
       const Eigen::Vector3d zv = rng.UniformVec3(-10, 10), w_ib = rng.UniformVec3(-0.5, 0.5);
       std::unique_ptr<ceres::CostFunction> fp(
           flat ? GnssPositionFactor::CreateFlat(zp, RandomSigma(&rng), l_b)
@@ -85,16 +85,16 @@ TEST(GnssFactors, ZeroAtTheStateThatProducesTheFix) {
     for (int trial = 0; trial < 10; ++trial) {
       const ImuState x = flat ? RandomFlatState(&rng) : test_util::RandomState(&rng);
       const Eigen::Vector3d l_b = rng.UniformVec3(-3, 3), sigma = RandomSigma(&rng);
-      const Eigen::Matrix3d R = x.q.toRotationMatrix();
+      const Eigen::Matrix3d R = x.q_wb.toRotationMatrix();
       // The fix from core's template and from plain Eigen: the same point.
-      const Eigen::Vector3d ant = AntennaPosition<double>(x.r, R, l_b);
+      const Eigen::Vector3d ant = AntennaPosition<double>(x.p_w, R, l_b);
       ASSERT_LT((ant - PlainAntenna(x, l_b)).norm(), 1e-8);
       // Velocity: choose the body rate w.r.t. Earth, build the raw gyro rate from it.
       const Eigen::Vector3d w_eb_b = rng.UniformVec3(-0.5, 0.5);
       const Eigen::Vector3d w_ib_b =
           w_eb_b + x.bias.gyro +
           (flat ? Eigen::Vector3d::Zero() : Eigen::Vector3d(R.transpose() * kWie));
-      const Eigen::Vector3d v_ant = AntennaVelocity<double>(x.v, R, w_eb_b, l_b);
+      const Eigen::Vector3d v_ant = AntennaVelocity<double>(x.v_w, R, w_eb_b, l_b);
       ASSERT_LT((v_ant - PlainAntennaVelocity(x, w_eb_b, l_b)).norm(), 1e-10);
       StateBlocks b(x);
       if (flat) {
@@ -133,7 +133,7 @@ TEST(GnssFactors, WhitenedResidualIsTheNedErrorOverSigma) {
     // Move the state by dn (m, NED at the fix): prediction minus measurement = dn / sigma.
     const Eigen::Vector3d dn(1.5, -2.0, 0.7);
     ImuState x = truth;
-    x.r += C_wn * dn;
+    x.p_w += C_wn * dn;
     StateBlocks b(x);
     for (const double k : {1.0, 2.0, 10.0}) {
       std::unique_ptr<ceres::CostFunction> f(flat
@@ -150,7 +150,7 @@ TEST(GnssFactors, WhitenedResidualIsTheNedErrorOverSigma) {
     StateBlocks b0(truth);
     const Eigen::Vector3d r0 = Eval(*f0, VelBlocks(&b0));
     ImuState xv = truth;
-    xv.v += C_wn * dv;
+    xv.v_w += C_wn * dv;
     StateBlocks bv(xv);
     EXPECT_TRUE(test::MatricesNear(Eval(*f0, VelBlocks(&bv)) - r0, dv.cwiseQuotient(sigma), 1e-12));
     std::unique_ptr<ceres::CostFunction> f10(
@@ -172,7 +172,7 @@ TEST(GnssFactors, SolvesThePositionFromThreeAttitudes) {
   const ImuState truth = test_util::RandomState(&rng);
   const Eigen::Vector3d l_b(1.2, -0.4, -2.5);
   std::array<double, 3> r;
-  Eigen::Map<Eigen::Vector3d>(r.data()) = truth.r + Eigen::Vector3d(30, -20, 50);
+  Eigen::Map<Eigen::Vector3d>(r.data()) = truth.p_w + Eigen::Vector3d(30, -20, 50);
   std::array<std::array<double, 4>, 3> q;
   RightQuaternionManifold qm;
   ceres::Problem::Options po;
@@ -180,8 +180,8 @@ TEST(GnssFactors, SolvesThePositionFromThreeAttitudes) {
   ceres::Problem problem(po);
   for (int k = 0; k < 3; ++k) {
     ImuState s = truth;
-    s.q = so3::ExpQuat(Eigen::Vector3d(rng.Uniform(0, 3.0) * rng.UnitVec3()));
-    Eigen::Map<Eigen::Vector4d>(q[k].data()) = s.q.coeffs();
+    s.q_wb = so3::ExpQuat(Eigen::Vector3d(rng.Uniform(0, 3.0) * rng.UnitVec3()));
+    Eigen::Map<Eigen::Vector4d>(q[k].data()) = s.q_wb.coeffs();
     const earth::Geodetic z = earth::EcefToGeodetic(PlainAntenna(s, l_b));
     problem.AddResidualBlock(GnssPositionFactor::Create(z, Eigen::Vector3d(0.5, 0.5, 1.0), l_b),
                              nullptr, r.data(), q[k].data());
@@ -195,7 +195,7 @@ TEST(GnssFactors, SolvesThePositionFromThreeAttitudes) {
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
-  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(r.data()) - truth.r).norm(), 1e-6)
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(r.data()) - truth.p_w).norm(), 1e-6)
       << summary.BriefReport();
   EXPECT_LT(summary.final_cost, 1e-12);
 }
@@ -204,16 +204,16 @@ TEST(GnssFactors, SolvesThePositionFromThreeAttitudes) {
 NavState ToNavState(const ImuState& s, bool flat) {
   NavState n;
   if (flat) {
-    n.pos_llh_or_ned = s.r;
-    n.v_n = s.v;
-    n.q_nb = s.q;
+    n.pos_llh_or_ned = s.p_w;
+    n.v_n = s.v_w;
+    n.q_nb = s.q_wb;
     return n;
   }
-  const earth::Geodetic g = earth::EcefToGeodetic(s.r);
+  const earth::Geodetic g = earth::EcefToGeodetic(s.p_w);
   const Eigen::Matrix3d C_ne = earth::RotationEcefFromNed(g.lat, g.lon).transpose();
   n.pos_llh_or_ned = Eigen::Vector3d(g.lat, g.lon, g.h);
-  n.v_n = C_ne * s.v;
-  n.q_nb = Eigen::Quaterniond(C_ne) * s.q;
+  n.v_n = C_ne * s.v_w;
+  n.q_nb = Eigen::Quaterniond(C_ne) * s.q_wb;
   return n;
 }
 

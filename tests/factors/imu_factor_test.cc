@@ -30,12 +30,12 @@ void CheckGradients(const PreintegrationOptions& o, std::uint64_t seed, double p
     const Preintegrator pim = test_util::OneSecond(o, lin);
     std::unique_ptr<ImuFactor> f(ImuFactor::Create(pim));
     ImuState si = test_util::RandomState(&rng);
-    if (o.earth.flat_earth) si.r = rng.UniformVec3(-500, 500);
+    if (o.earth.flat_earth) si.p_w = rng.UniformVec3(-500, 500);
     ImuState sj = PredictState(pim, si);
     // Off the prediction, so every residual term and Jacobian block is exercised.
-    sj.r += rng.UniformVec3(-2, 2);
-    sj.q = sj.q * so3::ExpQuat(Eigen::Vector3d(rng.UniformVec3(-0.05, 0.05)));
-    sj.v += rng.UniformVec3(-0.5, 0.5);
+    sj.p_w += rng.UniformVec3(-2, 2);
+    sj.q_wb = sj.q_wb * so3::ExpQuat(Eigen::Vector3d(rng.UniformVec3(-0.05, 0.05)));
+    sj.v_w += rng.UniformVec3(-0.5, 0.5);
     sj.bias.gyro += rng.UniformVec3(-1e-3, 1e-3);
     sj.bias.accel += rng.UniformVec3(-0.02, 0.02);
     StateBlocks bi(si), bj(sj);
@@ -121,9 +121,9 @@ TEST(ImuFactor, SolveRecoversThePrediction) {
   const Preintegrator pim = test_util::OneSecond(PreintegrationOptions{}, si.bias);
   const ImuState truth_j = PredictState(pim, si);
   ImuState start_j = truth_j;
-  start_j.r += Eigen::Vector3d(20, -10, 5);
-  start_j.q = start_j.q * so3::ExpQuat(Eigen::Vector3d(0.1, -0.05, 0.08));
-  start_j.v += Eigen::Vector3d(1, -1, 0.5);
+  start_j.p_w += Eigen::Vector3d(20, -10, 5);
+  start_j.q_wb = start_j.q_wb * so3::ExpQuat(Eigen::Vector3d(0.1, -0.05, 0.08));
+  start_j.v_w += Eigen::Vector3d(1, -1, 0.5);
   StateBlocks bi(si), bj(start_j);
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -146,10 +146,11 @@ TEST(ImuFactor, SolveRecoversThePrediction) {
   ceres::Solve(so, &problem, &summary);
   ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
   const ImuState sol = bj.State();
-  EXPECT_LT((sol.r - truth_j.r).norm(), 1e-6) << summary.BriefReport();
-  EXPECT_LT((sol.v - truth_j.v).norm(), 1e-8);
-  EXPECT_LT(so3::LogQuat(Eigen::Quaterniond(truth_j.q.conjugate() * sol.q.normalized())).norm(),
-            1e-9);
+  EXPECT_LT((sol.p_w - truth_j.p_w).norm(), 1e-6) << summary.BriefReport();
+  EXPECT_LT((sol.v_w - truth_j.v_w).norm(), 1e-8);
+  EXPECT_LT(
+      so3::LogQuat(Eigen::Quaterniond(truth_j.q_wb.conjugate() * sol.q_wb.normalized())).norm(),
+      1e-9);
   EXPECT_LE(summary.iterations.size(), 8u) << summary.BriefReport();
 }
 

@@ -94,8 +94,8 @@ TEST(MarginalizationFactor, MarginalizingAStateKeepsTheOptimum) {
   // A prior that disagrees with the truth, so the optimum is not the truth and residuals are
   // non-zero there.
   ImuState prior0 = truth0;
-  prior0.r += Eigen::Vector3d(0.3, -0.2, 0.1);
-  prior0.v += Eigen::Vector3d(0.05, 0.02, -0.01);
+  prior0.p_w += Eigen::Vector3d(0.3, -0.2, 0.1);
+  prior0.v_w += Eigen::Vector3d(0.05, 0.02, -0.01);
   Matrix15d prior_cov = Matrix15d::Identity();
   prior_cov.diagonal() << 1, 1, 1, 1e-4, 1e-4, 1e-4, 0.01, 0.01, 0.01, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4,
       1e-4;
@@ -157,9 +157,9 @@ TEST(MarginalizationFactor, MarginalizingAStateKeepsTheOptimum) {
   }
   // Reduced problem from a perturbed start.
   ImuState s1 = opt1, s2 = opt2;
-  s1.r += Eigen::Vector3d(2, -1, 1);
-  s1.q = s1.q * so3::ExpQuat(Eigen::Vector3d(0.02, -0.01, 0.03));
-  s2.v += Eigen::Vector3d(0.3, 0.1, -0.2);
+  s1.p_w += Eigen::Vector3d(2, -1, 1);
+  s1.q_wb = s1.q_wb * so3::ExpQuat(Eigen::Vector3d(0.02, -0.01, 0.03));
+  s2.v_w += Eigen::Vector3d(0.3, 0.1, -0.2);
   StateBlocks c1(s1), c2(s2);
   std::vector<double*> q1 = c1.Pointers(), q2 = c2.Pointers(), q12 = q1;
   q12.insert(q12.end(), q2.begin(), q2.end());
@@ -171,14 +171,14 @@ TEST(MarginalizationFactor, MarginalizingAStateKeepsTheOptimum) {
   ceres::Solve(so, &reduced, &summary);
   ASSERT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
   const ImuState red1 = c1.State(), red2 = c2.State();
-  EXPECT_LT((red1.r - opt1.r).norm(), 1e-6) << summary.BriefReport();
-  EXPECT_LT((red2.r - opt2.r).norm(), 1e-6);
-  EXPECT_LT((red2.v - opt2.v).norm(), 1e-7);
-  EXPECT_LT(so3::LogQuat(Eigen::Quaterniond(opt2.q.conjugate() * red2.q.normalized())).norm(),
+  EXPECT_LT((red1.p_w - opt1.p_w).norm(), 1e-6) << summary.BriefReport();
+  EXPECT_LT((red2.p_w - opt2.p_w).norm(), 1e-6);
+  EXPECT_LT((red2.v_w - opt2.v_w).norm(), 1e-7);
+  EXPECT_LT(so3::LogQuat(Eigen::Quaterniond(opt2.q_wb.conjugate() * red2.q_wb.normalized())).norm(),
             1e-8);
   EXPECT_LT((red2.bias.gyro - opt2.bias.gyro).norm(), 1e-9);
   // And the optimum differs from the truth (the prior was off), so this was not trivial.
-  EXPECT_GT((opt1.r - truth1.r).norm(), 0.05);
+  EXPECT_GT((opt1.p_w - truth1.p_w).norm(), 0.05);
 }
 
 TEST(MarginalizationFactor, CreateRejectsSizeMismatch) {

@@ -29,9 +29,9 @@ TEST(PriorFactor, GradientChecker) {
     const ImuState prior = test_util::RandomState(&rng);
     std::unique_ptr<PriorFactor> f(PriorFactor::Create(prior, RandomCovariance(&rng)));
     ImuState x = prior;
-    x.r += rng.UniformVec3(-3, 3);
-    x.q = x.q * so3::ExpQuat(Eigen::Vector3d(rng.Uniform(0, 2.0) * rng.UnitVec3()));
-    x.v += rng.UniformVec3(-1, 1);
+    x.p_w += rng.UniformVec3(-3, 3);
+    x.q_wb = x.q_wb * so3::ExpQuat(Eigen::Vector3d(rng.Uniform(0, 2.0) * rng.UnitVec3()));
+    x.v_w += rng.UniformVec3(-1, 1);
     x.bias.gyro += rng.UniformVec3(-0.01, 0.01);
     StateBlocks b(x);
     std::vector<double*> p = b.Pointers();
@@ -52,7 +52,7 @@ TEST(PriorFactor, ResidualIsWhitenedTangentDifference) {
   EXPECT_LT(r.norm(), 1e-12);
   // A body-side rotation of 0.01 rad about x shows up as S [0 0 0 0.01 0 0 ...].
   ImuState x = prior;
-  x.q = x.q * so3::ExpQuat(Eigen::Vector3d(0.01, 0, 0));
+  x.q_wb = x.q_wb * so3::ExpQuat(Eigen::Vector3d(0.01, 0, 0));
   StateBlocks b(x);
   std::vector<double*> p = b.Pointers();
   ASSERT_TRUE(f->Evaluate(p.data(), r.data(), nullptr));

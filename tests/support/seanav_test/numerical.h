@@ -74,10 +74,26 @@ class Random {
       if (n > 1e-3 && n <= 1.0) return v / n;
     }
   }
+  /// Standard normal N(0, 1) by the Box-Muller transform of two uniforms (Box & Muller, Ann.
+  /// Math. Stat. 29(2), 1958), using only this engine.
+  double Normal() {
+    if (have_spare_) {
+      have_spare_ = false;
+      return spare_;
+    }
+    const double u1 = 1.0 - Uniform(0.0, 1.0);  // in (0, 1]
+    const double u2 = Uniform(0.0, 1.0);
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2.0 * M_PI * u2);
+    have_spare_ = true;
+    return r * std::cos(2.0 * M_PI * u2);
+  }
   std::mt19937_64& engine() { return eng_; }
 
  private:
   std::mt19937_64 eng_;
+  bool have_spare_ = false;
+  double spare_ = 0.0;
 };
 
 }  // namespace seanav::test

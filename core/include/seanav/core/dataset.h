@@ -14,6 +14,7 @@
 #include "seanav/core/imu.h"
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
+#include "seanav/core/state.h"
 #include "seanav/core/time.h"
 
 namespace seanav {
@@ -106,6 +107,12 @@ struct Dataset {
   /// The initial estimate as a NavState in info.earth's position convention.
   NavState InitialNavState() const;
 };
+
+/// The initial nominal state of a data set in the processing Earth model (which may differ from
+/// the data set's: the paper's EKF processes a WGS-84 data set in flat Earth), and its
+/// error-state covariance in the filter's convention: diag of the initial sigmas squared.
+void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth,
+                        NominalState* x, ErrorCovariance* P0);
 
 /// Writes dir/dataset.yaml, imu.csv, gnss.csv and truth.csv (if there is a truth). Creates the
 /// directory. Throws DataError.

@@ -1,6 +1,6 @@
 // What every estimator returns (docs/estimators.md): estimates at GNSS epochs with their full
 // error-state covariance, optionally a denser output without covariance, and the filter's
-// innovations. Metrics (core/metrics.h) read only this and the data set's truth, so every
+// innovations. The evaluation (seanav::eval) reads only this and the data set's truth, so every
 // estimator is scored the same way.
 #pragma once
 
@@ -10,19 +10,10 @@
 #include <vector>
 
 #include "seanav/core/earth.h"
+#include "seanav/core/error_state.h"
 #include "seanav/core/time.h"
 
 namespace seanav {
-
-/// Error-state dimension and block offsets (docs/conventions.md, "Error states").
-inline constexpr int kErrorStateDim = 15;
-inline constexpr int kPos = 0;  ///< dp_n, m north, east, down
-inline constexpr int kVel = 3;  ///< dv_n, m/s
-inline constexpr int kAtt = 6;  ///< phi_n, rad (C_nb = Exp(phi_n) C_nb_est)
-inline constexpr int kBg = 9;   ///< gyro bias error, rad/s
-inline constexpr int kBa = 12;  ///< accel bias error, m/s^2
-
-using ErrorCovariance = Eigen::Matrix<double, kErrorStateDim, kErrorStateDim>;
 
 /// One state estimate without covariance (dense output: an hour at IMU rate with a 15 x 15
 /// covariance per row would be 6 GB). Which parts are present depends on the estimator (a

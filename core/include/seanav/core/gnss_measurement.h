@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 
 #include "seanav/core/earth_model.h"
-#include "seanav/core/mechanization.h"
+#include "seanav/core/state.h"
 
 namespace seanav {
 
@@ -48,14 +48,5 @@ GnssLinearization LinearizeGnssPosition(const EarthModel& earth, const NavState&
 GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState& x,
                                         const Eigen::Vector3d& l_b, const Eigen::Vector3d& w_ib_b,
                                         const Eigen::Vector3d& z_v);
-
-/// The world-frame quantities of a NavState: p_w (ECEF or flat NED), R_wb, and C_wn (C_en at
-/// the position, or I in flat mode).
-struct WorldState {
-  Eigen::Vector3d p_w;
-  Eigen::Matrix3d R_wb;
-  Eigen::Matrix3d C_wn;
-};
-WorldState ToWorld(const EarthModel& earth, const NavState& x);
 
 }  // namespace seanav

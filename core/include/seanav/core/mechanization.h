@@ -23,20 +23,10 @@
 
 #include "seanav/core/earth_model.h"
 #include "seanav/core/imu.h"
+#include "seanav/core/state.h"
 #include "seanav/core/time.h"
 
 namespace seanav {
-
-/// The navigation state of the IMU (docs/conventions.md).
-struct NavState {
-  TimeNs t = 0;  ///< ns
-  /// Position in the Earth model's own coordinates, so its meaning depends on the mode (hence the
-  /// name): (lat rad, lon rad, h m) in the full Earth model, NED metres from the origin in
-  /// flat-Earth mode. Read it through EarthModel (ToGeodetic, Difference) to stay mode-agnostic.
-  Eigen::Vector3d pos_llh_or_ned = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();             ///< m/s, velocity w.r.t. Earth, in n
-  Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();  ///< body to navigation
-};
 
 enum class VerticalChannel {
   kFree,  ///< integrate height and down velocity (unstable: errors grow with e-folding sqrt(R/2g))

@@ -26,21 +26,15 @@
 #include <vector>
 
 #include "seanav/core/earth_model.h"
+#include "seanav/core/error_state.h"
 #include "seanav/core/imu.h"
+#include "seanav/core/state.h"
 #include "seanav/core/time.h"
 
 namespace seanav {
 
 using Matrix9d = Eigen::Matrix<double, 9, 9>;
-using Matrix15d = Eigen::Matrix<double, 15, 15>;
-using Vector15d = Eigen::Matrix<double, 15, 1>;
 using Matrix96d = Eigen::Matrix<double, 9, 6>;
-
-/// IMU biases (docs/conventions.md: measured = true + bias + noise).
-struct ImuBias {
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< rad/s
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< m/s^2
-};
 
 /// How the IMU residual's Jacobians get the gravitation gradient dG/dr (full model only).
 enum class GravityGradient {
@@ -94,14 +88,6 @@ struct PreintegratedDeltas {
   /// First-order correction to the bias b (the bias update of Forster et al. 2017):
   /// dR Exp(J_R_bg db_g), dv + J_v_bg db_g + J_v_ba db_a, dp likewise.
   DeltaRvp Corrected(const ImuBias& b) const;
-};
-
-/// A smoother state, ECEF (or flat-Earth NED).
-struct ImuState {
-  Eigen::Vector3d r = Eigen::Vector3d::Zero();            ///< m, r_e
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< q_eb
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();            ///< m/s, v_e
-  ImuBias bias;
 };
 
 /// Accumulates IMU increments between two states.

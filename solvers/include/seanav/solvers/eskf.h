@@ -32,6 +32,7 @@
 #include "seanav/core/gnss_measurement.h"
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
+#include "seanav/core/state.h"
 
 namespace seanav {
 
@@ -64,26 +65,6 @@ struct FilterOptions {
 
   std::string Validate() const;
 };
-
-/// The nominal state: navigation state and bias estimates.
-struct NominalState {
-  NavState nav;
-  Eigen::Vector3d b_g = Eigen::Vector3d::Zero();  ///< rad/s
-  Eigen::Vector3d b_a = Eigen::Vector3d::Zero();  ///< m/s^2
-};
-
-/// The conventions' error-state retraction (true = estimate (+) error): position displaced by
-/// dp_n in the tangent plane, v + dv, C = Exp(phi_n) C, biases added; and its inverse, the error
-/// a (-) b. Shared by the filter's correction and the smoother's backward pass.
-NominalState Retract(const EarthModel& earth, const NominalState& x,
-                     const Eigen::Matrix<double, 15, 1>& dx);
-Eigen::Matrix<double, 15, 1> ErrorBetween(const EarthModel& earth, const NominalState& a,
-                                          const NominalState& b);
-
-/// A nominal state as estimator output (geodetic position, q_nb with qw >= 0), without covariance.
-StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x);
-/// The same with its error-state covariance.
-EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const ErrorCovariance& P);
 
 /// Per-epoch record for the RTS smoother. Epoch k: the state predicted from epoch k-1's
 /// update, its covariance, the transition Phi over (t_{k-1}, t_k], and the update.
@@ -136,10 +117,6 @@ class ErrorStateFilter {
   Eigen::Matrix3d C_start_ = Eigen::Matrix3d::Identity();  ///< C_nb at the sub-interval's start
   double gate_ = 0.0;                                      ///< chi-square threshold
 };
-
-/// The initial nominal state and covariance of a data set (diag of its sigmas squared).
-void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth,
-                        NominalState* x, ErrorCovariance* P0);
 
 /// Runs the filter over a data set: IMU rows in order, GNSS fixes at their exact times (a step
 /// is split at a fix time), output at the initial time and at every GNSS epoch.
