@@ -8,6 +8,7 @@ seanav_add_library(core
     src/earth.cc
     src/earth_model.cc
     src/gnss_measurement.cc
+    src/measurement.cc
     src/mechanization.cc
     src/noise.cc
     src/preintegration.cc

@@ -3,6 +3,7 @@ seanav_add_library(factors
   SOURCES
     src/imu_factor.cc
     src/marginalization_factor.cc
+    src/measurement_factor.cc
     src/prior_factor.cc
     src/so3_manifold.cc
   PUBLIC_DEPS seanav::core Ceres::ceres)

@@ -3,7 +3,10 @@
 seanav_add_library(eval
   SOURCES
     src/allan.cc
-    src/metrics.cc
+    src/consistency.cc
+    src/errors.cc
+    src/outages.cc
+    src/report.cc
   PUBLIC_DEPS seanav::core
   # Boost.Math (chi-square and normal quantiles) is header-only and used only inside the sources.
   PRIVATE_DEPS $<BUILD_INTERFACE:Boost::headers>)

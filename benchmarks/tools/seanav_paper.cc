@@ -8,7 +8,10 @@
 
 #include "app_common.h"
 #include "seanav/core/trajectory_io.h"
-#include "seanav/eval/metrics.h"
+#include "seanav/eval/consistency.h"
+#include "seanav/eval/errors.h"
+#include "seanav/eval/outages.h"
+#include "seanav/eval/report.h"
 #include "seanav/sim/simulate.h"
 #include "seanav/solvers/estimator.h"
 

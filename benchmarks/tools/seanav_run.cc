@@ -9,7 +9,10 @@
 #include "app_common.h"
 #include "seanav/core/dataset.h"
 #include "seanav/core/trajectory_io.h"
-#include "seanav/eval/metrics.h"
+#include "seanav/eval/consistency.h"
+#include "seanav/eval/errors.h"
+#include "seanav/eval/outages.h"
+#include "seanav/eval/report.h"
 #include "seanav/sim/provenance.h"
 #include "seanav/solvers/estimator.h"
 
@@ -62,7 +65,7 @@ int main(int argc, char** argv) {
     std::size_t rejected = 0;
     for (const Innovation& in : t.innovations) rejected += in.rejected;
     if (!t.innovations.empty())
-      std::printf("updates     %zu GNSS updates, %zu rejected by the chi-square gate\n",
+      std::printf("updates     %zu measurement updates, %zu rejected by the chi-square gate\n",
                   t.innovations.size(), rejected);
     if (!out.empty()) {
       std::filesystem::create_directories(out);
@@ -95,18 +98,8 @@ int main(int argc, char** argv) {
     } else {
       std::printf("(no truth in the data set: no error metrics)\n");
     }
-    if (!t.innovations.empty()) {
-      const eval::NisResult nis = eval::ComputeNis(t.innovations);
-      for (const auto* k : {&nis.position, &nis.velocity}) {
-        if (k->count == 0) continue;
-        std::printf(
-            "NIS %-9s mean %.2f (3 expected), %.1f%% inside [%.2f, %.2f], whiteness: %.0f%% of "
-            "lags in band%s\n",
-            k == &nis.position ? "position" : "velocity", k->mean_nis, 100.0 * k->frac_inside,
-            k->bounds.lo, k->bounds.hi, 100.0 * k->whiteness.frac_inside,
-            k->whiteness.white ? "" : " (Ljung-Box: not white)");
-      }
-    }
+    if (!t.innovations.empty())
+      std::printf("%s", eval::FormatNisReport(eval::ComputeNis(t.innovations)).c_str());
     if (!out.empty()) std::printf("wrote       %s/\n", out.c_str());
   } catch (const std::exception& e) {
     std::cerr << "seanav-run: " << e.what() << "\n";

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,17 @@ YAML::Node Vec(const Eigen::Vector3d& v) {
 YAML::Node Num(double x) { return YAML::Node(FormatDouble(x)); }
 
 using YamlIn = internal::YamlReader<DataError>;
+
+std::string SeriesFile(const MeasurementSeries& ms) {
+  return ms.file.empty() ? ms.kind + ".csv" : ms.file;
+}
+
+std::string KnownKinds() {
+  std::string list;
+  for (const MeasurementKindInfo* k : MeasurementKinds())
+    list += (list.empty() ? "" : ", ") + k->kind;
+  return list;
+}
 
 const DatasetRecord* FindRecord(const DatasetInfo& i, const std::string& path) {
   const DatasetRecord* found = nullptr;
@@ -116,6 +128,16 @@ const std::vector<std::string>& TruthColumns() {
   return c;
 }
 
+std::vector<std::string> SeriesColumns(const MeasurementKindInfo& kind) {
+  std::vector<std::string> c = {"t_s"};
+  for (const std::string& k : kind.components) c.push_back(k);
+  for (const std::string& k : kind.components) c.push_back("sigma_" + k);
+  for (std::size_t a = 0; a < kind.components.size(); ++a)
+    for (std::size_t b = a + 1; b < kind.components.size(); ++b)
+      c.push_back("corr_" + kind.components[a] + "_" + kind.components[b]);
+  return c;
+}
+
 const std::vector<std::string>& DatasetRecordPaths() {
   static const std::vector<std::string> p = {"imu_realistic", "gnss.errors"};
   return p;
@@ -126,6 +148,7 @@ std::string GnssSetup::Validate() const {
   if (!(time_offset >= 0.0) || !(time_offset < 1.0 / rate_hz))
     return "gnss time offset must be in [0, 1/rate)";
   if (!lever_arm_b.allFinite()) return "gnss lever arm must be finite";
+  if (!(latency >= 0.0) || latency > 1.0) return "gnss latency must be in [0, 1] s";
   for (int i = 0; i < 3; ++i) {
     if (!(sigma_pos(i) > 0.0) || !std::isfinite(sigma_pos(i)))
       return "gnss position sigmas must be finite and > 0";
@@ -202,6 +225,7 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   g["velocity"] = i.gnss.velocity;
   g["sigma_pos_m"] = Vec(i.gnss.sigma_pos);
   g["sigma_vel_m_s"] = Vec(i.gnss.sigma_vel);
+  if (i.gnss.latency != 0.0) g["latency_s"] = Num(i.gnss.latency);
   if (const DatasetRecord* r = FindRecord(i, "gnss.errors")) g["errors"] = RecordNode(*r, i);
   y["gnss"] = g;
   if (const DatasetRecord* r = FindRecord(i, "imu_realistic"))
@@ -210,6 +234,24 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
     y["truth"]["file"] = "truth.csv";
     y["truth"]["rows"] = d.truth.size();
     y["truth"]["rate_hz"] = Num(i.truth_rate_hz);
+  }
+  for (const MeasurementSeries& ms : d.series) {
+    YAML::Node n;
+    n["kind"] = ms.kind;
+    n["file"] = SeriesFile(ms);
+    n["rows"] = ms.rows.size();
+    if (ms.latency != 0.0) n["latency_s"] = Num(ms.latency);
+    if (!ms.params.empty()) {
+      YAML::Node p;
+      for (const auto& kv : ms.params) {
+        YAML::Node v(YAML::NodeType::Sequence);
+        for (double x : kv.second) v.push_back(FormatDouble(x));
+        v.SetStyle(YAML::EmitterStyle::Flow);
+        p[kv.first] = v;
+      }
+      n["params"] = p;
+    }
+    y["measurements"].push_back(n);
   }
   YAML::Node ini;
   const InitialEstimate& e = i.initial;
@@ -281,6 +323,24 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   } else {
     fs::remove(truth_path, ec);  // a stale truth from an earlier run must not be read as this one's
   }
+  for (const MeasurementSeries& ms : d.series) {
+    const MeasurementKindInfo* info = FindMeasurementKind(ms.kind);
+    if (!info) throw DataError(dir + ": measurement kind '" + ms.kind + "' is not registered");
+    const int n = info->dim;
+    CsvWriter w((fs::path(dir) / SeriesFile(ms)).string(), SeriesColumns(*info));
+    for (const Measurement& m : ms.rows) {
+      if (m.z.size() != n || m.R.rows() != n || m.R.cols() != n)
+        throw DataError(dir + ": a " + ms.kind + " row at t = " + FormatTime(m.t) +
+                        " s does not have the kind's " + std::to_string(n) + " components");
+      w.Time(m.t);
+      for (int k = 0; k < n; ++k) w.Number(m.z(k));
+      for (int k = 0; k < n; ++k) w.Number(std::sqrt(m.R(k, k)));
+      for (int a = 0; a < n; ++a)
+        for (int b = a + 1; b < n; ++b) w.Number(m.R(a, b) / std::sqrt(m.R(a, a) * m.R(b, b)));
+      w.EndRow();
+    }
+    w.Close();
+  }
 }
 
 Dataset ReadDataset(const std::string& dir) {
@@ -341,6 +401,9 @@ Dataset ReadDataset(const std::string& dir) {
   }
   i.gnss.sigma_pos = in.Vec3(g, "sigma_pos_m", "gnss");
   i.gnss.sigma_vel = in.Vec3(g, "sigma_vel_m_s", "gnss");
+  i.gnss.latency = in.Number(g, "latency_s", "gnss", 0.0);
+  if (!(i.gnss.latency >= 0.0) || i.gnss.latency > 1.0)
+    in.Fail(g["latency_s"], "gnss.latency_s: expected a latency in [0, 1] s");
 
   i.source = yaml_path;
   // The simulator's records: kept as they are (sim/provenance.h reads them).
@@ -443,6 +506,73 @@ Dataset ReadDataset(const std::string& dir) {
       d.truth.push_back(x);
     }
     check_count(r, d.truth.size(), rows(t, "truth"));
+  }
+  if (const YAML::Node ms = y["measurements"]) {
+    if (!ms.IsSequence()) in.Fail(ms, "measurements: expected a list of series");
+    for (std::size_t k = 0; k < ms.size(); ++k) {
+      const YAML::Node n = ms[k];
+      const std::string where = "measurements[" + std::to_string(k + 1) + "]";
+      in.Keys(n, where, {"kind", "file", "rows", "latency_s", "params"});
+      MeasurementSeries series;
+      series.kind = in.String(n, "kind", where);
+      const MeasurementKindInfo* info = FindMeasurementKind(series.kind);
+      if (!info)
+        in.Fail(n["kind"], where + ".kind: unknown measurement kind '" + series.kind +
+                               "' (registered: " + KnownKinds() +
+                               "); a program that reads it must register the kind first");
+      series.file = in.String(n, "file", where);
+      series.latency = in.Number(n, "latency_s", where, 0.0);
+      if (!(series.latency >= 0.0) || series.latency > 10.0)
+        in.Fail(n["latency_s"], where + ".latency_s: expected a latency in [0, 10] s");
+      if (const YAML::Node p = n["params"]) {
+        if (!p.IsMap()) in.Fail(p, where + ".params: expected a mapping of named numbers");
+        for (const auto& kv : p) {
+          const std::string key = kv.first.as<std::string>();
+          std::vector<double> v;
+          if (kv.second.IsSequence()) {
+            for (std::size_t j = 0; j < kv.second.size(); ++j)
+              v.push_back(in.ToNumber(kv.second[j], where + ".params." + key));
+          } else {
+            v.push_back(in.ToNumber(kv.second, where + ".params." + key));
+          }
+          series.params[key] = v;
+        }
+      }
+      try {
+        (void)info->make(series.params);  // the parameters must make a model
+      } catch (const std::invalid_argument& err) {
+        in.Fail(n["params"] ? n["params"] : n, where + ".params: " + err.what());
+      }
+      const int dim = info->dim;
+      CsvReader r((fs::path(dir) / series.file).string(), SeriesColumns(*info));
+      TimeNs prev = 0;
+      bool have = false;
+      while (r.Next()) {
+        Measurement m;
+        m.t = r.Time(0);
+        CheckTime(r, m.t, &prev, &have);
+        m.z.resize(dim);
+        for (int c = 0; c < dim; ++c) m.z(c) = r.Number(1 + c);
+        Eigen::VectorXd sigma(dim);
+        for (int c = 0; c < dim; ++c) {
+          sigma(c) = r.Number(1 + dim + c);
+          if (!(sigma(c) > 0.0)) r.Fail(1 + dim + c, "a sigma must be > 0");
+        }
+        m.R = sigma.cwiseAbs2().asDiagonal();
+        int col = 1 + 2 * dim;
+        for (int a = 0; a < dim; ++a)
+          for (int b = a + 1; b < dim; ++b, ++col) {
+            const double rho = r.Number(col);
+            if (!(std::abs(rho) < 1.0)) r.Fail(col, "a correlation must be in (-1, 1)");
+            m.R(a, b) = m.R(b, a) = rho * sigma(a) * sigma(b);
+          }
+        if (dim > 2 && Eigen::LLT<Eigen::MatrixXd>(m.R).info() != Eigen::Success)
+          r.Fail(-1, "the sigmas and correlations do not make a positive definite covariance");
+        series.rows.push_back(std::move(m));
+      }
+      check_count(r, series.rows.size(), rows(n, where));
+      d.series.push_back(std::move(series));
+    }
   }
   return d;
 }

@@ -16,12 +16,20 @@ Eigen::Matrix3d NedAt(const EarthModel& earth, const Eigen::Vector3d& p_w) {
 
 }  // namespace
 
+Eigen::Vector3d GnssFixInWorld(const EarthModel& earth, const earth::Geodetic& z) {
+  return earth.flat() ? earth.tangent_plane().ToNed(z) : earth::GeodeticToEcef(z);
+}
+
 GnssLinearization LinearizeGnssPosition(const EarthModel& earth, const NavState& x,
                                         const Eigen::Vector3d& l_b, const earth::Geodetic& z) {
+  return LinearizeGnssPositionWorld(earth, x, l_b, GnssFixInWorld(earth, z));
+}
+
+GnssLinearization LinearizeGnssPositionWorld(const EarthModel& earth, const NavState& x,
+                                             const Eigen::Vector3d& l_b,
+                                             const Eigen::Vector3d& z_w) {
   const WorldState w = ToWorld(earth, x);
   const Eigen::Vector3d ant = AntennaPosition<double>(w.p_w, w.R_wb, l_b);
-  const Eigen::Vector3d z_w =
-      earth.flat() ? earth.tangent_plane().ToNed(z) : earth::GeodeticToEcef(z);
   const Eigen::Matrix3d C_aw = NedAt(earth, ant);  // n at the antenna, from w
   GnssLinearization L;
   L.y = C_aw * (z_w - ant);
@@ -55,6 +63,55 @@ GnssLinearization LinearizeGnssVelocity(const EarthModel& earth, const NavState&
   // w_eb_b true = measured - b_g true = estimate - db_g: d(w x l) = -db_g x l = [l]x db_g.
   L.H.block<3, 3>(0, 9) = M * C_nb * so3::Hat(l_b);
   return L;
+}
+
+namespace {
+
+GnssPositionFunctor PositionFunctor(const Eigen::Vector3d& l_b) {
+  GnssPositionFunctor f;
+  f.l_b = l_b;
+  return f;
+}
+GnssVelocityFunctor VelocityFunctor(const Eigen::Vector3d& l_b) {
+  GnssVelocityFunctor f;
+  f.l_b = l_b;
+  return f;
+}
+void CheckSize(const std::string& kind, const Eigen::VectorXd& z) {
+  if (z.size() != 3)
+    throw std::invalid_argument("measurement kind " + kind + ": z has " + std::to_string(z.size()) +
+                                " components, expected 3");
+}
+
+}  // namespace
+
+GnssPositionModel::GnssPositionModel(const Eigen::Vector3d& l_b)
+    : AutoDiffMeasurementModel("gnss_position", {"n_m", "e_m", "d_m"}, PositionFunctor(l_b)) {}
+
+Eigen::VectorXd GnssPositionModel::FilterInnovation(const EarthModel& earth, const NominalState& x,
+                                                    const MeasurementContext&,
+                                                    const Eigen::VectorXd& z,
+                                                    Eigen::MatrixXd* H) const {
+  CheckSize(kind(), z);
+  const GnssLinearization L =
+      LinearizeGnssPositionWorld(earth, x.nav, functor().l_b, Eigen::Vector3d(z));
+  if (H) *H = L.H;
+  return L.y;
+}
+
+GnssVelocityModel::GnssVelocityModel(const Eigen::Vector3d& l_b)
+    : AutoDiffMeasurementModel("gnss_velocity", {"vn_m_s", "ve_m_s", "vd_m_s"},
+                               VelocityFunctor(l_b)) {}
+
+Eigen::VectorXd GnssVelocityModel::FilterInnovation(const EarthModel& earth, const NominalState& x,
+                                                    const MeasurementContext& c,
+                                                    const Eigen::VectorXd& z,
+                                                    Eigen::MatrixXd* H) const {
+  CheckSize(kind(), z);
+  const GnssLinearization L =
+      LinearizeGnssVelocity(earth, x.nav, functor().l_b, c.w_ib_b, Eigen::Vector3d(z));
+  if (H) *H = L.H;
+  return L.y;
 }
 
 }  // namespace seanav

@@ -1,9 +1,13 @@
 #include "seanav/core/trajectory_io.h"
 
+#include <algorithm>
 #include <cmath>
+#include <deque>
 #include <fstream>
+#include <stdexcept>
 
 #include "seanav/core/csv.h"
+#include "seanav/core/measurement.h"
 
 namespace seanav {
 namespace {
@@ -92,13 +96,34 @@ void WriteDenseCsv(const std::string& path, const Trajectory& t) {
 }
 
 void WriteInnovationsCsv(const std::string& path, const Trajectory& t) {
-  Writer w(path, {"t_s", "kind", "y_n", "y_e", "y_d", "nis", "rejected"});
+  // The component names of every kind first, so a kind without names fails before writing.
+  std::deque<InnovationKind> kinds(t.innovation_kinds.begin(), t.innovation_kinds.end());
+  auto names = [&](const Innovation& in) -> const std::vector<std::string>& {
+    for (const InnovationKind& k : kinds)
+      if (k.kind == in.kind) return k.components;
+    const MeasurementKindInfo* info = FindMeasurementKind(in.kind);
+    if (!info)
+      throw std::invalid_argument("innovations.csv: measurement kind '" + in.kind +
+                                  "' has no component names (neither in the trajectory nor "
+                                  "registered)");
+    kinds.push_back({in.kind, info->components});
+    return kinds.back().components;
+  };
   for (const Innovation& in : t.innovations) {
-    w.Field(FormatTime(in.t))
-        .Field(in.kind == Innovation::Kind::kPosition ? "position" : "velocity");
-    for (int i = 0; i < 3; ++i) w.Num(in.y(i));
-    w.Num(in.nis).Field(in.rejected ? "1" : "0");
-    w.End();
+    if (static_cast<int>(names(in).size()) != in.y.size())
+      throw std::invalid_argument("innovations.csv: " + in.kind + " innovation at t = " +
+                                  FormatTime(in.t) + " s has " + std::to_string(in.y.size()) +
+                                  " components, its kind " + std::to_string(names(in).size()));
+  }
+  Writer w(path, {"t_s", "kind", "component", "y", "sigma", "nis", "rejected"});
+  for (const Innovation& in : t.innovations) {
+    const std::vector<std::string>& comp = names(in);
+    for (int i = 0; i < in.y.size(); ++i) {
+      w.Field(FormatTime(in.t)).Field(in.kind).Field(comp[static_cast<std::size_t>(i)]);
+      w.Num(in.y(i)).Num(std::sqrt(std::max(0.0, in.S(i, i)))).Num(in.nis);
+      w.Field(in.rejected ? "1" : "0");
+      w.End();
+    }
   }
   w.Close();
 }

@@ -1,10 +1,12 @@
 #include "seanav/solvers/eskf.h"
 
+#include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "seanav/core/csv.h"
 #include "seanav/core/earth.h"
 #include "seanav/core/gnss_measurement.h"
 #include "seanav/core/so3.h"
@@ -52,8 +54,7 @@ FilterOptions InsOptions() {
 }
 
 ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthModelOptions& earth,
-                                   const NominalState& initial, const ErrorCovariance& P0,
-                                   const Eigen::Vector3d& lever_arm_b)
+                                   const NominalState& initial, const ErrorCovariance& P0)
     : opt_(options),
       ins_(
           [&] {
@@ -63,8 +64,7 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
           }(),
           initial.nav),
       x_(initial),
-      P_(P0),
-      lever_(options.use_lever_arm ? lever_arm_b : Eigen::Vector3d::Zero()) {
+      P_(P0) {
   if (const std::string e = opt_.Validate(); !e.empty())
     throw std::invalid_argument("filter options: " + e);
   const ImuNoiseParams& n = opt_.noise;
@@ -74,8 +74,16 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
   Qc_.block<3, 3>(kAtt, kAtt).diagonal().setConstant(n.gyro_noise * n.gyro_noise);
   Qc_.block<3, 3>(kBg, kBg).diagonal().setConstant(n.gyro_bias_rw * n.gyro_bias_rw);
   Qc_.block<3, 3>(kBa, kBa).diagonal().setConstant(n.accel_bias_rw * n.accel_bias_rw);
-  if (opt_.gate_probability > 0.0)
-    gate_ = boost::math::quantile(boost::math::chi_squared(3.0), opt_.gate_probability);
+}
+
+double ErrorStateFilter::Gate(int dof) {
+  if (opt_.gate_probability <= 0.0) return 0.0;
+  if (static_cast<int>(gates_.size()) <= dof) gates_.resize(static_cast<std::size_t>(dof) + 1, 0.0);
+  double& g = gates_[static_cast<std::size_t>(dof)];
+  if (g == 0.0)
+    g = boost::math::quantile(boost::math::chi_squared(static_cast<double>(dof)),
+                              opt_.gate_probability);
+  return g;
 }
 
 ErrorCovariance ErrorStateFilter::ErrorDynamics(const Eigen::Vector3d& f_n,
@@ -128,6 +136,9 @@ void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
   ins_.Step(c);
   x_.nav = ins_.state();
   last_w_ib_b_ = c.dtheta / dt;
+  last_f_b_ = c.dv / dt;
+  last_bias_.gyro = x_.b_g;
+  last_bias_.accel = x_.b_a;
   acc_T_ += dt;
   acc_dv_n_ += ins_.last_dv_n();
   if (acc_T_ >= opt_.covariance_interval - 1e-12) FlushCovariance();
@@ -156,60 +167,159 @@ void ErrorStateFilter::FlushCovariance() {
   acc_dv_n_.setZero();
 }
 
-Innovation ErrorStateFilter::Update(const GnssLinearization& L, const Eigen::Vector3d& sigma,
-                                    Innovation::Kind kind) {
+MeasurementContext ErrorStateFilter::Context() const {
+  return MakeContext(earth(), ToImuState(earth(), x_), last_w_ib_b_, last_f_b_, last_bias_);
+}
+
+Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measurement& m) {
+  if (m.t != x_.nav.t)
+    throw std::invalid_argument("filter: a " + model.kind() +
+                                " measurement at t = " + FormatTime(m.t) +
+                                " s given at the filter's t = " + FormatTime(x_.nav.t) + " s");
+  const int dim = model.dim();
+  if (m.z.size() != dim || m.R.rows() != dim || m.R.cols() != dim)
+    throw std::invalid_argument("filter: a " + model.kind() +
+                                " measurement at t = " + FormatTime(m.t) + " s has z of size " +
+                                std::to_string(m.z.size()) + " and R of " +
+                                std::to_string(m.R.rows()) + "x" + std::to_string(m.R.cols()) +
+                                ", the kind has " + std::to_string(dim));
   FlushCovariance();
   Innovation in;
   in.t = x_.nav.t;
-  in.kind = kind;
-  in.y = L.y;
-  const Eigen::Matrix3d R = sigma.cwiseAbs2().asDiagonal();
-  const Eigen::Matrix<double, 15, 3> PHt = P_ * L.H.transpose();
-  in.S = L.H * PHt + R;
-  const Eigen::LLT<Eigen::Matrix3d> llt(in.S);
-  in.nis = L.y.dot(llt.solve(L.y));
-  if (gate_ > 0.0 && in.nis > gate_) {
-    in.rejected = true;
-    return in;
+  in.kind = model.kind();
+  Eigen::MatrixXd H;
+  const Eigen::VectorXd y = model.FilterInnovation(earth(), x_, Context(), m.z, &H);
+  // Fixed sizes for the usual dimensions: the same arithmetic (and the same bits) as a
+  // hand-written update of that size.
+  switch (dim) {
+    case 1:
+      UpdateWith<1>(y, H, m.R, &in);
+      break;
+    case 2:
+      UpdateWith<2>(y, H, m.R, &in);
+      break;
+    case 3:
+      UpdateWith<3>(y, H, m.R, &in);
+      break;
+    case 4:
+      UpdateWith<4>(y, H, m.R, &in);
+      break;
+    case 5:
+      UpdateWith<5>(y, H, m.R, &in);
+      break;
+    case 6:
+      UpdateWith<6>(y, H, m.R, &in);
+      break;
+    default:
+      UpdateWith<Eigen::Dynamic>(y, H, m.R, &in);
+      break;
+  }
+  return in;
+}
+
+template <int M>
+void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::MatrixXd& H_in,
+                                  const Eigen::MatrixXd& R_in, Innovation* in) {
+  using VecM = Eigen::Matrix<double, M, 1>;
+  using MatM = Eigen::Matrix<double, M, M>;
+  using MatMx15 = Eigen::Matrix<double, M, 15>;
+  const VecM y = y_in;
+  const MatMx15 H = H_in;
+  const MatM R = R_in;
+  const Eigen::Matrix<double, 15, M> PHt = P_ * H.transpose();
+  const MatM S = H * PHt + R;
+  // Element by element: GCC 12 warns (-Warray-bounds, a false positive) on Eigen's vectorized
+  // copy of a 1x1 fixed matrix into a dynamic one.
+  in->y.resize(y.size());
+  in->S.resize(S.rows(), S.cols());
+  for (Eigen::Index i = 0; i < S.rows(); ++i) {
+    in->y(i) = y(i);
+    for (Eigen::Index j = 0; j < S.cols(); ++j) in->S(i, j) = S(i, j);
+  }
+  const Eigen::LLT<MatM> llt(S);
+  if (llt.info() != Eigen::Success)
+    throw std::invalid_argument("filter: the " + in->kind + " innovation covariance at t = " +
+                                FormatTime(in->t) + " s is not positive definite (check R)");
+  in->nis = y.dot(llt.solve(y));
+  const double gate = Gate(static_cast<int>(y.size()));
+  if (gate > 0.0 && in->nis > gate) {
+    in->rejected = true;
+    return;
   }
   // K = P H^T (H P H^T + R)^-1
-  const Eigen::Matrix<double, 15, 3> K = llt.solve(PHt.transpose()).transpose();
-  const Vec15 dx = K * L.y;
+  const Eigen::Matrix<double, 15, M> K = llt.solve(PHt.transpose()).transpose();
+  const Vec15 dx = K * y;
   if (opt_.joseph) {
     // P = (I - K H) P (I - K H)^T + K R K^T: stays symmetric positive semi-definite.
-    const Mat15 IKH = Mat15::Identity() - K * L.H;
+    const Mat15 IKH = Mat15::Identity() - K * H;
     P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
   } else {
-    P_ = (Mat15::Identity() - K * L.H) * P_;
+    P_ = (Mat15::Identity() - K * H) * P_;
   }
   Symmetrize(&P_);
   Inject(dx);
-  return in;
 }
 
 void ErrorStateFilter::Inject(const Vec15& dx) {
   x_ = Retract(earth(), x_, dx);
-  // Reset: the new error phi' = phi - dphi is first-order exact; the second-order reset
-  // Jacobian I - [dphi/2]x of the attitude block is applied (Sola 2017, "Quaternion kinematics
-  // for the error-state Kalman filter", Eq. 287, for a left error).
+  // Reset: after the injection C_est' = Exp(dphi) C_est, the error about the new estimate is
+  // phi' = Log(Exp(phi) Exp(-dphi)) = phi - dphi + [dphi/2]x phi + ... (BCH), so the attitude
+  // block of the reset Jacobian is G = I + [dphi/2]x. Sola 2017 ("Quaternion kinematics for the
+  // error-state Kalman filter", Sec. 7.2) derives I - [dtheta/2]x for the local (right-side)
+  // error; ours sits on the left (docs/conventions.md), hence the plus sign.
   Mat15 G = Mat15::Identity();
   G.block<3, 3>(kAtt, kAtt) += 0.5 * so3::Hat(Eigen::Vector3d(dx.segment<3>(kAtt)));
   P_ = G * P_ * G.transpose();
   ins_.SetState(x_.nav);
 }
 
-Innovation ErrorStateFilter::UpdatePosition(const earth::Geodetic& z,
-                                            const Eigen::Vector3d& sigma) {
-  FlushCovariance();
-  return Update(LinearizeGnssPosition(earth(), x_.nav, lever_, z), sigma,
-                Innovation::Kind::kPosition);
-}
-
-Innovation ErrorStateFilter::UpdateVelocity(const Eigen::Vector3d& z_v,
-                                            const Eigen::Vector3d& sigma) {
-  FlushCovariance();
-  return Update(LinearizeGnssVelocity(earth(), x_.nav, lever_, last_w_ib_b_, z_v), sigma,
-                Innovation::Kind::kVelocity);
+std::vector<ScheduledMeasurement> ScheduleMeasurements(
+    const Dataset& d, const FilterOptions& options, const EarthModel& earth,
+    std::vector<std::unique_ptr<MeasurementModel>>* models) {
+  const Eigen::Vector3d lever =
+      options.use_lever_arm ? d.info.gnss.lever_arm_b : Eigen::Vector3d::Zero();
+  models->clear();
+  models->push_back(std::make_unique<GnssPositionModel>(lever));
+  models->push_back(std::make_unique<GnssVelocityModel>(lever));
+  const MeasurementModel* pos = (*models)[0].get();
+  const MeasurementModel* vel = (*models)[1].get();
+  std::vector<ScheduledMeasurement> out;
+  const TimeNs gnss_latency = SecondsToNs(d.info.gnss.latency);
+  for (const GnssFix& fix : d.gnss) {
+    const TimeNs t = fix.t - gnss_latency;  // time of validity
+    if (t <= d.info.initial.t) continue;    // before the start: not used
+    if (options.use_position) {
+      ScheduledMeasurement s{pos,
+                             {t, GnssFixInWorld(earth, fix.pos),
+                              Eigen::Matrix3d(fix.sigma_pos.cwiseAbs2().asDiagonal())}};
+      out.push_back(std::move(s));
+    }
+    if (options.use_velocity && fix.has_velocity) {
+      ScheduledMeasurement s{vel,
+                             {t, fix.v_n, Eigen::Matrix3d(fix.sigma_vel.cwiseAbs2().asDiagonal())}};
+      out.push_back(std::move(s));
+    }
+  }
+  // Every further series through its registered kind's model.
+  for (const MeasurementSeries& series : d.series) {
+    const MeasurementKindInfo* info = FindMeasurementKind(series.kind);
+    if (!info)
+      throw std::invalid_argument("the data set has " + series.kind +
+                                  " measurements but no such kind is registered");
+    models->push_back(info->make(series.params));
+    const MeasurementModel* model = models->back().get();
+    const TimeNs latency = SecondsToNs(series.latency);
+    for (const Measurement& row : series.rows) {
+      Measurement m = row;
+      m.t = row.t - latency;
+      if (m.t <= d.info.initial.t) continue;  // before the start: not used
+      out.push_back({model, std::move(m)});
+    }
+  }
+  std::stable_sort(
+      out.begin(), out.end(),
+      [](const ScheduledMeasurement& a, const ScheduledMeasurement& b) { return a.m.t < b.m.t; });
+  return out;
 }
 
 Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
@@ -226,9 +336,22 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
   NominalState x0;
   ErrorCovariance P0;
   InitialFromDataset(d, earth, &x0, &P0);
-  ErrorStateFilter f(opt, earth, x0, P0, d.info.gnss.lever_arm_b);
+  ErrorStateFilter f(opt, earth, x0, P0);
+
+  std::vector<std::unique_ptr<MeasurementModel>> models;
+  const std::vector<ScheduledMeasurement> meas = ScheduleMeasurements(d, opt, f.earth(), &models);
+  // Output epochs: every fix time after the start (also when updates are off, as for `ins`) and
+  // every measurement time.
+  std::vector<TimeNs> epochs;
+  const TimeNs gnss_latency = SecondsToNs(d.info.gnss.latency);
+  for (const GnssFix& fix : d.gnss)
+    if (fix.t - gnss_latency > x0.nav.t) epochs.push_back(fix.t - gnss_latency);
+  for (const ScheduledMeasurement& m : meas) epochs.push_back(m.m.t);
+  std::sort(epochs.begin(), epochs.end());
+  epochs.erase(std::unique(epochs.begin(), epochs.end()), epochs.end());
 
   Trajectory out;
+  for (const auto& m : models) out.innovation_kinds.push_back({m->kind(), m->components()});
   out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P()));
   if (opt.dense_output) out.dense.push_back(ToEstimate(f.earth(), f.state()));
   if (smoother) {
@@ -238,17 +361,16 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
     s.P_predicted = s.P_updated = f.P();
     smoother->push_back(s);
   }
-  std::size_t gi = 0;
-  while (gi < d.gnss.size() && d.gnss[gi].t <= x0.nav.t) ++gi;  // fixes before the start: not used
+  std::size_t ei = 0, mi = 0;
   TimeNs t_prev = x0.nav.t;
   for (const ImuSample& s : d.imu) {
     const ImuIncrement inc = ImuIncrement::FromSample(s, t_prev);
     TimeNs cur = t_prev;
-    while (gi < d.gnss.size() && d.gnss[gi].t <= s.t) {
-      const GnssFix& fix = d.gnss[gi++];
-      if (fix.t > cur) {
-        f.Propagate(inc.Part(fix.t - cur));
-        cur = fix.t;
+    while (ei < epochs.size() && epochs[ei] <= s.t) {
+      const TimeNs te = epochs[ei++];
+      if (te > cur) {
+        f.Propagate(inc.Part(te - cur));
+        cur = te;
       }
       f.FlushCovariance();
       SmootherEpoch se;
@@ -257,11 +379,8 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
         se.P_predicted = f.P();
         se.Phi = f.transition();
       }
-      if (opt.updates) {
-        if (opt.use_position) out.innovations.push_back(f.UpdatePosition(fix.pos, fix.sigma_pos));
-        if (opt.use_velocity && fix.has_velocity)
-          out.innovations.push_back(f.UpdateVelocity(fix.v_n, fix.sigma_vel));
-      }
+      for (; mi < meas.size() && meas[mi].m.t == te; ++mi)
+        if (opt.updates) out.innovations.push_back(f.Update(*meas[mi].model, meas[mi].m));
       if (smoother) {
         se.updated = f.state();
         se.P_updated = f.P();

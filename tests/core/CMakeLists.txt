@@ -11,3 +11,4 @@ seanav_add_test(core_preintegration_test SOURCES preintegration_test.cc DEPS sea
 # Core's preintegration on the simulator's wave motion.
 seanav_add_test(core_preintegration_waves_test SOURCES preintegration_waves_test.cc DEPS seanav::core seanav::sim)
 seanav_add_test(core_state_test SOURCES state_test.cc DEPS seanav::core)
+seanav_add_test(core_dual_test SOURCES dual_test.cc DEPS seanav::core Ceres::ceres)

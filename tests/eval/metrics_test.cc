@@ -1,8 +1,6 @@
 // core/metrics against independent constructions: positions offset with GeographicLib's local
 // Cartesian frame, rotations built with Eigen's AngleAxis, hand-computed statistics, chi-square
 // values from tables, Gaussian samples drawn with our own Box-Muller, AR(1) sequences.
-#include "seanav/eval/metrics.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -19,6 +17,10 @@
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
+#include "seanav/eval/consistency.h"
+#include "seanav/eval/errors.h"
+#include "seanav/eval/outages.h"
+#include "seanav/eval/report.h"
 #include "seanav_test/numerical.h"
 
 namespace seanav::eval {
@@ -473,7 +475,7 @@ TEST(Metrics, EpochsOutsideTheTruthOrBadTruthAreErrors) {
 
 // Innovations y = S^1/2 w with w white or AR(1), S a fixed SPD matrix per kind.
 std::vector<Innovation> MakeInnovations(std::uint64_t seed, int n, double ar, const Matrix3d& S,
-                                        Innovation::Kind kind) {
+                                        const std::string& kind) {
   BoxMuller rng(seed);
   const Matrix3d L = S.llt().matrixL();
   std::vector<Innovation> out;
@@ -494,13 +496,14 @@ std::vector<Innovation> MakeInnovations(std::uint64_t seed, int n, double ar, co
 TEST(Metrics, WhitenessFlagsAnAr1SequenceAndPassesAWhiteOne) {
   test::Random r(3);
   const Matrix3d Sp = RandomSpd(&r, 4.0), Sv = RandomSpd(&r, 0.01);
-  std::vector<Innovation> inn = MakeInnovations(21, 1000, 0.0, Sp, Innovation::Kind::kPosition);
-  const std::vector<Innovation> vel =
-      MakeInnovations(22, 1000, 0.8, Sv, Innovation::Kind::kVelocity);
+  std::vector<Innovation> inn = MakeInnovations(21, 1000, 0.0, Sp, "gnss_position");
+  const std::vector<Innovation> vel = MakeInnovations(22, 1000, 0.8, Sv, "gnss_velocity");
   inn.insert(inn.end(), vel.begin(), vel.end());
   const NisResult nis = ComputeNis(inn);
 
-  const NisKindResult& p = nis.position;
+  ASSERT_EQ(nis.kinds.size(), 2u);
+  const NisKindResult& p = *nis.Find("gnss_position");
+  EXPECT_EQ(p.dof, 3);
   EXPECT_EQ(p.count, 1000u);
   EXPECT_NEAR(p.mean_nis, 3.0, 4.0 * std::sqrt(6.0 / 1000));
   EXPECT_NEAR(p.frac_inside, 0.95, 0.03);
@@ -511,33 +514,30 @@ TEST(Metrics, WhitenessFlagsAnAr1SequenceAndPassesAWhiteOne) {
   EXPECT_TRUE(p.whiteness.white);
 
   // AR(1) with 0.8: r(1) = 0.8, r(10) = 0.8^10 = 0.11 > band 0.062: every lag outside.
-  const Whiteness& v = nis.velocity.whiteness;
+  const Whiteness& v = nis.Find("gnss_velocity")->whiteness;
   EXPECT_FALSE(v.white);
   EXPECT_LE(v.frac_inside, 0.3);  // white sequences give ~0.95
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(v.acf[0](k), 0.8, 0.06);
   // Its NIS is still chi-square(3) in distribution (only correlated): mean near 3.
-  EXPECT_NEAR(nis.velocity.mean_nis, 3.0, 0.5);
+  EXPECT_NEAR(nis.Find("gnss_velocity")->mean_nis, 3.0, 0.5);
 }
 
 TEST(Metrics, RejectedInnovationsAreLeftOutByDefault) {
-  std::vector<Innovation> inn =
-      MakeInnovations(5, 200, 0.0, Matrix3d::Identity(), Innovation::Kind::kPosition);
+  std::vector<Innovation> inn = MakeInnovations(5, 200, 0.0, Matrix3d::Identity(), "gnss_position");
   for (int i = 0; i < 200; i += 20) {
     inn[i].y = Vector3d(100, 0, 0);
     inn[i].rejected = true;
   }
   const NisResult a = ComputeNis(inn);
-  EXPECT_EQ(a.position.count, 190u);
-  EXPECT_EQ(a.position.rejected, 10u);
-  EXPECT_LT(a.position.mean_nis, 4.0);
+  EXPECT_EQ(a.Find("gnss_position")->count, 190u);
+  EXPECT_EQ(a.Find("gnss_position")->rejected, 10u);
+  EXPECT_LT(a.Find("gnss_position")->mean_nis, 4.0);
   NisOptions o;
   o.include_rejected = true;
   const NisResult b = ComputeNis(inn, o);
-  EXPECT_EQ(b.position.count, 200u);
-  EXPECT_GT(b.position.mean_nis, 400.0);  // 10 of 200 with NIS 10^4
-  EXPECT_EQ(a.velocity.count, 0u);
-  EXPECT_TRUE(std::isnan(a.velocity.mean_nis));
-  EXPECT_FALSE(a.velocity.whiteness.white);
+  EXPECT_EQ(b.Find("gnss_position")->count, 200u);
+  EXPECT_GT(b.Find("gnss_position")->mean_nis, 400.0);  // 10 of 200 with NIS 10^4
+  EXPECT_EQ(a.Find("gnss_velocity"), nullptr);          // no such innovations: no result
   // A non-positive-definite S is an error.
   inn[1].S = -Matrix3d::Identity();
   EXPECT_THROW(ComputeNis(inn), std::invalid_argument);
@@ -546,19 +546,63 @@ TEST(Metrics, RejectedInnovationsAreLeftOutByDefault) {
 TEST(Metrics, MonteCarloNisAveragedOverRuns) {
   std::vector<std::vector<Innovation>> runs;
   for (int k = 0; k < 50; ++k) {
-    runs.push_back(MakeInnovations(300 + k, 400, 0.0, Matrix3d::Identity() * 2.0,
-                                   Innovation::Kind::kVelocity));
+    runs.push_back(MakeInnovations(300 + k, 400, 0.0, Matrix3d::Identity() * 2.0, "gnss_velocity"));
   }
   const MonteCarloNis mc = AggregateNis(runs);
   EXPECT_EQ(mc.runs, 50u);
-  EXPECT_NEAR(mc.velocity.bounds.lo, 2.36, 0.005);
-  EXPECT_NEAR(mc.velocity.bounds.hi, 3.72, 0.005);
-  EXPECT_EQ(mc.velocity.n_finite, 400u);
-  EXPECT_NEAR(mc.velocity.frac_inside, 0.95, 0.045);
-  EXPECT_NEAR(mc.velocity.overall_mean, 3.0, 0.05);
-  EXPECT_EQ(mc.position.t.size(), 0u);
+  EXPECT_NEAR(mc.Find("gnss_velocity")->bounds.lo, 2.36, 0.005);
+  EXPECT_NEAR(mc.Find("gnss_velocity")->bounds.hi, 3.72, 0.005);
+  EXPECT_EQ(mc.Find("gnss_velocity")->n_finite, 400u);
+  EXPECT_NEAR(mc.Find("gnss_velocity")->frac_inside, 0.95, 0.045);
+  EXPECT_NEAR(mc.Find("gnss_velocity")->overall_mean, 3.0, 0.05);
+  EXPECT_EQ(mc.Find("gnss_position"), nullptr);
   runs[7].pop_back();
   EXPECT_THROW(AggregateNis(runs), std::invalid_argument);
+}
+
+TEST(Metrics, NisOfKindsOfAnyDimensionUsesTheirOwnDegreesOfFreedom) {
+  // A scalar kind (depth, 1 dof) and a 2-dof kind beside a 3-dof one, interleaved in time.
+  BoxMuller rng(41);
+  std::vector<Innovation> inn;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    Innovation d;
+    d.t = SecondsToNs(i);
+    d.kind = "depth";
+    d.S = Eigen::MatrixXd::Constant(1, 1, 0.25);
+    d.y = Eigen::VectorXd::Constant(1, 0.5 * rng.Normal());
+    inn.push_back(d);
+    Innovation h;
+    h.t = SecondsToNs(i) + 1;
+    h.kind = "speed_log";
+    h.S = Eigen::Matrix2d(Eigen::Vector2d(0.01, 0.04).asDiagonal());
+    h.y = Eigen::Vector2d(0.1 * rng.Normal(), 0.2 * rng.Normal());
+    inn.push_back(h);
+  }
+  const NisResult r = ComputeNis(inn);
+  ASSERT_EQ(r.kinds.size(), 2u);
+  EXPECT_EQ(r.kinds[0].kind, "depth");
+  EXPECT_EQ(r.kinds[0].dof, 1);
+  EXPECT_EQ(r.kinds[1].dof, 2);
+  // Mean NIS is the dof, within 4 standard errors sqrt(2 dof / n).
+  EXPECT_NEAR(r.kinds[0].mean_nis, 1.0, 4.0 * std::sqrt(2.0 / n));
+  EXPECT_NEAR(r.kinds[1].mean_nis, 2.0, 4.0 * std::sqrt(4.0 / n));
+  // Bounds of one chi-square variable of that dof (95%): 1 dof [0.00098, 5.02], 2 dof [0.0506,
+  // 7.38].
+  EXPECT_NEAR(r.kinds[0].bounds.lo, 0.000982, 1e-5);
+  EXPECT_NEAR(r.kinds[0].bounds.hi, 5.024, 1e-3);
+  EXPECT_NEAR(r.kinds[1].bounds.hi, 7.378, 1e-3);
+  EXPECT_NEAR(r.kinds[0].frac_inside, 0.95, 0.02);
+  EXPECT_EQ(r.kinds[1].whiteness.dim, 2);
+  EXPECT_EQ(r.kinds[1].whiteness.acf.front().size(), 2);
+  EXPECT_TRUE(r.kinds[0].whiteness.white);
+  const std::string report = FormatNisReport(r);
+  EXPECT_NE(report.find("NIS depth"), std::string::npos) << report;
+  EXPECT_NE(report.find("(2 expected)"), std::string::npos) << report;
+  // An innovation of a kind with another size than the kind's first is an error.
+  inn[3].y = Eigen::Vector3d::Zero();
+  inn[3].S = Eigen::Matrix3d::Identity();
+  EXPECT_THROW(ComputeNis(inn), std::invalid_argument);
 }
 
 TEST(Metrics, OutagesOnASyntheticFixList) {

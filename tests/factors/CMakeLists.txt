@@ -3,3 +3,4 @@ seanav_add_test(factors_imu_factor_test SOURCES imu_factor_test.cc DEPS seanav::
 seanav_add_test(factors_prior_factor_test SOURCES prior_factor_test.cc DEPS seanav::factors)
 seanav_add_test(factors_marginalization_factor_test SOURCES marginalization_factor_test.cc DEPS seanav::factors)
 seanav_add_test(factors_gnss_factors_test SOURCES gnss_factors_test.cc DEPS seanav::factors)
+seanav_add_test(factors_measurement_factor_test SOURCES measurement_factor_test.cc DEPS seanav::factors)

@@ -10,7 +10,10 @@
 #include <cmath>
 
 #include "seanav/eval/allan.h"
-#include "seanav/eval/metrics.h"
+#include "seanav/eval/consistency.h"
+#include "seanav/eval/errors.h"
+#include "seanav/eval/outages.h"
+#include "seanav/eval/report.h"
 #include "seanav/sim/simulate.h"
 #include "seanav_test/numerical.h"
 

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <string>
 
-#include "seanav/eval/metrics.h"
+#include "seanav/eval/consistency.h"
+#include "seanav/eval/errors.h"
+#include "seanav/eval/outages.h"
+#include "seanav/eval/report.h"
 #include "seanav/sim/simulate.h"
 #include "seanav/solvers/estimator.h"
 
@@ -71,6 +74,10 @@ TEST(Consistency, EskfAndRtsOnFiftyCoastalRuns) {
   eval::NisOptions no;
   no.include_rejected = true;
   const eval::MonteCarloNis nis = eval::AggregateNis(innovations, no);
+  ASSERT_NE(nis.Find("gnss_position"), nullptr);
+  ASSERT_NE(nis.Find("gnss_velocity"), nullptr);
+  const eval::MonteCarloNisKind &pos = *nis.Find("gnss_position"),
+                                &vel = *nis.Find("gnss_velocity");
   for (const auto* mc : {&eskf, &rts}) {
     const eval::MonteCarloResult m = eval::AggregateRuns(*mc);
     const char* name = mc == &eskf ? "eskf" : "rts";
@@ -89,10 +96,9 @@ TEST(Consistency, EskfAndRtsOnFiftyCoastalRuns) {
   std::printf(
       "[figure] coastal, %d runs, eskf NIS: position mean %.2f, %.1f%% inside; velocity mean %.2f, "
       "%.1f%% inside\n",
-      runs, nis.position.overall_mean, 100 * nis.position.frac_inside, nis.velocity.overall_mean,
-      100 * nis.velocity.frac_inside);
-  EXPECT_GE(nis.position.frac_inside, 0.9);
-  EXPECT_GE(nis.velocity.frac_inside, 0.9);
+      runs, pos.overall_mean, 100 * pos.frac_inside, vel.overall_mean, 100 * vel.frac_inside);
+  EXPECT_GE(pos.frac_inside, 0.9);
+  EXPECT_GE(vel.frac_inside, 0.9);
 }
 
 }  // namespace

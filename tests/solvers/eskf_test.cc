@@ -84,7 +84,7 @@ TEST_P(Transition, MatchesFiniteDifferencesOfTheMechanization) {
   fo.covariance_interval = 0.0;
   fo.record_for_smoother = true;
   fo.noise_from_dataset = false;
-  ErrorStateFilter f(fo, eo, x, ErrorCovariance::Identity(), Eigen::Vector3d::Zero());
+  ErrorStateFilter f(fo, eo, x, ErrorCovariance::Identity());
   for (int k = 0; k < n; ++k) {
     ImuIncrement inc;
     inc.dt = dt;

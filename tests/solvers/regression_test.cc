@@ -13,7 +13,10 @@
 #include <map>
 
 #include "seanav/core/csv.h"
-#include "seanav/eval/metrics.h"
+#include "seanav/eval/consistency.h"
+#include "seanav/eval/errors.h"
+#include "seanav/eval/outages.h"
+#include "seanav/eval/report.h"
 #include "seanav/sim/simulate.h"
 #include "seanav/solvers/estimator.h"
 

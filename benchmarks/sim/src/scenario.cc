@@ -31,6 +31,16 @@ std::string Scenario::Validate() const {
   if (const std::string e = gnss_errors.Validate(); !e.empty()) return e;
   if (!(initial_speed >= 0.0)) return "initial speed must be >= 0";
   if (segments.empty()) return "no segments";
+  for (const SimulatedSeries& m : measurements) {
+    if (!(m.rate_hz > 0.0) || !std::isfinite(m.rate_hz))
+      return "measurements " + m.kind + ": rate must be > 0 Hz";
+    if (!(m.time_offset >= 0.0) || !(m.time_offset < 1.0 / m.rate_hz))
+      return "measurements " + m.kind + ": time offset must be in [0, 1/rate)";
+    if (!(m.latency >= 0.0) || m.latency > 10.0)
+      return "measurements " + m.kind + ": latency must be in [0, 10] s";
+    for (double x : m.sigma)
+      if (!(x > 0.0) || !std::isfinite(x)) return "measurements " + m.kind + ": sigmas must be > 0";
+  }
   for (int i = 0; i < 3; ++i)
     if (!(initial_sigma.pos(i) >= 0.0) || !(initial_sigma.vel(i) >= 0.0) ||
         !(initial_sigma.att(i) >= 0.0))
@@ -52,7 +62,7 @@ Scenario LoadScenario(const std::string& path) {
   if (!root.IsMap()) r.Fail("expected a YAML mapping at the top level");
   r.Keys(root, "scenario",
          {"name", "description", "excites", "earth", "origin", "start_time_s", "initial", "imu",
-          "gnss", "initial_sigma", "segments", "sea_state", "imu_offset_m"});
+          "gnss", "initial_sigma", "segments", "sea_state", "imu_offset_m", "measurements"});
   Scenario s;
   s.source = path;
   s.name = r.String(root, "name", "scenario", true);
@@ -172,6 +182,61 @@ Scenario LoadScenario(const std::string& path) {
     if (const std::string e = s.sea.Validate(); !e.empty()) r.Fail(w, "sea_state: " + e);
   }
   s.imu_offset_b = r.Vec3(root, "imu_offset_m", "scenario", s.imu_offset_b);
+
+  if (const YAML::Node ms = root["measurements"]) {
+    if (!ms.IsSequence()) r.Fail(ms, "measurements: expected a list of sensors");
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const YAML::Node n = ms[i];
+      const std::string where = "measurements[" + std::to_string(i + 1) + "]";
+      r.Keys(n, where, {"kind", "rate_hz", "time_offset_s", "sigma", "latency_s", "params"});
+      SimulatedSeries m;
+      m.kind = r.String(n, "kind", where, true);
+      const MeasurementKindInfo* info = FindMeasurementKind(m.kind);
+      if (!info) {
+        std::string known;
+        for (const MeasurementKindInfo* k : MeasurementKinds())
+          known += (known.empty() ? "" : ", ") + k->kind;
+        r.Fail(n["kind"], where + ".kind: unknown measurement kind '" + m.kind +
+                              "' (registered: " + known + ")");
+      }
+      m.rate_hz = r.Number(n, "rate_hz", where, 1.0);
+      m.time_offset = r.Number(n, "time_offset_s", where, 0.0);
+      m.latency = r.Number(n, "latency_s", where, 0.0);
+      const YAML::Node sg = n["sigma"];
+      if (!sg || !sg.IsSequence() || static_cast<int>(sg.size()) != info->dim)
+        r.Fail(
+            sg ? sg : n, where + ".sigma: expected a list of " + std::to_string(info->dim) +
+                             " sigmas (one per component: " +
+                             [&] {
+                               std::string c;
+                               for (const std::string& k : info->components)
+                                 c += (c.empty() ? "" : ", ") + k;
+                               return c;
+                             }() +
+                             ")");
+      for (std::size_t j = 0; j < sg.size(); ++j)
+        m.sigma.push_back(r.ToNumber(sg[j], where + ".sigma"));
+      if (const YAML::Node p = n["params"]) {
+        if (!p.IsMap()) r.Fail(p, where + ".params: expected a mapping of named numbers");
+        for (const auto& kv : p) {
+          std::vector<double> v;
+          if (kv.second.IsSequence()) {
+            for (std::size_t j = 0; j < kv.second.size(); ++j)
+              v.push_back(r.ToNumber(kv.second[j], where + ".params"));
+          } else {
+            v.push_back(r.ToNumber(kv.second, where + ".params"));
+          }
+          m.params[kv.first.as<std::string>()] = v;
+        }
+      }
+      try {
+        (void)info->make(m.params);
+      } catch (const std::invalid_argument& e) {
+        r.Fail(n, where + ".params: " + e.what());
+      }
+      s.measurements.push_back(m);
+    }
+  }
 
   const YAML::Node segs = root["segments"];
   if (!segs) r.Fail(root, "missing 'segments'");

@@ -4,6 +4,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "seanav/core/measurement.h"
 #include "seanav/core/so3.h"
 #include "seanav/sim/provenance.h"
 #include "seanav/sim/random.h"
@@ -179,10 +180,57 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
   }
   const double a_p = std::exp(-gnss_dt_s / ge.gm_tau_pos),
                a_v = std::exp(-gnss_dt_s / ge.gm_tau_vel);
+  // Further sensors: each kind's model at the truth, plus white noise from its own stream.
+  struct SeriesSim {
+    const SimulatedSeries* spec;
+    std::unique_ptr<MeasurementModel> model;
+    Rng rng;
+    TimeNs dt, next;
+  };
+  std::vector<SeriesSim> series;
+  for (const SimulatedSeries& m : sc.measurements) {
+    const MeasurementKindInfo* kind = FindMeasurementKind(m.kind);
+    if (!kind) throw std::invalid_argument("measurement kind '" + m.kind + "' is not registered");
+    const TimeNs mdt = static_cast<TimeNs>(std::llround(1e9 / m.rate_hz));
+    series.push_back({&m, kind->make(m.params),
+                      Rng(StreamSeed(sc.name, opt.seed, "measurements:" + m.kind)), mdt,
+                      t0 + SecondsToNs(m.time_offset) + mdt});
+    MeasurementSeries out;
+    out.kind = m.kind;
+    out.params = m.params;
+    out.latency = m.latency;
+    d.series.push_back(std::move(out));
+  }
   const long progress_every = std::max(1L, n_imu / 100);
   for (long k = 1; k <= n_imu; ++k) {
     const TimeNs t = t0 + k * dt;
-    d.imu.push_back(apply(cache.perfect_imu()[static_cast<std::size_t>(k - 1)]));
+    const ImuSample& perfect = cache.perfect_imu()[static_cast<std::size_t>(k - 1)];
+    d.imu.push_back(apply(perfect));
+    for (std::size_t si = 0; si < series.size(); ++si) {
+      SeriesSim& ss = series[si];
+      for (; ss.next <= t; ss.next += ss.dt) {
+        const TruthState& x = cache.At(ss.next - SecondsToNs(ss.spec->latency));
+        NominalState xn;
+        xn.nav = x.nav();
+        xn.b_g = gyro_bias();
+        xn.b_a = accel_bias();
+        const ImuState s_true = ToImuState(earth, xn);
+        // The sensor sees the true state; the rates it may need are this row's, without noise.
+        const MeasurementContext c =
+            MakeContext(earth, s_true, perfect.w_b + xn.b_g, perfect.f_b + xn.b_a);
+        Measurement m;
+        m.t = ss.next;
+        m.z = ss.model->Predict(s_true, c);
+        const int n = static_cast<int>(m.z.size());
+        m.R = Eigen::MatrixXd::Zero(n, n);
+        for (int j = 0; j < n; ++j) {
+          const double sigma = ss.spec->sigma[static_cast<std::size_t>(j)];
+          m.z(j) += sigma * ss.rng.Normal();
+          m.R(j, j) = sigma * sigma;
+        }
+        d.series[si].rows.push_back(std::move(m));
+      }
+    }
     while (t_gnss <= t) {
       // Every draw is made whether or not the fix is then dropped by an outage, so outages do not
       // change the other fixes.

@@ -3,7 +3,10 @@
 
 #include "seanav/core/earth.h"
 #include "seanav/core/version.h"
-#include "seanav/eval/metrics.h"
+#include "seanav/eval/consistency.h"
+#include "seanav/eval/errors.h"
+#include "seanav/eval/outages.h"
+#include "seanav/eval/report.h"
 #include "seanav/factors/so3_manifold.h"
 #include "seanav/sim/sensors.h"
 #include "seanav/solvers/estimator.h"

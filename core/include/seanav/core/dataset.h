@@ -12,6 +12,7 @@
 #include "seanav/core/earth.h"
 #include "seanav/core/earth_model.h"
 #include "seanav/core/imu.h"
+#include "seanav/core/measurement.h"
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
 #include "seanav/core/state.h"
@@ -28,6 +29,9 @@ struct GnssSetup {
   Eigen::Vector3d sigma_pos = Eigen::Vector3d(2.5, 2.5, 4.0);   ///< position noise N, E, D (m)
   bool velocity = true;                                         ///< fixes also carry velocity
   Eigen::Vector3d sigma_vel = Eigen::Vector3d(0.1, 0.1, 0.15);  ///< velocity noise N, E, D (m/s)
+  /// s: a fix stamped t measured the antenna at t - latency (dataset.yaml gnss.latency_s,
+  /// optional, 0 if absent). Estimators take the fix at that time of validity.
+  double latency = 0.0;
 
   std::string Validate() const;  ///< empty if valid
 };
@@ -98,11 +102,28 @@ struct DatasetInfo {
   std::string source;
 };
 
+/// A series of measurements of one registered kind beyond GNSS (core/measurement.h): dataset.yaml
+/// `measurements`, one CSV per series (docs/dataset_format.md).
+struct MeasurementSeries {
+  std::string kind;          ///< a registered measurement kind
+  std::string file;          ///< its CSV, relative to the data set folder ("<kind>.csv" if empty)
+  MeasurementParams params;  ///< the model's parameters (e.g. a mounting offset), may be empty
+  double latency = 0.0;      ///< s: a row stamped t measured the state at t - latency
+  /// The rows, t the stamp (ns, strictly increasing), z in the kind's components, R full.
+  std::vector<Measurement> rows;
+};
+
+/// The CSV columns of a series of this kind: t_s, then one per component (its name, with
+/// unit), sigma_<component> (the square roots of R's diagonal), and for dim > 1
+/// corr_<component a>_<component b> (the correlation coefficients, a before b).
+std::vector<std::string> SeriesColumns(const MeasurementKindInfo& kind);
+
 struct Dataset {
   DatasetInfo info;
   std::vector<ImuSample> imu;  ///< rows: mean rate and specific force over (t - dt, t]
   std::vector<GnssFix> gnss;
-  std::vector<TruthRecord> truth;  ///< empty for real logs
+  std::vector<TruthRecord> truth;         ///< empty for real logs
+  std::vector<MeasurementSeries> series;  ///< further measurement kinds, if any
 
   /// The initial estimate as a NavState in info.earth's position convention.
   NavState InitialNavState() const;

@@ -36,15 +36,21 @@ struct EstimateEpoch : StateEstimate {
   bool has_covariance = false;
 };
 
-/// One GNSS measurement update as the filter saw it.
+/// One measurement update as the filter saw it, of any kind (core/measurement.h).
 struct Innovation {
-  enum class Kind { kPosition, kVelocity };
-  TimeNs t = 0;
-  Kind kind = Kind::kPosition;
-  Eigen::Vector3d y = Eigen::Vector3d::Zero();      ///< z - h(x), NED (m or m/s)
-  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();  ///< its predicted covariance H P H^T + R
-  double nis = 0.0;                                 ///< y^T S^-1 y
-  bool rejected = false;                            ///< true if the chi-square gate refused it
+  TimeNs t = 0;           ///< time of validity (ns)
+  std::string kind;       ///< measurement kind ("gnss_position", "gnss_velocity", ...)
+  Eigen::VectorXd y;      ///< z (-) h(x), in the kind's components (their units)
+  Eigen::MatrixXd S;      ///< its predicted covariance H P H^T + R
+  double nis = 0.0;       ///< y^T S^-1 y (chi-square with y.size() dof if consistent)
+  bool rejected = false;  ///< true if the chi-square gate refused it
+};
+
+/// The component names (with units) of one measurement kind, as the estimator's model gave
+/// them: what innovations.csv labels the rows of that kind with.
+struct InnovationKind {
+  std::string kind;
+  std::vector<std::string> components;
 };
 
 struct Trajectory {
@@ -57,6 +63,8 @@ struct Trajectory {
   std::vector<EstimateEpoch> epochs;  ///< at GNSS epochs, with covariance
   std::vector<StateEstimate> dense;   ///< optional denser output (e.g. IMU rate), no covariance
   std::vector<Innovation> innovations;
+  /// The kinds in `innovations` with their component names (one entry per kind).
+  std::vector<InnovationKind> innovation_kinds;
 };
 
 }  // namespace seanav

@@ -17,7 +17,11 @@ namespace seanav {
 void WriteEstimateCsv(const std::string& path, const Trajectory& t);
 /// estimate_dense.csv: the dense output, same columns without the sigmas.
 void WriteDenseCsv(const std::string& path, const Trajectory& t);
-/// innovations.csv: t_s, kind (position|velocity), y_n, y_e, y_d, nis, rejected (0|1).
+/// innovations.csv, one row per innovation component (any measurement kind):
+/// t_s, kind, component (its name with unit, e.g. n_m), y (z (-) h, in that unit),
+/// sigma (sqrt of the diagonal of S), nis (of the whole innovation), rejected (0|1).
+/// Component names come from t.innovation_kinds, else from the registered kind; a kind found in
+/// neither is an std::invalid_argument (nothing is written without its meaning).
 void WriteInnovationsCsv(const std::string& path, const Trajectory& t);
 
 }  // namespace seanav

@@ -24,12 +24,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "seanav/core/dataset.h"
 #include "seanav/core/estimate.h"
 #include "seanav/core/gnss_measurement.h"
+#include "seanav/core/measurement.h"
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
 #include "seanav/core/state.h"
@@ -55,7 +57,8 @@ struct FilterOptions {
   bool use_lever_arm = true;  ///< false: treat the antenna as at the IMU (the paper has none)
   /// Joseph-form covariance update (true) or P = (I - K H) P (false, the paper's).
   bool joseph = true;
-  /// Chi-square innovation gate probability per 3-dof update (0 = no gate). 0.999: 16.27.
+  /// Chi-square innovation gate probability per update, with the update's dof (0 = no gate).
+  /// 0.999: 16.27 for 3 dof.
   double gate_probability = 0.999;
   bool updates = true;        ///< false: dead reckoning (the `ins` estimator), covariance only
   bool dense_output = false;  ///< also output the nominal state at every IMU row
@@ -74,21 +77,31 @@ struct SmootherEpoch {
   ErrorCovariance Phi = ErrorCovariance::Identity();  ///< from the updated k-1 to the predicted k
 };
 
-/// The filter, usable as a stream: Propagate each IMU increment, Update at each GNSS fix.
+/// The filter, usable as a stream: Propagate each IMU increment, Update with each measurement
+/// at its time of validity (the caller splits the IMU step there, as RunFilter does).
 class ErrorStateFilter {
  public:
-  /// `earth`: the Earth model of the processing; `lever_arm_b`: the antenna (m, in b).
+  /// `earth`: the Earth model of the processing. Throws std::invalid_argument for invalid
+  /// options.
   ErrorStateFilter(const FilterOptions& options, const EarthModelOptions& earth,
-                   const NominalState& initial, const ErrorCovariance& P0,
-                   const Eigen::Vector3d& lever_arm_b);
+                   const NominalState& initial, const ErrorCovariance& P0);
 
   /// Propagates over one increment (raw, not bias-corrected).
   void Propagate(const ImuIncrement& inc);
   /// Brings the covariance to the current time (done before every update).
   void FlushCovariance();
-  /// Position update; returns the innovation record (rejected if gated).
-  Innovation UpdatePosition(const earth::Geodetic& z, const Eigen::Vector3d& sigma_ned);
-  Innovation UpdateVelocity(const Eigen::Vector3d& z_v, const Eigen::Vector3d& sigma_ned);
+
+  /// The generic measurement update, for a model of any kind (core/measurement.h):
+  ///   y = z (-) h(x), H = dh/ddx (the model's FilterInnovation), S = H P H^T + R,
+  ///   a chi-square gate of y.size() dof (gate_probability), K = P H^T S^-1, dx = K y,
+  ///   P = (I - K H) P (I - K H)^T + K R K^T (Joseph) or (I - K H) P, then the closed-loop
+  ///   injection and reset of dx.
+  /// m.t must be the filter's time. Returns the innovation record (rejected if gated).
+  Innovation Update(const MeasurementModel& model, const Measurement& m);
+  /// The context a measurement now sees: C_nw and the Earth rate at the current state, and the
+  /// gyro rate and specific force of the last propagated increment with the bias estimate that
+  /// was removed from them.
+  MeasurementContext Context() const;
 
   const NominalState& state() const { return x_; }
   const ErrorCovariance& P() const { return P_; }
@@ -101,25 +114,44 @@ class ErrorStateFilter {
   ErrorCovariance ErrorDynamics(const Eigen::Vector3d& f_n, const Eigen::Matrix3d& C_nb) const;
 
  private:
-  Innovation Update(const GnssLinearization& L, const Eigen::Vector3d& sigma,
-                    Innovation::Kind kind);
-  void Inject(const Eigen::Matrix<double, 15, 1>& dx);
+  template <int M>
+  void UpdateWith(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
+                  Innovation* in);
+  double Gate(int dof);
+  void Inject(const Vector15d& dx);
 
   FilterOptions opt_;
   Strapdown ins_;
   NominalState x_;
   ErrorCovariance P_, Phi_acc_ = ErrorCovariance::Identity();
-  Eigen::Matrix<double, 15, 15> Qc_ = Eigen::Matrix<double, 15, 15>::Zero();
-  Eigen::Vector3d lever_;
-  Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();  ///< bias-corrected (rad/s)
+  Matrix15d Qc_ = Matrix15d::Zero();
+  // The last propagated increment's rates, bias-corrected with last_bias_ (rad/s, m/s^2).
+  Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();
+  ImuBias last_bias_;
   double acc_T_ = 0.0;                                     ///< s since the last flush
   Eigen::Vector3d acc_dv_n_ = Eigen::Vector3d::Zero();     ///< integrated C_nb f dt
   Eigen::Matrix3d C_start_ = Eigen::Matrix3d::Identity();  ///< C_nb at the sub-interval's start
-  double gate_ = 0.0;                                      ///< chi-square threshold
+  std::vector<double> gates_;  ///< chi-square threshold by dof (0: not computed yet)
 };
 
-/// Runs the filter over a data set: IMU rows in order, GNSS fixes at their exact times (a step
-/// is split at a fix time), output at the initial time and at every GNSS epoch.
+/// The measurements a data set gives a filter with these options, in time order of validity
+/// (stamp minus latency; stable: a fix's position before its velocity): GNSS position (with the
+/// lever arm unless use_lever_arm is off), velocity (when the data set has it), and every
+/// further series through its registered kind (throws std::invalid_argument for a kind that is
+/// not registered). Each entry's model is owned by `models`. Measurements at or before the
+/// initial time are left out.
+struct ScheduledMeasurement {
+  const MeasurementModel* model = nullptr;
+  Measurement m;
+};
+std::vector<ScheduledMeasurement> ScheduleMeasurements(
+    const Dataset& d, const FilterOptions& options, const EarthModel& earth,
+    std::vector<std::unique_ptr<MeasurementModel>>* models);
+
+/// Runs the filter over a data set: IMU rows in order, measurements at their exact times (a step
+/// is split there; ScheduleMeasurements), output at the initial time and at every measurement
+/// epoch (every distinct measurement time, also when updates are off).
 Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
                      std::vector<SmootherEpoch>* smoother = nullptr);
 

@@ -18,6 +18,17 @@
 
 namespace seanav::sim {
 
+/// A simulated series of a registered measurement kind (scenario key `measurements`): the
+/// simulator evaluates the kind's model at the truth and adds white Gaussian noise.
+struct SimulatedSeries {
+  std::string kind;           ///< a registered kind (core/measurement.h)
+  MeasurementParams params;   ///< its model's parameters
+  double rate_hz = 1.0;       ///< rows per second
+  double time_offset = 0.0;   ///< s: the first row at t0 + time_offset + 1/rate, in [0, 1/rate)
+  std::vector<double> sigma;  ///< 1-sigma per component, in the components' units
+  double latency = 0.0;       ///< s: a row stamped t measures the truth at t - latency (told)
+};
+
 struct Scenario {
   std::string name;              ///< from the file (must match the file's stem)
   std::string description;       ///< one or two sentences
@@ -38,6 +49,8 @@ struct Scenario {
   std::uint64_t wave_seed = 0;  ///< the wave realization: part of the voyage, the same in every run
   Eigen::Vector3d imu_offset_b =
       Eigen::Vector3d::Zero();  ///< IMU from the rotation centre (m, in b)
+
+  std::vector<SimulatedSeries> measurements;  ///< further sensors (docs/measurements.md)
 
   std::string Validate() const;  ///< empty if valid
   /// The voyage (throws std::invalid_argument for an invalid segment).
