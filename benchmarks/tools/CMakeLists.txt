@@ -3,7 +3,7 @@ set(_tools seanav-earth seanav-simulate seanav-run seanav-paper seanav-allan)
 foreach(_tool ${_tools})
   string(REPLACE "-" "_" _src ${_tool})
   seanav_add_executable(${_tool} SOURCES ${_src}.cc
-    DEPS seanav::solvers seanav::sim seanav::eval Ceres::ceres Boost::program_options)
+    DEPS seanav::solvers seanav::sim seanav::eval Ceres::ceres Boost::program_options yaml-cpp)
   # Programs find data/ in the working directory, the source tree, or the installed share/seanav.
   target_compile_definitions(${_tool} PRIVATE SEANAV_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     SEANAV_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/seanav")

@@ -3,16 +3,21 @@
 #pragma once
 
 #include <ceres/version.h>
+#include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "seanav/core/csv.h"
+#include "seanav/core/estimate.h"
 #include "seanav/core/version.h"
 
 namespace seanav::app {
@@ -81,6 +86,58 @@ inline int ParseCommandLine(
     return 0;
   }
   return -1;
+}
+
+/// Estimator options from a YAML file: a mapping NAME: VALUE of scalars, or an options.yaml that
+/// seanav-run wrote (its `options` mapping; its `estimator` must then be `estimator`). Throws
+/// DataError naming the file and line for anything else (the option names and values are
+/// checked by the estimator).
+inline OptionValues ReadOptionsFile(const std::string& path, const std::string& estimator) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw DataError(path + ": cannot open the options file");
+  } catch (const YAML::ParserException& e) {
+    throw DataError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+  OptionValues v;
+  if (root.IsNull()) return v;  // an empty file: no options
+  if (!root.IsMap()) throw DataError(path + ": expected a mapping of option names to values");
+  if (root["options"] && root["options"].IsMap()) {  // a record written by seanav-run
+    const YAML::Node e = root["estimator"];
+    if (e && e.IsScalar() && e.Scalar() != estimator)
+      throw DataError(path + ":" + std::to_string(e.Mark().line + 1) + ": the options are for '" +
+                      e.Scalar() + "', not '" + estimator + "'");
+    root = root["options"];
+  }
+  for (const auto& kv : root) {
+    if (!kv.second.IsScalar())
+      throw DataError(path + ":" + std::to_string(kv.second.Mark().line + 1) + ": option '" +
+                      kv.first.as<std::string>() + "': expected a single value");
+    v.emplace_back(kv.first.as<std::string>(), kv.second.Scalar());
+  }
+  return v;
+}
+
+/// options.yaml beside an output: the estimator, the data set, the program's version and every
+/// option's value (defaults included), in a form --options reads back.
+inline void WriteOptionsRecord(const std::string& path, const std::string& estimator,
+                               const std::string& dataset, const OptionValues& options) {
+  YAML::Emitter em;
+  em << YAML::Comment(
+      "seanav-run: the estimator and every option it ran with. The mapping under "
+      "'options' can be given back with --options.");
+  em << YAML::BeginMap << YAML::Key << "estimator" << YAML::Value << estimator;
+  em << YAML::Key << "dataset" << YAML::Value << dataset;
+  em << YAML::Key << "version" << YAML::Value << ProgramVersion();
+  em << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+  for (const auto& kv : options) em << YAML::Key << kv.first << YAML::Value << kv.second;
+  em << YAML::EndMap << YAML::EndMap;
+  std::ofstream f(path, std::ios::trunc);
+  f << em.c_str() << "\n";
+  f.close();
+  if (!f) throw DataError(path + ": cannot be written");
 }
 
 #ifdef SEANAV_PLOT_PYTHON

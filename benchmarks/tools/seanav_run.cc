@@ -19,25 +19,54 @@
 namespace po = boost::program_options;
 using namespace seanav;
 
+namespace {
+
+// --list: every estimator, then each option with its default, type or unit, range and help.
+void PrintEstimators() {
+  for (const EstimatorInfo& e : Estimators()) {
+    std::printf("%-10s %s\n", e.name.c_str(), e.description.c_str());
+    const std::vector<OptionInfo> options = e.options();
+    if (options.empty()) std::printf("           (no options)\n");
+    for (const OptionInfo& o : options) {
+      std::string kind = o.unit.empty() ? o.type : o.unit;
+      if (!o.range.empty()) kind += " " + o.range;
+      std::printf("    %-20s = %-8s  %-24s %s\n", o.name.c_str(), o.value.c_str(), kind.c_str(),
+                  o.help.c_str());
+    }
+    std::printf("\n");
+  }
+  std::printf(
+      "Set an option with --set NAME=VALUE (repeatable) or --options FILE.yaml (a mapping\n"
+      "NAME: VALUE); units as listed. The options used are written to OUT/options.yaml.\n");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  std::string name, dataset, out;
+  std::string name, dataset, out, options_file;
+  std::vector<std::string> sets;
   po::options_description opts(
       "seanav-run: run one estimator on a data set (docs/estimators.md)\n\n"
       "Usage: seanav-run --estimator NAME --dataset DIR [--out DIR] [--dense]\n"
+      "                  [--set KEY=VALUE ...] [--options FILE.yaml]\n"
       "       seanav-run --list\n\n"
       "Writes DIR/estimate.csv (epochs with 1-sigma), innovations.csv, errors.csv (if the data\n"
-      "set has a truth) and, with --dense, estimate_dense.csv; prints the metrics.\n\nOptions");
+      "set has a truth), options.yaml (every option used) and, with --dense, estimate_dense.csv;\n"
+      "prints the metrics.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
-      "list", "list the estimators")("estimator,e", po::value(&name),
-                                     "estimator name (see --list)")(
+      "list", "list the estimators and their options (defaults, units, ranges)")(
+      "estimator,e", po::value(&name), "estimator name (see --list)")(
       "dataset,d", po::value(&dataset), "data set folder (docs/dataset_format.md)")(
       "out,o", po::value(&out), "output folder (created); without it nothing is written")(
-      "dense", "also output the state at every IMU row");
+      "dense", "also output the state at every IMU row (the option dense_output=true)")(
+      "set", po::value(&sets)->composing(),
+      "an estimator option, KEY=VALUE (repeatable; later ones win; see --list)")(
+      "options", po::value(&options_file),
+      "a YAML file of estimator options (a mapping KEY: VALUE); --set overrides it");
   po::variables_map vm;
   if (const int rc = app::ParseCommandLine("seanav-run", argc, argv, opts, &vm); rc >= 0) return rc;
   if (vm.count("list")) {
-    for (const EstimatorInfo& e : Estimators())
-      std::printf("%-10s %s\n", e.name.c_str(), e.description.c_str());
+    PrintEstimators();
     return 0;
   }
   if (name.empty() || dataset.empty()) {
@@ -45,9 +74,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    EstimatorOptions eo;
-    eo.dense_output = vm.count("dense") > 0;
-    const auto est = MakeEstimator(name, eo);
+    OptionValues values;
+    if (!options_file.empty()) values = app::ReadOptionsFile(options_file, name);
+    if (vm.count("dense")) values.emplace_back("dense_output", "true");
+    for (const std::string& s : sets) values.push_back(ParseOptionAssignment(s));
+    const auto est = MakeEstimator(name, values);
     const auto t0 = std::chrono::steady_clock::now();
     const Dataset d = ReadDataset(dataset);
     // The simulator's record is not the estimators' business, but a broken one is an error.
@@ -69,9 +100,10 @@ int main(int argc, char** argv) {
                   t.innovations.size(), rejected);
     if (!out.empty()) {
       std::filesystem::create_directories(out);
+      app::WriteOptionsRecord(out + "/options.yaml", name, dataset, t.options);
       WriteEstimateCsv(out + "/estimate.csv", t);
       if (!t.innovations.empty()) WriteInnovationsCsv(out + "/innovations.csv", t);
-      if (eo.dense_output) WriteDenseCsv(out + "/estimate_dense.csv", t);
+      if (!t.dense.empty()) WriteDenseCsv(out + "/estimate_dense.csv", t);
     }
     if (!d.truth.empty()) {
       const eval::ErrorSeries e = eval::ComputeErrors(t, d);
@@ -83,7 +115,7 @@ int main(int argc, char** argv) {
       if (d.gnss.size() > 1) {
         std::vector<eval::Outage> outages = eval::FindOutages(
             eval::FixTimes(d.gnss), static_cast<TimeNs>(std::llround(1e9 / d.info.gnss.rate_hz)));
-        if (!outages.empty() && !eo.dense_output) {
+        if (!outages.empty() && t.dense.empty()) {
           std::printf("%zu GNSS outages; run with --dense to score them\n", outages.size());
         } else if (!outages.empty()) {
           eval::ScoreOutages(eval::ComputeDenseErrors(t, d), &outages);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -31,6 +33,73 @@ std::string FilterOptions::Validate() const {
     return "gate_probability must be in [0, 1)";
   if (record_for_smoother && !updates) return "record_for_smoother needs updates";
   return {};
+}
+
+void BindFilterOptions(FilterOptions* o, OptionTable* t) {
+  const double inf = std::numeric_limits<double>::infinity();
+  t->Custom(
+      {"vertical_channel", "free|hold", "", "",
+       "free: integrate height and down velocity; hold: keep the height (a ship at sea)", ""},
+      [o](const std::string& v) {
+        if (v == "free") {
+          o->mechanization.vertical = VerticalChannel::kFree;
+        } else if (v == "hold") {
+          o->mechanization.vertical = VerticalChannel::kHold;
+        } else {
+          throw std::invalid_argument(
+              "option 'vertical_channel': expected one of free|hold, "
+              "got '" +
+              v + "'");
+        }
+      },
+      [o] {
+        return std::string(o->mechanization.vertical == VerticalChannel::kFree ? "free" : "hold");
+      });
+  t->Bool("coning_correction", &o->mechanization.coning_correction,
+          "two-sample coning correction of the attitude update");
+  t->Bool("sculling_correction", &o->mechanization.sculling_correction,
+          "two-sample sculling correction of the velocity update");
+  t->Custom(
+      {"max_imu_interval", "number", "s", "(0, 10]",
+       "longest IMU row interval accepted (a longer gap is an error)", ""},
+      [o](const std::string& v) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (v.empty() || end != v.c_str() + v.size() || !(x > 0.0) || !(x <= 10.0))
+          throw std::invalid_argument(
+              "option 'max_imu_interval': expected a number in (0, 10] (s), got '" + v + "'");
+        o->mechanization.max_interval = SecondsToNs(x);
+      },
+      [o] { return OptionNumberText(NsToSeconds(o->mechanization.max_interval)); });
+  t->Bool("force_flat_earth", &o->force_flat_earth,
+          "process in flat-Earth NED at the data set's origin whatever the data set says");
+  t->Bool("noise_from_dataset", &o->noise_from_dataset,
+          "take the IMU noise densities from dataset.yaml (else from the four options below)");
+  t->Number("gyro_noise", &o->noise.gyro_noise, "rad/s/sqrt(Hz)",
+            "gyro white noise density (used when noise_from_dataset is false)", 0.0, inf);
+  t->Number("accel_noise", &o->noise.accel_noise, "m/s^2/sqrt(Hz)",
+            "accelerometer white noise density (noise_from_dataset false)", 0.0, inf);
+  t->Number("gyro_bias_rw", &o->noise.gyro_bias_rw, "rad/s^2/sqrt(Hz)",
+            "gyro bias random-walk density (noise_from_dataset false)", 0.0, inf);
+  t->Number("accel_bias_rw", &o->noise.accel_bias_rw, "m/s^3/sqrt(Hz)",
+            "accelerometer bias random-walk density (noise_from_dataset false)", 0.0, inf);
+  t->Number("covariance_interval", &o->covariance_interval, "s",
+            "longest covariance sub-interval; 0 propagates the covariance at every IMU row", 0.0,
+            1.0);
+  t->Bool("second_order", &o->second_order,
+          "Phi = I + F T + (F T)^2/2 and the second-order Van Loan Q (false: I + F T, Qc T)");
+  t->Bool("use_position", &o->use_position, "GNSS position updates");
+  t->Bool("use_velocity", &o->use_velocity, "GNSS velocity updates (when the data set has them)");
+  t->Bool("use_lever_arm", &o->use_lever_arm,
+          "the antenna at its lever arm (false: at the IMU, as the paper)");
+  t->Bool("joseph", &o->joseph,
+          "Joseph-form covariance update (false: P = (I - K H) P, as the paper)");
+  t->Number("gate_probability", &o->gate_probability, "",
+            "chi-square innovation gate probability per update (with its dof); 0 = no gate", 0.0,
+            1.0, false, true);
+  t->Bool("updates", &o->updates, "measurement updates (false: dead reckoning)");
+  t->Bool("dense_output", &o->dense_output,
+          "also output the nominal state at every IMU row (estimate_dense.csv)");
 }
 
 FilterOptions EskfOptions() { return FilterOptions{}; }
@@ -322,17 +391,22 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
   return out;
 }
 
+EarthModelOptions ProcessingEarth(const Dataset& d, const FilterOptions& options) {
+  EarthModelOptions earth = d.info.earth;
+  if (options.force_flat_earth && !earth.flat_earth) {
+    earth.flat_earth = true;
+    earth.flat_gravity = std::numeric_limits<double>::quiet_NaN();  // normal gravity at the origin
+  }
+  return earth;
+}
+
 Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
                      std::vector<SmootherEpoch>* smoother) {
   FilterOptions opt = options;
   if (opt.noise_from_dataset) opt.noise = d.info.imu_noise;
   opt.noise_from_dataset = false;
   opt.record_for_smoother = smoother != nullptr;
-  EarthModelOptions earth = d.info.earth;
-  if (opt.force_flat_earth && !earth.flat_earth) {
-    earth.flat_earth = true;
-    earth.flat_gravity = std::numeric_limits<double>::quiet_NaN();  // normal gravity at the origin
-  }
+  const EarthModelOptions earth = ProcessingEarth(d, opt);
   NominalState x0;
   ErrorCovariance P0;
   InitialFromDataset(d, earth, &x0, &P0);

@@ -28,6 +28,25 @@ for f in dataset.yaml imu.csv gnss.csv truth.csv; do test -s "ds/$f" || fail "ds
 grep -q "^eskf" run.txt || fail "no metrics row: $(cat run.txt)"
 for f in estimate.csv estimate_dense.csv innovations.csv errors.csv; do test -s "est/$f" || fail "est/$f missing"; done
 test "$(wc -l < est/estimate.csv)" -eq 182 || fail "estimate.csv: expected header + 181 epochs"
+grep -q "^estimator: eskf" est/options.yaml && grep -q "dense_output: true" est/options.yaml \
+  || fail "options.yaml: $(cat est/options.yaml)"
+grep -q "^    gate_probability     = 0.999" <("$bin/seanav-run" --list) || fail "--list lacks the options"
+
+# Estimator options: --set, refusals naming the key, and options.yaml given back with --options.
+"$bin/seanav-run" --estimator eskf --dataset ds --out est2 --set gate_probability=0 \
+  --set use_lever_arm=false > run2.txt || fail "--set: $(cat run2.txt)"
+grep -q "gate_probability: 0" est2/options.yaml || fail "--set not recorded: $(cat est2/options.yaml)"
+if "$bin/seanav-run" --estimator eskf --dataset ds --set gate_probabilty=0 2> err.txt; then fail "unknown option accepted"; fi
+grep -q "unknown option 'gate_probabilty'" err.txt || fail "unknown option: $(cat err.txt)"
+if "$bin/seanav-run" --estimator eskf --dataset ds --set gate_probability=2 2> err.txt; then fail "bad value accepted"; fi
+grep -q "option 'gate_probability': expected a number in \[0, 1)" err.txt || fail "bad value: $(cat err.txt)"
+"$bin/seanav-run" --estimator eskf --dataset ds --out est3 --options est2/options.yaml > /dev/null
+cmp -s <(grep -v "^dataset" est2/options.yaml) <(grep -v "^dataset" est3/options.yaml) \
+  || fail "--options did not give back the options"
+cmp -s est2/estimate.csv est3/estimate.csv || fail "--options gave another estimate"
+if "$bin/seanav-run" --estimator rts --dataset ds --options est2/options.yaml 2> err.txt; then fail "options of another estimator accepted"; fi
+grep -q "the options are for 'eskf', not 'rts'" err.txt || fail "options of eskf for rts: $(cat err.txt)"
+grep -q "^NIS gnss_position " run2.txt || fail "NIS per kind: $(cat run2.txt)"
 
 # A malformed data set is refused with file, line and column.
 sed -i '5s/^[^,]*,/0.04,abc,/' ds/imu.csv

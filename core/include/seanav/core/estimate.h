@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seanav/core/earth.h"
@@ -53,6 +54,9 @@ struct InnovationKind {
   std::vector<std::string> components;
 };
 
+/// Named values as text, in order: {key, value} (estimator options as given or as used).
+using OptionValues = std::vector<std::pair<std::string, std::string>>;
+
 struct Trajectory {
   std::string estimator;
   bool has_velocity = true;
@@ -65,6 +69,8 @@ struct Trajectory {
   std::vector<Innovation> innovations;
   /// The kinds in `innovations` with their component names (one entry per kind).
   std::vector<InnovationKind> innovation_kinds;
+  /// Every option the estimator ran with (defaults included), as text: recorded beside outputs.
+  OptionValues options;
 };
 
 }  // namespace seanav

@@ -35,6 +35,7 @@
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
 #include "seanav/core/state.h"
+#include "seanav/solvers/options.h"
 
 namespace seanav {
 
@@ -154,6 +155,14 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
 /// epoch (every distinct measurement time, also when updates are off).
 Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
                      std::vector<SmootherEpoch>* smoother = nullptr);
+
+/// The Earth model the filter processes a data set in: the data set's, or its flat-Earth plane
+/// at the origin if options.force_flat_earth (with normal gravity at the origin).
+EarthModelOptions ProcessingEarth(const Dataset& d, const FilterOptions& options);
+
+/// Binds every field of `o` that a user may set to `table` (names, units, ranges and help as
+/// `seanav-run --list` prints them; docs/estimators.md, "Options").
+void BindFilterOptions(FilterOptions* o, OptionTable* table);
 
 /// Presets. `eskf`: the full filter. `paper_ekf`: the paper's loosely coupled EKF (flat Earth,
 /// position-only updates, per-sample first-order propagation, P = (I - K H) P, no gate, no lever
