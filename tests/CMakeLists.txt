@@ -33,6 +33,7 @@ add_subdirectory(factors)
 add_subdirectory(solvers)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(architecture)
 
 # find_package(seanav) from an installed tree, in a separate project.
 add_test(NAME install.FindPackageConsumer

@@ -360,7 +360,8 @@ Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& delta
   Matrix3d* pdGi = jacobians ? &dGi : nullptr;
   Matrix3d* pdGj = jacobians ? &dGj : nullptr;
   const Vector3d Gi = GravitationAt(pim, s_i.p_w, pdGi), Gj = GravitationAt(pim, s_j.p_w, pdGj);
-  // Gravitation integrals with G_e linear in time between the states (docs: "Gravity").
+  // Gravitation integrals with G_e linear in time between the states (docs/preintegration.md,
+  // "Gravitation integrals").
   const Vector3d Gv = T * (er.G2 * Gi + (er.Jl - er.G2) * Gj);
   const Vector3d Gp = T * T * (er.G3 * Gi + (er.G2 - er.G3) * Gj);
   // In the inertial frame I = e(t_i); E r_j - r_i written as (E - I) r_j + (r_j - r_i).

@@ -1,4 +1,4 @@
-// The templated maths instantiated with ceres::Jet (what autodiff factors will do): it compiles,
+// The templated maths instantiated with ceres::Jet (what the autodiff factors do): it compiles,
 // the values equal the double versions, and the derivatives equal central differences of the
 // double versions.
 #include <ceres/jet.h>

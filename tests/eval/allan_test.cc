@@ -1,6 +1,6 @@
 // The overlapping Allan deviation against closed forms (white noise, linear drift, sinusoid:
 // IEEE Std 952-1997 Annex C; El-Sheimy, Hou, Niu, IEEE TIM 57(1) 2008), against a brute-force
-// estimator, and the read-off of N, K, B from signals synthesized here with seanav::Rng.
+// estimator, and the read-off of N, K, B from signals synthesized here with seanav::sim::Rng.
 #include "seanav/eval/allan.h"
 
 #include <gtest/gtest.h>

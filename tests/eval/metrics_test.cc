@@ -1,6 +1,7 @@
-// core/metrics against independent constructions: positions offset with GeographicLib's local
-// Cartesian frame, rotations built with Eigen's AngleAxis, hand-computed statistics, chi-square
-// values from tables, Gaussian samples drawn with our own Box-Muller, AR(1) sequences.
+// seanav::eval (errors.h, consistency.h, outages.h, report.h) against independent constructions:
+// positions offset with GeographicLib's local Cartesian frame, rotations built with Eigen's
+// AngleAxis, hand-computed statistics, chi-square values from tables, Gaussian samples drawn with
+// our own Box-Muller, AR(1) sequences.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>

@@ -1,5 +1,6 @@
-// The seanav data set: a folder with dataset.yaml and imu.csv, gnss.csv and (for simulated
-// data) truth.csv. Format in docs/dataset_format.md. Everything every estimator reads.
+// The seanav data set: a folder with dataset.yaml and imu.csv, gnss.csv, (for simulated data)
+// truth.csv and one <kind>.csv per further measurement series. Format in
+// docs/dataset_format.md. Everything every estimator reads.
 #pragma once
 
 #include <Eigen/Core>
@@ -135,8 +136,8 @@ struct Dataset {
 void InitialFromDataset(const Dataset& d, const EarthModelOptions& processing_earth,
                         NominalState* x, ErrorCovariance* P0);
 
-/// Writes dir/dataset.yaml, imu.csv, gnss.csv and truth.csv (if there is a truth). Creates the
-/// directory. Throws DataError.
+/// Writes dir/dataset.yaml, imu.csv, gnss.csv, truth.csv (if there is a truth) and each series'
+/// CSV. Creates the directory. Throws DataError.
 void WriteDataset(const Dataset& d, const std::string& dir);
 
 /// Reads a data set, checking every line (column count, numbers, finite, times strictly

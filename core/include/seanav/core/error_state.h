@@ -29,8 +29,8 @@ inline constexpr int kBa = 12;  ///< m/s^2
 }  // namespace tangent
 
 /// The rows of the IMU residual (core/preintegration.h, ImuResidual): [rotation, velocity,
-/// position, b_g change, b_a change], in b at the first state. A residual, not a state: nothing
-/// maps onto it.
+/// position, b_g change, b_a change]; the rotation in b(j) (a body-side tangent at the second
+/// state), velocity and position in b(i). A residual, not a state: nothing maps onto it.
 namespace imu_residual {
 inline constexpr int kRot = 0;  ///< rad
 inline constexpr int kVel = 3;  ///< m/s

@@ -1,5 +1,5 @@
-// What every estimator returns (docs/estimators.md): estimates at GNSS epochs with their full
-// error-state covariance, optionally a denser output without covariance, and the filter's
+// What every estimator returns (docs/estimators.md): estimates at measurement epochs with their
+// full error-state covariance, optionally a denser output without covariance, and the filter's
 // innovations. The evaluation (seanav::eval) reads only this and the data set's truth, so every
 // estimator is scored the same way.
 #pragma once
@@ -29,7 +29,7 @@ struct StateEstimate {
   Eigen::Vector3d b_a = Eigen::Vector3d::Zero();  ///< m/s^2
 };
 
-/// An estimate with its error-state covariance (at the initial time and at GNSS epochs).
+/// An estimate with its error-state covariance (at the initial time and at measurement epochs).
 struct EstimateEpoch : StateEstimate {
   /// Error-state covariance in the conventions' order (m, m/s, rad, rad/s, m/s^2); only the
   /// blocks of present parts are meaningful.
@@ -64,7 +64,7 @@ struct Trajectory {
   bool has_biases = true;
   /// true for a GNSS-only solution: positions are of the antenna, scored against its truth.
   bool antenna_positions = false;
-  std::vector<EstimateEpoch> epochs;  ///< at GNSS epochs, with covariance
+  std::vector<EstimateEpoch> epochs;  ///< at measurement epochs, with covariance
   std::vector<StateEstimate> dense;   ///< optional denser output (e.g. IMU rate), no covariance
   std::vector<Innovation> innovations;
   /// The kinds in `innovations` with their component names (one entry per kind).

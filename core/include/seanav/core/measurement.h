@@ -5,8 +5,8 @@
 // A kind has: a name (as in innovations.csv and dataset.yaml), a dimension, component names with
 // units, a full measurement covariance R per measurement, an optional innovation wrapper (a
 // heading wraps at 180 deg), auxiliary inputs from the context (the GNSS velocity model needs the
-// gyro rate), and a latency (Measurement::t is the time of validity; MeasurementSeries says how
-// it came from the stamps).
+// gyro rate), and a latency (a series' rows hold their stamps; a filter or factor is given each
+// measurement at its time of validity, stamp minus latency).
 //
 // Sign conventions (docs/conventions.md): the innovation is y = z (-) h(x), with (-) the kind's
 // wrapper (plain z - h by default); H = dh/dd, so that y ~ H d + noise for a true state
@@ -99,7 +99,9 @@ MeasurementContext MakeContext(const EarthModel& earth, const ImuState& s,
 
 /// One measurement: value and full covariance, at its time of validity.
 struct Measurement {
-  TimeNs t = 0;       ///< time of validity (ns): the stamp minus the series' latency
+  /// ns: the time of validity when given to a filter or factor; in MeasurementSeries::rows the
+  /// stamp (validity = stamp - the series' latency).
+  TimeNs t = 0;
   Eigen::VectorXd z;  ///< in the kind's measurement space (Predict's output)
   Eigen::MatrixXd R;  ///< covariance of the innovation components (units of components())
 };

@@ -56,8 +56,8 @@ class Strapdown {
 
   const NavState& state() const { return state_; }
   /// Replaces the state (a filter's correction). The increment history used by the coning and
-  /// sculling terms is kept: the motion did not change, only its estimate. If `hold_height` is
-  /// set in the options the held height becomes the new state's.
+  /// sculling terms is kept: the motion did not change, only its estimate. The held height
+  /// (VerticalChannel::kHold) becomes the new state's.
   void SetState(const NavState& s);
   /// Forgets the previous increment (after a gap in the data).
   void ResetHistory() { have_prev_ = false; }

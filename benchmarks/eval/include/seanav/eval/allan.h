@@ -17,7 +17,7 @@
 //   rate random walk         sigma = K sqrt(tau / 3)      K: the +1/2 line at tau = 3 s
 // Units: N in rate*sqrt(s) = rate/sqrt(Hz) (rad/s/sqrt(Hz), m/s^2/sqrt(Hz)); K in rate/sqrt(s)
 // (rad/s/sqrt(s), m/s^2/sqrt(s)); B in rate (rad/s, m/s^2): exactly the units of
-// ImuNoiseParams (sensors.h).
+// ImuNoiseParams (core/noise.h).
 #pragma once
 
 #include <cstdint>

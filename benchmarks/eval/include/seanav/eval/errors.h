@@ -8,7 +8,8 @@
 //    EarthModel::Difference(truth, est), which is earth::NedDifference(truth, est) in the WGS-84
 //    model and the plain NED difference of the fixed tangent plane in flat-Earth mode;
 //  - attitude error phi_n = Log(C_nb,true C_nb,est^T) (rad), so C_true = Exp(phi_n) C_est;
-//  - NEES and NIS use the 3x3 blocks of the conventions' 15-state order (kPos, kVel, kAtt).
+//  - NEES uses the 3x3 blocks of the conventions' 15-state order (kPos, kVel, kAtt); NIS
+//    (consistency.h) the dimension of each measurement kind.
 //
 // Errors in the inputs (truth not strictly increasing, an epoch outside the truth span, runs on
 // different time grids) throw std::invalid_argument; files that cannot be written throw

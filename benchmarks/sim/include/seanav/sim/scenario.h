@@ -30,11 +30,12 @@ struct SimulatedSeries {
 };
 
 struct Scenario {
-  std::string name;              ///< from the file (must match the file's stem)
-  std::string description;       ///< one or two sentences
-  std::string excites;           ///< what the manoeuvres make observable (heading needs turns etc.)
-  std::string source;            ///< the file it came from ("" if built in code)
-  EarthModelOptions earth;       ///< flat or WGS-84; earth.origin is also the start position
+  std::string name;         ///< from the file (should match the file's stem; not checked)
+  std::string description;  ///< one or two sentences
+  std::string excites;      ///< what the manoeuvres make observable (heading needs turns etc.)
+  std::string source;       ///< the file it came from ("" if built in code)
+  EarthModelOptions
+      earth;  ///< flat or WGS-84; earth.origin: where the rotation centre's track starts
   double start_time = 0.0;       ///< s, time of the initial state
   double initial_speed = 0.0;    ///< m/s
   double initial_heading = 0.0;  ///< rad

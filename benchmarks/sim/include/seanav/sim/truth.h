@@ -9,7 +9,7 @@
 // RK4 error over a voyage is below 1e-9 m (the velocity is smooth; see the truth tests), and the
 // value at a time depends only on that time, not on the order of queries.
 //
-// Optional wave-induced motion (core/waves.h) moves the vessel's rotation centre off the smooth
+// Optional wave-induced motion (sim/waves.h) moves the vessel's rotation centre off the smooth
 // track (surge, sway, heave) and turns it (roll, pitch, yaw offsets); the IMU sits at
 // imu_offset_b from the rotation centre, so it also feels the lever-arm accelerations. The wave
 // phases follow the track's displacement along the wave direction, integrated with the position.

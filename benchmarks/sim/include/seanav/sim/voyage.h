@@ -43,8 +43,8 @@ struct TrackPoint {
 class Voyage {
  public:
   /// Throws std::invalid_argument (naming the segment and its line) if a segment is invalid:
-  /// negative duration or speed, a turn with neither rate nor radius, a turn at a radius at zero
-  /// speed.
+  /// non-positive duration or speed, a turn with neither rate nor radius, a turn at a radius at
+  /// zero speed.
   Voyage(double initial_speed, double initial_heading, std::vector<Segment> segments);
 
   /// Seconds from the start of the voyage to its end.

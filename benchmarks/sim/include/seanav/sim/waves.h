@@ -126,8 +126,9 @@ struct WaveComponent {
 
 class WaveMotion {
  public:
-  /// Draws the components from the seed: for i = 0..N-1, first the bin offset u_i (if
-  /// jittered), then the phase eps_i = 2 pi U, from one seanav::Rng. omega_i = omega_lo +
+  /// Draws the components from the seed: for i = 0..N-1, first the bin offset u_i (always
+  /// drawn; unused when jitter_frequencies is false), then the phase eps_i = 2 pi U, from one
+  /// sim::Rng. omega_i = omega_lo +
   /// (i + u_i) d_omega, a_i = sqrt(2 S(omega_i) d_omega), scaled so that sum a_i^2 / 2 = Hs^2/16
   /// exactly. Throws std::invalid_argument if sea.Validate() fails.
   WaveMotion(const SeaState& sea, std::uint64_t seed);
