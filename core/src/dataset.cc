@@ -16,16 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDeg = earth::kDegToRad;
 
-YAML::Node Vec(const Eigen::Vector3d& v) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (int i = 0; i < 3; ++i) n.push_back(FormatDouble(v(i)));
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
-}
-
-// Numbers are written as their shortest exact text, so a YAML round trip is exact.
-YAML::Node Num(double x) { return YAML::Node(FormatDouble(x)); }
-
+using internal::YamlNumber;
+using internal::YamlVec3;
 using YamlIn = internal::YamlReader<DataError>;
 
 std::string SeriesFile(const MeasurementSeries& ms) {
@@ -200,32 +192,33 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   y["imu_grade"] = i.imu_grade;
   y["seed"] = std::to_string(i.seed);
   y["earth"] = i.earth.flat_earth ? "flat" : "wgs84";
-  y["origin"]["lat_deg"] = Num(i.earth.origin.lat / kDeg);
-  y["origin"]["lon_deg"] = Num(i.earth.origin.lon / kDeg);
-  y["origin"]["h_m"] = Num(i.earth.origin.h);
+  y["origin"]["lat_deg"] = YamlNumber(i.earth.origin.lat / kDeg);
+  y["origin"]["lon_deg"] = YamlNumber(i.earth.origin.lon / kDeg);
+  y["origin"]["h_m"] = YamlNumber(i.earth.origin.h);
   if (i.earth.flat_earth)
-    y["origin"]["gravity_m_s2"] = Num(EarthModel(i.earth).Gravity(Eigen::Vector3d::Zero())(2));
+    y["origin"]["gravity_m_s2"] =
+        YamlNumber(EarthModel(i.earth).Gravity(Eigen::Vector3d::Zero())(2));
   YAML::Node imu;
   imu["file"] = "imu.csv";
   imu["rows"] = d.imu.size();
-  imu["rate_hz"] = Num(i.imu_rate_hz);
-  imu["gyro_noise_rad_s_sqrt_hz"] = Num(i.imu_noise.gyro_noise);
-  imu["accel_noise_m_s2_sqrt_hz"] = Num(i.imu_noise.accel_noise);
-  imu["gyro_bias_rw_rad_s2_sqrt_hz"] = Num(i.imu_noise.gyro_bias_rw);
-  imu["accel_bias_rw_m_s3_sqrt_hz"] = Num(i.imu_noise.accel_bias_rw);
-  imu["gyro_bias_sigma_rad_s"] = Num(i.imu_noise.gyro_bias_sigma);
-  imu["accel_bias_sigma_m_s2"] = Num(i.imu_noise.accel_bias_sigma);
+  imu["rate_hz"] = YamlNumber(i.imu_rate_hz);
+  imu["gyro_noise_rad_s_sqrt_hz"] = YamlNumber(i.imu_noise.gyro_noise);
+  imu["accel_noise_m_s2_sqrt_hz"] = YamlNumber(i.imu_noise.accel_noise);
+  imu["gyro_bias_rw_rad_s2_sqrt_hz"] = YamlNumber(i.imu_noise.gyro_bias_rw);
+  imu["accel_bias_rw_m_s3_sqrt_hz"] = YamlNumber(i.imu_noise.accel_bias_rw);
+  imu["gyro_bias_sigma_rad_s"] = YamlNumber(i.imu_noise.gyro_bias_sigma);
+  imu["accel_bias_sigma_m_s2"] = YamlNumber(i.imu_noise.accel_bias_sigma);
   y["imu"] = imu;
   YAML::Node g;
   g["file"] = "gnss.csv";
   g["rows"] = d.gnss.size();
-  g["rate_hz"] = Num(i.gnss.rate_hz);
-  g["time_offset_s"] = Num(i.gnss.time_offset);
-  g["lever_arm_m"] = Vec(i.gnss.lever_arm_b);
+  g["rate_hz"] = YamlNumber(i.gnss.rate_hz);
+  g["time_offset_s"] = YamlNumber(i.gnss.time_offset);
+  g["lever_arm_m"] = YamlVec3(i.gnss.lever_arm_b);
   g["velocity"] = i.gnss.velocity;
-  g["sigma_pos_m"] = Vec(i.gnss.sigma_pos);
-  g["sigma_vel_m_s"] = Vec(i.gnss.sigma_vel);
-  if (i.gnss.latency != 0.0) g["latency_s"] = Num(i.gnss.latency);
+  g["sigma_pos_m"] = YamlVec3(i.gnss.sigma_pos);
+  g["sigma_vel_m_s"] = YamlVec3(i.gnss.sigma_vel);
+  if (i.gnss.latency != 0.0) g["latency_s"] = YamlNumber(i.gnss.latency);
   if (const DatasetRecord* r = FindRecord(i, "gnss.errors")) g["errors"] = RecordNode(*r, i);
   y["gnss"] = g;
   if (const DatasetRecord* r = FindRecord(i, "imu_realistic"))
@@ -233,22 +226,18 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   if (!d.truth.empty()) {
     y["truth"]["file"] = "truth.csv";
     y["truth"]["rows"] = d.truth.size();
-    y["truth"]["rate_hz"] = Num(i.truth_rate_hz);
+    y["truth"]["rate_hz"] = YamlNumber(i.truth_rate_hz);
   }
   for (const MeasurementSeries& ms : d.series) {
     YAML::Node n;
     n["kind"] = ms.kind;
     n["file"] = SeriesFile(ms);
     n["rows"] = ms.rows.size();
-    if (ms.latency != 0.0) n["latency_s"] = Num(ms.latency);
+    if (ms.latency != 0.0) n["latency_s"] = YamlNumber(ms.latency);
     if (!ms.params.empty()) {
       YAML::Node p;
-      for (const auto& kv : ms.params) {
-        YAML::Node v(YAML::NodeType::Sequence);
-        for (double x : kv.second) v.push_back(FormatDouble(x));
-        v.SetStyle(YAML::EmitterStyle::Flow);
-        p[kv.first] = v;
-      }
+      for (const auto& kv : ms.params)
+        p[kv.first] = internal::YamlList(kv.second.data(), static_cast<int>(kv.second.size()));
       n["params"] = p;
     }
     y["measurements"].push_back(n);
@@ -256,21 +245,21 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   YAML::Node ini;
   const InitialEstimate& e = i.initial;
   ini["t_s"] = FormatTime(e.t);
-  ini["lat_deg"] = Num(e.pos.lat / kDeg);
-  ini["lon_deg"] = Num(e.pos.lon / kDeg);
-  ini["h_m"] = Num(e.pos.h);
-  ini["v_n_m_s"] = Vec(e.v_n);
+  ini["lat_deg"] = YamlNumber(e.pos.lat / kDeg);
+  ini["lon_deg"] = YamlNumber(e.pos.lon / kDeg);
+  ini["h_m"] = YamlNumber(e.pos.h);
+  ini["v_n_m_s"] = YamlVec3(e.v_n);
   YAML::Node q(YAML::NodeType::Sequence);
   for (double c : {e.q_nb.w(), e.q_nb.x(), e.q_nb.y(), e.q_nb.z()}) q.push_back(FormatDouble(c));
   q.SetStyle(YAML::EmitterStyle::Flow);
   ini["q_nb_wxyz"] = q;
-  ini["gyro_bias_rad_s"] = Vec(e.b_g);
-  ini["accel_bias_m_s2"] = Vec(e.b_a);
-  ini["sigma_pos_m"] = Vec(e.sigma.pos);
-  ini["sigma_vel_m_s"] = Vec(e.sigma.vel);
-  ini["sigma_att_deg"] = Vec(e.sigma.att / kDeg);
-  ini["sigma_gyro_bias_rad_s"] = Vec(e.sigma_b_g);
-  ini["sigma_accel_bias_m_s2"] = Vec(e.sigma_b_a);
+  ini["gyro_bias_rad_s"] = YamlVec3(e.b_g);
+  ini["accel_bias_m_s2"] = YamlVec3(e.b_a);
+  ini["sigma_pos_m"] = YamlVec3(e.sigma.pos);
+  ini["sigma_vel_m_s"] = YamlVec3(e.sigma.vel);
+  ini["sigma_att_deg"] = YamlVec3(e.sigma.att / kDeg);
+  ini["sigma_gyro_bias_rad_s"] = YamlVec3(e.sigma_b_g);
+  ini["sigma_accel_bias_m_s2"] = YamlVec3(e.sigma_b_a);
   y["initial"] = ini;
 
   YAML::Emitter em;
@@ -524,20 +513,7 @@ Dataset ReadDataset(const std::string& dir) {
       series.latency = in.Number(n, "latency_s", where, 0.0);
       if (!(series.latency >= 0.0) || series.latency > 10.0)
         in.Fail(n["latency_s"], where + ".latency_s: expected a latency in [0, 10] s");
-      if (const YAML::Node p = n["params"]) {
-        if (!p.IsMap()) in.Fail(p, where + ".params: expected a mapping of named numbers");
-        for (const auto& kv : p) {
-          const std::string key = kv.first.as<std::string>();
-          std::vector<double> v;
-          if (kv.second.IsSequence()) {
-            for (std::size_t j = 0; j < kv.second.size(); ++j)
-              v.push_back(in.ToNumber(kv.second[j], where + ".params." + key));
-          } else {
-            v.push_back(in.ToNumber(kv.second, where + ".params." + key));
-          }
-          series.params[key] = v;
-        }
-      }
+      if (const YAML::Node p = n["params"]) series.params = in.NamedNumbers(p, where + ".params");
       try {
         (void)info->make(series.params);  // the parameters must make a model
       } catch (const std::invalid_argument& err) {

@@ -30,23 +30,24 @@ EarthModel::EarthModel(const EarthModelOptions& options)
   flat_g_n_ = Eigen::Vector3d(0.0, 0.0, g);
 }
 
-Eigen::Vector3d EarthModel::Gravity(const Eigen::Vector3d& pos) const {
-  return flat() ? flat_g_n_ : earth::NormalGravityNed(pos(0), pos(2));
+Eigen::Vector3d EarthModel::Gravity(const Eigen::Vector3d& pos_llh_or_ned) const {
+  return flat() ? flat_g_n_ : earth::NormalGravityNed(pos_llh_or_ned(0), pos_llh_or_ned(2));
 }
 
-Eigen::Vector3d EarthModel::EarthRate(const Eigen::Vector3d& pos) const {
-  return flat() ? Eigen::Vector3d::Zero() : earth::EarthRateNed(pos(0));
+Eigen::Vector3d EarthModel::EarthRate(const Eigen::Vector3d& pos_llh_or_ned) const {
+  return flat() ? Eigen::Vector3d::Zero() : earth::EarthRateNed(pos_llh_or_ned(0));
 }
 
-Eigen::Vector3d EarthModel::TransportRate(const Eigen::Vector3d& pos,
+Eigen::Vector3d EarthModel::TransportRate(const Eigen::Vector3d& pos_llh_or_ned,
                                           const Eigen::Vector3d& v_n) const {
-  return flat() ? Eigen::Vector3d::Zero() : earth::TransportRateNed(pos(0), pos(2), v_n);
+  return flat() ? Eigen::Vector3d::Zero()
+                : earth::TransportRateNed(pos_llh_or_ned(0), pos_llh_or_ned(2), v_n);
 }
 
-Eigen::Vector3d EarthModel::Displace(const Eigen::Vector3d& pos,
+Eigen::Vector3d EarthModel::Displace(const Eigen::Vector3d& pos_llh_or_ned,
                                      const Eigen::Vector3d& dp_n) const {
-  if (flat()) return pos + dp_n;
-  const earth::Geodetic g = ToGeodetic(pos);
+  if (flat()) return pos_llh_or_ned + dp_n;
+  const earth::Geodetic g = ToGeodetic(pos_llh_or_ned);
   const Eigen::Vector3d r =
       earth::GeodeticToEcef(g) + earth::RotationEcefFromNed(g.lat, g.lon) * dp_n;
   return FromGeodetic(earth::EcefToGeodetic(r));
@@ -57,8 +58,9 @@ Eigen::Vector3d EarthModel::Difference(const Eigen::Vector3d& a, const Eigen::Ve
   return earth::NedDifference(ToGeodetic(a), ToGeodetic(b));
 }
 
-earth::Geodetic EarthModel::ToGeodetic(const Eigen::Vector3d& pos) const {
-  return flat() ? plane_.FromNed(pos) : earth::Geodetic{pos(0), pos(1), pos(2)};
+earth::Geodetic EarthModel::ToGeodetic(const Eigen::Vector3d& pos_llh_or_ned) const {
+  return flat() ? plane_.FromNed(pos_llh_or_ned)
+                : earth::Geodetic{pos_llh_or_ned(0), pos_llh_or_ned(1), pos_llh_or_ned(2)};
 }
 
 Eigen::Vector3d EarthModel::FromGeodetic(const earth::Geodetic& g) const {

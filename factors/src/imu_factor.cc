@@ -4,22 +4,11 @@
 #include <stdexcept>
 
 #include "seanav/factors/so3_manifold.h"
+#include "state_blocks.h"
 
 namespace seanav::factors {
 
 namespace {
-
-ImuState MapState(double const* const* p) {
-  ImuState s;
-  s.p_w = Eigen::Map<const Eigen::Vector3d>(p[0]);
-  // Normalized so that the residual does not depend on the quaternion's scale (Ceres' numeric
-  // probes leave the unit sphere); the manifold keeps it unit in a solve.
-  s.q_wb = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(p[1])).normalized();
-  s.v_w = Eigen::Map<const Eigen::Vector3d>(p[2]);
-  s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(p[3]);
-  s.bias.accel = Eigen::Map<const Eigen::Vector3d>(p[4]);
-  return s;
-}
 
 // Writes the ambient Jacobians of one state's five blocks from the 15x15 tangent Jacobian J
 // (columns [dr, dtheta, dv, db_g, db_a]): quaternion block J_theta MinusJacobian(q), which
@@ -59,7 +48,8 @@ ImuFactor::ImuFactor(const Preintegrator& pim) : pim_(pim) {
 
 bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
                          double** jacobians) const {
-  const ImuState si = MapState(parameters), sj = MapState(parameters + 5);
+  const ImuState si = internal::StateFromBlocks(parameters),
+                 sj = internal::StateFromBlocks(parameters + 5);
   const bool want_jac = jacobians != nullptr;
   ImuResidualJacobians J;
   // First order in the bias from the stored linearization point: smooth in the parameters.

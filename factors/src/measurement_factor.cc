@@ -5,6 +5,7 @@
 #include <string>
 
 #include "seanav/factors/so3_manifold.h"
+#include "state_blocks.h"
 
 namespace seanav::factors {
 
@@ -34,12 +35,7 @@ MeasurementFactor::MeasurementFactor(const MeasurementModel* model, const Measur
 
 bool MeasurementFactor::Evaluate(double const* const* p, double* residuals,
                                  double** jacobians) const {
-  ImuState s;
-  s.p_w = Eigen::Map<const Eigen::Vector3d>(p[0]);
-  s.q_wb = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(p[1])).normalized();
-  s.v_w = Eigen::Map<const Eigen::Vector3d>(p[2]);
-  s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(p[3]);
-  s.bias.accel = Eigen::Map<const Eigen::Vector3d>(p[4]);
+  const ImuState s = internal::StateFromBlocks(p);
   const int n = model_->dim();
   Eigen::MatrixXd H;
   const Eigen::VectorXd y = model_->Innovation(s, context_, z_, jacobians ? &H : nullptr);

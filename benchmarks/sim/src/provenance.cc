@@ -10,23 +10,9 @@
 namespace seanav::sim {
 namespace {
 
-YAML::Node Vec(const Eigen::Vector3d& v) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (int i = 0; i < 3; ++i) n.push_back(FormatDouble(v(i)));
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
-}
-
-// Numbers are written as their shortest exact text, so a YAML round trip is exact.
-YAML::Node Num(double x) { return YAML::Node(FormatDouble(x)); }
-
-YAML::Node Mat(const Eigen::Matrix3d& m) {  // row-major, 9 numbers
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) n.push_back(FormatDouble(m(i, j)));
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
-}
+using internal::YamlMatrix3;
+using internal::YamlNumber;
+using internal::YamlVec3;
 
 std::string Text(const YAML::Node& n) {
   YAML::Emitter em;
@@ -44,13 +30,13 @@ void RecordProvenance(const Provenance& p, DatasetInfo* info) {
   if (p.has_gnss_errors && (!ge.gm_sigma_pos.isZero() || !ge.gm_sigma_vel.isZero() ||
                             ge.outlier_probability > 0 || ge.latency > 0 || !ge.outages.empty())) {
     YAML::Node e;
-    e["gm_sigma_pos_m"] = Vec(ge.gm_sigma_pos);
-    e["gm_tau_pos_s"] = Num(ge.gm_tau_pos);
-    e["gm_sigma_vel_m_s"] = Vec(ge.gm_sigma_vel);
-    e["gm_tau_vel_s"] = Num(ge.gm_tau_vel);
-    e["outlier_probability"] = Num(ge.outlier_probability);
-    e["outlier_size_m"] = Num(ge.outlier_size);
-    e["latency_s"] = Num(ge.latency);
+    e["gm_sigma_pos_m"] = YamlVec3(ge.gm_sigma_pos);
+    e["gm_tau_pos_s"] = YamlNumber(ge.gm_tau_pos);
+    e["gm_sigma_vel_m_s"] = YamlVec3(ge.gm_sigma_vel);
+    e["gm_tau_vel_s"] = YamlNumber(ge.gm_tau_vel);
+    e["outlier_probability"] = YamlNumber(ge.outlier_probability);
+    e["outlier_size_m"] = YamlNumber(ge.outlier_size);
+    e["latency_s"] = YamlNumber(ge.latency);
     YAML::Node o(YAML::NodeType::Sequence);
     for (const auto& w : ge.outages) {
       YAML::Node pair(YAML::NodeType::Sequence);
@@ -65,29 +51,29 @@ void RecordProvenance(const Provenance& p, DatasetInfo* info) {
   if (p.has_realistic_imu) {
     const RealisticImuParams& r = p.imu;
     YAML::Node re;
-    re["gyro_scale_sigma"] = Num(r.gyro_scale_sigma);
-    re["accel_scale_sigma"] = Num(r.accel_scale_sigma);
-    re["gyro_misalignment_sigma_rad"] = Num(r.gyro_misalignment_sigma);
-    re["accel_misalignment_sigma_rad"] = Num(r.accel_misalignment_sigma);
-    re["accel_vertical_coupling_sigma"] = Num(r.accel_vertical_coupling_sigma);
-    re["gyro_g_sensitivity_sigma_rad_s_per_m_s2"] = Num(r.gyro_g_sensitivity_sigma);
-    re["gyro_bias_gm_sigma_rad_s"] = Num(r.gyro_bias_gm.sigma);
-    re["gyro_bias_gm_tau_s"] = Num(r.gyro_bias_gm.tau);
-    re["accel_bias_gm_sigma_m_s2"] = Num(r.accel_bias_gm.sigma);
-    re["accel_bias_gm_tau_s"] = Num(r.accel_bias_gm.tau);
-    re["gyro_bias_instability_rad_s"] = Num(r.gyro_bias_instability);
-    re["accel_bias_instability_m_s2"] = Num(r.accel_bias_instability);
-    re["flicker_tau_min_s"] = Num(r.flicker_tau_min);
-    re["flicker_tau_max_s"] = Num(r.flicker_tau_max);
-    re["gyro_quantization_rad"] = Num(r.gyro_quantization);
-    re["accel_quantization_m_s"] = Num(r.accel_quantization);
+    re["gyro_scale_sigma"] = YamlNumber(r.gyro_scale_sigma);
+    re["accel_scale_sigma"] = YamlNumber(r.accel_scale_sigma);
+    re["gyro_misalignment_sigma_rad"] = YamlNumber(r.gyro_misalignment_sigma);
+    re["accel_misalignment_sigma_rad"] = YamlNumber(r.accel_misalignment_sigma);
+    re["accel_vertical_coupling_sigma"] = YamlNumber(r.accel_vertical_coupling_sigma);
+    re["gyro_g_sensitivity_sigma_rad_s_per_m_s2"] = YamlNumber(r.gyro_g_sensitivity_sigma);
+    re["gyro_bias_gm_sigma_rad_s"] = YamlNumber(r.gyro_bias_gm.sigma);
+    re["gyro_bias_gm_tau_s"] = YamlNumber(r.gyro_bias_gm.tau);
+    re["accel_bias_gm_sigma_m_s2"] = YamlNumber(r.accel_bias_gm.sigma);
+    re["accel_bias_gm_tau_s"] = YamlNumber(r.accel_bias_gm.tau);
+    re["gyro_bias_instability_rad_s"] = YamlNumber(r.gyro_bias_instability);
+    re["accel_bias_instability_m_s2"] = YamlNumber(r.accel_bias_instability);
+    re["flicker_tau_min_s"] = YamlNumber(r.flicker_tau_min);
+    re["flicker_tau_max_s"] = YamlNumber(r.flicker_tau_max);
+    re["gyro_quantization_rad"] = YamlNumber(r.gyro_quantization);
+    re["accel_quantization_m_s"] = YamlNumber(r.accel_quantization);
     const DrawnImuErrors& dr = p.drawn;
-    re["drawn"]["gyro_scale"] = Vec(dr.gyro_scale);
-    re["drawn"]["accel_scale"] = Vec(dr.accel_scale);
-    re["drawn"]["gyro_misalignment_rad"] = Mat(dr.gyro_misalignment);
-    re["drawn"]["accel_misalignment_rad"] = Mat(dr.accel_misalignment);
-    re["drawn"]["accel_vertical_coupling"] = Vec(dr.accel_vertical_coupling);
-    re["drawn"]["gyro_g_sensitivity_rad_s_per_m_s2"] = Mat(dr.gyro_g_sensitivity);
+    re["drawn"]["gyro_scale"] = YamlVec3(dr.gyro_scale);
+    re["drawn"]["accel_scale"] = YamlVec3(dr.accel_scale);
+    re["drawn"]["gyro_misalignment_rad"] = YamlMatrix3(dr.gyro_misalignment);
+    re["drawn"]["accel_misalignment_rad"] = YamlMatrix3(dr.accel_misalignment);
+    re["drawn"]["accel_vertical_coupling"] = YamlVec3(dr.accel_vertical_coupling);
+    re["drawn"]["gyro_g_sensitivity_rad_s_per_m_s2"] = YamlMatrix3(dr.gyro_g_sensitivity);
     info->records.push_back({"imu_realistic", Text(re), 0});
   }
 }

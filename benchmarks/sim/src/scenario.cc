@@ -216,19 +216,7 @@ Scenario LoadScenario(const std::string& path) {
                              ")");
       for (std::size_t j = 0; j < sg.size(); ++j)
         m.sigma.push_back(r.ToNumber(sg[j], where + ".sigma"));
-      if (const YAML::Node p = n["params"]) {
-        if (!p.IsMap()) r.Fail(p, where + ".params: expected a mapping of named numbers");
-        for (const auto& kv : p) {
-          std::vector<double> v;
-          if (kv.second.IsSequence()) {
-            for (std::size_t j = 0; j < kv.second.size(); ++j)
-              v.push_back(r.ToNumber(kv.second[j], where + ".params"));
-          } else {
-            v.push_back(r.ToNumber(kv.second, where + ".params"));
-          }
-          m.params[kv.first.as<std::string>()] = v;
-        }
-      }
+      if (const YAML::Node p = n["params"]) m.params = r.NamedNumbers(p, where + ".params");
       try {
         (void)info->make(m.params);
       } catch (const std::invalid_argument& e) {

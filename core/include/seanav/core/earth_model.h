@@ -3,8 +3,10 @@
 // no rotation). One options field chooses; nothing is a build flag.
 //
 // Positions: in the full model a position is (lat rad, lon rad, h m); in flat-Earth mode it is
-// NED metres from the origin. Code outside this class should not read the three numbers itself
-// but use ToGeodetic / FromGeodetic / Difference / Displace, which mean the same in both modes.
+// NED metres from the origin; such a mode-dependent position is named pos_llh_or_ned everywhere
+// (NavState, TruthState, the parameters below). Code outside this class should not read the three
+// numbers itself but use ToGeodetic / FromGeodetic / Difference / Displace, which mean the same in
+// both modes.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,19 +38,21 @@ class EarthModel {
   const EarthModelOptions& options() const { return options_; }
 
   /// Gravity in n (m/s^2) at a position.
-  Eigen::Vector3d Gravity(const Eigen::Vector3d& pos) const;
+  Eigen::Vector3d Gravity(const Eigen::Vector3d& pos_llh_or_ned) const;
   /// Earth rate in n (rad/s); zero in flat-Earth mode.
-  Eigen::Vector3d EarthRate(const Eigen::Vector3d& pos) const;
+  Eigen::Vector3d EarthRate(const Eigen::Vector3d& pos_llh_or_ned) const;
   /// Transport rate in n (rad/s) for velocity v_n; zero in flat-Earth mode.
-  Eigen::Vector3d TransportRate(const Eigen::Vector3d& pos, const Eigen::Vector3d& v_n) const;
+  Eigen::Vector3d TransportRate(const Eigen::Vector3d& pos_llh_or_ned,
+                                const Eigen::Vector3d& v_n) const;
 
-  /// pos (+) dp_n: the position displaced by dp_n (m north, east, down, in the tangent plane at
-  /// pos). Exact inverse of Difference.
-  Eigen::Vector3d Displace(const Eigen::Vector3d& pos, const Eigen::Vector3d& dp_n) const;
+  /// pos_llh_or_ned (+) dp_n: the position displaced by dp_n (m north, east, down, in the tangent
+  /// plane at pos_llh_or_ned). Exact inverse of Difference.
+  Eigen::Vector3d Displace(const Eigen::Vector3d& pos_llh_or_ned,
+                           const Eigen::Vector3d& dp_n) const;
   /// a (-) b in metres north, east, down, in the tangent plane at b (exact at any distance).
   Eigen::Vector3d Difference(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
-  earth::Geodetic ToGeodetic(const Eigen::Vector3d& pos) const;
+  earth::Geodetic ToGeodetic(const Eigen::Vector3d& pos_llh_or_ned) const;
   Eigen::Vector3d FromGeodetic(const earth::Geodetic& g) const;
 
   /// The flat-Earth tangent plane (valid in both modes; the origin option defines it).

@@ -1,5 +1,6 @@
 // Internal (not installed; core and sim build with it): strict reading of seanav's YAML files
-// (scenarios, dataset.yaml and its records). Every error names the file and, where yaml-cpp
+// (scenarios, dataset.yaml and its records), and the exact number formatting they are written
+// with. Every error names the file and, where yaml-cpp
 // knows it, the line, and says what was expected. Error is the exception type thrown
 // (ScenarioError, DataError).
 #pragma once
@@ -8,9 +9,13 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "seanav/core/csv.h"  // FormatDouble
 
 namespace seanav::internal {
 
@@ -100,6 +105,25 @@ class YamlReader {
       Fail(n, where + "." + key + ": expected true or false");
     }
   }
+  /// A mapping of named numbers or lists of numbers (a measurement kind's parameters), e.g.
+  /// {offset_m: [0, 0, 1.2], scale: 1}.
+  std::map<std::string, std::vector<double>> NamedNumbers(const YAML::Node& map,
+                                                          const std::string& what) const {
+    if (!map.IsMap()) Fail(map, what + ": expected a mapping of named numbers");
+    std::map<std::string, std::vector<double>> out;
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      std::vector<double> v;
+      if (kv.second.IsSequence()) {
+        for (std::size_t j = 0; j < kv.second.size(); ++j)
+          v.push_back(ToNumber(kv.second[j], what + "." + key));
+      } else {
+        v.push_back(ToNumber(kv.second, what + "." + key));
+      }
+      out[key] = v;
+    }
+    return out;
+  }
   const std::string& file() const { return file_; }
 
  private:
@@ -113,5 +137,20 @@ class YamlReader {
   std::string file_;
   int line_offset_ = 0;
 };
+
+/// Writing: a number as its shortest exact text (a YAML round trip is exact), and flow lists.
+inline YAML::Node YamlNumber(double x) { return YAML::Node(FormatDouble(x)); }
+inline YAML::Node YamlList(const double* x, int n) {
+  YAML::Node node(YAML::NodeType::Sequence);
+  for (int i = 0; i < n; ++i) node.push_back(FormatDouble(x[i]));
+  node.SetStyle(YAML::EmitterStyle::Flow);
+  return node;
+}
+inline YAML::Node YamlVec3(const Eigen::Vector3d& v) { return YamlList(v.data(), 3); }
+/// A 3x3 matrix as 9 numbers, row-major.
+inline YAML::Node YamlMatrix3(const Eigen::Matrix3d& m) {
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r = m;
+  return YamlList(r.data(), 9);
+}
 
 }  // namespace seanav::internal
