@@ -119,6 +119,9 @@ int main(int argc, char** argv) {
                 d.info.gnss.velocity ? " and velocity" : " only", d.info.gnss.lever_arm_b(0),
                 d.info.gnss.lever_arm_b(1), d.info.gnss.lever_arm_b(2));
     std::printf("truth          %zu rows at %.1f Hz\n", d.truth.size(), d.info.truth_rate_hz);
+    for (const MeasurementSeries& m : d.series)
+      std::printf("measurements   %s: %zu rows (%s.csv)\n", m.kind.c_str(), m.rows.size(),
+                  m.kind.c_str());
     if (!sc.excites.empty()) std::printf("excites        %s\n", sc.excites.c_str());
   } catch (const std::exception& e) {
     std::cerr << "seanav-simulate: " << e.what() << "\n";
