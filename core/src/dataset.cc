@@ -98,18 +98,47 @@ const std::vector<std::string>& ImuColumns() {
   return c;
 }
 
-const std::vector<std::string>& GnssColumns(bool with_velocity) {
-  static const std::vector<std::string> pos = {"t_s",       "lat_deg",   "lon_deg",  "h_m",
-                                               "sigma_n_m", "sigma_e_m", "sigma_d_m"};
-  static const std::vector<std::string> all = [] {
-    std::vector<std::string> c = pos;
-    for (const char* s :
+std::vector<std::string> GnssColumns(bool with_velocity, bool correlations) {
+  std::vector<std::string> c = {"t_s",       "lat_deg",   "lon_deg",  "h_m",
+                                "sigma_n_m", "sigma_e_m", "sigma_d_m"};
+  if (correlations)
+    for (const char* x : {"corr_ne", "corr_ed", "corr_dn"}) c.push_back(x);
+  if (with_velocity) {
+    for (const char* x :
          {"vn_m_s", "ve_m_s", "vd_m_s", "sigma_vn_m_s", "sigma_ve_m_s", "sigma_vd_m_s"})
-      c.push_back(s);
-    return c;
-  }();
-  return with_velocity ? all : pos;
+      c.push_back(x);
+    if (correlations)
+      for (const char* x : {"corr_vne", "corr_ved", "corr_vdn"}) c.push_back(x);
+  }
+  return c;
 }
+
+namespace {
+
+// sigma (N, E, D) and correlations (NE, ED, DN) as a covariance.
+Eigen::Matrix3d Covariance(const Eigen::Vector3d& sigma, const Eigen::Vector3d& corr) {
+  Eigen::Matrix3d R = sigma.cwiseAbs2().asDiagonal();
+  R(0, 1) = R(1, 0) = corr(0) * sigma(0) * sigma(1);
+  R(1, 2) = R(2, 1) = corr(1) * sigma(1) * sigma(2);
+  R(2, 0) = R(0, 2) = corr(2) * sigma(2) * sigma(0);
+  return R;
+}
+
+// Reads three correlations at col and checks them (each in (-1, 1), the covariance positive
+// definite with those sigmas).
+Eigen::Vector3d ReadCorrelations(const CsvReader& r, int col, const Eigen::Vector3d& sigma) {
+  const Eigen::Vector3d c = Read3(r, col);
+  for (int k = 0; k < 3; ++k)
+    if (!(std::abs(c(k)) < 1.0)) r.Fail(col + k, "a correlation must be in (-1, 1)");
+  if (Eigen::LLT<Eigen::Matrix3d>(Covariance(sigma, c)).info() != Eigen::Success)
+    r.Fail(col, "the sigmas and correlations do not make a positive definite covariance");
+  return c;
+}
+
+}  // namespace
+
+Eigen::Matrix3d GnssFix::PositionCovariance() const { return Covariance(sigma_pos, corr_pos); }
+Eigen::Matrix3d GnssFix::VelocityCovariance() const { return Covariance(sigma_vel, corr_vel); }
 
 const std::vector<std::string>& TruthColumns() {
   static const std::vector<std::string> c = {
@@ -219,6 +248,7 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   g["sigma_pos_m"] = YamlVec3(i.gnss.sigma_pos);
   g["sigma_vel_m_s"] = YamlVec3(i.gnss.sigma_vel);
   if (i.gnss.latency != 0.0) g["latency_s"] = YamlNumber(i.gnss.latency);
+  if (i.gnss.correlations) g["correlations"] = true;
   if (const DatasetRecord* r = FindRecord(i, "gnss.errors")) g["errors"] = RecordNode(*r, i);
   y["gnss"] = g;
   if (const DatasetRecord* r = FindRecord(i, "imu_realistic"))
@@ -284,13 +314,21 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
     w.Close();
   }
   {
-    CsvWriter w((fs::path(dir) / "gnss.csv").string(), GnssColumns(i.gnss.velocity));
+    const bool corr = i.gnss.correlations;
+    CsvWriter w((fs::path(dir) / "gnss.csv").string(), GnssColumns(i.gnss.velocity, corr));
     for (const GnssFix& f : d.gnss) {
+      if (!corr && (!f.corr_pos.isZero() || !f.corr_vel.isZero()))
+        throw DataError(dir + ": the GNSS fix at t = " + FormatTime(f.t) +
+                        " s has correlations, but gnss.correlations is false (they would be lost)");
       w.Time(f.t).Number(f.pos.lat / kDeg).Number(f.pos.lon / kDeg).Number(f.pos.h);
       for (int k = 0; k < 3; ++k) w.Number(f.sigma_pos(k));
+      if (corr)
+        for (int k = 0; k < 3; ++k) w.Number(f.corr_pos(k));
       if (i.gnss.velocity) {
         for (int k = 0; k < 3; ++k) w.Number(f.v_n(k));
         for (int k = 0; k < 3; ++k) w.Number(f.sigma_vel(k));
+        if (corr)
+          for (int k = 0; k < 3; ++k) w.Number(f.corr_vel(k));
       }
       w.EndRow();
     }
@@ -391,6 +429,7 @@ Dataset ReadDataset(const std::string& dir) {
   i.gnss.sigma_pos = in.Vec3(g, "sigma_pos_m", "gnss");
   i.gnss.sigma_vel = in.Vec3(g, "sigma_vel_m_s", "gnss");
   i.gnss.latency = in.Number(g, "latency_s", "gnss", 0.0);
+  i.gnss.correlations = in.Bool(g, "correlations", "gnss", false);
   if (!(i.gnss.latency >= 0.0) || i.gnss.latency > 1.0)
     in.Fail(g["latency_s"], "gnss.latency_s: expected a latency in [0, 1] s");
 
@@ -455,9 +494,10 @@ Dataset ReadDataset(const std::string& dir) {
   }
   {
     CsvReader r((fs::path(dir) / in.String(g, "file", "gnss")).string(),
-                GnssColumns(i.gnss.velocity));
+                GnssColumns(i.gnss.velocity, i.gnss.correlations));
     TimeNs prev = 0;
     bool have = false;
+    const int c = i.gnss.correlations ? 3 : 0;  // the correlation columns after each sigma triple
     while (r.Next()) {
       GnssFix f;
       f.t = r.Time(0);
@@ -465,11 +505,13 @@ Dataset ReadDataset(const std::string& dir) {
       f.pos = ReadGeodetic(r, 1);
       CheckSigmas(r, 4);
       f.sigma_pos = Read3(r, 4);
+      if (c) f.corr_pos = ReadCorrelations(r, 7, f.sigma_pos);
       if (i.gnss.velocity) {
         f.has_velocity = true;
-        f.v_n = Read3(r, 7);
-        CheckSigmas(r, 10);
-        f.sigma_vel = Read3(r, 10);
+        f.v_n = Read3(r, 7 + c);
+        CheckSigmas(r, 10 + c);
+        f.sigma_vel = Read3(r, 10 + c);
+        if (c) f.corr_vel = ReadCorrelations(r, 13 + c, f.sigma_vel);
       }
       d.gnss.push_back(f);
     }
@@ -509,6 +551,8 @@ Dataset ReadDataset(const std::string& dir) {
         in.Fail(n["kind"], where + ".kind: unknown measurement kind '" + series.kind +
                                "' (registered: " + KnownKinds() +
                                "); a program that reads it must register the kind first");
+      if (series.kind == "gnss_position" || series.kind == "gnss_velocity")
+        in.Fail(n["kind"], where + ".kind: GNSS fixes belong in gnss.csv, not in a series");
       series.file = in.String(n, "file", where);
       series.latency = in.Number(n, "latency_s", where, 0.0);
       if (!(series.latency >= 0.0) || series.latency > 10.0)

@@ -358,14 +358,11 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
     const TimeNs t = fix.t - gnss_latency;  // time of validity
     if (t <= d.info.initial.t) continue;    // before the start: not used
     if (options.use_position) {
-      ScheduledMeasurement s{pos,
-                             {t, GnssFixInWorld(earth, fix.pos),
-                              Eigen::Matrix3d(fix.sigma_pos.cwiseAbs2().asDiagonal())}};
+      ScheduledMeasurement s{pos, {t, GnssFixInWorld(earth, fix.pos), fix.PositionCovariance()}};
       out.push_back(std::move(s));
     }
     if (options.use_velocity && fix.has_velocity) {
-      ScheduledMeasurement s{vel,
-                             {t, fix.v_n, Eigen::Matrix3d(fix.sigma_vel.cwiseAbs2().asDiagonal())}};
+      ScheduledMeasurement s{vel, {t, fix.v_n, fix.VelocityCovariance()}};
       out.push_back(std::move(s));
     }
   }

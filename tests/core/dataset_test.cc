@@ -154,6 +154,42 @@ TEST(DatasetRealistic, ErrorModelAndDrawnErrorsRoundTrip) {
   EXPECT_FALSE(ReadProvenance(Simulate(sc, so).info).has_realistic_imu);
 }
 
+TEST_F(DatasetFiles, GnssCorrelationsRoundTripAndAreChecked) {
+  // Full covariances, as RTKLIB gives them: correlation columns when gnss.correlations is set.
+  Dataset d = data_;
+  d.info.gnss.correlations = true;
+  for (std::size_t k = 0; k < d.gnss.size(); ++k) {
+    d.gnss[k].corr_pos = Eigen::Vector3d(0.3, -0.2, 0.1 * (k % 3));
+    d.gnss[k].corr_vel = Eigen::Vector3d(-0.1, 0.05, 0.2);
+  }
+  WriteDataset(d, dir_);
+  EXPECT_EQ(Line("gnss.csv", 1),
+            "t_s,lat_deg,lon_deg,h_m,sigma_n_m,sigma_e_m,sigma_d_m,corr_ne,corr_ed,corr_dn,vn_m_s,"
+            "ve_m_s,vd_m_s,sigma_vn_m_s,sigma_ve_m_s,sigma_vd_m_s,corr_vne,corr_ved,corr_vdn");
+  const Dataset r = ReadDataset(dir_);
+  ASSERT_TRUE(r.info.gnss.correlations);
+  ASSERT_EQ(r.gnss.size(), d.gnss.size());
+  for (std::size_t k = 0; k < r.gnss.size(); ++k) {
+    EXPECT_EQ(r.gnss[k].corr_pos, d.gnss[k].corr_pos);
+    EXPECT_EQ(r.gnss[k].corr_vel, d.gnss[k].corr_vel);
+  }
+  const Eigen::Matrix3d P = r.gnss[5].PositionCovariance();
+  const Eigen::Vector3d s = r.gnss[5].sigma_pos;
+  EXPECT_DOUBLE_EQ(P(0, 1), 0.3 * s(0) * s(1));
+  EXPECT_DOUBLE_EQ(P(2, 1), -0.2 * s(1) * s(2));
+  EXPECT_EQ(P, P.transpose());
+  // A correlation outside (-1, 1) is refused with file, line and column.
+  std::string row = Line("gnss.csv", 3);
+  const std::size_t c = row.find(",0.3,");
+  ASSERT_NE(c, std::string::npos);
+  row.replace(c, 5, ",1.5,");
+  EditLine("gnss.csv", 3, row);
+  EXPECT_THAT(ReadError(), HasSubstr("gnss.csv:3:8 (corr_ne): a correlation must be in (-1, 1)"));
+  // Correlations without the flag would be lost: writing refuses them.
+  d.info.gnss.correlations = false;
+  EXPECT_THROW(WriteDataset(d, dir_), DataError);
+}
+
 TEST_F(DatasetFiles, MissingFiles) {
   fs::remove(dir_ + "/gnss.csv");
   EXPECT_THAT(ReadError(), HasSubstr("gnss.csv: cannot open"));

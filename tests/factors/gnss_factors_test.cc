@@ -1,11 +1,13 @@
 // GnssPositionFactor and GnssVelocityFactor: GradientChecker with our manifold (ECEF and flat
-// NED), zero at a state that produces the fix (core templates and plain Eigen), whitening, a
-// small solve, and the residual against the filter's innovation for the same state.
+// NED), zero at a state that produces the fix (core templates and plain Eigen), whitening by
+// sigmas and by full covariances, a small solve, and the residual against the filter's
+// innovation for the same state.
 #include <ceres/ceres.h>
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -164,6 +166,62 @@ TEST(GnssFactors, WhitenedResidualIsTheNedErrorOverSigma) {
                std::invalid_argument);
   EXPECT_THROW(GnssVelocityFactor::CreateFlat(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, -1, 1),
                                               Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
+               std::invalid_argument);
+}
+
+TEST(GnssFactors, FullCovarianceWhitensByItsInverse) {
+  // With R = full NED covariance: |r|^2 = e^T R^-1 e (R^-1 by Eigen's inverse, not the factor's
+  // Cholesky), and a diagonal R gives the sigma factor's residual.
+  test::Random rng(34);
+  for (const bool flat : {false, true}) {
+    const ImuState truth = flat ? RandomFlatState(&rng) : test_util::RandomState(&rng);
+    const Eigen::Vector3d l_b = rng.UniformVec3(-3, 3), sigma = RandomSigma(&rng);
+    const Eigen::Vector3d z = PlainAntenna(truth, l_b);
+    const earth::Geodetic g = earth::EcefToGeodetic(z);
+    const Eigen::Matrix3d C_wn =
+        flat ? Eigen::Matrix3d::Identity() : earth::RotationEcefFromNed(g.lat, g.lon);
+    Eigen::Matrix3d corr;
+    corr << 1.0, 0.6, -0.3, 0.6, 1.0, 0.2, -0.3, 0.2, 1.0;
+    const Eigen::Matrix3d R = sigma.asDiagonal() * corr * sigma.asDiagonal();
+    const Eigen::Matrix3d R_diag = sigma.cwiseAbs2().asDiagonal();
+    const Eigen::Vector3d dn(1.5, -2.0, 0.7), dv(0.2, 0.1, -0.3);
+    ImuState x = truth;
+    x.p_w += C_wn * dn;
+    x.v_w += C_wn * dv;
+    StateBlocks b(x), b0(truth);
+    std::unique_ptr<ceres::CostFunction> fp(
+        flat ? GnssPositionFactor::CreateFlatFromCovariance(z, R, l_b)
+             : GnssPositionFactor::CreateFromCovariance(g, R, l_b));
+    std::unique_ptr<ceres::CostFunction> fd(
+        flat ? GnssPositionFactor::CreateFlatFromCovariance(z, R_diag, l_b)
+             : GnssPositionFactor::CreateFromCovariance(g, R_diag, l_b));
+    std::unique_ptr<ceres::CostFunction> fs(flat ? GnssPositionFactor::CreateFlat(z, sigma, l_b)
+                                                 : GnssPositionFactor::Create(g, sigma, l_b));
+    const double chi2 = dn.dot(R.inverse() * dn);
+    EXPECT_NEAR(Eval(*fp, PosBlocks(&b)).squaredNorm(), chi2, 1e-6 * chi2);
+    EXPECT_GT(std::abs(chi2 - dn.dot(R_diag.inverse() * dn)), 0.1);  // the correlations matter
+    EXPECT_TRUE(test::MatricesNear(Eval(*fd, PosBlocks(&b)), Eval(*fs, PosBlocks(&b)), 1e-9));
+    // Velocity: the residual's change from the truth is linear in dv.
+    const Eigen::Vector3d w_ib = rng.UniformVec3(-0.3, 0.3);
+    std::unique_ptr<ceres::CostFunction> fv(
+        flat ? GnssVelocityFactor::CreateFlatFromCovariance(Eigen::Vector3d::Zero(), R, w_ib, l_b)
+             : GnssVelocityFactor::CreateFromCovariance(g, Eigen::Vector3d::Zero(), R, w_ib, l_b));
+    std::unique_ptr<ceres::CostFunction> fvs(
+        flat ? GnssVelocityFactor::CreateFlat(Eigen::Vector3d::Zero(), sigma, w_ib, l_b)
+             : GnssVelocityFactor::Create(g, Eigen::Vector3d::Zero(), sigma, w_ib, l_b));
+    const Eigen::Vector3d rv = Eval(*fv, VelBlocks(&b)) - Eval(*fv, VelBlocks(&b0));
+    const double chi2v = dv.dot(R.inverse() * dv);
+    EXPECT_NEAR(rv.squaredNorm(), chi2v, 1e-9 * chi2v);
+    EXPECT_GT((rv - (Eval(*fvs, VelBlocks(&b)) - Eval(*fvs, VelBlocks(&b0)))).norm(), 0.01);
+  }
+  Eigen::Matrix3d bad = Eigen::Matrix3d::Identity();
+  bad(0, 1) = bad(1, 0) = 1.5;  // not positive definite
+  EXPECT_THROW(GnssPositionFactor::CreateFlatFromCovariance(Eigen::Vector3d::Zero(), bad,
+                                                            Eigen::Vector3d::Zero()),
+               std::invalid_argument);
+  bad(0, 1) = 0.1;  // not symmetric
+  EXPECT_THROW(GnssVelocityFactor::CreateFlatFromCovariance(
+                   Eigen::Vector3d::Zero(), bad, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
                std::invalid_argument);
 }
 

@@ -163,3 +163,33 @@ TEST(Eskf, OutputsAnEpochPerFixWithTheFixTimeEvenBetweenImuRows) {
 
 }  // namespace
 }  // namespace seanav
+
+namespace seanav {
+namespace {
+
+using namespace seanav::sim;
+
+TEST(Eskf, FullGnssCovariancesReachTheUpdateAndLatencyMovesItsTime) {
+  Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/paper_turn.yaml");
+  const Dataset d = Simulate(sc, SimulationOptions{});
+  Dataset c = d;
+  c.info.gnss.correlations = true;
+  for (GnssFix& f : c.gnss) f.corr_pos = Eigen::Vector3d(0.5, -0.3, 0.2);
+  const Trajectory a = RunFilter(d, EskfOptions()), b = RunFilter(c, EskfOptions());
+  ASSERT_FALSE(a.innovations.empty());
+  // Same prior at the first update: S differs by R's off-diagonal part alone.
+  const Eigen::MatrixXd dS = b.innovations[0].S - a.innovations[0].S;
+  const Eigen::Matrix3d dR = c.gnss[0].PositionCovariance() - d.gnss[0].PositionCovariance();
+  EXPECT_TRUE(test::MatricesNear(dS, dR, 1e-12));
+  EXPECT_GT(dR.cwiseAbs().maxCoeff(), 0.5);
+  // A latency the data set states: every update at stamp - latency.
+  Dataset l = d;
+  l.info.gnss.latency = 0.25;
+  const Trajectory tl = RunFilter(l, EskfOptions());
+  ASSERT_EQ(tl.innovations.size(), a.innovations.size());
+  for (std::size_t k = 0; k < tl.innovations.size(); ++k)
+    EXPECT_EQ(tl.innovations[k].t, a.innovations[k].t - 250'000'000);
+}
+
+}  // namespace
+}  // namespace seanav

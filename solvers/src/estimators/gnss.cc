@@ -23,8 +23,8 @@ class GnssOnlyEstimator : public Estimator {
       e.t = f.t;
       e.pos = f.pos;
       e.v_n = f.v_n;
-      e.P.block<3, 3>(kPos, kPos).diagonal() = f.sigma_pos.cwiseAbs2();
-      if (f.has_velocity) e.P.block<3, 3>(kVel, kVel).diagonal() = f.sigma_vel.cwiseAbs2();
+      e.P.block<3, 3>(kPos, kPos) = f.PositionCovariance();
+      if (f.has_velocity) e.P.block<3, 3>(kVel, kVel) = f.VelocityCovariance();
       e.has_covariance = true;
       t.epochs.push_back(e);
     }

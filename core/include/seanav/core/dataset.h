@@ -33,6 +33,9 @@ struct GnssSetup {
   /// s: a fix stamped t measured the antenna at t - latency (dataset.yaml gnss.latency_s,
   /// optional, 0 if absent). Estimators take the fix at that time of validity.
   double latency = 0.0;
+  /// gnss.csv carries the correlations of each fix's errors (dataset.yaml gnss.correlations,
+  /// optional, false if absent): full covariances, as RTKLIB's solutions give them.
+  bool correlations = false;
 
   std::string Validate() const;  ///< empty if valid
 };
@@ -45,6 +48,14 @@ struct GnssFix {
   bool has_velocity = false;
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();        ///< antenna velocity N, E, D (m/s)
   Eigen::Vector3d sigma_vel = Eigen::Vector3d::Zero();  ///< 1-sigma (m/s)
+  /// Correlation coefficients of the position errors, NE, ED, DN (0 unless
+  /// GnssSetup::correlations), and of the velocity errors.
+  Eigen::Vector3d corr_pos = Eigen::Vector3d::Zero();
+  Eigen::Vector3d corr_vel = Eigen::Vector3d::Zero();
+
+  /// The full covariances, NED (m^2, (m/s)^2), from the sigmas and correlations.
+  Eigen::Matrix3d PositionCovariance() const;
+  Eigen::Matrix3d VelocityCovariance() const;
 };
 
 /// The true state at one time (simulated data sets).
@@ -147,7 +158,9 @@ Dataset ReadDataset(const std::string& dir);
 
 /// Column names of the files (the header lines).
 const std::vector<std::string>& ImuColumns();
-const std::vector<std::string>& GnssColumns(bool with_velocity);
+/// gnss.csv's columns: with `correlations`, corr_ne, corr_ed, corr_dn after the position sigmas
+/// and corr_vne, corr_ved, corr_vdn after the velocity sigmas.
+std::vector<std::string> GnssColumns(bool with_velocity, bool correlations = false);
 const std::vector<std::string>& TruthColumns();
 
 }  // namespace seanav

@@ -7,14 +7,17 @@
 // flat NED plane, where they are p_n (m from the plane's origin) and q_nb.
 //
 // Residual (3), prediction minus measurement, whitened, in NED at the measurement:
-//   r = diag(1/sigma) C_nw(z) (AntennaPosition(r_w, R_wb(q_wb), l_b) - z_w),
+//   r = W C_nw(z) (AntennaPosition(r_w, R_wb(q_wb), l_b) - z_w),
 // with C_nw(z) = C_ne at the fix (ECEF) or I (flat); C_nw(z) and z_w are computed once in Create.
+// W whitens the NED error: diag(1/sigma) from sigmas, or L^-1 from a full covariance R = L L^T
+// (Cholesky; the *FromCovariance creators), so that |r|^2 = e_n^T R^-1 e_n either way.
 // Sign: this is the negative of the filter's innovation y = z - h(x) (whitened), up to the
 // O(|y|^2 / R) difference of evaluating NED at the fix rather than at the predicted antenna.
 #pragma once
 
 #include <ceres/autodiff_cost_function.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -40,6 +43,15 @@ inline Eigen::Matrix3d InverseSigma(const Eigen::Vector3d& sigma, const char* wh
       throw std::invalid_argument(std::string(who) + ": sigmas must be finite and > 0");
   return sigma.cwiseInverse().asDiagonal();
 }
+/// L^-1 for R = L L^T (R a full NED covariance); throws std::invalid_argument unless R is finite,
+/// symmetric and positive definite.
+inline Eigen::Matrix3d InverseSqrtCovariance(const Eigen::Matrix3d& R, const char* who) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(R);
+  if (!R.allFinite() || !R.isApprox(R.transpose(), 1e-12) || llt.info() != Eigen::Success)
+    throw std::invalid_argument(std::string(who) +
+                                ": the covariance must be finite, symmetric and positive definite");
+  return llt.matrixL().solve(Eigen::Matrix3d::Identity());
+}
 }  // namespace internal
 
 class GnssPositionFactor {
@@ -49,7 +61,16 @@ class GnssPositionFactor {
   static ceres::CostFunction* Create(const earth::Geodetic& z, const Eigen::Vector3d& sigma_ned,
                                      const Eigen::Vector3d& l_b) {
     return Make(GnssWorldFrame::kEcef, earth::GeodeticToEcef(z),
-                earth::RotationEcefFromNed(z.lat, z.lon).transpose(), sigma_ned, l_b);
+                earth::RotationEcefFromNed(z.lat, z.lon).transpose(),
+                internal::InverseSigma(sigma_ned, "GnssPositionFactor"), l_b);
+  }
+  /// ECEF frame, with the fix's full covariance R_ned (NED, m^2; GnssFix::PositionCovariance()).
+  static ceres::CostFunction* CreateFromCovariance(const earth::Geodetic& z,
+                                                   const Eigen::Matrix3d& R_ned,
+                                                   const Eigen::Vector3d& l_b) {
+    return Make(GnssWorldFrame::kEcef, earth::GeodeticToEcef(z),
+                earth::RotationEcefFromNed(z.lat, z.lon).transpose(),
+                internal::InverseSqrtCovariance(R_ned, "GnssPositionFactor"), l_b);
   }
   /// ECEF frame, fix z_e = antenna ECEF (m).
   static ceres::CostFunction* CreateEcef(const Eigen::Vector3d& z_e,
@@ -61,7 +82,15 @@ class GnssPositionFactor {
   static ceres::CostFunction* CreateFlat(const Eigen::Vector3d& z_n,
                                          const Eigen::Vector3d& sigma_ned,
                                          const Eigen::Vector3d& l_b) {
-    return Make(GnssWorldFrame::kFlatNed, z_n, Eigen::Matrix3d::Identity(), sigma_ned, l_b);
+    return Make(GnssWorldFrame::kFlatNed, z_n, Eigen::Matrix3d::Identity(),
+                internal::InverseSigma(sigma_ned, "GnssPositionFactor"), l_b);
+  }
+  /// Flat-Earth frame, with the fix's full covariance R_ned (m^2).
+  static ceres::CostFunction* CreateFlatFromCovariance(const Eigen::Vector3d& z_n,
+                                                       const Eigen::Matrix3d& R_ned,
+                                                       const Eigen::Vector3d& l_b) {
+    return Make(GnssWorldFrame::kFlatNed, z_n, Eigen::Matrix3d::Identity(),
+                internal::InverseSqrtCovariance(R_ned, "GnssPositionFactor"), l_b);
   }
 
   template <typename T>
@@ -84,16 +113,16 @@ class GnssPositionFactor {
       : frame_(frame), z_w_(z_w), W_(W), l_b_(l_b) {}
 
   static ceres::CostFunction* Make(GnssWorldFrame frame, const Eigen::Vector3d& z_w,
-                                   const Eigen::Matrix3d& C_nw, const Eigen::Vector3d& sigma_ned,
+                                   const Eigen::Matrix3d& C_nw, const Eigen::Matrix3d& W_ned,
                                    const Eigen::Vector3d& l_b) {
-    const Eigen::Matrix3d W = internal::InverseSigma(sigma_ned, "GnssPositionFactor") * C_nw;
+    const Eigen::Matrix3d W = W_ned * C_nw;
     return new ceres::AutoDiffCostFunction<GnssPositionFactor, 3, 3, 4>(
         new GnssPositionFactor(frame, z_w, W, l_b));
   }
 
   GnssWorldFrame frame_;
   Eigen::Vector3d z_w_;  ///< fix in w (m)
-  Eigen::Matrix3d W_;    ///< diag(1/sigma) C_nw(z) (1/m)
+  Eigen::Matrix3d W_;    ///< W C_nw(z) (1/m)
   Eigen::Vector3d l_b_;  ///< lever arm (m, in b)
 };
 

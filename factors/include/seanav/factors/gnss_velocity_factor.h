@@ -9,9 +9,10 @@
 // with w_ib_b the raw gyro rate (rad/s) of the IMU row at the fix time.
 //
 // Residual (3), prediction minus measurement, whitened, in NED at the antenna:
-//   r = diag(1/sigma) C_nw (AntennaVelocity(v_w, R_wb, w_eb_b, l_b) - C_wn z_v),
+//   r = W C_nw (AntennaVelocity(v_w, R_wb, w_eb_b, l_b) - C_wn z_v),
 // with C_nw = C_ne at the given antenna position (fixed, e.g. from the position fix: a 1 km error
-// in it turns the residual by 1.6e-4 rad) or I in flat. The negative of the filter's innovation.
+// in it turns the residual by 1.6e-4 rad) or I in flat; W = diag(1/sigma), or L^-1 of a full
+// covariance R = L L^T (the *FromCovariance creators). The negative of the filter's innovation.
 #pragma once
 
 #include <ceres/autodiff_cost_function.h>
@@ -21,7 +22,7 @@
 
 #include "seanav/core/earth.h"
 #include "seanav/core/gnss_measurement.h"
-#include "seanav/factors/gnss_position_factor.h"  // GnssWorldFrame, internal::InverseSigma
+#include "seanav/factors/gnss_position_factor.h"  // GnssWorldFrame, internal whitening
 
 namespace seanav::factors {
 
@@ -34,14 +35,36 @@ class GnssVelocityFactor {
                                      const Eigen::Vector3d& sigma_ned,
                                      const Eigen::Vector3d& w_ib_b, const Eigen::Vector3d& l_b) {
     return Make(GnssWorldFrame::kEcef, earth::RotationEcefFromNed(antenna.lat, antenna.lon), z_v_n,
-                sigma_ned, w_ib_b, Eigen::Vector3d(0.0, 0.0, earth::wgs84::kOmegaIe), l_b);
+                internal::InverseSigma(sigma_ned, "GnssVelocityFactor"), w_ib_b,
+                Eigen::Vector3d(0.0, 0.0, earth::wgs84::kOmegaIe), l_b);
+  }
+  /// ECEF frame, with the fix's full covariance R_ned (NED, (m/s)^2;
+  /// GnssFix::VelocityCovariance()).
+  static ceres::CostFunction* CreateFromCovariance(const earth::Geodetic& antenna,
+                                                   const Eigen::Vector3d& z_v_n,
+                                                   const Eigen::Matrix3d& R_ned,
+                                                   const Eigen::Vector3d& w_ib_b,
+                                                   const Eigen::Vector3d& l_b) {
+    return Make(GnssWorldFrame::kEcef, earth::RotationEcefFromNed(antenna.lat, antenna.lon), z_v_n,
+                internal::InverseSqrtCovariance(R_ned, "GnssVelocityFactor"), w_ib_b,
+                Eigen::Vector3d(0.0, 0.0, earth::wgs84::kOmegaIe), l_b);
   }
   /// Flat-Earth frame: R_wb = C_nb, no Earth rate.
   static ceres::CostFunction* CreateFlat(const Eigen::Vector3d& z_v_n,
                                          const Eigen::Vector3d& sigma_ned,
                                          const Eigen::Vector3d& w_ib_b,
                                          const Eigen::Vector3d& l_b) {
-    return Make(GnssWorldFrame::kFlatNed, Eigen::Matrix3d::Identity(), z_v_n, sigma_ned, w_ib_b,
+    return Make(GnssWorldFrame::kFlatNed, Eigen::Matrix3d::Identity(), z_v_n,
+                internal::InverseSigma(sigma_ned, "GnssVelocityFactor"), w_ib_b,
+                Eigen::Vector3d::Zero(), l_b);
+  }
+  /// Flat-Earth frame, with the fix's full covariance R_ned ((m/s)^2).
+  static ceres::CostFunction* CreateFlatFromCovariance(const Eigen::Vector3d& z_v_n,
+                                                       const Eigen::Matrix3d& R_ned,
+                                                       const Eigen::Vector3d& w_ib_b,
+                                                       const Eigen::Vector3d& l_b) {
+    return Make(GnssWorldFrame::kFlatNed, Eigen::Matrix3d::Identity(), z_v_n,
+                internal::InverseSqrtCovariance(R_ned, "GnssVelocityFactor"), w_ib_b,
                 Eigen::Vector3d::Zero(), l_b);
   }
 
@@ -67,18 +90,17 @@ class GnssVelocityFactor {
       : frame_(frame), z_w_(z_w), W_(W), w_ib_b_(w_ib_b), w_ie_w_(w_ie_w), l_b_(l_b) {}
 
   static ceres::CostFunction* Make(GnssWorldFrame frame, const Eigen::Matrix3d& C_wn,
-                                   const Eigen::Vector3d& z_v_n, const Eigen::Vector3d& sigma_ned,
+                                   const Eigen::Vector3d& z_v_n, const Eigen::Matrix3d& W_ned,
                                    const Eigen::Vector3d& w_ib_b, const Eigen::Vector3d& w_ie_w,
                                    const Eigen::Vector3d& l_b) {
-    const Eigen::Matrix3d W =
-        internal::InverseSigma(sigma_ned, "GnssVelocityFactor") * C_wn.transpose();
+    const Eigen::Matrix3d W = W_ned * C_wn.transpose();
     return new ceres::AutoDiffCostFunction<GnssVelocityFactor, 3, 4, 3, 3>(
         new GnssVelocityFactor(frame, C_wn * z_v_n, W, w_ib_b, w_ie_w, l_b));
   }
 
   GnssWorldFrame frame_;
   Eigen::Vector3d z_w_;     ///< C_wn z_v (m/s, in w)
-  Eigen::Matrix3d W_;       ///< diag(1/sigma) C_nw (s/m)
+  Eigen::Matrix3d W_;       ///< W C_nw (s/m)
   Eigen::Vector3d w_ib_b_;  ///< raw gyro rate (rad/s)
   Eigen::Vector3d w_ie_w_;  ///< Earth rate in w (rad/s)
   Eigen::Vector3d l_b_;     ///< lever arm (m, in b)
