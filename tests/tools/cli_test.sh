@@ -9,7 +9,10 @@ rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 for p in seanav-earth seanav-simulate seanav-run seanav-paper; do
-  "$bin/$p" --help | grep -q "Usage" || fail "$p --help has no usage line"
+  # Output to a file, not a pipe: grep -q exits at its first match, and the writer's SIGPIPE
+  # would fail the pipeline under pipefail now and then.
+  "$bin/$p" --help > help.txt || fail "$p --help failed"
+  grep -q "Usage" help.txt || fail "$p --help has no usage line"
 done
 
 # Bad input: a non-zero exit and a message that names the problem.
@@ -23,14 +26,15 @@ grep -q "unknown estimator 'nope'" err.txt || fail "unknown estimator: $(cat err
 "$bin/seanav-simulate" --scenario paper_turn --seed 2 --out ds -q > sim.txt
 grep -q "GNSS           180 fixes" sim.txt || fail "simulate summary: $(cat sim.txt)"
 for f in dataset.yaml imu.csv gnss.csv truth.csv; do test -s "ds/$f" || fail "ds/$f missing"; done
-"$bin/seanav-run" --list | grep -q "^rts" || fail "--list lacks rts"
+"$bin/seanav-run" --list > list.txt || fail "--list failed"
+grep -q "^rts" list.txt || fail "--list lacks rts"
 "$bin/seanav-run" --estimator eskf --dataset ds --out est --dense > run.txt
 grep -q "^eskf" run.txt || fail "no metrics row: $(cat run.txt)"
 for f in estimate.csv estimate_dense.csv innovations.csv errors.csv; do test -s "est/$f" || fail "est/$f missing"; done
 test "$(wc -l < est/estimate.csv)" -eq 182 || fail "estimate.csv: expected header + 181 epochs"
 grep -q "^estimator: eskf" est/options.yaml && grep -q "dense_output: true" est/options.yaml \
   || fail "options.yaml: $(cat est/options.yaml)"
-grep -q "^    gate_probability     = 0.999" <("$bin/seanav-run" --list) || fail "--list lacks the options"
+grep -q "^    gate_probability     = 0.999" list.txt || fail "--list lacks the options"
 
 # Estimator options: --set, refusals naming the key, and options.yaml given back with --options.
 "$bin/seanav-run" --estimator eskf --dataset ds --out est2 --set gate_probability=0 \
@@ -58,7 +62,8 @@ grep -q "horizontal RMS relative to GPS alone" paper.txt || fail "seanav-paper: 
 for s in paper_straight paper_turn; do test -s "paper/$s/$s.png" || fail "paper/$s/$s.png missing"; done
 
 # seanav-allan on a simulated imu.csv (180 s: too short for the parameters, enough to run).
-"$bin/seanav-allan" --help | grep -q "Usage" || fail "seanav-allan --help has no usage line"
+"$bin/seanav-allan" --help > help.txt || fail "seanav-allan --help failed"
+grep -q "Usage" help.txt || fail "seanav-allan --help has no usage line"
 "$bin/seanav-simulate" --scenario paper_straight --out ds_allan -q > /dev/null
 "$bin/seanav-allan" ds_allan/imu.csv --out allan -q > allan.txt || fail "seanav-allan: $(cat allan.txt)"
 for f in allan.csv allan_params.csv allan.png; do test -s "allan/$f" || fail "allan/$f missing"; done
