@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
 
 #include "app_common.h"
 #include "seanav/core/dataset.h"
@@ -30,7 +34,7 @@ void PrintEstimators() {
     for (const OptionInfo& o : options) {
       std::string kind = o.unit.empty() ? o.type : o.unit;
       if (!o.range.empty()) kind += " " + o.range;
-      std::printf("    %-20s = %-8s  %-24s %s\n", o.name.c_str(), o.value.c_str(), kind.c_str(),
+      std::printf("    %-22s = %-8s  %-24s %s\n", o.name.c_str(), o.value.c_str(), kind.c_str(),
                   o.help.c_str());
     }
     std::printf("\n");
@@ -93,17 +97,37 @@ int main(int argc, char** argv) {
                 d.imu.size(), d.gnss.size(), span);
     std::printf("estimator   %s: %zu epochs; read %.3f s, estimate %.3f s (%.0f x real time)\n",
                 name.c_str(), t.epochs.size(), read_s, run_s, run_s > 0 ? span / run_s : 0.0);
+    for (const std::string& line : t.log)
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), line.c_str());
     std::size_t rejected = 0;
-    for (const Innovation& in : t.innovations) rejected += in.rejected;
-    if (!t.innovations.empty())
-      std::printf("updates     %zu measurement updates, %zu rejected by the chi-square gate\n",
-                  t.innovations.size(), rejected);
+    std::map<std::string, std::size_t> reacquired;
+    for (const Innovation& in : t.innovations) {
+      rejected += in.rejected;
+      if (in.reacquire_scale > 0.0) ++reacquired[in.kind];
+    }
+    if (!t.innovations.empty()) {
+      std::string re;
+      std::size_t n_re = 0;
+      for (const auto& [kind, n] : reacquired) {
+        re += (re.empty() ? "" : ", ") + kind + " " + std::to_string(n);
+        n_re += n;
+      }
+      std::printf(
+          "updates     %zu measurement updates, %zu rejected by the chi-square gate, %zu "
+          "re-acquisitions%s\n",
+          t.innovations.size(), rejected, n_re, re.empty() ? "" : (" (" + re + ")").c_str());
+    }
     if (!out.empty()) {
       std::filesystem::create_directories(out);
       app::WriteOptionsRecord(out + "/options.yaml", name, dataset, t.options);
       WriteEstimateCsv(out + "/estimate.csv", t);
       if (!t.innovations.empty()) WriteInnovationsCsv(out + "/innovations.csv", t);
       if (!t.dense.empty()) WriteDenseCsv(out + "/estimate_dense.csv", t);
+      if (!t.log.empty()) {
+        std::ofstream log(out + "/log.txt");
+        for (const std::string& line : t.log) log << line << '\n';
+        if (!log) throw std::runtime_error(out + "/log.txt: cannot write");
+      }
     }
     if (!d.truth.empty()) {
       const eval::ErrorSeries e = eval::ComputeErrors(t, d);

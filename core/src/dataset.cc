@@ -173,7 +173,7 @@ std::string GnssSetup::Validate() const {
   for (int i = 0; i < 3; ++i) {
     if (!(sigma_pos(i) > 0.0) || !std::isfinite(sigma_pos(i)))
       return "gnss position sigmas must be finite and > 0";
-    if (!(sigma_vel(i) > 0.0) || !std::isfinite(sigma_vel(i)))
+    if (velocity && (!(sigma_vel(i) > 0.0) || !std::isfinite(sigma_vel(i))))
       return "gnss velocity sigmas must be finite and > 0";
   }
   return {};
@@ -246,7 +246,7 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   g["lever_arm_m"] = YamlVec3(i.gnss.lever_arm_b);
   g["velocity"] = i.gnss.velocity;
   g["sigma_pos_m"] = YamlVec3(i.gnss.sigma_pos);
-  g["sigma_vel_m_s"] = YamlVec3(i.gnss.sigma_vel);
+  if (i.gnss.velocity) g["sigma_vel_m_s"] = YamlVec3(i.gnss.sigma_vel);
   if (i.gnss.latency != 0.0) g["latency_s"] = YamlNumber(i.gnss.latency);
   if (i.gnss.correlations) g["correlations"] = true;
   if (const DatasetRecord* r = FindRecord(i, "gnss.errors")) g["errors"] = RecordNode(*r, i);
@@ -383,6 +383,9 @@ Dataset ReadDataset(const std::string& dir) {
     throw DataError(yaml_path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
   }
   if (!y.IsMap()) throw DataError(yaml_path + ": expected a mapping");
+  in.Keys(y, "dataset",
+          {"format", "name", "scenario", "description", "model", "imu_grade", "seed", "earth",
+           "origin", "imu", "gnss", "initial", "truth", "measurements", "imu_realistic"});
   if (in.String(y, "format", "dataset") != "seanav-dataset 1")
     in.Fail(y["format"], "format: expected 'seanav-dataset 1'");
   Dataset d;
@@ -401,6 +404,7 @@ Dataset ReadDataset(const std::string& dir) {
   if (earth != "flat" && earth != "wgs84") in.Fail(y["earth"], "earth: expected flat or wgs84");
   i.earth.flat_earth = earth == "flat";
   const YAML::Node o = in.Get(y, "origin", "dataset");
+  in.Keys(o, "origin", {"lat_deg", "lon_deg", "h_m", "gravity_m_s2"});
   i.earth.origin.lat = in.Number(o, "lat_deg", "origin") * kDeg;
   i.earth.origin.lon = in.Number(o, "lon_deg", "origin") * kDeg;
   i.earth.origin.h = in.Number(o, "h_m", "origin");
@@ -408,6 +412,10 @@ Dataset ReadDataset(const std::string& dir) {
   if (const std::string e = i.earth.Validate(); !e.empty()) in.Fail(o, e);
 
   const YAML::Node imu = in.Get(y, "imu", "dataset");
+  in.Keys(imu, "imu",
+          {"file", "rows", "rate_hz", "gyro_noise_rad_s_sqrt_hz", "accel_noise_m_s2_sqrt_hz",
+           "gyro_bias_rw_rad_s2_sqrt_hz", "accel_bias_rw_m_s3_sqrt_hz", "gyro_bias_sigma_rad_s",
+           "accel_bias_sigma_m_s2"});
   i.imu_rate_hz = in.Number(imu, "rate_hz", "imu");
   i.imu_noise.gyro_noise = in.Number(imu, "gyro_noise_rad_s_sqrt_hz", "imu");
   i.imu_noise.accel_noise = in.Number(imu, "accel_noise_m_s2_sqrt_hz", "imu");
@@ -418,8 +426,11 @@ Dataset ReadDataset(const std::string& dir) {
   if (const std::string e = i.imu_noise.Validate(); !e.empty()) in.Fail(imu, "imu: " + e);
   if (!(i.imu_rate_hz > 0.0)) in.Fail(imu, "imu.rate_hz: expected > 0");
   const YAML::Node g = in.Get(y, "gnss", "dataset");
+  in.Keys(g, "gnss",
+          {"file", "rows", "rate_hz", "time_offset_s", "lever_arm_m", "velocity", "sigma_pos_m",
+           "sigma_vel_m_s", "latency_s", "correlations", "errors"});
   i.gnss.rate_hz = in.Number(g, "rate_hz", "gnss");
-  i.gnss.time_offset = in.Number(g, "time_offset_s", "gnss");
+  i.gnss.time_offset = in.Number(g, "time_offset_s", "gnss", 0.0);
   i.gnss.lever_arm_b = in.Vec3(g, "lever_arm_m", "gnss");
   try {
     i.gnss.velocity = in.Get(g, "velocity", "gnss").as<bool>();
@@ -427,7 +438,9 @@ Dataset ReadDataset(const std::string& dir) {
     in.Fail(g["velocity"], "gnss.velocity: expected true or false");
   }
   i.gnss.sigma_pos = in.Vec3(g, "sigma_pos_m", "gnss");
-  i.gnss.sigma_vel = in.Vec3(g, "sigma_vel_m_s", "gnss");
+  // The nominal velocity sigma means something only with velocity fixes.
+  i.gnss.sigma_vel = i.gnss.velocity || g["sigma_vel_m_s"] ? in.Vec3(g, "sigma_vel_m_s", "gnss")
+                                                           : Eigen::Vector3d::Zero();
   i.gnss.latency = in.Number(g, "latency_s", "gnss", 0.0);
   i.gnss.correlations = in.Bool(g, "correlations", "gnss", false);
   if (!(i.gnss.latency >= 0.0) || i.gnss.latency > 1.0)
@@ -440,6 +453,10 @@ Dataset ReadDataset(const std::string& dir) {
     i.records.push_back(MakeRecord("imu_realistic", re, in));
 
   const YAML::Node ini = in.Get(y, "initial", "dataset");
+  in.Keys(ini, "initial",
+          {"t_s", "lat_deg", "lon_deg", "h_m", "v_n_m_s", "q_nb_wxyz", "gyro_bias_rad_s",
+           "accel_bias_m_s2", "sigma_pos_m", "sigma_vel_m_s", "sigma_att_deg",
+           "sigma_gyro_bias_rad_s", "sigma_accel_bias_m_s2"});
   InitialEstimate& e = i.initial;
   if (!ParseTime(in.String(ini, "t_s", "initial"), &e.t))
     in.Fail(ini["t_s"], "initial.t_s: expected seconds with at most 9 decimals");
@@ -518,6 +535,7 @@ Dataset ReadDataset(const std::string& dir) {
     check_count(r, d.gnss.size(), rows(g, "gnss"));
   }
   if (const YAML::Node t = y["truth"]) {
+    in.Keys(t, "truth", {"file", "rows", "rate_hz"});
     i.truth_rate_hz = in.Number(t, "rate_hz", "truth");
     CsvReader r((fs::path(dir) / in.String(t, "file", "truth")).string(), TruthColumns());
     TimeNs prev = 0;

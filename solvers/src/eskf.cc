@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <sstream>
@@ -31,6 +32,12 @@ std::string FilterOptions::Validate() const {
     return "covariance_interval must be in [0, 1] s";
   if (!(gate_probability >= 0.0) || !(gate_probability < 1.0))
     return "gate_probability must be in [0, 1)";
+  if (reacquire_after != 0 && (reacquire_after < 3 || reacquire_after > 100))
+    return "reacquire_after must be 0 (never) or in [3, 100] (a run of 2 has nothing to test)";
+  if (!(reacquire_span > 0.0) || !std::isfinite(reacquire_span))
+    return "reacquire_span must be > 0 s";
+  if (!(reacquire_probability > 0.0) || !(reacquire_probability < 1.0))
+    return "reacquire_probability must be in (0, 1)";
   if (record_for_smoother && !updates) return "record_for_smoother needs updates";
   return {};
 }
@@ -97,6 +104,15 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
   t->Number("gate_probability", &o->gate_probability, "",
             "chi-square innovation gate probability per update (with its dof); 0 = no gate", 0.0,
             1.0, false, true);
+  t->Integer("reacquire_after", &o->reacquire_after,
+             "re-acquire after this many consecutive rejected measurements of a kind that agree "
+             "among themselves (0 = never, else >= 3)",
+             0, 100);
+  t->Number("reacquire_span", &o->reacquire_span, "s",
+            "longest time from the first to the last measurement of a re-acquisition run", 0.0, inf,
+            true);
+  t->Number("reacquire_probability", &o->reacquire_probability, "",
+            "chi-square probability of the run's consistency test", 0.0, 1.0, true, true);
   t->Bool("updates", &o->updates, "measurement updates (false: dead reckoning)");
   t->Bool("dense_output", &o->dense_output,
           "also output the nominal state at every IMU row (estimate_dense.csv)");
@@ -113,6 +129,7 @@ FilterOptions PaperEkfOptions() {
   o.use_lever_arm = false;      // the paper's antenna is at the IMU
   o.joseph = false;             // P = (I - K H) P
   o.gate_probability = 0.0;     // no innovation gate
+  o.reacquire_after = 0;        // nor a re-acquisition rule
   return o;
 }
 
@@ -145,13 +162,15 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
   Qc_.block<3, 3>(kBa, kBa).diagonal().setConstant(n.accel_bias_rw * n.accel_bias_rw);
 }
 
+double ErrorStateFilter::ChiSquareQuantile(int dof, double p) {
+  return boost::math::quantile(boost::math::chi_squared(static_cast<double>(dof)), p);
+}
+
 double ErrorStateFilter::Gate(int dof) {
   if (opt_.gate_probability <= 0.0) return 0.0;
   if (static_cast<int>(gates_.size()) <= dof) gates_.resize(static_cast<std::size_t>(dof) + 1, 0.0);
   double& g = gates_[static_cast<std::size_t>(dof)];
-  if (g == 0.0)
-    g = boost::math::quantile(boost::math::chi_squared(static_cast<double>(dof)),
-                              opt_.gate_probability);
+  if (g == 0.0) g = ChiSquareQuantile(dof, opt_.gate_probability);
   return g;
 }
 
@@ -258,37 +277,137 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
   in.kind = model.kind();
   Eigen::MatrixXd H;
   const Eigen::VectorXd y = model.FilterInnovation(earth(), x_, Context(), m.z, &H);
-  // Fixed sizes for the usual dimensions: the same arithmetic (and the same bits) as a
-  // hand-written update of that size.
-  switch (dim) {
-    case 1:
-      UpdateWith<1>(y, H, m.R, &in);
-      break;
-    case 2:
-      UpdateWith<2>(y, H, m.R, &in);
-      break;
-    case 3:
-      UpdateWith<3>(y, H, m.R, &in);
-      break;
-    case 4:
-      UpdateWith<4>(y, H, m.R, &in);
-      break;
-    case 5:
-      UpdateWith<5>(y, H, m.R, &in);
-      break;
-    case 6:
-      UpdateWith<6>(y, H, m.R, &in);
-      break;
-    default:
-      UpdateWith<Eigen::Dynamic>(y, H, m.R, &in);
-      break;
+  Apply(y, H, m.R, true, &in);
+  if (opt_.reacquire_after > 0) {
+    if (in.rejected)
+      Reacquire(y, H, m.R, &in);
+    else
+      runs_[in.kind].clear();  // an accepted measurement ends the kind's run
   }
   return in;
 }
 
+void ErrorStateFilter::Apply(const Eigen::VectorXd& y, const Eigen::MatrixXd& H,
+                             const Eigen::MatrixXd& R, bool gate, Innovation* in) {
+  // Fixed sizes for the usual dimensions: the same arithmetic (and the same bits) as a
+  // hand-written update of that size.
+  switch (y.size()) {
+    case 1:
+      UpdateWith<1>(y, H, R, gate, in);
+      break;
+    case 2:
+      UpdateWith<2>(y, H, R, gate, in);
+      break;
+    case 3:
+      UpdateWith<3>(y, H, R, gate, in);
+      break;
+    case 4:
+      UpdateWith<4>(y, H, R, gate, in);
+      break;
+    case 5:
+      UpdateWith<5>(y, H, R, gate, in);
+      break;
+    case 6:
+      UpdateWith<6>(y, H, R, gate, in);
+      break;
+    default:
+      UpdateWith<Eigen::Dynamic>(y, H, R, gate, in);
+      break;
+  }
+}
+
+namespace {
+
+// The run's consistency statistic: the weighted least-squares fit of a straight line in time,
+// y_k = a + b (t_k - t_last), to the run's innovations with weights R_k^-1, and its minimum
+// sum of squares (chi-square with dim (n - 2) dof if the innovations differ by the
+// measurements' own noise alone). The INS error changes the innovations smoothly (by its
+// velocity error and, over a few seconds, negligibly by its acceleration error); an outlier
+// does not fit.
+template <typename Run>
+double LineFitChiSquare(const Run& run) {
+  const Eigen::Index m = run.back().y.size();
+  const Eigen::Index n = static_cast<Eigen::Index>(run.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n * m, 2 * m);
+  Eigen::VectorXd b(n * m);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const auto& e = run[static_cast<std::size_t>(k)];
+    const double tau = NsToSeconds(e.t - run.back().t);
+    // Whiten by L^-1 (R = L L^T).
+    const Eigen::LLT<Eigen::MatrixXd> llt(e.R);
+    Eigen::MatrixXd block(m, 2 * m);
+    block << Eigen::MatrixXd::Identity(m, m), tau * Eigen::MatrixXd::Identity(m, m);
+    A.middleRows(k * m, m) = llt.matrixL().solve(block);
+    b.segment(k * m, m) = llt.matrixL().solve(e.y);
+  }
+  const Eigen::VectorXd theta = A.colPivHouseholderQr().solve(b);
+  return (A * theta - b).squaredNorm();
+}
+
+}  // namespace
+
+void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd& H,
+                                 const Eigen::MatrixXd& R, Innovation* in) {
+  std::vector<Rejected>& run = runs_[in->kind];
+  run.push_back({in->t, y, R});
+  // Keep the newest reacquire_after rejections within reacquire_span.
+  const TimeNs span = SecondsToNs(opt_.reacquire_span);
+  while (!run.empty() && (run.front().t < in->t - span ||
+                          run.size() > static_cast<std::size_t>(opt_.reacquire_after)))
+    run.erase(run.begin());
+  if (run.size() < static_cast<std::size_t>(opt_.reacquire_after)) return;
+  const int dim = static_cast<int>(y.size());
+  const int dof = dim * (opt_.reacquire_after - 2);
+  const double stat = LineFitChiSquare(run);
+  const double limit = dof > 0 ? ChiSquareQuantile(dof, opt_.reacquire_probability) : 0.0;
+  if (dof > 0 && !(stat <= limit)) return;  // the run disagrees with itself: an outlier in it
+  // The scale s of the navigation covariance (position, velocity, attitude: P -> D P D with
+  // D = sqrt(s) there, 1 on the biases) at which the newest innovation is typical:
+  // y^T (H D P D H^T + R)^-1 y = dim. NIS falls as s grows; bisection on log s.
+  auto nis_at = [&](double scale) {
+    Vector15d d = Vector15d::Ones();
+    d.head<9>().setConstant(std::sqrt(scale));
+    const Eigen::MatrixXd HD = H * d.asDiagonal();
+    const Eigen::MatrixXd S = HD * P_ * HD.transpose() + R;
+    const Eigen::LLT<Eigen::MatrixXd> llt(S);
+    return y.dot(llt.solve(y));
+  };
+  const double kMaxScale = 1e12;
+  if (nis_at(kMaxScale) > dim) {
+    log_.push_back("t = " + FormatTime(in->t) + " s: " + in->kind + ": " +
+                   std::to_string(run.size()) +
+                   " consecutive rejections agree among themselves, but no growth of the "
+                   "navigation covariance explains them; not re-acquired");
+    run.clear();
+    return;
+  }
+  double lo = 0.0, hi = std::log(kMaxScale);  // log s
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (nis_at(std::exp(mid)) > dim ? lo : hi) = mid;
+  }
+  const double scale = std::exp(hi);
+  Vector15d d = Vector15d::Ones();
+  d.head<9>().setConstant(std::sqrt(scale));
+  P_ = d.asDiagonal() * P_ * d.asDiagonal();
+  scale_since_reset_ *= scale;
+  const double nis_before = in->nis;
+  *in = Innovation{in->t, in->kind, {}, {}, 0.0, false, scale};
+  Apply(y, H, R, false, in);
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "t = %s s: %s re-acquired after %zu consecutive rejections (NIS %.1f; the run "
+                "agrees among itself, line-fit chi-square %.2f <= %.2f with %d dof): navigation "
+                "covariance scaled by %.3g",
+                FormatTime(in->t).c_str(), in->kind.c_str(), run.size(), nis_before, stat, limit,
+                dof, scale);
+  log_.emplace_back(buf);
+  run.clear();
+}
+
 template <int M>
 void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::MatrixXd& H_in,
-                                  const Eigen::MatrixXd& R_in, Innovation* in) {
+                                  const Eigen::MatrixXd& R_in, bool gate_it, Innovation* in) {
   using VecM = Eigen::Matrix<double, M, 1>;
   using MatM = Eigen::Matrix<double, M, M>;
   using MatMx15 = Eigen::Matrix<double, M, 15>;
@@ -310,7 +429,7 @@ void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::Matr
     throw std::invalid_argument("filter: the " + in->kind + " innovation covariance at t = " +
                                 FormatTime(in->t) + " s is not positive definite (check R)");
   in->nis = y.dot(llt.solve(y));
-  const double gate = Gate(static_cast<int>(y.size()));
+  const double gate = gate_it ? Gate(static_cast<int>(y.size())) : 0.0;
   if (gate > 0.0 && in->nis > gate) {
     in->rejected = true;
     return;
@@ -453,6 +572,13 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
       for (; mi < meas.size() && meas[mi].m.t == te; ++mi)
         if (opt.updates) out.innovations.push_back(f.Update(*meas[mi].model, meas[mi].m));
       if (smoother) {
+        // A re-acquisition's scaling counts as process noise at this epoch: the smoother sees
+        // the prediction scaled as the update did.
+        if (f.covariance_scale() != 1.0) {
+          Vector15d dd = Vector15d::Ones();
+          dd.head<9>().setConstant(std::sqrt(f.covariance_scale()));
+          se.P_predicted = dd.asDiagonal() * se.P_predicted * dd.asDiagonal();
+        }
         se.updated = f.state();
         se.P_updated = f.P();
         smoother->push_back(se);
@@ -464,6 +590,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
     if (opt.dense_output) out.dense.push_back(ToEstimate(f.earth(), f.state()));
     t_prev = s.t;
   }
+  out.log = f.log();
   return out;
 }
 

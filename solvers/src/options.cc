@@ -70,6 +70,23 @@ void OptionTable::Number(const std::string& name, double* field, const std::stri
       [field] { return OptionNumberText(*field); });
 }
 
+void OptionTable::Integer(const std::string& name, int* field, const std::string& help, int lo,
+                          int hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  Custom(
+      {name, "integer", "", range, help, ""},
+      [=](const std::string& v) {
+        const bool digits =
+            !v.empty() && v.size() <= 9 &&
+            v.find_first_not_of("0123456789", v[0] == '-' ? 1 : 0) == std::string::npos && v != "-";
+        if (!digits) Expected(name, "an integer", v);
+        const int x = std::stoi(v);
+        if (x < lo || x > hi) Expected(name, "an integer in " + range, v);
+        *field = x;
+      },
+      [field] { return std::to_string(*field); });
+}
+
 void OptionTable::Choice(const std::string& name, int* field,
                          const std::vector<std::string>& choices, const std::string& help) {
   std::string type;

@@ -274,6 +274,53 @@ TEST_F(DatasetFiles, BadSigmaAndBadYaml) {
   EXPECT_THAT(ReadError(), HasSubstr("imu.rate_hz: expected a number"));
 }
 
+TEST_F(DatasetFiles, OptionalKeysMayBeLeftOutAndUnknownKeysAreRefused) {
+  auto yaml = [&] {
+    std::ifstream in(dir_ + "/dataset.yaml");
+    std::stringstream all;
+    all << in.rdbuf();
+    return all.str();
+  };
+  auto put = [&](const std::string& y) {
+    std::ofstream(dir_ + "/dataset.yaml", std::ios::trunc) << y;
+  };
+  auto drop_line = [](std::string y, const std::string& key) {
+    const std::size_t a = y.find(key);
+    EXPECT_NE(a, std::string::npos) << key;
+    const std::size_t b = y.rfind('\n', a);
+    y.erase(b, y.find('\n', a) - b);
+    return y;
+  };
+  // Without velocity fixes there is no velocity sigma to state: not written, not required.
+  Dataset d = data_;
+  d.info.gnss.velocity = false;
+  for (GnssFix& f : d.gnss) f.has_velocity = false;
+  WriteDataset(d, dir_);
+  EXPECT_EQ(yaml().find("sigma_vel_m_s: ["), yaml().rfind("sigma_vel_m_s: ["));  // initial's only
+  const Dataset r = ReadDataset(dir_);
+  EXPECT_FALSE(r.info.gnss.velocity);
+  // time_offset_s defaults to 0, latency_s to 0, correlations to false.
+  put(drop_line(yaml(), "time_offset_s:"));
+  EXPECT_EQ(ReadDataset(dir_).info.gnss.time_offset, 0.0);
+  // With velocity fixes the sigma is required.
+  SetUp();
+  const std::string full = yaml();
+  const std::size_t g = full.find("\ngnss:");
+  ASSERT_NE(g, std::string::npos);
+  std::string y = full;
+  const std::size_t v = y.find("sigma_vel_m_s", g);
+  y.replace(v, 13, "sigma_xel_m_s");
+  put(y);
+  EXPECT_THAT(ReadError(), HasSubstr("gnss: unknown key 'sigma_xel_m_s'"));
+  // A misspelt key anywhere is refused with its line, not ignored.
+  put(full + "trth: {file: truth.csv}\n");
+  EXPECT_THAT(ReadError(), HasSubstr("dataset: unknown key 'trth'"));
+  y = full;
+  y.replace(y.find("rate_hz: 100"), 12, "rate_hz: 100\n  gyro_noise: 1");
+  put(y);
+  EXPECT_THAT(ReadError(), HasSubstr("imu: unknown key 'gyro_noise'"));
+}
+
 // Scenario files: unknown keys, unknown segment types, missing fields, with file:line.
 class ScenarioFiles : public ::testing::Test {
  protected:

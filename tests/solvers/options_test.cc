@@ -53,6 +53,15 @@ TEST(Options, TableParsesStrictlyAndNamesWhatIsWrong) {
   EXPECT_EQ(list[1].range, "(0, 1]");
   EXPECT_EQ(list[1].value, "1");
   EXPECT_EQ(list[2].type, "fast|slow");
+  int n = 3;
+  t.Integer("count", &n, "a count", 0, 100);
+  t.Set("count", "42");
+  EXPECT_EQ(n, 42);
+  EXPECT_THAT(ErrorOf([&] { t.Set("count", "4.5"); }), HasSubstr("expected an integer, got '4.5'"));
+  EXPECT_THAT(ErrorOf([&] { t.Set("count", "101"); }), HasSubstr("an integer in [0, 100]"));
+  EXPECT_THAT(ErrorOf([&] { t.Set("count", "-"); }), HasSubstr("expected an integer"));
+  EXPECT_EQ(n, 42);
+  EXPECT_EQ(t.List().back().type, "integer");
   EXPECT_EQ(ParseOptionAssignment("a=b=c"), std::make_pair(std::string("a"), std::string("b=c")));
   EXPECT_THROW(ParseOptionAssignment("novalue"), std::invalid_argument);
   EXPECT_THROW(ParseOptionAssignment("=1"), std::invalid_argument);

@@ -34,7 +34,7 @@ for f in estimate.csv estimate_dense.csv innovations.csv errors.csv; do test -s 
 test "$(wc -l < est/estimate.csv)" -eq 182 || fail "estimate.csv: expected header + 181 epochs"
 grep -q "^estimator: eskf" est/options.yaml && grep -q "dense_output: true" est/options.yaml \
   || fail "options.yaml: $(cat est/options.yaml)"
-grep -q "^    gate_probability     = 0.999" list.txt || fail "--list lacks the options"
+grep -q "^    gate_probability       = 0.999" list.txt || fail "--list lacks the options"
 
 # Estimator options: --set, refusals naming the key, and options.yaml given back with --options.
 "$bin/seanav-run" --estimator eskf --dataset ds --out est2 --set gate_probability=0 \

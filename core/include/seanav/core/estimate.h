@@ -45,6 +45,10 @@ struct Innovation {
   Eigen::MatrixXd S;      ///< its predicted covariance H P H^T + R
   double nis = 0.0;       ///< y^T S^-1 y (chi-square with y.size() dof if consistent)
   bool rejected = false;  ///< true if the chi-square gate refused it
+  /// > 0: this update re-acquired the measurement after a run of rejected ones (the filter's
+  /// re-acquisition rule, docs/estimators.md): the navigation covariance was first scaled by
+  /// this factor, and y, S and nis are those of the update made with it.
+  double reacquire_scale = 0.0;
 };
 
 /// The component names (with units) of one measurement kind, as the estimator's model gave
@@ -71,6 +75,9 @@ struct Trajectory {
   std::vector<InnovationKind> innovation_kinds;
   /// Every option the estimator ran with (defaults included), as text: recorded beside outputs.
   OptionValues options;
+  /// What the estimator did that a user should hear of, one line each in time order, starting
+  /// with the time ("t = 1500.000 s: ..."): re-acquisitions, for example.
+  std::vector<std::string> log;
 };
 
 }  // namespace seanav

@@ -24,6 +24,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,6 +62,16 @@ struct FilterOptions {
   /// Chi-square innovation gate probability per update, with the update's dof (0 = no gate).
   /// 0.999: 16.27 for 3 dof.
   double gate_probability = 0.999;
+  /// Re-acquisition (docs/estimators.md, "Re-acquisition"): after this many consecutive
+  /// rejected measurements of one kind (0 = never, else >= 3), within reacquire_span, whose
+  /// innovations agree among themselves (a straight line in time fits them, by a chi-square
+  /// test at reacquire_probability with R alone), the navigation covariance (position, velocity,
+  /// attitude) is scaled until the newest innovation is typical (NIS = its dof) and that
+  /// measurement is applied. An isolated outlier never starts it: any accepted measurement of
+  /// the kind ends the run.
+  int reacquire_after = 3;
+  double reacquire_span = 10.0;          ///< s: the run's first and last measurement at most
+  double reacquire_probability = 0.999;  ///< of the run's consistency test
   bool updates = true;        ///< false: dead reckoning (the `ins` estimator), covariance only
   bool dense_output = false;  ///< also output the nominal state at every IMU row
   /// Record what the RTS smoother needs (predicted and updated states and covariances and the
@@ -108,7 +119,13 @@ class ErrorStateFilter {
   const ErrorCovariance& P() const { return P_; }
   /// Transition accumulated since the last call to ResetTransition (for the smoother).
   const ErrorCovariance& transition() const { return Phi_acc_; }
-  void ResetTransition() { Phi_acc_.setIdentity(); }
+  void ResetTransition() {
+    Phi_acc_.setIdentity();
+    scale_since_reset_ = 1.0;
+  }
+  /// The product of the re-acquisition scalings of the navigation covariance since the last
+  /// ResetTransition (1 if none).
+  double covariance_scale() const { return scale_since_reset_; }
   const EarthModel& earth() const { return ins_.earth(); }
   /// The continuous error dynamics F at the current position and velocity for a specific force
   /// f_n (m/s^2) and attitude C_nb.
@@ -117,8 +134,14 @@ class ErrorStateFilter {
  private:
   template <int M>
   void UpdateWith(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-                  Innovation* in);
+                  bool gate, Innovation* in);
+  void Apply(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
+             bool gate, Innovation* in);
+  /// After a rejection: records it in the kind's run and, if the rule fires, re-acquires.
+  void Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
+                 Innovation* in);
   double Gate(int dof);
+  static double ChiSquareQuantile(int dof, double p);
   void Inject(const Vector15d& dx);
 
   FilterOptions opt_;
@@ -134,6 +157,19 @@ class ErrorStateFilter {
   Eigen::Vector3d acc_dv_n_ = Eigen::Vector3d::Zero();     ///< integrated C_nb f dt
   Eigen::Matrix3d C_start_ = Eigen::Matrix3d::Identity();  ///< C_nb at the sub-interval's start
   std::vector<double> gates_;  ///< chi-square threshold by dof (0: not computed yet)
+  /// The current run of rejected measurements of each kind (re-acquisition).
+  struct Rejected {
+    TimeNs t;
+    Eigen::VectorXd y;
+    Eigen::MatrixXd R;
+  };
+  std::map<std::string, std::vector<Rejected>> runs_;
+  std::vector<std::string> log_;
+  double scale_since_reset_ = 1.0;
+
+ public:
+  /// What the filter did that a user should hear of (re-acquisitions), one line each.
+  const std::vector<std::string>& log() const { return log_; }
 };
 
 /// The measurements a data set gives a filter with these options, in time order of validity

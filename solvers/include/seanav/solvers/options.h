@@ -35,6 +35,8 @@ class OptionTable {
   void Number(const std::string& name, double* field, const std::string& unit,
               const std::string& help, double lo, double hi, bool lo_open = false,
               bool hi_open = false);
+  /// An integer in [lo, hi] (decimal digits only).
+  void Integer(const std::string& name, int* field, const std::string& help, int lo, int hi);
   /// One of `choices`; the field holds the index of the choice.
   void Choice(const std::string& name, int* field, const std::vector<std::string>& choices,
               const std::string& help);

@@ -1,0 +1,158 @@
+// The filter's re-acquisition rule (docs/estimators.md, "Re-acquisition"), on harbour data sets
+// edited to make the cases: a lockout (every fix after a time displaced by 40 m, as an INS that
+// drifted that far in an outage sees them), isolated and paired outliers, and a run of outliers
+// that disagree among themselves. Checked against the rule's statement: when it fires, that it
+// never lets an outlier through, and that it changes nothing when it does not fire.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "seanav/eval/errors.h"
+#include "seanav/sim/simulate.h"
+#include "seanav/solvers/eskf.h"
+#include "seanav/solvers/estimator.h"
+#include "seanav_test/numerical.h"
+
+namespace seanav {
+namespace {
+
+using namespace seanav::sim;
+
+const Dataset& Harbour() {
+  static const Dataset d = [] {
+    Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/harbour.yaml");
+    SimulationOptions so;
+    so.seed = 4;
+    return Simulate(sc, so);
+  }();
+  return d;
+}
+
+// Moves a fix's position by dn (m, north, east, down).
+void Displace(GnssFix* f, const Eigen::Vector3d& dn) {
+  const Eigen::Vector3d e =
+      earth::GeodeticToEcef(f->pos) + earth::RotationEcefFromNed(f->pos.lat, f->pos.lon) * dn;
+  f->pos = earth::EcefToGeodetic(e);
+}
+
+std::vector<const Innovation*> PositionInnovations(const Trajectory& t) {
+  std::vector<const Innovation*> v;
+  for (const Innovation& in : t.innovations)
+    if (in.kind == "gnss_position") v.push_back(&in);
+  return v;
+}
+
+FilterOptions NoRule() {
+  FilterOptions o = EskfOptions();
+  o.reacquire_after = 0;
+  return o;
+}
+
+TEST(Reacquisition, ALockoutEndsAtTheThirdFixAndTheFilterFollowsTheFixesAgain) {
+  Dataset d = Harbour();
+  const std::size_t jump = 400;  // fix index: from here on every fix is 40 m further north
+  for (std::size_t k = jump; k < d.gnss.size(); ++k)
+    Displace(&d.gnss[k], Eigen::Vector3d(40.0, 0.0, 0.0));
+
+  // Without the rule: locked out, every position fix after the jump refused.
+  const Trajectory locked = RunFilter(d, NoRule());
+  const auto pl = PositionInnovations(locked);
+  ASSERT_EQ(pl.size(), d.gnss.size());
+  std::size_t refused = 0;
+  for (std::size_t k = jump; k < pl.size(); ++k) refused += pl[k]->rejected;
+  EXPECT_GT(refused, (pl.size() - jump) * 9 / 10);
+  EXPECT_TRUE(locked.log.empty());
+
+  // With it (the default): the first two refused, the third re-acquires, the rest mostly pass.
+  const Trajectory t = RunFilter(d, EskfOptions());
+  const auto p = PositionInnovations(t);
+  ASSERT_EQ(p.size(), d.gnss.size());
+  for (std::size_t k = 0; k < jump; ++k) EXPECT_EQ(p[k]->reacquire_scale, 0.0);
+  EXPECT_TRUE(p[jump]->rejected);
+  EXPECT_TRUE(p[jump + 1]->rejected);
+  EXPECT_FALSE(p[jump + 2]->rejected);
+  EXPECT_GT(p[jump + 2]->reacquire_scale, 1.0);
+  // The update made with the scaled covariance sees a typical innovation (NIS = dof, the
+  // bisection's target).
+  EXPECT_NEAR(p[jump + 2]->nis, 3.0, 1e-6);
+  ASSERT_EQ(t.log.size(), 1u);
+  EXPECT_NE(t.log[0].find("gnss_position re-acquired after 3 consecutive rejections"),
+            std::string::npos)
+      << t.log[0];
+  std::size_t later_refused = 0;
+  for (std::size_t k = jump + 3; k < p.size(); ++k) later_refused += p[k]->rejected;
+  EXPECT_LT(later_refused, 5u);
+  // 60 s after the jump the estimate is 40 m north of the truth, within a few metres.
+  const eval::ErrorSeries e = eval::ComputeErrors(t, d);
+  const eval::EpochError& end = e.epochs.at(jump + 60);
+  EXPECT_NEAR(std::abs(end.dp_n(0)), 40.0, 3.0);
+  EXPECT_LT(std::abs(end.dp_n(1)), 3.0);
+
+  // The RTS pass takes the scaling as process noise at that epoch: its output is finite and
+  // after the jump as close to the displaced fixes.
+  const Trajectory r = MakeEstimator("rts")->Run(d);
+  const eval::ErrorSeries er = eval::ComputeErrors(r, d);
+  EXPECT_NEAR(std::abs(er.epochs.at(jump + 60).dp_n(0)), 40.0, 3.0);
+  for (const eval::EpochError& x : er.epochs) ASSERT_TRUE(x.dp_n.allFinite());
+}
+
+TEST(Reacquisition, NoOutlierGetsThroughAndWhenTheRuleDoesNotFireNothingChanges) {
+  Dataset d = Harbour();
+  test::Random rng(11);
+  // 3% isolated outliers of 30-100 m and of 5-15 m in random directions, two pairs and a run of
+  // three in a row that point different ways.
+  std::set<std::size_t> outliers, large;
+  auto corrupt = [&](std::size_t k, double lo, double hi) {
+    Displace(&d.gnss[k], rng.Uniform(lo, hi) * rng.UnitVec3());
+    outliers.insert(k);
+    if (lo >= 30.0) large.insert(k);
+  };
+  for (std::size_t k = 30; k + 30 < d.gnss.size(); k += 33) corrupt(k, 30.0, 100.0);
+  for (std::size_t k = 45; k + 30 < d.gnss.size(); k += 97) corrupt(k, 5.0, 15.0);
+  for (const std::size_t k : {200u, 201u, 500u, 501u}) corrupt(k, 30.0, 100.0);
+  corrupt(700, 30.0, 60.0);
+  Displace(&d.gnss[701], Eigen::Vector3d(0.0, -45.0, 0.0));
+  Displace(&d.gnss[702], Eigen::Vector3d(50.0, 30.0, 0.0));
+  for (const std::size_t k : {701u, 702u}) {
+    outliers.insert(k);
+    large.insert(k);
+  }
+
+  const Trajectory with = RunFilter(d, EskfOptions());
+  const Trajectory without = RunFilter(d, NoRule());
+  EXPECT_TRUE(with.log.empty()) << with.log.front();
+  const auto pw = PositionInnovations(with), po = PositionInnovations(without);
+  ASSERT_EQ(pw.size(), d.gnss.size());
+  std::size_t accepted_large = 0, accepted_with = 0, accepted_without = 0;
+  for (const std::size_t k : outliers) {
+    accepted_with += !pw[k]->rejected;
+    accepted_without += !po[k]->rejected;
+  }
+  for (const std::size_t k : large) accepted_large += !pw[k]->rejected;
+  EXPECT_EQ(accepted_large, 0u);
+  EXPECT_EQ(accepted_with, accepted_without);
+  // Not fired: the same estimates to the bit.
+  ASSERT_EQ(with.epochs.size(), without.epochs.size());
+  for (std::size_t k = 0; k < with.epochs.size(); ++k) {
+    ASSERT_EQ(with.epochs[k].pos.lat, without.epochs[k].pos.lat) << k;
+    ASSERT_EQ(with.epochs[k].pos.lon, without.epochs[k].pos.lon) << k;
+    ASSERT_EQ(with.epochs[k].pos.h, without.epochs[k].pos.h) << k;
+    ASSERT_EQ(with.epochs[k].P, without.epochs[k].P) << k;
+  }
+}
+
+TEST(Reacquisition, OptionsAreChecked) {
+  FilterOptions o = EskfOptions();
+  o.reacquire_after = 2;  // a run of two has no dof to test: two outliers in a row would pass
+  EXPECT_NE(o.Validate().find("reacquire_after"), std::string::npos);
+  o.reacquire_after = 0;
+  EXPECT_EQ(o.Validate(), "");
+  o.reacquire_after = 3;
+  o.reacquire_probability = 1.0;
+  EXPECT_NE(o.Validate().find("reacquire_probability"), std::string::npos);
+  EXPECT_EQ(PaperEkfOptions().reacquire_after, 0);  // the paper's filter has no such rule
+}
+
+}  // namespace
+}  // namespace seanav
