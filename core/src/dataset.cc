@@ -170,6 +170,16 @@ std::string GnssSetup::Validate() const {
     return "gnss time offset must be in [0, 1/rate)";
   if (!lever_arm_b.allFinite()) return "gnss lever arm must be finite";
   if (!(latency >= 0.0) || latency > 1.0) return "gnss latency must be in [0, 1] s";
+  for (int i = 0; i < 3; ++i)
+    if (!(correlated_sigma_pos(i) >= 0.0) || !(correlated_sigma_vel(i) >= 0.0) ||
+        !std::isfinite(correlated_sigma_pos(i)) || !std::isfinite(correlated_sigma_vel(i)))
+      return "gnss correlated sigmas must be finite and >= 0";
+  if (!(correlated_tau_pos >= 0.0) || !(correlated_tau_vel >= 0.0) ||
+      !std::isfinite(correlated_tau_pos) || !std::isfinite(correlated_tau_vel))
+    return "gnss correlation times must be finite and >= 0";
+  if ((!correlated_sigma_pos.isZero() && !(correlated_tau_pos > 0.0)) ||
+      (!correlated_sigma_vel.isZero() && !(correlated_tau_vel > 0.0)))
+    return "gnss correlated errors need a correlation time > 0";
   for (int i = 0; i < 3; ++i) {
     if (!(sigma_pos(i) > 0.0) || !std::isfinite(sigma_pos(i)))
       return "gnss position sigmas must be finite and > 0";
@@ -237,6 +247,19 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   imu["accel_bias_rw_m_s3_sqrt_hz"] = YamlNumber(i.imu_noise.accel_bias_rw);
   imu["gyro_bias_sigma_rad_s"] = YamlNumber(i.imu_noise.gyro_bias_sigma);
   imu["accel_bias_sigma_m_s2"] = YamlNumber(i.imu_noise.accel_bias_sigma);
+  if (!i.imu_unmodelled.IsZero()) {
+    const ImuUnmodelledErrors& u = i.imu_unmodelled;
+    YAML::Node n;
+    n["gyro_scale"] = YamlNumber(u.gyro_scale);
+    n["accel_scale"] = YamlNumber(u.accel_scale);
+    n["gyro_misalignment_rad"] = YamlNumber(u.gyro_misalignment);
+    n["accel_misalignment_rad"] = YamlNumber(u.accel_misalignment);
+    n["accel_vertical_coupling"] = YamlNumber(u.accel_vertical_coupling);
+    n["gyro_g_sensitivity_rad_s_per_m_s2"] = YamlNumber(u.gyro_g_sensitivity);
+    n["gyro_bias_instability_rad_s"] = YamlNumber(u.gyro_bias_instability);
+    n["accel_bias_instability_m_s2"] = YamlNumber(u.accel_bias_instability);
+    imu["unmodelled"] = n;
+  }
   y["imu"] = imu;
   YAML::Node g;
   g["file"] = "gnss.csv";
@@ -249,6 +272,14 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   if (i.gnss.velocity) g["sigma_vel_m_s"] = YamlVec3(i.gnss.sigma_vel);
   if (i.gnss.latency != 0.0) g["latency_s"] = YamlNumber(i.gnss.latency);
   if (i.gnss.correlations) g["correlations"] = true;
+  if (!i.gnss.correlated_sigma_pos.isZero() || !i.gnss.correlated_sigma_vel.isZero()) {
+    YAML::Node c;
+    c["sigma_pos_m"] = YamlVec3(i.gnss.correlated_sigma_pos);
+    c["tau_pos_s"] = YamlNumber(i.gnss.correlated_tau_pos);
+    c["sigma_vel_m_s"] = YamlVec3(i.gnss.correlated_sigma_vel);
+    c["tau_vel_s"] = YamlNumber(i.gnss.correlated_tau_vel);
+    g["correlated"] = c;
+  }
   if (const DatasetRecord* r = FindRecord(i, "gnss.errors")) g["errors"] = RecordNode(*r, i);
   y["gnss"] = g;
   if (const DatasetRecord* r = FindRecord(i, "imu_realistic"))
@@ -415,7 +446,7 @@ Dataset ReadDataset(const std::string& dir) {
   in.Keys(imu, "imu",
           {"file", "rows", "rate_hz", "gyro_noise_rad_s_sqrt_hz", "accel_noise_m_s2_sqrt_hz",
            "gyro_bias_rw_rad_s2_sqrt_hz", "accel_bias_rw_m_s3_sqrt_hz", "gyro_bias_sigma_rad_s",
-           "accel_bias_sigma_m_s2"});
+           "accel_bias_sigma_m_s2", "unmodelled"});
   i.imu_rate_hz = in.Number(imu, "rate_hz", "imu");
   i.imu_noise.gyro_noise = in.Number(imu, "gyro_noise_rad_s_sqrt_hz", "imu");
   i.imu_noise.accel_noise = in.Number(imu, "accel_noise_m_s2_sqrt_hz", "imu");
@@ -424,11 +455,28 @@ Dataset ReadDataset(const std::string& dir) {
   i.imu_noise.gyro_bias_sigma = in.Number(imu, "gyro_bias_sigma_rad_s", "imu");
   i.imu_noise.accel_bias_sigma = in.Number(imu, "accel_bias_sigma_m_s2", "imu");
   if (const std::string e = i.imu_noise.Validate(); !e.empty()) in.Fail(imu, "imu: " + e);
+  if (const YAML::Node u = imu["unmodelled"]) {
+    const std::string w = "imu.unmodelled";
+    in.Keys(u, w,
+            {"gyro_scale", "accel_scale", "gyro_misalignment_rad", "accel_misalignment_rad",
+             "accel_vertical_coupling", "gyro_g_sensitivity_rad_s_per_m_s2",
+             "gyro_bias_instability_rad_s", "accel_bias_instability_m_s2"});
+    ImuUnmodelledErrors& x = i.imu_unmodelled;
+    x.gyro_scale = in.Number(u, "gyro_scale", w, 0.0);
+    x.accel_scale = in.Number(u, "accel_scale", w, 0.0);
+    x.gyro_misalignment = in.Number(u, "gyro_misalignment_rad", w, 0.0);
+    x.accel_misalignment = in.Number(u, "accel_misalignment_rad", w, 0.0);
+    x.accel_vertical_coupling = in.Number(u, "accel_vertical_coupling", w, 0.0);
+    x.gyro_g_sensitivity = in.Number(u, "gyro_g_sensitivity_rad_s_per_m_s2", w, 0.0);
+    x.gyro_bias_instability = in.Number(u, "gyro_bias_instability_rad_s", w, 0.0);
+    x.accel_bias_instability = in.Number(u, "accel_bias_instability_m_s2", w, 0.0);
+    if (const std::string e = x.Validate(); !e.empty()) in.Fail(u, w + ": " + e);
+  }
   if (!(i.imu_rate_hz > 0.0)) in.Fail(imu, "imu.rate_hz: expected > 0");
   const YAML::Node g = in.Get(y, "gnss", "dataset");
   in.Keys(g, "gnss",
           {"file", "rows", "rate_hz", "time_offset_s", "lever_arm_m", "velocity", "sigma_pos_m",
-           "sigma_vel_m_s", "latency_s", "correlations", "errors"});
+           "sigma_vel_m_s", "latency_s", "correlations", "correlated", "errors"});
   i.gnss.rate_hz = in.Number(g, "rate_hz", "gnss");
   i.gnss.time_offset = in.Number(g, "time_offset_s", "gnss", 0.0);
   i.gnss.lever_arm_b = in.Vec3(g, "lever_arm_m", "gnss");
@@ -443,6 +491,15 @@ Dataset ReadDataset(const std::string& dir) {
                                                            : Eigen::Vector3d::Zero();
   i.gnss.latency = in.Number(g, "latency_s", "gnss", 0.0);
   i.gnss.correlations = in.Bool(g, "correlations", "gnss", false);
+  if (const YAML::Node c = g["correlated"]) {
+    const std::string w = "gnss.correlated";
+    in.Keys(c, w, {"sigma_pos_m", "tau_pos_s", "sigma_vel_m_s", "tau_vel_s"});
+    i.gnss.correlated_sigma_pos = in.Vec3(c, "sigma_pos_m", w, Eigen::Vector3d::Zero());
+    i.gnss.correlated_tau_pos = in.Number(c, "tau_pos_s", w, 0.0);
+    i.gnss.correlated_sigma_vel = in.Vec3(c, "sigma_vel_m_s", w, Eigen::Vector3d::Zero());
+    i.gnss.correlated_tau_vel = in.Number(c, "tau_vel_s", w, 0.0);
+    if (const std::string e = i.gnss.Validate(); !e.empty()) in.Fail(c, w + ": " + e);
+  }
   if (!(i.gnss.latency >= 0.0) || i.gnss.latency > 1.0)
     in.Fail(g["latency_s"], "gnss.latency_s: expected a latency in [0, 1] s");
 

@@ -38,6 +38,11 @@ std::string FilterOptions::Validate() const {
     return "reacquire_span must be > 0 s";
   if (!(reacquire_probability > 0.0) || !(reacquire_probability < 1.0))
     return "reacquire_probability must be in (0, 1)";
+  if (!(unmodelled_correlation_time > 0.0) || !std::isfinite(unmodelled_correlation_time))
+    return "unmodelled_correlation_time must be > 0 s";
+  if (!(bias_instability_time > 0.0) || !std::isfinite(bias_instability_time))
+    return "bias_instability_time must be > 0 s";
+  if (const std::string e = unmodelled.Validate(); !e.empty()) return "unmodelled errors: " + e;
   if (record_for_smoother && !updates) return "record_for_smoother needs updates";
   return {};
 }
@@ -113,6 +118,15 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
             true);
   t->Number("reacquire_probability", &o->reacquire_probability, "",
             "chi-square probability of the run's consistency test", 0.0, 1.0, true, true);
+  t->Bool("unmodelled_noise", &o->unmodelled_noise,
+          "process noise and bias prior for the data set's imu.unmodelled errors, and GNSS "
+          "weights for its gnss.correlated errors");
+  t->Number("unmodelled_correlation_time", &o->unmodelled_correlation_time, "s",
+            "scale, misalignment and g-sensitivity errors as white noise of their variance times "
+            "this",
+            0.0, inf, true);
+  t->Number("bias_instability_time", &o->bias_instability_time, "s",
+            "bias instability B as a bias random walk of density B^2 / this", 0.0, inf, true);
   t->Bool("updates", &o->updates, "measurement updates (false: dead reckoning)");
   t->Bool("dense_output", &o->dense_output,
           "also output the nominal state at every IMU row (estimate_dense.csv)");
@@ -130,6 +144,7 @@ FilterOptions PaperEkfOptions() {
   o.joseph = false;             // P = (I - K H) P
   o.gate_probability = 0.0;     // no innovation gate
   o.reacquire_after = 0;        // nor a re-acquisition rule
+  o.unmodelled_noise = false;   // the paper's process noise is white noise and random walks
   return o;
 }
 
@@ -160,6 +175,39 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
   Qc_.block<3, 3>(kAtt, kAtt).diagonal().setConstant(n.gyro_noise * n.gyro_noise);
   Qc_.block<3, 3>(kBg, kBg).diagonal().setConstant(n.gyro_bias_rw * n.gyro_bias_rw);
   Qc_.block<3, 3>(kBa, kBa).diagonal().setConstant(n.accel_bias_rw * n.accel_bias_rw);
+  unmodelled_ = opt_.unmodelled_noise && !opt_.unmodelled.IsZero();
+  if (unmodelled_) {
+    const ImuUnmodelledErrors& u = opt_.unmodelled;
+    const double T = opt_.bias_instability_time;
+    Qc_.block<3, 3>(kBg, kBg).diagonal().array() +=
+        u.gyro_bias_instability * u.gyro_bias_instability / T;
+    Qc_.block<3, 3>(kBa, kBa).diagonal().array() +=
+        u.accel_bias_instability * u.accel_bias_instability / T;
+  }
+}
+
+Matrix15d ErrorStateFilter::UnmodelledNoise(const Eigen::Vector3d& w, const Eigen::Vector3d& f,
+                                            const Eigen::Matrix3d& C_nb) const {
+  const ImuUnmodelledErrors& u = opt_.unmodelled;
+  // The kinematic part of the specific force, a = f + C_bn g_n: gravity's own part is constant
+  // while the vessel is level and goes into the bias prior (UnmodelledBiasPrior).
+  const Eigen::Vector3d a = f + C_nb.transpose() * earth().Gravity(x_.nav.pos_llh_or_ned);
+  const Eigen::Vector3d w2 = w.cwiseAbs2(), a2 = a.cwiseAbs2();
+  Eigen::Vector3d vg, va;
+  for (int i = 0; i < 3; ++i) {
+    vg(i) = u.gyro_scale * u.gyro_scale * w2(i) +
+            u.gyro_misalignment * u.gyro_misalignment * (w2.sum() - w2(i)) +
+            u.gyro_g_sensitivity * u.gyro_g_sensitivity * a2.sum();
+    va(i) = u.accel_scale * u.accel_scale * a2(i) +
+            u.accel_misalignment * u.accel_misalignment * (a2.sum() - a2(i)) +
+            (i < 2 ? u.accel_vertical_coupling * u.accel_vertical_coupling * a2(2) : 0.0);
+  }
+  const double tc = opt_.unmodelled_correlation_time;
+  Matrix15d Q = Matrix15d::Zero();
+  // The errors are per body axis; they enter the n-frame error states through C_nb.
+  Q.block<3, 3>(kAtt, kAtt) = C_nb * (tc * vg).asDiagonal() * C_nb.transpose();
+  Q.block<3, 3>(kVel, kVel) = C_nb * (tc * va).asDiagonal() * C_nb.transpose();
+  return Q;
 }
 
 double ErrorStateFilter::ChiSquareQuantile(int dof, double p) {
@@ -229,6 +277,10 @@ void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
   last_bias_.accel = x_.b_a;
   acc_T_ += dt;
   acc_dv_n_ += ins_.last_dv_n();
+  if (unmodelled_) {
+    acc_dtheta_b_ += c.dtheta;
+    acc_dv_b_ += c.dv;
+  }
   if (acc_T_ >= opt_.covariance_interval - 1e-12) FlushCovariance();
 }
 
@@ -237,16 +289,24 @@ void ErrorStateFilter::FlushCovariance() {
   const double T = acc_T_;
   // The biases enter through C_nb, which turns during the sub-interval: use its mean (to second
   // order the average of the ends); the specific force is the sub-interval's mean.
-  const Mat15 F = ErrorDynamics(acc_dv_n_ / T, 0.5 * (C_start_ + x_.nav.q_nb.toRotationMatrix()));
+  const Eigen::Matrix3d C_mean = 0.5 * (C_start_ + x_.nav.q_nb.toRotationMatrix());
+  const Mat15 F = ErrorDynamics(acc_dv_n_ / T, C_mean);
   const Mat15 FT = F * T;
   Mat15 Phi = Mat15::Identity() + FT;
+  Mat15 Qc_unmodelled;
+  if (unmodelled_) {
+    Qc_unmodelled = Qc_ + UnmodelledNoise(acc_dtheta_b_ / T, acc_dv_b_ / T, C_mean);
+    acc_dtheta_b_.setZero();
+    acc_dv_b_.setZero();
+  }
+  const Mat15& Qc = unmodelled_ ? Qc_unmodelled : Qc_;
   Mat15 Qd;
   if (opt_.second_order) {
     Phi.noalias() += 0.5 * FT * FT;
-    const Mat15 FQ = F * Qc_;
-    Qd = Qc_ * T + (FQ + FQ.transpose()) * (0.5 * T * T) + FQ * F.transpose() * (T * T * T / 3.0);
+    const Mat15 FQ = F * Qc;
+    Qd = Qc * T + (FQ + FQ.transpose()) * (0.5 * T * T) + FQ * F.transpose() * (T * T * T / 3.0);
   } else {
-    Qd = Qc_ * T;
+    Qd = Qc * T;
   }
   P_ = Phi * P_ * Phi.transpose() + Qd;
   Symmetrize(&P_);
@@ -259,7 +319,8 @@ MeasurementContext ErrorStateFilter::Context() const {
   return MakeContext(earth(), ToImuState(earth(), x_), last_w_ib_b_, last_f_b_, last_bias_);
 }
 
-Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measurement& m) {
+Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measurement& m,
+                                    const Eigen::MatrixXd* R_gain) {
   if (m.t != x_.nav.t)
     throw std::invalid_argument("filter: a " + model.kind() +
                                 " measurement at t = " + FormatTime(m.t) +
@@ -271,16 +332,19 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
                                 std::to_string(m.z.size()) + " and R of " +
                                 std::to_string(m.R.rows()) + "x" + std::to_string(m.R.cols()) +
                                 ", the kind has " + std::to_string(dim));
+  if (R_gain && (R_gain->rows() != dim || R_gain->cols() != dim))
+    throw std::invalid_argument("filter: a " + model.kind() + " measurement's R_gain is not " +
+                                std::to_string(dim) + "x" + std::to_string(dim));
   FlushCovariance();
   Innovation in;
   in.t = x_.nav.t;
   in.kind = model.kind();
   Eigen::MatrixXd H;
   const Eigen::VectorXd y = model.FilterInnovation(earth(), x_, Context(), m.z, &H);
-  Apply(y, H, m.R, true, &in);
+  Apply(y, H, m.R, R_gain, true, &in);
   if (opt_.reacquire_after > 0) {
     if (in.rejected)
-      Reacquire(y, H, m.R, &in);
+      Reacquire(y, H, m.R, R_gain, &in);
     else
       runs_[in.kind].clear();  // an accepted measurement ends the kind's run
   }
@@ -288,30 +352,31 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
 }
 
 void ErrorStateFilter::Apply(const Eigen::VectorXd& y, const Eigen::MatrixXd& H,
-                             const Eigen::MatrixXd& R, bool gate, Innovation* in) {
+                             const Eigen::MatrixXd& R, const Eigen::MatrixXd* R_gain, bool gate,
+                             Innovation* in) {
   // Fixed sizes for the usual dimensions: the same arithmetic (and the same bits) as a
   // hand-written update of that size.
   switch (y.size()) {
     case 1:
-      UpdateWith<1>(y, H, R, gate, in);
+      UpdateWith<1>(y, H, R, R_gain, gate, in);
       break;
     case 2:
-      UpdateWith<2>(y, H, R, gate, in);
+      UpdateWith<2>(y, H, R, R_gain, gate, in);
       break;
     case 3:
-      UpdateWith<3>(y, H, R, gate, in);
+      UpdateWith<3>(y, H, R, R_gain, gate, in);
       break;
     case 4:
-      UpdateWith<4>(y, H, R, gate, in);
+      UpdateWith<4>(y, H, R, R_gain, gate, in);
       break;
     case 5:
-      UpdateWith<5>(y, H, R, gate, in);
+      UpdateWith<5>(y, H, R, R_gain, gate, in);
       break;
     case 6:
-      UpdateWith<6>(y, H, R, gate, in);
+      UpdateWith<6>(y, H, R, R_gain, gate, in);
       break;
     default:
-      UpdateWith<Eigen::Dynamic>(y, H, R, gate, in);
+      UpdateWith<Eigen::Dynamic>(y, H, R, R_gain, gate, in);
       break;
   }
 }
@@ -347,7 +412,8 @@ double LineFitChiSquare(const Run& run) {
 }  // namespace
 
 void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd& H,
-                                 const Eigen::MatrixXd& R, Innovation* in) {
+                                 const Eigen::MatrixXd& R, const Eigen::MatrixXd* R_gain,
+                                 Innovation* in) {
   std::vector<Rejected>& run = runs_[in->kind];
   run.push_back({in->t, y, R});
   // Keep the newest reacquire_after rejections within reacquire_span.
@@ -393,7 +459,7 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
   scale_since_reset_ *= scale;
   const double nis_before = in->nis;
   *in = Innovation{in->t, in->kind, {}, {}, 0.0, false, scale};
-  Apply(y, H, R, false, in);
+  Apply(y, H, R, R_gain, false, in);
   char buf[320];
   std::snprintf(buf, sizeof buf,
                 "t = %s s: %s re-acquired after %zu consecutive rejections (NIS %.1f; the run "
@@ -407,7 +473,8 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
 
 template <int M>
 void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::MatrixXd& H_in,
-                                  const Eigen::MatrixXd& R_in, bool gate_it, Innovation* in) {
+                                  const Eigen::MatrixXd& R_in, const Eigen::MatrixXd* R_gain_in,
+                                  bool gate_it, Innovation* in) {
   using VecM = Eigen::Matrix<double, M, 1>;
   using MatM = Eigen::Matrix<double, M, M>;
   using MatMx15 = Eigen::Matrix<double, M, 15>;
@@ -434,13 +501,24 @@ void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::Matr
     in->rejected = true;
     return;
   }
-  // K = P H^T (H P H^T + R)^-1
-  const Eigen::Matrix<double, 15, M> K = llt.solve(PHt.transpose()).transpose();
+  // K = P H^T (H P H^T + R)^-1, with R_gain for R if given (the gate above kept R).
+  Eigen::Matrix<double, 15, M> K;
+  MatM Rg = R;
+  if (R_gain_in) {
+    Rg = *R_gain_in;
+    const Eigen::LLT<MatM> llt_gain(MatM(H * PHt + Rg));
+    if (llt_gain.info() != Eigen::Success)
+      throw std::invalid_argument("filter: the " + in->kind + " gain covariance at t = " +
+                                  FormatTime(in->t) + " s is not positive definite");
+    K = llt_gain.solve(PHt.transpose()).transpose();
+  } else {
+    K = llt.solve(PHt.transpose()).transpose();
+  }
   const Vec15 dx = K * y;
   if (opt_.joseph) {
     // P = (I - K H) P (I - K H)^T + K R K^T: stays symmetric positive semi-definite.
     const Mat15 IKH = Mat15::Identity() - K * H;
-    P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
+    P_ = IKH * P_ * IKH.transpose() + K * Rg * K.transpose();
   } else {
     P_ = (Mat15::Identity() - K * H) * P_;
   }
@@ -473,15 +551,32 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
   const MeasurementModel* vel = (*models)[1].get();
   std::vector<ScheduledMeasurement> out;
   const TimeNs gnss_latency = SecondsToNs(d.info.gnss.latency);
+  // A correlated error (gnss.correlated: Gauss-Markov, sigma s, time tau) sampled every dt
+  // carries the information of a white error of variance s^2 2 tau / dt: the same spectral
+  // density at low frequency (Maybeck 1979, Sec. 4.11; Brown & Hwang 2012, Sec. 2.9), which is
+  // what a filter averaging over more than tau sees. The gain uses that, the gate the fix's own
+  // covariance.
+  const GnssSetup& gs = d.info.gnss;
+  auto gain_covariance = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& sigma_c,
+                             double tau) -> Eigen::MatrixXd {
+    if (!options.unmodelled_noise || sigma_c.isZero()) return {};
+    const double k = std::max(1.0, 2.0 * tau * gs.rate_hz);
+    return R + Eigen::Matrix3d(sigma_c.cwiseAbs2().asDiagonal()) * (k - 1.0);
+  };
   for (const GnssFix& fix : d.gnss) {
     const TimeNs t = fix.t - gnss_latency;  // time of validity
     if (t <= d.info.initial.t) continue;    // before the start: not used
     if (options.use_position) {
-      ScheduledMeasurement s{pos, {t, GnssFixInWorld(earth, fix.pos), fix.PositionCovariance()}};
+      const Eigen::Matrix3d R = fix.PositionCovariance();
+      ScheduledMeasurement s{pos,
+                             {t, GnssFixInWorld(earth, fix.pos), R},
+                             gain_covariance(R, gs.correlated_sigma_pos, gs.correlated_tau_pos)};
       out.push_back(std::move(s));
     }
     if (options.use_velocity && fix.has_velocity) {
-      ScheduledMeasurement s{vel, {t, fix.v_n, fix.VelocityCovariance()}};
+      const Eigen::Matrix3d R = fix.VelocityCovariance();
+      ScheduledMeasurement s{
+          vel, {t, fix.v_n, R}, gain_covariance(R, gs.correlated_sigma_vel, gs.correlated_tau_vel)};
       out.push_back(std::move(s));
     }
   }
@@ -498,7 +593,7 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
       Measurement m = row;
       m.t = row.t - latency;
       if (m.t <= d.info.initial.t) continue;  // before the start: not used
-      out.push_back({model, std::move(m)});
+      out.push_back({model, std::move(m), {}});
     }
   }
   std::stable_sort(
@@ -521,11 +616,26 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
   FilterOptions opt = options;
   if (opt.noise_from_dataset) opt.noise = d.info.imu_noise;
   opt.noise_from_dataset = false;
+  opt.unmodelled = d.info.imu_unmodelled;
   opt.record_for_smoother = smoother != nullptr;
   const EarthModelOptions earth = ProcessingEarth(d, opt);
   NominalState x0;
   ErrorCovariance P0;
   InitialFromDataset(d, earth, &x0, &P0);
+  if (opt.unmodelled_noise && !opt.unmodelled.IsZero()) {
+    // The unmodelled errors' part that is constant while the vessel is level is a bias: gyro
+    // g-sensitivity times gravity, accelerometer misalignment and vertical coupling times
+    // gravity on x and y, scale factor times gravity on z. It widens the bias prior.
+    const ImuUnmodelledErrors& u = opt.unmodelled;
+    const double g = std::abs(EarthModel(earth).Gravity(x0.nav.pos_llh_or_ned)(2));
+    const double g2 = g * g;
+    P0.block<3, 3>(kBg, kBg).diagonal().array() += u.gyro_g_sensitivity * u.gyro_g_sensitivity * g2;
+    for (int i = 0; i < 2; ++i)
+      P0(kBa + i, kBa + i) += (u.accel_misalignment * u.accel_misalignment +
+                               u.accel_vertical_coupling * u.accel_vertical_coupling) *
+                              g2;
+    P0(kBa + 2, kBa + 2) += u.accel_scale * u.accel_scale * g2;
+  }
   ErrorStateFilter f(opt, earth, x0, P0);
 
   std::vector<std::unique_ptr<MeasurementModel>> models;
@@ -570,7 +680,9 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
         se.Phi = f.transition();
       }
       for (; mi < meas.size() && meas[mi].m.t == te; ++mi)
-        if (opt.updates) out.innovations.push_back(f.Update(*meas[mi].model, meas[mi].m));
+        if (opt.updates)
+          out.innovations.push_back(f.Update(*meas[mi].model, meas[mi].m,
+                                             meas[mi].R_gain.size() ? &meas[mi].R_gain : nullptr));
       if (smoother) {
         // A re-acquisition's scaling counts as process noise at this epoch: the smoother sees
         // the prediction scaled as the update did.

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "seanav/sim/provenance.h"
+#include "seanav/sim/sensors.h"
 #include "seanav/sim/simulate.h"
 
 namespace seanav {
@@ -272,6 +273,50 @@ TEST_F(DatasetFiles, BadSigmaAndBadYaml) {
   y.replace(y.find("rate_hz: 100"), 12, "rate_hz: fast");
   std::ofstream(dir_ + "/dataset.yaml", std::ios::trunc) << y;
   EXPECT_THAT(ReadError(), HasSubstr("imu.rate_hz: expected a number"));
+}
+
+TEST_F(DatasetFiles, UnmodelledErrorsAndCorrelatedGnssRoundTripAndAreChecked) {
+  // A realistic data set states them (the sigmas, for the estimators); a matched one does not.
+  EXPECT_TRUE(data_.info.imu_unmodelled.IsZero());
+  Scenario sc = LoadScenario(ScenarioPath("trawler"));
+  sc.segments.resize(1);
+  sc.segments[0].duration = 20.0;
+  SimulationOptions so;
+  so.model = "realistic";
+  const Dataset d = Simulate(sc, so);
+  EXPECT_EQ(d.info.imu_unmodelled.gyro_scale,
+            ImuGradePreset("industrial").realistic.gyro_scale_sigma);
+  EXPECT_EQ(d.info.gnss.correlated_tau_pos, 60.0);
+  WriteDataset(d, dir_);
+  const Dataset r = ReadDataset(dir_);
+  const ImuUnmodelledErrors &a = d.info.imu_unmodelled, &b = r.info.imu_unmodelled;
+  EXPECT_EQ(a.gyro_scale, b.gyro_scale);
+  EXPECT_EQ(a.accel_misalignment, b.accel_misalignment);
+  EXPECT_EQ(a.gyro_g_sensitivity, b.gyro_g_sensitivity);
+  EXPECT_EQ(a.accel_vertical_coupling, b.accel_vertical_coupling);
+  EXPECT_EQ(a.gyro_bias_instability, b.gyro_bias_instability);
+  EXPECT_EQ(a.accel_bias_instability, b.accel_bias_instability);
+  EXPECT_EQ(r.info.gnss.correlated_sigma_pos, d.info.gnss.correlated_sigma_pos);
+  EXPECT_EQ(r.info.gnss.correlated_sigma_vel, d.info.gnss.correlated_sigma_vel);
+  EXPECT_EQ(r.info.gnss.correlated_tau_vel, d.info.gnss.correlated_tau_vel);
+  // Refused: a negative sigma, a misspelt key, a correlated error without its time.
+  std::ifstream in(dir_ + "/dataset.yaml");
+  std::stringstream all;
+  all << in.rdbuf();
+  const std::string y = all.str();
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = y;
+    const std::size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    std::ofstream(dir_ + "/dataset.yaml", std::ios::trunc) << t;
+    return ReadError();
+  };
+  EXPECT_THAT(with("gyro_scale: ", "gyro_scale: -"),
+              HasSubstr("gyro_scale must be finite and >= 0"));
+  EXPECT_THAT(with("gyro_scale: ", "gyro_scal: "),
+              HasSubstr("imu.unmodelled: unknown key 'gyro_scal'"));
+  EXPECT_THAT(with("tau_pos_s: 60", "tau_pos_s: 0"), HasSubstr("need a correlation time > 0"));
 }
 
 TEST_F(DatasetFiles, OptionalKeysMayBeLeftOutAndUnknownKeysAreRefused) {

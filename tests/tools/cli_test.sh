@@ -8,7 +8,7 @@ work=$2
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-for p in seanav-earth seanav-simulate seanav-run seanav-paper; do
+for p in seanav-earth seanav-simulate seanav-run seanav-paper seanav-mc; do
   # Output to a file, not a pipe: grep -q exits at its first match, and the writer's SIGPIPE
   # would fail the pipeline under pipefail now and then.
   "$bin/$p" --help > help.txt || fail "$p --help failed"

@@ -116,6 +116,26 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
 
   // One IMU error model per mode, behind the same two calls.
   const bool realistic = opt.model == "realistic";
+  if (realistic) {
+    // What a datasheet would tell the estimators of the errors outside their model: the
+    // sigmas, not the values drawn for this run (those stay in the simulator's record).
+    const RealisticImuParams& r = grade.realistic;
+    ImuUnmodelledErrors& u = info.imu_unmodelled;
+    u.gyro_scale = r.gyro_scale_sigma;
+    u.accel_scale = r.accel_scale_sigma;
+    u.gyro_misalignment = r.gyro_misalignment_sigma;
+    u.accel_misalignment = r.accel_misalignment_sigma;
+    u.accel_vertical_coupling = r.accel_vertical_coupling_sigma;
+    u.gyro_g_sensitivity = r.gyro_g_sensitivity_sigma;
+    u.gyro_bias_instability = r.gyro_bias_instability;
+    u.accel_bias_instability = r.accel_bias_instability;
+    // And the receiver's: the correlated part of each fix's sigma.
+    const GnssErrorParams& ge = sc.gnss_errors;
+    info.gnss.correlated_sigma_pos = ge.gm_sigma_pos;
+    info.gnss.correlated_tau_pos = ge.gm_sigma_pos.isZero() ? 0.0 : ge.gm_tau_pos;
+    info.gnss.correlated_sigma_vel = ge.gm_sigma_vel;
+    info.gnss.correlated_tau_vel = ge.gm_sigma_vel.isZero() ? 0.0 : ge.gm_tau_vel;
+  }
   const std::uint64_t imu_seed = StreamSeed(sc.name, opt.seed, kStreamImu);
   std::unique_ptr<MatchedImuErrors> matched;
   std::unique_ptr<RealisticImuErrors> real;

@@ -36,6 +36,14 @@ struct GnssSetup {
   /// gnss.csv carries the correlations of each fix's errors (dataset.yaml gnss.correlations,
   /// optional, false if absent): full covariances, as RTKLIB's solutions give them.
   bool correlations = false;
+  /// The part of each fix's sigma that is correlated in time, as a first-order Gauss-Markov
+  /// error of these sigmas (N, E, D) and correlation times (dataset.yaml gnss.correlated,
+  /// optional; zero if absent, when the errors are white). The filter takes a correlated error
+  /// as carrying less information than a white one (docs/estimators.md, "Honest noise").
+  Eigen::Vector3d correlated_sigma_pos = Eigen::Vector3d::Zero();  ///< m
+  double correlated_tau_pos = 0.0;                                 ///< s
+  Eigen::Vector3d correlated_sigma_vel = Eigen::Vector3d::Zero();  ///< m/s
+  double correlated_tau_vel = 0.0;                                 ///< s
 
   std::string Validate() const;  ///< empty if valid
 };
@@ -102,9 +110,10 @@ struct DatasetInfo {
   std::uint64_t seed = 0;
   EarthModelOptions earth;  ///< the Earth model the data were made in / should be processed in
   double imu_rate_hz = 100.0;
-  ImuNoiseParams imu_noise;    ///< the estimators' IMU noise parameters
-  GnssSetup gnss;              ///< rate, lever arm and nominal sigmas
-  double truth_rate_hz = 0.0;  ///< 0 if no truth
+  ImuNoiseParams imu_noise;            ///< the estimators' IMU noise parameters
+  ImuUnmodelledErrors imu_unmodelled;  ///< IMU errors outside that model (0 if not stated)
+  GnssSetup gnss;                      ///< rate, lever arm and nominal sigmas
+  double truth_rate_hz = 0.0;          ///< 0 if no truth
   InitialEstimate initial;
   /// Sections of dataset.yaml that core keeps verbatim and never reads: the simulator's record
   /// of how the data were made (realistic error model, the errors drawn, GNSS errors and

@@ -24,6 +24,27 @@ struct ImuNoiseParams {
   std::string Validate() const;  ///< empty if valid (all finite and >= 0)
 };
 
+/// 1-sigma of the IMU errors the estimators' model (ImuNoiseParams) leaves out: what a
+/// datasheet states beyond white noise and bias random walk (dataset.yaml `imu.unmodelled`,
+/// optional; all 0 if absent, as in a model-matched data set). The filter maps them to process
+/// noise and to its bias prior (FilterOptions::unmodelled_noise; docs/estimators.md, "Honest
+/// noise"); estimating them as states is later work. The error model they describe is that of
+/// docs/sensors.md: w_meas = (I + dK_g + N_g) w + S_g f + ..., f_meas = (I + dK_a + N_a) f +
+/// k_c f_z + ...
+struct ImuUnmodelledErrors {
+  double gyro_scale = 0.0;          ///< each scale-factor error dK (dimensionless; 1e-6 = 1 ppm)
+  double accel_scale = 0.0;         ///< dimensionless
+  double gyro_misalignment = 0.0;   ///< each cross-axis term of N (rad)
+  double accel_misalignment = 0.0;  ///< rad
+  double accel_vertical_coupling = 0.0;  ///< k_c: f_z into x and y (dimensionless)
+  double gyro_g_sensitivity = 0.0;       ///< each element of S_g ((rad/s)/(m/s^2))
+  double gyro_bias_instability = 0.0;    ///< B (rad/s): the Allan-deviation floor is 0.664 B
+  double accel_bias_instability = 0.0;   ///< B (m/s^2)
+
+  bool IsZero() const;
+  std::string Validate() const;  ///< empty if valid (all finite and >= 0)
+};
+
 /// 1-sigma of the initial estimate's errors (position, velocity, attitude), in the filter's
 /// error-state convention (docs/conventions.md, "Error states").
 struct InitialSigmas {

@@ -72,6 +72,19 @@ struct FilterOptions {
   int reacquire_after = 3;
   double reacquire_span = 10.0;          ///< s: the run's first and last measurement at most
   double reacquire_probability = 0.999;  ///< of the run's consistency test
+  /// Honest noise for errors outside the model (docs/estimators.md, "Honest noise"): the data
+  /// set's imu.unmodelled sigmas as process noise and bias prior, and GNSS errors correlated
+  /// in time (gnss.correlated) weighted by the information they carry. No effect on a data set
+  /// that states none (model-matched).
+  bool unmodelled_noise = true;
+  /// s: scale-factor, misalignment and g-sensitivity errors (constant in a run, proportional to
+  /// the rates and forces) enter as white noise of their variance times this time.
+  double unmodelled_correlation_time = 10.0;
+  /// s: a bias instability B enters as a bias random walk of density B^2 / this time (the walk
+  /// reaches B in it).
+  double bias_instability_time = 100.0;
+  /// The unmodelled errors (taken from the data set by RunFilter).
+  ImuUnmodelledErrors unmodelled;
   bool updates = true;        ///< false: dead reckoning (the `ins` estimator), covariance only
   bool dense_output = false;  ///< also output the nominal state at every IMU row
   /// Record what the RTS smoother needs (predicted and updated states and covariances and the
@@ -109,7 +122,11 @@ class ErrorStateFilter {
   ///   P = (I - K H) P (I - K H)^T + K R K^T (Joseph) or (I - K H) P, then the closed-loop
   ///   injection and reset of dx.
   /// m.t must be the filter's time. Returns the innovation record (rejected if gated).
-  Innovation Update(const MeasurementModel& model, const Measurement& m);
+  /// R_gain (optional, same size as m.R): the covariance the gain and the covariance update use
+  /// instead of m.R, where a measurement carries less information than its error variance says
+  /// (a correlated error); the gate and the NIS keep m.R.
+  Innovation Update(const MeasurementModel& model, const Measurement& m,
+                    const Eigen::MatrixXd* R_gain = nullptr);
   /// The context a measurement now sees: C_nw and the Earth rate at the current state, and the
   /// gyro rate and specific force of the last propagated increment with the bias estimate that
   /// was removed from them.
@@ -134,12 +151,16 @@ class ErrorStateFilter {
  private:
   template <int M>
   void UpdateWith(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-                  bool gate, Innovation* in);
+                  const Eigen::MatrixXd* R_gain, bool gate, Innovation* in);
   void Apply(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-             bool gate, Innovation* in);
+             const Eigen::MatrixXd* R_gain, bool gate, Innovation* in);
   /// After a rejection: records it in the kind's run and, if the rule fires, re-acquires.
   void Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-                 Innovation* in);
+                 const Eigen::MatrixXd* R_gain, Innovation* in);
+  /// The unmodelled errors' process noise over a sub-interval of mean body rate w_b (rad/s),
+  /// specific force f_b (m/s^2) and attitude C_nb, as a continuous density (added to Qc).
+  Matrix15d UnmodelledNoise(const Eigen::Vector3d& w_b, const Eigen::Vector3d& f_b,
+                            const Eigen::Matrix3d& C_nb) const;
   double Gate(int dof);
   static double ChiSquareQuantile(int dof, double p);
   void Inject(const Vector15d& dx);
@@ -153,8 +174,11 @@ class ErrorStateFilter {
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();
   ImuBias last_bias_;
-  double acc_T_ = 0.0;                                     ///< s since the last flush
-  Eigen::Vector3d acc_dv_n_ = Eigen::Vector3d::Zero();     ///< integrated C_nb f dt
+  double acc_T_ = 0.0;                                      ///< s since the last flush
+  Eigen::Vector3d acc_dv_n_ = Eigen::Vector3d::Zero();      ///< integrated C_nb f dt
+  Eigen::Vector3d acc_dtheta_b_ = Eigen::Vector3d::Zero();  ///< integrated w_ib_b dt (corrected)
+  Eigen::Vector3d acc_dv_b_ = Eigen::Vector3d::Zero();      ///< integrated f_b dt (corrected)
+  bool unmodelled_ = false;  ///< unmodelled_noise on and the data set states some
   Eigen::Matrix3d C_start_ = Eigen::Matrix3d::Identity();  ///< C_nb at the sub-interval's start
   std::vector<double> gates_;  ///< chi-square threshold by dof (0: not computed yet)
   /// The current run of rejected measurements of each kind (re-acquisition).
@@ -181,6 +205,9 @@ class ErrorStateFilter {
 struct ScheduledMeasurement {
   const MeasurementModel* model = nullptr;
   Measurement m;
+  /// Empty, or the covariance for the gain (ErrorStateFilter::Update's R_gain): GNSS fixes with
+  /// a correlated error under unmodelled_noise.
+  Eigen::MatrixXd R_gain;
 };
 std::vector<ScheduledMeasurement> ScheduleMeasurements(
     const Dataset& d, const FilterOptions& options, const EarthModel& earth,

@@ -1,0 +1,340 @@
+// seanav-mc: Monte-Carlo runs of estimators on simulated voyages, seeds in parallel; per-run
+// figures and their mean with its standard error over seeds (docs/estimators.md,
+// "Monte-Carlo runs"). The seed of the benchmark suite to come.
+#include <algorithm>
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app_common.h"
+#include "seanav/core/earth.h"
+#include "seanav/eval/errors.h"
+#include "seanav/eval/outages.h"
+#include "seanav/sim/scenario.h"
+#include "seanav/sim/simulate.h"
+#include "seanav/solvers/estimator.h"
+
+namespace po = boost::program_options;
+using namespace seanav;
+using namespace seanav::sim;
+
+namespace {
+
+// The figures of one estimator on one simulated run.
+struct RunFigures {
+  std::uint64_t seed = 0;
+  std::string model, estimator;
+  double rms3d = 0.0;                               ///< m, 3D position error RMS over the epochs
+  double nees_pos = 0.0;                            ///< mean position NEES (3 dof)
+  std::size_t valid = 0, valid_gated = 0;           ///< position fixes that are not outliers
+  std::size_t outliers = 0, outliers_accepted = 0;  ///< position fixes that are
+  std::size_t reacquisitions = 0;                   ///< re-acquisitions (all kinds)
+  std::vector<int> returns;  ///< per outage: the first accepted position fix after it (1 = first)
+};
+
+// A fix is an outlier when its actual error (against the truth's antenna at its stamp) lies
+// outside the 99.99% ellipsoid of its own stated covariance (chi-square, 3 dof: 21.1).
+constexpr double kOutlierChi2 = 21.108;
+
+RunFigures Score(const Dataset& d, const Trajectory& t, const std::string& model,
+                 const std::string& estimator) {
+  RunFigures f;
+  f.seed = d.info.seed;
+  f.model = model;
+  f.estimator = estimator;
+  const eval::ErrorSeries e = eval::ComputeErrors(t, d);
+  const eval::Summary s = eval::Summarize(e);
+  f.rms3d = s.norm3d.rms;
+  f.nees_pos = s.mean_nees_pos;
+  // Which fixes are outliers.
+  std::map<TimeNs, bool> outlier;
+  const TimeNs latency = SecondsToNs(d.info.gnss.latency);
+  for (const GnssFix& fix : d.gnss) {
+    if (fix.t < d.truth.front().t || fix.t > d.truth.back().t) continue;
+    const TruthRecord x = eval::TruthAt(d.truth, fix.t, d.info.earth);
+    const Eigen::Vector3d err =
+        earth::RotationEcefFromNed(x.antenna.lat, x.antenna.lon).transpose() *
+        (earth::GeodeticToEcef(fix.pos) - earth::GeodeticToEcef(x.antenna));
+    outlier[fix.t - latency] = eval::Mahalanobis2(err, fix.PositionCovariance()) > kOutlierChi2;
+  }
+  std::vector<const Innovation*> pos;
+  for (const Innovation& in : t.innovations) {
+    if (in.reacquire_scale > 0.0) ++f.reacquisitions;
+    if (in.kind != "gnss_position") continue;
+    pos.push_back(&in);
+    const auto it = outlier.find(in.t);
+    if (it == outlier.end()) continue;
+    if (it->second) {
+      ++f.outliers;
+      f.outliers_accepted += !in.rejected;
+    } else {
+      ++f.valid;
+      f.valid_gated += in.rejected;
+    }
+  }
+  // Outages: gaps in the position updates longer than 1.5 intervals.
+  const TimeNs nominal = SecondsToNs(1.0 / d.info.gnss.rate_hz);
+  for (std::size_t k = 1; k < pos.size(); ++k) {
+    if (pos[k]->t - pos[k - 1]->t <= nominal * 3 / 2) continue;
+    int n = 0;
+    for (std::size_t j = k; j < pos.size(); ++j) {
+      ++n;
+      if (!pos[j]->rejected) break;
+      if (j + 1 == pos.size()) n = -1;  // never accepted again
+    }
+    f.returns.push_back(n);
+  }
+  return f;
+}
+
+struct MeanSe {
+  double mean = 0.0, se = 0.0;
+  std::size_t n = 0;
+};
+MeanSe Stat(const std::vector<double>& v) {
+  MeanSe r;
+  r.n = v.size();
+  if (v.empty()) return r;
+  for (double x : v) r.mean += x;
+  r.mean /= static_cast<double>(v.size());
+  if (v.size() > 1) {
+    double s2 = 0.0;
+    for (double x : v) s2 += (x - r.mean) * (x - r.mean);
+    r.se = std::sqrt(s2 / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+  }
+  return r;
+}
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  for (std::string x; std::getline(ss, x, ',');)
+    if (!x.empty()) v.push_back(x);
+  return v;
+}
+
+// An estimator entry: NAME[:KEY=VALUE[:KEY=VALUE...]], its own options after the common ones.
+struct EstimatorSpec {
+  std::string label, name;
+  OptionValues own;
+};
+EstimatorSpec ParseSpec(const std::string& text) {
+  EstimatorSpec e;
+  e.label = text;
+  std::stringstream ss(text);
+  std::getline(ss, e.name, ':');
+  for (std::string kv; std::getline(ss, kv, ':');) e.own.push_back(ParseOptionAssignment(kv));
+  return e;
+}
+
+// The common options the estimator has, then its own.
+OptionValues OptionsFor(const EstimatorSpec& e, const OptionValues& common) {
+  OptionValues v;
+  for (const EstimatorInfo& info : Estimators())
+    if (info.name == e.name)
+      for (const auto& kv : common)
+        for (const OptionInfo& o : info.options())
+          if (o.name == kv.first) v.push_back(kv);
+  v.insert(v.end(), e.own.begin(), e.own.end());
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario_arg, grade, models_arg, estimators_arg, options_file;
+  std::vector<std::string> sets;
+  std::uint64_t first_seed = 0;
+  int seeds = 20, jobs = 0;
+  po::options_description opts(
+      "seanav-mc: Monte-Carlo runs of estimators on simulated voyages (docs/estimators.md)\n\n"
+      "Usage: seanav-mc --scenario NAME|FILE [--grade G] [--model matched,realistic]\n"
+      "                 [--estimator eskf,rts] [--seeds N] [--first-seed S] [--jobs J]\n"
+      "                 [--set KEY=VALUE ...]\n\n"
+      "Simulates each seed in each model, runs every estimator on the same data and prints per\n"
+      "run: 3D position RMS (m), mean position NEES (3 dof), the share of valid position fixes\n"
+      "gated, outliers accepted, re-acquisitions, and for each GNSS outage the first accepted\n"
+      "position fix after it. Then the mean over seeds with its standard error, and, with two\n"
+      "models, the per-seed ratio of the second's RMS to the first's.\n\nOptions");
+  opts.add_options()("help,h", "print this help")("version", "print the version")(
+      "scenario", po::value(&scenario_arg), "scenario name (data/scenarios) or YAML file")(
+      "grade", po::value(&grade)->default_value("industrial"), "IMU grade")(
+      "model", po::value(&models_arg)->default_value("matched"),
+      "sensor models, comma-separated: matched, realistic")(
+      "estimator", po::value(&estimators_arg)->default_value("eskf"),
+      "estimators, comma-separated (seanav-run --list), each NAME or "
+      "NAME:KEY=VALUE[:KEY=VALUE...] with its own options (eskf:reacquire_after=0)")(
+      "seeds", po::value(&seeds)->default_value(20), "number of seeds")(
+      "first-seed", po::value(&first_seed)->default_value(0), "the first seed")(
+      "jobs,j", po::value(&jobs)->default_value(0), "parallel runs (0 = the number of cores)")(
+      "set", po::value(&sets)->composing(),
+      "KEY=VALUE: an option of every estimator that has it (repeatable)")("quiet,q",
+                                                                          "no progress on stderr");
+  po::variables_map vm;
+  if (const int rc = app::ParseCommandLine("seanav-mc", argc, argv, opts, &vm); rc >= 0) return rc;
+  if (scenario_arg.empty()) {
+    std::cerr << "seanav-mc: --scenario is required (see --help)\n";
+    return 2;
+  }
+  if (seeds < 1 || jobs < 0) {
+    std::cerr << "seanav-mc: --seeds must be >= 1 and --jobs >= 0\n";
+    return 2;
+  }
+  const bool quiet = vm.count("quiet") > 0;
+  try {
+    const Scenario sc = LoadScenario(FindScenario(scenario_arg, app::DataDirs("scenarios")));
+    const std::vector<std::string> models = SplitList(models_arg);
+    std::vector<std::string> estimators;  // labels
+    std::vector<EstimatorSpec> specs;
+    for (const std::string& x : SplitList(estimators_arg)) {
+      specs.push_back(ParseSpec(x));
+      estimators.push_back(x);
+    }
+    OptionValues options;
+    for (const std::string& s : sets) options.push_back(ParseOptionAssignment(s));
+    // Fail on a bad estimator, option, grade or model before any run.
+    for (const EstimatorSpec& e : specs) (void)MakeEstimator(e.name, OptionsFor(e, options));
+    for (const std::string& m : models) {
+      SimulationOptions so;
+      so.model = m;
+      so.imu_grade = grade;
+      if (const std::string err = so.Validate(); !err.empty())
+        throw std::invalid_argument("--model/--grade: " + err);
+    }
+    std::size_t unused = 0;
+    for (const auto& kv : options) {
+      bool used = false;
+      for (const EstimatorSpec& e : specs)
+        for (const EstimatorInfo& info : Estimators())
+          if (info.name == e.name)
+            for (const OptionInfo& o : info.options()) used = used || o.name == kv.first;
+      if (!used) {
+        std::fprintf(stderr, "seanav-mc: no estimator given has option '%s'\n", kv.first.c_str());
+        ++unused;
+      }
+    }
+    if (unused) return 2;
+
+    struct Job {
+      std::uint64_t seed;
+      std::string model;
+    };
+    std::vector<Job> work;
+    for (int s = 0; s < seeds; ++s)
+      for (const std::string& m : models) work.push_back({first_seed + s, m});
+    std::vector<std::vector<RunFigures>> results(work.size());
+    std::vector<std::vector<std::string>> logs(work.size());
+    std::atomic<std::size_t> next{0}, done{0};
+    std::mutex io;
+    const int n_threads = std::max(
+        1, std::min<int>(jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency()),
+                         static_cast<int>(work.size())));
+    std::string first_error;
+    auto worker = [&] {
+      for (;;) {
+        const std::size_t k = next++;
+        if (k >= work.size()) return;
+        try {
+          SimulationOptions so;
+          so.imu_grade = grade;
+          so.model = work[k].model;
+          so.seed = work[k].seed;
+          const Dataset d = Simulate(sc, so);
+          for (const EstimatorSpec& e : specs) {
+            const Trajectory t = MakeEstimator(e.name, OptionsFor(e, options))->Run(d);
+            results[k].push_back(Score(d, t, work[k].model, e.label));
+            for (const std::string& l : t.log)
+              logs[k].push_back(e.label + " " + work[k].model + " seed " +
+                                std::to_string(work[k].seed) + ": " + l);
+          }
+        } catch (const std::exception& ex) {
+          std::lock_guard<std::mutex> lock(io);
+          if (first_error.empty()) first_error = ex.what();
+        }
+        const std::size_t n = ++done;
+        if (!quiet) {
+          std::lock_guard<std::mutex> lock(io);
+          std::fprintf(stderr, "\rseanav-mc: %zu of %zu runs done", n, work.size());
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 0; i < n_threads; ++i) pool.emplace_back(worker);
+    for (std::thread& th : pool) th.join();
+    if (!quiet) std::fprintf(stderr, "\n");
+    if (!first_error.empty()) throw std::runtime_error(first_error);
+    for (const auto& l : logs)
+      for (const std::string& line : l) std::fprintf(stderr, "%s\n", line.c_str());
+
+    std::printf("scenario %s, grade %s, seeds %llu..%llu\n\n", sc.name.c_str(), grade.c_str(),
+                static_cast<unsigned long long>(first_seed),
+                static_cast<unsigned long long>(first_seed + seeds - 1));
+    std::printf("%-5s %-10s %-24s %9s %9s %12s %12s %6s  %s\n", "seed", "model", "estimator",
+                "rms3d_m", "nees_pos", "valid_gated", "outl_accept", "reacq",
+                "first accepted fix after each outage");
+    for (const auto& rs : results)
+      for (const RunFigures& f : rs) {
+        std::string ret;
+        for (int n : f.returns) ret += (ret.empty() ? "" : " ") + std::to_string(n);
+        std::printf("%-5llu %-10s %-24s %9.3f %9.2f %5zu/%-6zu %5zu/%-6zu %6zu  %s\n",
+                    static_cast<unsigned long long>(f.seed), f.model.c_str(), f.estimator.c_str(),
+                    f.rms3d, f.nees_pos, f.valid_gated, f.valid, f.outliers_accepted, f.outliers,
+                    f.reacquisitions, ret.c_str());
+      }
+    std::printf("\nmean over seeds +- standard error\n");
+    std::printf("%-10s %-24s %18s %16s %18s %14s %8s %s\n", "model", "estimator", "rms3d_m",
+                "nees_pos", "valid_gated_%", "outl_accept_%", "reacq", "worst return");
+    for (const std::string& m : models)
+      for (const std::string& e : estimators) {
+        std::vector<double> rms, nees, gated;
+        std::size_t out = 0, acc = 0, reacq = 0;
+        int worst = 0;
+        for (const auto& rs : results)
+          for (const RunFigures& f : rs) {
+            if (f.model != m || f.estimator != e) continue;
+            rms.push_back(f.rms3d);
+            nees.push_back(f.nees_pos);
+            gated.push_back(f.valid ? 100.0 * f.valid_gated / f.valid : 0.0);
+            out += f.outliers;
+            acc += f.outliers_accepted;
+            reacq += f.reacquisitions;
+            for (int n : f.returns) worst = (n < 0 || worst < 0) ? -1 : std::max(worst, n);
+          }
+        const MeanSe a = Stat(rms), b = Stat(nees), c = Stat(gated);
+        std::printf(
+            "%-10s %-24s %9.3f +- %-5.3f %8.2f +- %-5.2f %8.3f +- %-6.3f %7.2f (%zu/%zu) %8zu %d\n",
+            m.c_str(), e.c_str(), a.mean, a.se, b.mean, b.se, c.mean, c.se,
+            out ? 100.0 * acc / out : 0.0, acc, out, reacq, worst);
+      }
+    if (models.size() == 2) {
+      std::printf("\nper-seed ratio of rms3d, %s / %s (mean +- standard error)\n",
+                  models[1].c_str(), models[0].c_str());
+      for (const std::string& e : estimators) {
+        std::map<std::uint64_t, double> a, b;
+        for (const auto& rs : results)
+          for (const RunFigures& f : rs)
+            if (f.estimator == e) (f.model == models[0] ? a : b)[f.seed] = f.rms3d;
+        std::vector<double> r;
+        for (const auto& [seed, x] : a)
+          if (b.count(seed) && x > 0.0) r.push_back(b[seed] / x);
+        const MeanSe s = Stat(r);
+        double worst = 0.0;
+        for (double x : r) worst = std::max(worst, x);
+        std::printf("%-24s %.3f +- %.3f (largest %.3f, %zu seeds)\n", e.c_str(), s.mean, s.se,
+                    worst, s.n);
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "seanav-mc: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
