@@ -29,24 +29,31 @@ const std::string kBaselineFile = std::string(SEANAV_SOURCE_DIR) + "/data/baseli
 
 struct Case {
   const char* scenario;
+  const char* model;  ///< matched or realistic (sensors; docs/sensors.md)
   const char* estimator;
   // Absolute bounds (cannot be rewritten by a baseline update): horizontal RMS (m) and yaw RMS
-  // (deg); roughly 2-3 times what was measured when they were set.
+  // (deg); roughly 2-3 times what was measured when they were set. For realistic sensors also
+  // the mean position NEES (3 dof): under 2x its dof, as honest noise promises (0 = none).
   double max_h_rms;
   double max_yaw_rms_deg;
+  double max_nees_pos = 0.0;
 };
 
 const Case kCases[] = {
-    {"paper_straight", "paper_ekf", 3.0, 5.0},
-    {"paper_straight", "eskf", 3.0, 5.0},
-    {"paper_straight", "rts", 1.5, 5.0},
-    {"paper_turn", "paper_ekf", 3.0, 3.0},
-    {"paper_turn", "eskf", 3.0, 3.0},
-    {"paper_turn", "rts", 1.2, 3.0},
-    {"harbour", "eskf", 1.0, 2.0},
-    {"harbour", "rts", 0.6, 1.0},
-    {"coastal", "eskf", 1.0, 3.0},
-    {"coastal", "rts", 0.6, 1.0},
+    {"paper_straight", "matched", "paper_ekf", 3.0, 5.0},
+    {"paper_straight", "matched", "eskf", 3.0, 5.0},
+    {"paper_straight", "matched", "rts", 1.5, 5.0},
+    {"paper_turn", "matched", "paper_ekf", 3.0, 3.0},
+    {"paper_turn", "matched", "eskf", 3.0, 3.0},
+    {"paper_turn", "matched", "rts", 1.2, 3.0},
+    {"harbour", "matched", "eskf", 1.0, 2.0},
+    {"harbour", "matched", "rts", 0.6, 1.0},
+    {"coastal", "matched", "eskf", 1.0, 3.0},
+    {"coastal", "matched", "rts", 0.6, 1.0},
+    // Realistic sensors: honest noise and, on the trawler's outages, re-acquisition.
+    {"coastal", "realistic", "eskf", 1.0, 3.0, 6.0},
+    {"trawler", "realistic", "eskf", 1.5, 3.0, 6.0},
+    {"trawler", "realistic", "rts", 1.0, 3.0, 0.0},
 };
 
 std::map<std::string, double> Measure(const Dataset& d, const std::string& estimator) {
@@ -72,16 +79,20 @@ TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
   out["relative_tolerance"] = FormatDouble(update ? 0.05 : rel_tol);
   std::map<std::string, Dataset> data;
   for (const Case& c : kCases) {
-    if (!data.count(c.scenario)) {
+    // Matched cases keep their old keys: "scenario/estimator/seed0".
+    const std::string set = std::string(c.scenario) +
+                            (std::string(c.model) == "matched" ? "" : std::string("-") + c.model);
+    if (!data.count(set)) {
       SimulationOptions so;
       so.seed = 0;
+      so.model = c.model;
       so.truth_rate_hz = 1.0;
-      data[c.scenario] = Simulate(
+      data[set] = Simulate(
           LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/" + c.scenario + ".yaml"),
           so);
     }
-    const std::map<std::string, double> m = Measure(data[c.scenario], c.estimator);
-    const std::string key = std::string(c.scenario) + "/" + c.estimator + "/seed0";
+    const std::map<std::string, double> m = Measure(data[set], c.estimator);
+    const std::string key = set + "/" + c.estimator + "/seed0";
     std::printf(
         "[figure] %-28s h_rms %.3f m  h_p95 %.3f m  vel_rms %.4f m/s  yaw_rms %.3f deg  NEES pos "
         "%.2f\n",
@@ -89,6 +100,9 @@ TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
         m.at("nees_pos"));
     EXPECT_LT(m.at("h_rms_m"), c.max_h_rms) << key << ": absolute bound";
     EXPECT_LT(m.at("yaw_rms_deg"), c.max_yaw_rms_deg) << key << ": absolute bound";
+    if (c.max_nees_pos > 0.0) {
+      EXPECT_LT(m.at("nees_pos"), c.max_nees_pos) << key << ": absolute bound";
+    }
     for (const auto& [name, value] : m) {
       out["cases"][key][name] = FormatDouble(value);
       if (update) continue;
