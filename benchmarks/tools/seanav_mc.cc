@@ -60,9 +60,7 @@ RunFigures Score(const Dataset& d, const Trajectory& t, const std::string& model
   for (const GnssFix& fix : d.gnss) {
     if (fix.t < d.truth.front().t || fix.t > d.truth.back().t) continue;
     const TruthRecord x = eval::TruthAt(d.truth, fix.t, d.info.earth);
-    const Eigen::Vector3d err =
-        earth::RotationEcefFromNed(x.antenna.lat, x.antenna.lon).transpose() *
-        (earth::GeodeticToEcef(fix.pos) - earth::GeodeticToEcef(x.antenna));
+    const Eigen::Vector3d err = earth::NedDifference(fix.pos, x.antenna);
     outlier[fix.t - latency] = eval::Mahalanobis2(err, fix.PositionCovariance()) > kOutlierChi2;
   }
   std::vector<const Innovation*> pos;
@@ -80,17 +78,19 @@ RunFigures Score(const Dataset& d, const Trajectory& t, const std::string& model
       f.valid_gated += in.rejected;
     }
   }
-  // Outages: gaps in the position updates longer than 1.5 intervals.
+  // Outages (gaps in the fixes, as the report finds them): count the position updates from the
+  // first fix after each until one is accepted.
   const TimeNs nominal = SecondsToNs(1.0 / d.info.gnss.rate_hz);
-  for (std::size_t k = 1; k < pos.size(); ++k) {
-    if (pos[k]->t - pos[k - 1]->t <= nominal * 3 / 2) continue;
+  for (const eval::Outage& o : eval::FindOutages(eval::FixTimes(d.gnss), nominal)) {
+    std::size_t j = std::lower_bound(pos.begin(), pos.end(), o.end - latency,
+                                     [](const Innovation* in, TimeNs at) { return in->t < at; }) -
+                    pos.begin();
     int n = 0;
-    for (std::size_t j = k; j < pos.size(); ++j) {
+    for (; j < pos.size(); ++j) {
       ++n;
       if (!pos[j]->rejected) break;
-      if (j + 1 == pos.size()) n = -1;  // never accepted again
     }
-    f.returns.push_back(n);
+    f.returns.push_back(j < pos.size() ? n : -1);  // -1: never accepted again
   }
   return f;
 }
@@ -135,14 +135,19 @@ EstimatorSpec ParseSpec(const std::string& text) {
   return e;
 }
 
+bool HasOption(const std::string& estimator, const std::string& option) {
+  for (const EstimatorInfo& info : Estimators())
+    if (info.name == estimator)
+      for (const OptionInfo& o : info.options())
+        if (o.name == option) return true;
+  return false;
+}
+
 // The common options the estimator has, then its own.
 OptionValues OptionsFor(const EstimatorSpec& e, const OptionValues& common) {
   OptionValues v;
-  for (const EstimatorInfo& info : Estimators())
-    if (info.name == e.name)
-      for (const auto& kv : common)
-        for (const OptionInfo& o : info.options())
-          if (o.name == kv.first) v.push_back(kv);
+  for (const auto& kv : common)
+    if (HasOption(e.name, kv.first)) v.push_back(kv);
   v.insert(v.end(), e.own.begin(), e.own.end());
   return v;
 }
@@ -212,10 +217,7 @@ int main(int argc, char** argv) {
     std::size_t unused = 0;
     for (const auto& kv : options) {
       bool used = false;
-      for (const EstimatorSpec& e : specs)
-        for (const EstimatorInfo& info : Estimators())
-          if (info.name == e.name)
-            for (const OptionInfo& o : info.options()) used = used || o.name == kv.first;
+      for (const EstimatorSpec& e : specs) used = used || HasOption(e.name, kv.first);
       if (!used) {
         std::fprintf(stderr, "seanav-mc: no estimator given has option '%s'\n", kv.first.c_str());
         ++unused;

@@ -22,6 +22,18 @@ using Vec15 = Eigen::Matrix<double, 15, 1>;
 
 void Symmetrize(Mat15* P) { *P = 0.5 * (*P + P->transpose()).eval(); }
 
+// Re-acquisition scales the navigation covariance by s: P -> D P D with D = sqrt(s) on position,
+// velocity and attitude and 1 on the biases. This is D's diagonal.
+Vec15 NavigationScale(double s) {
+  Vec15 d = Vec15::Ones();
+  d.head<9>().setConstant(std::sqrt(s));
+  return d;
+}
+
+double ChiSquareQuantile(int dof, double p) {
+  return boost::math::quantile(boost::math::chi_squared(static_cast<double>(dof)), p);
+}
+
 }  // namespace
 
 std::string FilterOptions::Validate() const {
@@ -208,10 +220,6 @@ Matrix15d ErrorStateFilter::UnmodelledNoise(const Eigen::Vector3d& w, const Eige
   Q.block<3, 3>(kAtt, kAtt) = C_nb * (tc * vg).asDiagonal() * C_nb.transpose();
   Q.block<3, 3>(kVel, kVel) = C_nb * (tc * va).asDiagonal() * C_nb.transpose();
   return Q;
-}
-
-double ErrorStateFilter::ChiSquareQuantile(int dof, double p) {
-  return boost::math::quantile(boost::math::chi_squared(static_cast<double>(dof)), p);
 }
 
 double ErrorStateFilter::Gate(int dof) {
@@ -431,9 +439,7 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
   // D = sqrt(s) there, 1 on the biases) at which the newest innovation is typical:
   // y^T (H D P D H^T + R)^-1 y = dim. NIS falls as s grows; bisection on log s.
   auto nis_at = [&](double scale) {
-    Vector15d d = Vector15d::Ones();
-    d.head<9>().setConstant(std::sqrt(scale));
-    const Eigen::MatrixXd HD = H * d.asDiagonal();
+    const Eigen::MatrixXd HD = H * NavigationScale(scale).asDiagonal();
     const Eigen::MatrixXd S = HD * P_ * HD.transpose() + R;
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     return y.dot(llt.solve(y));
@@ -453,8 +459,7 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
     (nis_at(std::exp(mid)) > dim ? lo : hi) = mid;
   }
   const double scale = std::exp(hi);
-  Vector15d d = Vector15d::Ones();
-  d.head<9>().setConstant(std::sqrt(scale));
+  const Vec15 d = NavigationScale(scale);
   P_ = d.asDiagonal() * P_ * d.asDiagonal();
   scale_since_reset_ *= scale;
   const double nis_before = in->nis;
@@ -687,9 +692,8 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
         // A re-acquisition's scaling counts as process noise at this epoch: the smoother sees
         // the prediction scaled as the update did.
         if (f.covariance_scale() != 1.0) {
-          Vector15d dd = Vector15d::Ones();
-          dd.head<9>().setConstant(std::sqrt(f.covariance_scale()));
-          se.P_predicted = dd.asDiagonal() * se.P_predicted * dd.asDiagonal();
+          const Vec15 D = NavigationScale(f.covariance_scale());
+          se.P_predicted = D.asDiagonal() * se.P_predicted * D.asDiagonal();
         }
         se.updated = f.state();
         se.P_updated = f.P();

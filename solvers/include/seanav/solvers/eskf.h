@@ -162,7 +162,6 @@ class ErrorStateFilter {
   Matrix15d UnmodelledNoise(const Eigen::Vector3d& w_b, const Eigen::Vector3d& f_b,
                             const Eigen::Matrix3d& C_nb) const;
   double Gate(int dof);
-  static double ChiSquareQuantile(int dof, double p);
   void Inject(const Vector15d& dx);
 
   FilterOptions opt_;
