@@ -10,3 +10,6 @@ seanav_add_benchmark(bench_mechanization bench_mechanization.cc)
 seanav_add_benchmark(bench_eskf bench_eskf.cc)
 target_compile_definitions(bench_eskf PRIVATE SEANAV_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 seanav_add_benchmark(bench_preintegration bench_preintegration.cc)
+seanav_add_benchmark(bench_simulator bench_simulator.cc)
+target_compile_definitions(bench_simulator
+                           PRIVATE SEANAV_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -5,9 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
+#include "seanav/core/csv.h"
 #include "seanav/core/mechanization.h"
 
 namespace seanav::sim {
@@ -230,4 +234,84 @@ TEST(Simulate, CacheGivesTheSameBytes) {
 }
 
 }  // namespace
+// Rows of the data set the simulator wrote before it was made 7 times faster (commit 24fdf39:
+// coastal, seed 0, matched, industrial; data/baselines/simulator/). The same noise is drawn, so
+// the rows differ by the perfect IMU's change alone. Everywhere but the rows that straddle the
+// end of a turn's ramp (the old quadrature straddled the yaw acceleration's kink there, and was
+// off by up to 2e-6 m/s^2) the rows agree to 2e-10 rad/s and 1e-8 m/s^2; the truth to 1e-6 m,
+// 1e-9 m/s and 1e-9 in the quaternion.
+TEST(Simulate, MatchesTheRowsWrittenBeforeTheSpeedUp) {
+  const Scenario sc = LoadScenario(ScenarioPath("coastal"));
+  const Dataset d = Simulate(sc, SimulationOptions{});
+  const std::string dir = std::string(SEANAV_SOURCE_DIR) + "/data/baselines/simulator/";
+  const Voyage voyage = sc.MakeVoyage();
+  const std::vector<double>& kinks = voyage.boundaries();
+  const auto straddles_kink = [&](double t) {
+    for (double b : kinks)
+      if (b > t - 0.01 + 1e-9 && b < t - 1e-9) return true;
+    return false;
+  };
+  CsvReader imu(dir + "coastal_s0_imu.csv", {"t_s", "gyro_x_rad_s", "gyro_y_rad_s", "gyro_z_rad_s",
+                                             "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2"});
+  double max_w = 0.0, max_f = 0.0, max_kink = 0.0;
+  int rows = 0, kink_rows = 0;
+  while (imu.Next()) {
+    const double t = imu.Number(0);
+    const std::size_t k = static_cast<std::size_t>(std::llround(t * 100.0)) - 1;
+    ASSERT_LT(k, d.imu.size());
+    const ImuSample& s = d.imu[k];
+    ASSERT_NEAR(NsToSeconds(s.t - d.info.initial.t), t, 1e-9);
+    double dw = 0.0, df = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      dw = std::max(dw, std::abs(s.w_b(i) - imu.Number(1 + i)));
+      df = std::max(df, std::abs(s.f_b(i) - imu.Number(4 + i)));
+    }
+    if (straddles_kink(t)) {
+      max_kink = std::max(max_kink, df);
+      ++kink_rows;
+      EXPECT_LT(df, 1e-5) << "t " << t;
+    } else {
+      max_w = std::max(max_w, dw);
+      max_f = std::max(max_f, df);
+      EXPECT_LT(dw, 2e-10) << "t " << t;
+      EXPECT_LT(df, 1e-8) << "t " << t;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(kink_rows, 5);
+  CsvReader truth(dir + "coastal_s0_truth.csv",
+                  {"t_s",       "lat_deg",    "lon_deg",     "h_m",         "vn_m_s",
+                   "ve_m_s",    "vd_m_s",     "qw",          "qx",          "qy",
+                   "qz",        "bg_x_rad_s", "bg_y_rad_s",  "bg_z_rad_s",  "ba_x_m_s2",
+                   "ba_y_m_s2", "ba_z_m_s2",  "ant_lat_deg", "ant_lon_deg", "ant_h_m"});
+  double max_p = 0.0, max_v = 0.0, max_q = 0.0;
+  int truth_rows = 0;
+  while (truth.Next()) {
+    const TimeNs t = d.info.initial.t + truth.Time(0);
+    const auto it = std::find_if(d.truth.begin(), d.truth.end(),
+                                 [&](const TruthRecord& r) { return r.t == t; });
+    ASSERT_NE(it, d.truth.end()) << truth.Number(0);
+    const double lat = truth.Number(1) * M_PI / 180.0, lon = truth.Number(2) * M_PI / 180.0;
+    const Eigen::Vector3d dp((it->pos.lat - lat) * 6.4e6,
+                             (it->pos.lon - lon) * 6.4e6 * std::cos(lat),
+                             it->pos.h - truth.Number(3));
+    max_p = std::max(max_p, dp.cwiseAbs().maxCoeff());
+    for (int i = 0; i < 3; ++i) max_v = std::max(max_v, std::abs(it->v_n(i) - truth.Number(4 + i)));
+    const Eigen::Vector4d q(truth.Number(7), truth.Number(8), truth.Number(9), truth.Number(10));
+    const Eigen::Vector4d q_new(it->q_nb.w(), it->q_nb.x(), it->q_nb.y(), it->q_nb.z());
+    max_q = std::max(
+        max_q, std::min((q - q_new).cwiseAbs().maxCoeff(), (q + q_new).cwiseAbs().maxCoeff()));
+    ++truth_rows;
+  }
+  std::printf(
+      "[figure] coastal before/after the speed-up, %d IMU rows: %.2e rad/s, %.2e m/s^2 "
+      "(%d rows at ramp ends: %.2e m/s^2); %d truth rows: %.2e m, %.2e m/s, %.2e\n",
+      rows, max_w, max_f, kink_rows, max_kink, truth_rows, max_p, max_v, max_q);
+  EXPECT_GT(rows, 700);
+  EXPECT_GT(truth_rows, 150);
+  EXPECT_LT(max_p, 1e-6);
+  EXPECT_LT(max_v, 1e-9);
+  EXPECT_LT(max_q, 1e-9);
+}
+
 }  // namespace seanav::sim

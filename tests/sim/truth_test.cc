@@ -7,10 +7,15 @@
 
 #include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/Rhumb.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
+#include "seanav/sim/simulate.h"
 #include "seanav_test/numerical.h"
 
 namespace seanav::sim {
@@ -136,4 +141,57 @@ TEST(Truth, ValueDependsOnlyOnTheTime) {
 }
 
 }  // namespace
+// MeanImu's fast path (a 2-point Gauss-Legendre rule, wave phases rotated from an anchor, the
+// IMU's offsets from the track added to first order) against a slow one: 5-point rules on four
+// sub-intervals of each piece between the voyage's kinks, through AtSeconds (exact positions,
+// every phase evaluated). On coastal: sea state 4, the IMU 5.4 m from the rotation centre,
+// WGS-84, turns at up to 2 deg/s; every interval that holds a kink, and one every 1.37 s.
+TEST(Truth, MeanImuMatchesAFinerQuadrature) {
+  const Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/coastal.yaml");
+  const Truth fast = MakeTruth(sc), slow = MakeTruth(sc);
+  const TimeNs dt = 10'000'000, t0 = fast.t0();
+  std::vector<long> rows;
+  for (long k = 1; k * dt < fast.t_end() - t0; k += 137) rows.push_back(k);
+  const std::vector<double>& kinks = fast.voyage().boundaries();
+  for (double b : kinks) {
+    const long k = static_cast<long>(std::ceil(b * 100.0));
+    if (k >= 1 && k * dt <= fast.t_end() - t0) rows.push_back(k);
+  }
+  std::sort(rows.begin(), rows.end());
+  static constexpr double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                   0.5384693101056831, 0.9061798459386640};
+  static constexpr double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                   0.4786286704993665, 0.2369268850561891};
+  double max_w = 0.0, max_f = 0.0;
+  for (long k : rows) {
+    const double a = NsToSeconds((k - 1) * dt), b = NsToSeconds(k * dt);
+    std::vector<double> cuts{a};
+    for (double s : kinks)
+      if (s > a && s < b) cuts.push_back(s);
+    cuts.push_back(b);
+    Eigen::Vector3d w = Eigen::Vector3d::Zero(), f = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
+      for (int q = 0; q < 4; ++q) {
+        const double lo = cuts[i] + (cuts[i + 1] - cuts[i]) * q / 4.0;
+        const double half = (cuts[i + 1] - cuts[i]) / 8.0;
+        for (int j = 0; j < 5; ++j) {
+          const TruthState x = slow.AtSeconds(lo + half * (1.0 + kX[j]));
+          w += kW[j] * half * x.w_ib_b;
+          f += kW[j] * half * x.f_b;
+        }
+      }
+    w /= (b - a);
+    f /= (b - a);
+    const ImuSample m = fast.MeanImu(t0 + (k - 1) * dt, t0 + k * dt);
+    max_w = std::max(max_w, (m.w_b - w).cwiseAbs().maxCoeff());
+    max_f = std::max(max_f, (m.f_b - f).cwiseAbs().maxCoeff());
+  }
+  std::printf(
+      "[figure] coastal MeanImu vs 4x5-point quadrature over %zu rows: %.2e rad/s, "
+      "%.2e m/s^2\n",
+      rows.size(), max_w, max_f);
+  EXPECT_LT(max_w, 2e-10);
+  EXPECT_LT(max_f, 1e-8);
+}
+
 }  // namespace seanav::sim

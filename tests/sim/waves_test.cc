@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -371,18 +370,46 @@ TEST(Waves, AccelerationsAreContinuousAlongAVoyage) {
   EXPECT_GT(scale, 1e-3);  // the check looks at something non-trivial
 }
 
-TEST(Waves, CostPerEvaluation) {
-  const WaveMotion waves(SeaStatePreset(4), 1);
-  const auto start = std::chrono::steady_clock::now();
-  double sink = 0.0;
-  const int n = 20000;
-  for (int i = 0; i < n; ++i) sink += waves.At(0.01 * i, Manoeuvre(0.01 * i)).roll.accel;
-  const double us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
-      n;
-  std::printf("[figure] At() with 60 components: %.2f us per call (release build; checksum %.3g)\n",
-              us, sink);
-  EXPECT_TRUE(std::isfinite(sink));
+// The coefficients kept across calls while the track is steady, and the phases rotated from a
+// nearby anchor, give what a fresh evaluation gives (to rounding); a changed track, another
+// WaveMotion or a far anchor is noticed.
+TEST(Waves, CachedCoefficientsAndRotatedPhasesEqualAFreshEvaluation) {
+  const SeaState sea = SeaStatePreset(5);
+  const WaveMotion waves(sea, 9), other(sea, 10);
+  const auto dofs = [](const WaveState& w) {
+    return std::vector<double>{w.elevation.value, w.elevation.accel, w.heave.rate, w.heave.accel,
+                               w.pitch.value,     w.pitch.accel,     w.roll.rate,  w.roll.accel,
+                               w.surge.accel,     w.sway.accel,      w.yaw.value,  w.yaw.accel};
+  };
+  const auto max_diff = [&](const WaveState& a, const WaveState& b) {
+    const std::vector<double> x = dofs(a), y = dofs(b);
+    double m = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) m = std::max(m, std::abs(x[i] - y[i]));
+    return m;
+  };
+  WaveCoefficients cache;
+  WavePhases anchor;
+  double worst = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const double t = 3.0 + 0.0037 * i;
+    // Alternately a steady track (the coefficients reused) and a manoeuvring one.
+    const WaveTrack tr = (i / 100) % 2 == 0 ? Straight(sea, 7.0, 0.4, t) : Manoeuvre(t);
+    if (i % 3 == 0) waves.Phases(t + 0.002, tr.s_along + 0.01, &anchor);
+    const WaveState fresh = waves.At(t, tr);
+    worst = std::max(worst, max_diff(waves.At(t, tr, &cache), fresh));
+    worst = std::max(worst, max_diff(waves.At(t, tr, &cache, &anchor), fresh));
+    EXPECT_TRUE(cache.Matches(tr));
+  }
+  EXPECT_LT(worst, 1e-13);
+  // Another motion's coefficients are not taken for this one's.
+  const WaveTrack tr = Straight(sea, 7.0, 0.4, 5.0);
+  (void)other.At(5.0, tr, &cache);
+  EXPECT_LT(max_diff(waves.At(5.0, tr, &cache), waves.At(5.0, tr)), 1e-13);
+  // An anchor 10 s away (phases moved by far more than 0.1 rad) is not rotated from.
+  waves.Phases(15.0, tr.s_along + 70.0, &anchor);
+  EXPECT_LT(max_diff(waves.At(5.0, tr, &cache, &anchor), waves.At(5.0, tr)), 1e-13);
+  std::printf("[figure] cached and rotated vs fresh wave motion: %.2e (m, rad, per s, per s^2)\n",
+              worst);
 }
 
 TEST(Waves, OffsetNDerivativesMatchFiniteDifferences) {

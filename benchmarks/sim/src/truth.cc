@@ -81,12 +81,24 @@ Truth::State Truth::Position(double s) const {
   return rest > 0.0 ? Rk4(cursor_pos_, static_cast<double>(k) * kGridStep, rest) : cursor_pos_;
 }
 
-TruthState Truth::AtSeconds(double s) const {
+TruthState Truth::AtSeconds(double s) const { return AtSeconds(s, Position(s), nullptr, true); }
+
+Eigen::Vector3d Truth::Displace(const Eigen::Vector3d& pos, const Eigen::Vector3d& dp_n,
+                                bool exact) const {
+  if (exact || earth_.flat()) return earth_.Displace(pos, dp_n);
+  // To first order in the offset (Groves Eq. 2.111): off by |dp|^2 / R, 5e-6 m for 5 m, which
+  // moves gravity by 2e-11 m/s^2.
+  const earth::RadiiT<double> r = earth::Radii(pos(0));
+  return {pos(0) + dp_n(0) / (r.meridian + pos(2)),
+          pos(1) + dp_n(1) / ((r.prime_vertical + pos(2)) * std::cos(pos(0))), pos(2) - dp_n(2)};
+}
+
+TruthState Truth::AtSeconds(double s, const State& track, const WavePhases* anchor,
+                            bool exact_position) const {
   TruthState x;
   x.t = t0_ + SecondsToNs(s);
   const TrackPoint p = voyage_.At(s);
   const double c = std::cos(p.heading), sn = std::sin(p.heading);
-  const State track = Position(s);
   x.pos_llh_or_ned = track.head<3>();
   x.v_n = Eigen::Vector3d(p.speed * c, p.speed * sn, 0.0);
   x.a_n = Eigen::Vector3d(p.speed_dot * c - p.speed * p.yaw_rate * sn,
@@ -94,10 +106,11 @@ TruthState Truth::AtSeconds(double s) const {
   // Euler angles (roll, pitch, yaw) with their first and second derivatives.
   Eigen::Vector3d e(0.0, 0.0, p.heading), ed(0.0, 0.0, p.yaw_rate), edd(0.0, 0.0, p.yaw_accel);
   if (waves_) {
-    const WaveState w = waves_->At(s, waves_->Track(p, track(3)));
+    const WaveState w = waves_->At(s, waves_->Track(p, track(3)), &wave_coefficients_, anchor);
     double op[3], ov[3], oa[3];
     waves_->OffsetN(w, p.heading, p.yaw_rate, p.yaw_accel, op, ov, oa);
-    x.pos_llh_or_ned = earth_.Displace(x.pos_llh_or_ned, Eigen::Vector3d(op[0], op[1], op[2]));
+    x.pos_llh_or_ned =
+        Displace(x.pos_llh_or_ned, Eigen::Vector3d(op[0], op[1], op[2]), exact_position);
     x.v_n += Eigen::Vector3d(ov[0], ov[1], ov[2]);
     x.a_n += Eigen::Vector3d(oa[0], oa[1], oa[2]);
     e += Eigen::Vector3d(w.roll.value, w.pitch.value, w.yaw.value);
@@ -123,7 +136,7 @@ TruthState Truth::AtSeconds(double s) const {
     // The IMU off the rotation centre: r_n = C_nb r_b, its velocity C_nb (w x r), acceleration
     // C_nb (w_dot x r + w x (w x r)) (the transport rate's part, |w_en| |r| ~ 1e-6 m/s, left out).
     const Eigen::Vector3d& r = imu_offset_b_;
-    x.pos_llh_or_ned = earth_.Displace(x.pos_llh_or_ned, C_nb * r);
+    x.pos_llh_or_ned = Displace(x.pos_llh_or_ned, C_nb * r, exact_position);
     x.v_n += C_nb * x.w_nb_b.cross(r);
     x.a_n += C_nb * (w_dot.cross(r) + x.w_nb_b.cross(x.w_nb_b.cross(r)));
   }
@@ -142,14 +155,15 @@ TruthState Truth::AtSeconds(double s) const {
 }
 
 ImuSample Truth::MeanImu(TimeNs t_begin, TimeNs t_end) const {
-  // 5-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun, Table 25.4).
-  // Ascending, so the position cursor only moves forward.
-  static constexpr double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                                   0.5384693101056831, 0.9061798459386640};
-  static constexpr double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                                   0.4786286704993665, 0.2369268850561891};
+  // 2-point Gauss-Legendre nodes on [-1, 1] (Abramowitz & Stegun, Table 25.4), weights 1,
+  // exact for cubics. Between the voyage's kinks the motion is smooth, and on an interval h the
+  // rule's error in the mean is h^4 f^(4) / 4320: on coastal (sea state 4, up to 10 m/s) at
+  // most 1e-11 rad/s and 3.3e-9 m/s^2 from a 5-point rule, at 2/5 of its cost
+  // (tests/sim/simulate_test.cc, FastSimulatorMatchesReference). Ascending, so the position
+  // cursor only moves forward.
+  static constexpr double kX[2] = {-0.5773502691896258, 0.5773502691896258};
   const double a = NsToSeconds(t_begin - t0_), b = NsToSeconds(t_end - t0_);
-  // Split at segment boundaries inside (a, b).
+  // Split where the profiles have kinks inside (a, b).
   std::vector<double> cuts{a};
   for (double s : voyage_.boundaries())
     if (s > a && s < b) cuts.push_back(s);
@@ -157,10 +171,18 @@ ImuSample Truth::MeanImu(TimeNs t_begin, TimeNs t_end) const {
   Eigen::Vector3d w = Eigen::Vector3d::Zero(), f = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
     const double mid = 0.5 * (cuts[i] + cuts[i + 1]), half = 0.5 * (cuts[i + 1] - cuts[i]);
-    for (int j = 0; j < 5; ++j) {
-      const TruthState x = AtSeconds(mid + half * kX[j]);
-      w += (kW[j] * half) * x.w_ib_b;
-      f += (kW[j] * half) * x.f_b;
+    // The positions in ascending order (the cursor moves forward), then the motion, with the
+    // wave phases rotated from one anchor in the middle (any nearby time and displacement
+    // serves: the rotation uses the nodes' own).
+    const State pos[2] = {Position(mid + half * kX[0]), Position(mid + half * kX[1])};
+    if (waves_) waves_->Phases(mid, 0.5 * (pos[0](3) + pos[1](3)), &wave_anchor_);
+    for (int j = 0; j < 2; ++j) {
+      // The IMU needs the position only for gravity and the Earth and transport rates: the
+      // offsets from the track are added to first order.
+      const TruthState x =
+          AtSeconds(mid + half * kX[j], pos[j], waves_ ? &wave_anchor_ : nullptr, false);
+      w += half * x.w_ib_b;
+      f += half * x.f_b;
     }
   }
   ImuSample out;

@@ -95,6 +95,12 @@ Voyage::Voyage(double initial_speed, double initial_heading, std::vector<Segment
         break;
       }
     }
+    if (s.type == Segment::Type::kTurn) {
+      // The yaw jerk jumps where the ramps meet the plateau: the yaw acceleration has a kink
+      // there, and the lever-arm acceleration with it.
+      boundaries_.push_back(t + s.ramp);
+      if (s.duration - s.ramp > s.ramp) boundaries_.push_back(t + s.duration - s.ramp);
+    }
     starts_.push_back(t);
     speed0_.push_back(u);
     heading0_.push_back(psi);

@@ -1,5 +1,6 @@
 #include "seanav/sim/waves.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -28,10 +29,6 @@ J operator*(double s, const J& a) { return {s * a.v, s * a.d, s * a.dd}; }
 J operator*(const J& a, const J& b) {
   return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * a.d * b.d + a.v * b.dd};
 }
-J Inv(const J& a) {
-  const double i = 1.0 / a.v;
-  return {i, -a.d * i * i, (2.0 * a.d * a.d * i - a.dd) * i * i};
-}
 // sin and cos of a jet together (one libm call each).
 void SinCos(const J& a, J* s, J* c) {
   const double sv = std::sin(a.v), cv = std::cos(a.v);
@@ -43,54 +40,85 @@ void SinCos(const J& a, J* s, J* c) {
 //  - the mean: sinc(u) = sin(u) / u (heave, surge, sway);
 //  - the least-squares slope divided by the point slope: G(u) = 3 (sin u - u cos u) / u^3,
 //    from int x e^{-j kx x} dx / int x^2 dx = -j kx G(u); G(0) = 1 (pitch, roll, yaw).
-// Series near 0, where the closed forms cancel: sinc to u^6 (next term u^8/9! < 3e-15 for
-// |u| < 0.1); G = 3 j1(u)/u = sum_n (-1)^n 6 (n+1) u^(2n) / (2n+3)! to u^8 (next < 5e-15 for
-// |u| < 0.3).
-void HullAverages(const J& u, J* sinc, J* g) {
-  const double a = std::abs(u.v);
-  const J u2 = u * u;
-  if (a < 0.3) {
-    *g = Const(1.0) +
-         u2 * (Const(-1.0 / 10.0) +
-               u2 * (Const(1.0 / 280.0) + u2 * (Const(-1.0 / 15120.0) + (1.0 / 1330560.0) * u2)));
+// Each as f, f', f'' in u, with f' = (cos u - sinc) / u, sinc'' = -sinc - 2 sinc' / u (from
+// (u sinc)'' = -sin u), G' = 3 (sinc - G) / u and G'' = (3 sinc' - 4 G') / u (from G = 3 j1(u)/u
+// and j1' = j0 - 2 j1 / u). Series near 0, where the closed forms cancel: sinc to u^10 (next
+// term u^12/13! < 2e-22 for |u| < 0.1); G = 3 j1(u)/u = sum_n (-1)^n 6 (n+1) u^(2n) / (2n+3)!
+// to u^12 (next < 3e-19 for |u| < 0.3); the derivatives are those of the series.
+void HullAverages(double u, double sinc[3], double g[3]) {
+  const double a = std::abs(u), u2 = u * u;
+  double su = 0.0, cu = 0.0;
+  if (a >= 0.1) {
+    su = std::sin(u);
+    cu = std::cos(u);
   }
   if (a < 0.1) {
-    *sinc =
-        Const(1.0) + u2 * (Const(-1.0 / 6.0) + u2 * (Const(1.0 / 120.0) + (-1.0 / 5040.0) * u2));
-    return;
+    constexpr double c1 = -1.0 / 6.0, c2 = 1.0 / 120.0, c3 = -1.0 / 5040.0, c4 = 1.0 / 362880.0,
+                     c5 = -1.0 / 39916800.0;
+    sinc[0] = 1.0 + u2 * (c1 + u2 * (c2 + u2 * (c3 + u2 * (c4 + u2 * c5))));
+    sinc[1] = u * (2.0 * c1 + u2 * (4.0 * c2 + u2 * (6.0 * c3 + u2 * (8.0 * c4 + u2 * 10.0 * c5))));
+    sinc[2] = 2.0 * c1 + u2 * (12.0 * c2 + u2 * (30.0 * c3 + u2 * (56.0 * c4 + u2 * 90.0 * c5)));
+  } else {
+    sinc[0] = su / u;
+    sinc[1] = (cu - sinc[0]) / u;
+    sinc[2] = -sinc[0] - 2.0 * sinc[1] / u;
   }
-  J su, cu;
-  SinCos(u, &su, &cu);
-  const J inv_u = Inv(u);
-  *sinc = su * inv_u;
-  if (a >= 0.3) *g = 3.0 * ((su - u * cu) * (inv_u * inv_u * inv_u));
+  if (a < 0.3) {
+    constexpr double c1 = -1.0 / 10.0, c2 = 1.0 / 280.0, c3 = -1.0 / 15120.0, c4 = 1.0 / 1330560.0,
+                     c5 = -36.0 / 6227020800.0, c6 = 42.0 / 1307674368000.0;
+    g[0] = 1.0 + u2 * (c1 + u2 * (c2 + u2 * (c3 + u2 * (c4 + u2 * (c5 + u2 * c6)))));
+    g[1] =
+        u *
+        (2.0 * c1 +
+         u2 * (4.0 * c2 + u2 * (6.0 * c3 + u2 * (8.0 * c4 + u2 * (10.0 * c5 + u2 * 12.0 * c6)))));
+    g[2] =
+        2.0 * c1 +
+        u2 * (12.0 * c2 + u2 * (30.0 * c3 + u2 * (56.0 * c4 + u2 * (90.0 * c5 + u2 * 132.0 * c6))));
+  } else {
+    g[0] = 3.0 * (su - u * cu) / (u * u2);
+    g[1] = 3.0 * (sinc[0] - g[0]) / u;
+    g[2] = (3.0 * sinc[1] - 4.0 * g[1]) / u;
+  }
+}
+
+// f(u(t)) as a jet, from f, f', f'' at u and the jet of u.
+J Chain(const double f[3], const J& u) {
+  return {f[0], f[1] * u.d, f[2] * u.d * u.d + f[1] * u.dd};
 }
 
 // Complex-valued jets.
 struct C {
   J re, im;
 };
-C operator*(const C& a, const C& b) {
-  return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re};
-}
 C operator*(const J& s, const C& a) { return {s * a.re, s * a.im}; }
-C operator/(const C& a, const C& b) {
-  const J n = Inv(b.re * b.re + b.im * b.im);
-  return {(a.re * b.re + a.im * b.im) * n, (a.im * b.re - a.re * b.im) * n};
-}
-// Re{ t e^{j phi} } given e = (cos phi, sin phi).
-J RealPart(const C& t, const C& e) { return t.re * e.re - t.im * e.im; }
+J operator-(const J& a) { return {-a.v, -a.d, -a.dd}; }
+C MinusJ(const C& a) { return {a.im, -a.re}; }  // -j a
 
 // Second-order response to a unit input at the (signed) encounter frequency w_e:
-//   H(w_e) = wn^2 / (wn^2 - w_e^2 + 2 j zeta wn w_e),  H(0) = 1, H(-w) = conj(H(w)),
+//   H(w) = wn^2 / D(w),  D = wn^2 - w^2 + 2 j zeta wn w,  H(0) = 1, H(-w) = conj(H(w)),
 // so a negative encounter frequency (a following sea overtaken) gets the right phase lag.
+// From H D = wn^2: H_w = -H D_w / D and H_ww = 2 (H - H_w D_w) / D (D_w = -2 w + 2 j zeta wn,
+// D_ww = -2); then H' = H_w w', H'' = H_ww w'^2 + H_w w''.
 C SecondOrder(const J& w_e, double wn, double zeta) {
-  const C num{Const(wn * wn), Const(0.0)};
-  const C den{Const(wn * wn) - w_e * w_e, (2.0 * zeta * wn) * w_e};
-  return num / den;
+  // Complex arithmetic written out (std::complex's multiplication checks for NaN and infinity).
+  struct Z {
+    double re, im;
+  };
+  const auto mul = [](Z a, Z b) { return Z{a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; };
+  const double w = w_e.v;
+  const double d_re = wn * wn - w * w, d_im = 2.0 * zeta * wn * w;
+  const double d_norm = d_re * d_re + d_im * d_im;  // > 0: zeta > 0, and wn^2 - w^2 = 0 -> w != 0
+  const Z inv_d{d_re / d_norm, -d_im / d_norm};
+  const Z d_w{-2.0 * w, 2.0 * zeta * wn};
+  const Z h{wn * wn * inv_d.re, wn * wn * inv_d.im};
+  const Z hq = mul(h, mul(d_w, inv_d));
+  const Z h_w{-hq.re, -hq.im};
+  const Z hd = mul(h_w, d_w);
+  const Z h_ww = mul(Z{2.0 * (h.re - hd.re), 2.0 * (h.im - hd.im)}, inv_d);
+  const double w1 = w_e.d, w11 = w_e.d * w_e.d, w2 = w_e.dd;
+  return {{h.re, h_w.re * w1, h_ww.re * w11 + h_w.re * w2},
+          {h.im, h_w.im * w1, h_ww.im * w11 + h_w.im * w2}};
 }
-
-WaveDof ToDof(const J& a) { return {a.v, a.d, a.dd}; }
 
 std::string CheckPositive(double x, const char* name) {
   if (!(Finite(x) && x > 0.0)) return std::string(name) + " must be finite and > 0";
@@ -218,59 +246,167 @@ WaveTrack WaveMotion::Track(const TrackPoint& p, double s_along) const {
   return w;
 }
 
-WaveState WaveMotion::At(double t, const WaveTrack& tr) const {
+bool WaveCoefficients::Matches(const WaveTrack& tr) const {
+  return valid_ && key_[0] == tr.heading && key_[1] == tr.heading_rate &&
+         key_[2] == tr.heading_accel && key_[3] == tr.s_along_rate && key_[4] == tr.s_along_accel &&
+         key_[5] == tr.s_along_jerk;
+}
+
+void WaveMotion::Coefficients(const WaveTrack& tr, WaveCoefficients* out) const {
   const WaveResponse& v = sea_.vessel;
   const J beta{sea_.direction - tr.heading, -tr.heading_rate, -tr.heading_accel};
   J cb, sb;
   SinCos(beta, &sb, &cb);
   const double wr = kTwoPi / v.roll_period, wq = kTwoPi / v.pitch_period,
                wh = kTwoPi / v.heave_period;
-  const C minus_j{Const(0.0), Const(-1.0)};
-
-  J elev, heave, pitch, roll, surge, sway, yaw;
-  for (const WaveComponent& c : comps_) {
-    if (c.amplitude == 0.0) continue;
-    // Phase and encounter frequency: phi = w t - k s + eps, w_e = dphi/dt = w - k s'.
-    const J phi{c.omega * t - c.k * tr.s_along + c.phase, c.omega - c.k * tr.s_along_rate,
-                -c.k * tr.s_along_accel};
-    const J w_e{phi.d, phi.dd, -c.k * tr.s_along_jerk};
-    C e;
-    SinCos(phi, &e.im, &e.re);
+  out->b_.resize(comps_.size() * WaveCoefficients::kStride);
+  const bool same_heading = out->valid_ && out->owner_ == this && out->key_[0] == tr.heading &&
+                            out->key_[1] == tr.heading_rate && out->key_[2] == tr.heading_accel;
+  if (!same_heading) out->hull_.assign(comps_.size() * 12, 0.0);
+  for (std::size_t i = 0; i < comps_.size(); ++i) {
+    const WaveComponent& c = comps_[i];
+    double* re = &out->b_[i * WaveCoefficients::kStride];
+    double* im = re + WaveCoefficients::kTerms;
+    if (c.amplitude == 0.0) {
+      std::fill(re, re + WaveCoefficients::kStride, 0.0);
+      continue;
+    }
+    // Encounter frequency w_e = dphi/dt = w - k s' with its two time derivatives.
+    const J w_e{c.omega - c.k * tr.s_along_rate, -c.k * tr.s_along_accel, -c.k * tr.s_along_jerk};
     const J kx = c.k * cb, ky = c.k * sb;  // wave-number components along x_b and y_b
-    const J u_len = (0.5 * v.length) * kx, u_beam = (0.5 * v.beam) * ky;
-    J s_len, g_len, s_beam, g_beam;
-    HullAverages(u_len, &s_len, &g_len);
-    HullAverages(u_beam, &s_beam, &g_beam);
+    // The hull averages depend on the heading alone: kept while it does not change (a speed
+    // change on a straight leg).
+    double* h = &out->hull_[i * 12];
+    if (!same_heading) {
+      const J u_len = (0.5 * v.length) * kx, u_beam = (0.5 * v.beam) * ky;
+      double f_len[2][3], f_beam[2][3];
+      HullAverages(u_len.v, f_len[0], f_len[1]);
+      HullAverages(u_beam.v, f_beam[0], f_beam[1]);
+      const J jets[4] = {Chain(f_len[0], u_len), Chain(f_len[1], u_len), Chain(f_beam[0], u_beam),
+                         Chain(f_beam[1], u_beam)};
+      for (int m = 0; m < 4; ++m) {
+        h[3 * m] = jets[m].v;
+        h[3 * m + 1] = jets[m].d;
+        h[3 * m + 2] = jets[m].dd;
+      }
+    }
+    const J s_len{h[0], h[1], h[2]}, g_len{h[3], h[4], h[5]};
+    const J s_beam{h[6], h[7], h[8]}, g_beam{h[9], h[10], h[11]};
     const double a = c.amplitude;
-
-    elev = elev + a * e.re;
+    // Each degree of freedom is Re{T e^{j phi}} with T (a complex jet in time) as follows.
+    C t[WaveCoefficients::kDofs];
+    t[0] = {Const(a), Const(0.0)};  // elevation (up)
     // Heave (down): minus the elevation averaged over the waterplane, through the heave response.
-    heave = heave + RealPart((-a * (s_len * s_beam)) * SecondOrder(w_e, wh, v.heave_damping), e);
+    t[1] = (-a * (s_len * s_beam)) * SecondOrder(w_e, wh, v.heave_damping);
     // Pitch (bow up): the wave slope along x_b, -j kx, averaged over the length.
-    pitch =
-        pitch + RealPart((a * (kx * g_len)) * (minus_j * SecondOrder(w_e, wq, v.pitch_damping)), e);
+    t[2] = (a * (kx * g_len)) * MinusJ(SecondOrder(w_e, wq, v.pitch_damping));
     // Roll (starboard down): minus the slope along y_b (starboard up when the surface rises
     // to starboard), averaged over the beam, times the effective-slope factor.
-    roll = roll + RealPart((-a * v.roll_gain * (ky * g_beam)) *
-                               (minus_j * SecondOrder(w_e, wr, v.roll_damping)),
-                           e);
+    t[3] = (-a * v.roll_gain * (ky * g_beam)) * MinusJ(SecondOrder(w_e, wr, v.roll_damping));
     // Surge, sway: the horizontal orbital displacement Re{-j a e^{j phi}} along the wave
     // direction, projected on x_b and y_b and averaged over the length.
     const J orbital = a * s_len;
-    surge = surge + RealPart((v.surge_gain * (cb * orbital)) * minus_j, e);
-    sway = sway + RealPart((v.sway_gain * (sb * orbital)) * minus_j, e);
+    t[4] = {Const(0.0), -(v.surge_gain * (cb * orbital))};
+    t[5] = {Const(0.0), -(v.sway_gain * (sb * orbital))};
     // Yaw (bow to starboard): the least-squares slope along the hull of the sway displacement
     // field, sin(b) Re{-j a (-j kx) G e^{j phi}} = -a sin(b) kx G cos(phi).
-    yaw = yaw + (-a * v.yaw_gain) * ((sb * (kx * g_len)) * e.re);
+    t[6] = {(-a * v.yaw_gain) * (sb * (kx * g_len)), Const(0.0)};
+    // d/dt Re{T e^{j phi}} = Re{(T' + j phi' T) e^{j phi}}, and once more:
+    //   B0 = T,  B1 = T' + j phi' T,  B2 = T'' + 2 j phi' T' + (j phi'' - phi'^2) T.
+    const double p1 = w_e.v, p2 = w_e.d;
+    for (int d = 0; d < WaveCoefficients::kDofs; ++d) {
+      const J& r = t[d].re;
+      const J& m = t[d].im;
+      re[3 * d] = r.v;
+      im[3 * d] = m.v;
+      re[3 * d + 1] = r.d - p1 * m.v;
+      im[3 * d + 1] = m.d + p1 * r.v;
+      re[3 * d + 2] = r.dd - 2.0 * p1 * m.d - p2 * m.v - p1 * p1 * r.v;
+      im[3 * d + 2] = m.dd + 2.0 * p1 * r.d + p2 * r.v - p1 * p1 * m.v;
+    }
   }
+  out->key_ = {tr.heading,      tr.heading_rate,  tr.heading_accel,
+               tr.s_along_rate, tr.s_along_accel, tr.s_along_jerk};
+  out->valid_ = true;
+  out->owner_ = this;
+}
+
+WaveState WaveMotion::At(double t, const WaveTrack& tr) const {
+  WaveCoefficients coefficients;
+  return At(t, tr, &coefficients);
+}
+
+void WaveMotion::Phases(double t, double s_along, WavePhases* out) const {
+  out->t = t;
+  out->s_along = s_along;
+  out->cos.resize(comps_.size());
+  out->sin.resize(comps_.size());
+  for (std::size_t i = 0; i < comps_.size(); ++i) {
+    const WaveComponent& c = comps_[i];
+    const double phi = c.omega * t - c.k * s_along + c.phase;
+    out->sin[i] = std::sin(phi);
+    out->cos[i] = std::cos(phi);
+  }
+}
+
+WaveState WaveMotion::At(double t, const WaveTrack& tr, WaveCoefficients* cache) const {
+  return At(t, tr, cache, nullptr);
+}
+
+WaveState WaveMotion::At(double t, const WaveTrack& tr, WaveCoefficients* cache,
+                         const WavePhases* anchor) const {
+  if (cache->owner_ != this || !cache->Matches(tr)) Coefficients(tr, cache);
+  const std::size_t n = comps_.size();
+  std::vector<double>& cs = cache->cos_;
+  std::vector<double>& sn = cache->sin_;
+  cs.resize(n);
+  sn.resize(n);
+  bool rotated = false;
+  if (anchor != nullptr && anchor->cos.size() == n) {
+    // e^{j phi(t)} = e^{j phi(t_a)} e^{j d}, d = w (t - t_a) - k (s - s_a): for |d| <= 0.1 the
+    // Taylor series below are exact to rounding (the first terms left out are d^12 / 12! <
+    // 3e-21 and d^11 / 11! < 3e-19), and cheaper than the sine and cosine of phi.
+    const double dt = t - anchor->t, ds = tr.s_along - anchor->s_along;
+    double max_d = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = comps_[i].omega * dt - comps_[i].k * ds;
+      max_d = std::max(max_d, std::abs(d));
+      const double d2 = d * d;
+      const double cd =
+          1.0 +
+          d2 * (-1.0 / 2 +
+                d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320 - d2 * (1.0 / 3628800)))));
+      const double sd =
+          d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 / 362880.0))));
+      cs[i] = anchor->cos[i] * cd - anchor->sin[i] * sd;
+      sn[i] = anchor->sin[i] * cd + anchor->cos[i] * sd;
+    }
+    rotated = max_d <= 0.1;
+  }
+  if (!rotated) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const WaveComponent& c = comps_[i];
+      // Phase phi = w t - k s + eps.
+      const double phi = c.omega * t - c.k * tr.s_along + c.phase;
+      sn[i] = std::sin(phi);
+      cs[i] = std::cos(phi);
+    }
+  }
+  // Every degree of freedom and derivative is Re{B e^{j phi}} summed over the components.
+  constexpr int kTerms = WaveCoefficients::kTerms;
+  double acc[kTerms] = {};
+  const double* b = cache->b_.data();
+  for (std::size_t i = 0; i < n; ++i, b += WaveCoefficients::kStride)
+    for (int j = 0; j < kTerms; ++j) acc[j] += b[j] * cs[i] - b[kTerms + j] * sn[i];
+  const auto dof = [&](int d) { return WaveDof{acc[3 * d], acc[3 * d + 1], acc[3 * d + 2]}; };
   WaveState w;
-  w.elevation = ToDof(elev);
-  w.heave = ToDof(heave);
-  w.pitch = ToDof(pitch);
-  w.roll = ToDof(roll);
-  w.surge = ToDof(surge);
-  w.sway = ToDof(sway);
-  w.yaw = ToDof(yaw);
+  w.elevation = dof(0);
+  w.heave = dof(1);
+  w.pitch = dof(2);
+  w.roll = dof(3);
+  w.surge = dof(4);
+  w.sway = dof(5);
+  w.yaw = dof(6);
   return w;
 }
 

@@ -19,9 +19,11 @@
 // The IMU senses (Groves 2013, Eqs. 5.46, 5.54):
 //   w_ib_b = C_bn (w_ie_n + w_en_n) + w_nb_b
 //   f_b    = C_bn (dv_n/dt + (2 w_ie_n + w_en_n) x v_n - g_n)
-// and a data-set row holds their MEAN over (t - dt, t], computed by 5-point Gauss-Legendre
-// quadrature on the parts of the interval between segment boundaries (exact to rounding for the
-// smooth profiles of a voyage).
+// and a data-set row holds their MEAN over (t - dt, t], computed by 2-point Gauss-Legendre
+// quadrature on the parts of the interval between the voyage's kinks (Voyage::boundaries): at
+// 100 Hz within 1e-11 rad/s and 4e-9 m/s^2 of a much finer rule in sea state 4 (truth_test).
+// For those nodes the offsets from the track are added to first order and the wave phases are
+// rotated from the interval's middle; At() and AtSeconds() evaluate everything exactly.
 #pragma once
 
 #include <Eigen/Core>
@@ -95,6 +97,11 @@ class Truth {
   State PosDot(const State& x, double s) const;
   State Rk4(const State& x, double s, double h) const;
   State Position(double s) const;
+  /// exact_position false: the offsets from the track added to first order (for the IMU).
+  TruthState AtSeconds(double s, const State& track, const WavePhases* anchor,
+                       bool exact_position) const;
+  Eigen::Vector3d Displace(const Eigen::Vector3d& pos, const Eigen::Vector3d& dp_n,
+                           bool exact) const;
   Eigen::Vector3d VelocityN(double s) const;
 
   Voyage voyage_;
@@ -110,6 +117,8 @@ class Truth {
   mutable std::vector<State> knots_;  ///< state at grid index k * kKnotSteps
   mutable long cursor_index_ = 0;
   mutable State cursor_pos_;
+  mutable WaveCoefficients wave_coefficients_;  ///< reused while the track's rates stay the same
+  mutable WavePhases wave_anchor_;              ///< MeanImu's phases at an interval's middle
 };
 
 }  // namespace seanav::sim

@@ -52,8 +52,9 @@ class Voyage {
   /// The track at s seconds after the start (clamped to [0, duration]: before the start the
   /// vessel keeps its initial state, after the end its final speed and heading).
   TrackPoint At(double s) const;
-  /// Segment boundaries (s from the start), where the profiles are only C1: quadrature should
-  /// not straddle them.
+  /// Where a profile's derivative jumps (s from the start, ascending): the segment boundaries
+  /// (the profiles are only C1 there) and the ends of each turn's ramps (the yaw acceleration
+  /// has a kink). Quadrature should not straddle them.
   const std::vector<double>& boundaries() const { return boundaries_; }
   const std::vector<Segment>& segments() const { return segs_; }
   /// Largest |yaw rate| over the voyage (rad/s).

@@ -24,6 +24,7 @@
 // time derivative) of the closed form, not by differences.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -124,6 +125,41 @@ struct WaveComponent {
   double phase = 0.0;      ///< rad, eps_i in [0, 2 pi)
 };
 
+/// The part of the wave motion that depends on the track alone (heading, the rate along the wave
+/// direction, and their derivatives): for each component and degree of freedom the complex
+/// coefficients B0, B1, B2 of value, rate and acceleration, y^(n)(t) = Re{B_n e^{j phi(t)}}.
+/// They cost about 7 times an evaluation from them (bench_simulator, BM_WaveAt), and stay the same
+/// while the track's heading and speed do (a straight leg at constant speed), so WaveMotion::At
+/// keeps them here and recomputes them only when one of those inputs changes. Not thread-safe: one
+/// per thread.
+class WaveCoefficients {
+ public:
+  /// True if the coefficients were computed for exactly this track's heading and rates (by the
+  /// WaveMotion that computed them last; another recomputes them).
+  bool Matches(const WaveTrack& track) const;
+
+ private:
+  friend class WaveMotion;
+  static constexpr int kDofs = 7;             ///< elevation, heave, pitch, roll, surge, sway, yaw
+  static constexpr int kTerms = 3 * kDofs;    ///< value, rate, acceleration of each
+  static constexpr int kStride = 2 * kTerms;  ///< real parts, then imaginary parts
+  bool valid_ = false;
+  const class WaveMotion* owner_ = nullptr;  ///< the motion they were computed for
+  std::array<double, 6> key_{};
+  std::vector<double> b_;          ///< kStride per component
+  std::vector<double> hull_;       ///< per component: the jets of sinc and G over length and beam
+  std::vector<double> cos_, sin_;  ///< scratch: e^{j phi} per component
+};
+
+/// e^{j phi_i} of every component at one time and displacement along the wave direction,
+/// computed exactly: an anchor from which WaveMotion::At rotates the phases to a nearby time
+/// instead of evaluating every sine and cosine again.
+struct WavePhases {
+  double t = 0.0;        ///< s
+  double s_along = 0.0;  ///< m
+  std::vector<double> cos, sin;
+};
+
 class WaveMotion {
  public:
   /// Draws the components from the seed: for i = 0..N-1, first the bin offset u_i (always
@@ -139,6 +175,16 @@ class WaveMotion {
   /// are exact derivatives of the values (jets), including the change of the transfer functions
   /// with beta and omega_e.
   WaveState At(double t, const WaveTrack& track) const;
+  /// The same, reusing (and, when the track's heading or rates changed, first updating) the
+  /// track-dependent coefficients kept in *cache. Equal to At(t, track) to rounding.
+  WaveState At(double t, const WaveTrack& track, WaveCoefficients* cache) const;
+  /// The same, with the phases rotated from an anchor (Phases) computed near (t, s_along); the
+  /// rotation is exact to rounding and used when every phase moved by at most 0.1 rad since the
+  /// anchor, the phases are computed afresh otherwise. Null anchor: afresh.
+  WaveState At(double t, const WaveTrack& track, WaveCoefficients* cache,
+               const WavePhases* anchor) const;
+  /// Fills *out with the phases at time t (s) and displacement s_along (m).
+  void Phases(double t, double s_along, WavePhases* out) const;
 
   /// The WaveTrack of a vessel moving at speed U along its heading (no drift), from the Voyage's
   /// TrackPoint and the displacement along the wave direction (which the caller integrates):
@@ -156,6 +202,8 @@ class WaveMotion {
   double bin_width() const { return d_omega_; }  ///< rad/s
 
  private:
+  void Coefficients(const WaveTrack& track, WaveCoefficients* out) const;
+
   SeaState sea_;
   std::vector<WaveComponent> comps_;
   double d_omega_ = 0.0;
