@@ -1,5 +1,5 @@
-# seanav::solvers: estimators (filters, smoothers) behind one interface. Links Ceres (through
-# seanav::factors) only for the solvers that need it: the filters and the RTS smoother do not.
+# seanav::solvers: estimators (filters, smoothers) behind one interface. The factor-graph
+# smoothers (src/smoothers/) use Ceres through seanav::factors; the filters and rts do not.
 seanav_add_library(solvers
   SOURCES
     src/eskf.cc
@@ -10,6 +10,12 @@ seanav_add_library(solvers
     src/estimators/ins.cc
     src/estimators/paper_ekf.cc
     src/estimators/rts.cc
+    src/estimators/smoothers.cc
     src/options.cc
-  PUBLIC_DEPS seanav::core
+    src/smoothers/batch.cc
+    src/smoothers/chain.cc
+    src/smoothers/crlb.cc
+    src/smoothers/smoother_options.cc
+    src/smoothers/window.cc
+  PUBLIC_DEPS seanav::core seanav::factors
   PRIVATE_DEPS $<BUILD_INTERFACE:Boost::headers>)

@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
       "       seanav-run --list\n\n"
       "Writes DIR/estimate.csv (epochs with 1-sigma), innovations.csv, errors.csv (if the data\n"
       "set has a truth), options.yaml (every option used) and, with --dense, estimate_dense.csv;\n"
+      "`window` also writes estimate_online.csv (its newest state at each epoch) and `crlb`\n"
+      "writes bound.csv (the smoothing, filtering and lag bounds' sigmas) instead of estimates;\n"
       "prints the metrics.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
       "list", "list the estimators and their options (defaults, units, ranges)")(
@@ -123,13 +125,31 @@ int main(int argc, char** argv) {
       WriteEstimateCsv(out + "/estimate.csv", t);
       if (!t.innovations.empty()) WriteInnovationsCsv(out + "/innovations.csv", t);
       if (!t.dense.empty()) WriteDenseCsv(out + "/estimate_dense.csv", t);
+      if (!t.online.empty()) WriteEstimateCsv(out + "/estimate_online.csv", t, t.online);
+      if (!t.bounds.empty()) WriteBoundCsv(out + "/bound.csv", t);
       if (!t.log.empty()) {
         std::ofstream log(out + "/log.txt");
         for (const std::string& line : t.log) log << line << '\n';
         if (!log) throw std::runtime_error(out + "/log.txt: cannot write");
       }
     }
-    if (!d.truth.empty()) {
+    if (!t.bounds.empty()) {
+      // A bound, not an estimate: its mean sigmas instead of error metrics.
+      Vector15d mean[3] = {Vector15d::Zero(), Vector15d::Zero(), Vector15d::Zero()};
+      for (const BoundEpoch& b : t.bounds) {
+        mean[0] += b.smoothing;
+        mean[1] += b.filtering;
+        mean[2] += b.lag;
+      }
+      std::printf("\nbound (mean 1-sigma over %zu epochs)   north m  east m  down m   yaw deg\n",
+                  t.bounds.size());
+      const char* names[3] = {"S smoothing", "F filtering", "L lag"};
+      for (int i = 0; i < 3; ++i) {
+        const Vector15d m = mean[i] / static_cast<double>(t.bounds.size());
+        std::printf("  %-34s %7.3f %7.3f %7.3f %9.4f\n", names[i], m(kPos), m(kPos + 1),
+                    m(kPos + 2), m(kAtt + 2) * 180.0 / M_PI);
+      }
+    } else if (!d.truth.empty()) {
       const eval::ErrorSeries e = eval::ComputeErrors(t, d);
       if (!out.empty()) eval::WriteErrorCsv(e, out + "/errors.csv");
       std::printf("\n");

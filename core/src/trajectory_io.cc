@@ -62,17 +62,42 @@ void State(Writer& w, const Trajectory& t, const StateEstimate& e) {
   for (int i = 0; i < 3; ++i) w.Num(e.b_a(i), t.has_biases);
 }
 
+const std::vector<std::string>& SigmaColumns() {
+  static const std::vector<std::string> cols = {
+      "sigma_n_m",       "sigma_e_m",        "sigma_d_m",        "sigma_vn_m_s",
+      "sigma_ve_m_s",    "sigma_vd_m_s",     "sigma_phi_n_deg",  "sigma_phi_e_deg",
+      "sigma_phi_d_deg", "sigma_bg_x_rad_s", "sigma_bg_y_rad_s", "sigma_bg_z_rad_s",
+      "sigma_ba_x_m_s2", "sigma_ba_y_m_s2",  "sigma_ba_z_m_s2"};
+  return cols;
+}
+
 }  // namespace
 
 void WriteEstimateCsv(const std::string& path, const Trajectory& t) {
-  std::vector<std::string> cols = StateColumns();
-  for (const char* c : {"sigma_n_m", "sigma_e_m", "sigma_d_m", "sigma_vn_m_s", "sigma_ve_m_s",
-                        "sigma_vd_m_s", "sigma_phi_n_deg", "sigma_phi_e_deg", "sigma_phi_d_deg",
-                        "sigma_bg_x_rad_s", "sigma_bg_y_rad_s", "sigma_bg_z_rad_s",
-                        "sigma_ba_x_m_s2", "sigma_ba_y_m_s2", "sigma_ba_z_m_s2"})
-    cols.push_back(c);
+  WriteEstimateCsv(path, t, t.epochs);
+}
+
+void WriteBoundCsv(const std::string& path, const Trajectory& t) {
+  std::vector<std::string> cols = {"t_s"};
+  for (const char* b : {"S_", "F_", "L_"})
+    for (const std::string& c : SigmaColumns()) cols.push_back(b + c);
   Writer w(path, cols);
-  for (const EstimateEpoch& e : t.epochs) {
+  for (const BoundEpoch& e : t.bounds) {
+    w.Field(FormatTime(e.t));
+    for (const Vector15d* s : {&e.smoothing, &e.filtering, &e.lag})
+      for (int i = 0; i < kErrorStateDim; ++i)
+        w.Num((*s)(i) * (i >= kAtt && i < kAtt + 3 ? kRadToDeg : 1.0));
+    w.End();
+  }
+  w.Close();
+}
+
+void WriteEstimateCsv(const std::string& path, const Trajectory& t,
+                      const std::vector<EstimateEpoch>& epochs) {
+  std::vector<std::string> cols = StateColumns();
+  for (const std::string& c : SigmaColumns()) cols.push_back(c);
+  Writer w(path, cols);
+  for (const EstimateEpoch& e : epochs) {
     State(w, t, e);
     const Eigen::Matrix<double, 15, 1> s = e.P.diagonal().cwiseMax(0.0).cwiseSqrt();
     const bool c = e.has_covariance;

@@ -11,8 +11,9 @@ namespace seanav {
 
 const std::vector<EstimatorInfo>& Estimators() {
   static const std::vector<EstimatorInfo> list = {
-      estimators::Ins(),  estimators::GnssOnly(), estimators::PaperEkf(),
-      estimators::Eskf(), estimators::Rts(),
+      estimators::Ins(),           estimators::GnssOnly(), estimators::PaperEkf(),
+      estimators::Eskf(),          estimators::Rts(),      estimators::WindowSmoother(),
+      estimators::BatchSmoother(), estimators::Crlb(),
   };
   return list;
 }

@@ -30,10 +30,21 @@ PARTS = {
     "perf": ("benchmarks/perf", {"core", "factors", "solvers", "sim", "eval"}, None,
              {"Eigen", "ceres", "benchmark"}),
 }
-# Sources of a part that may use more than the part's rule allows, with the reason.
+# Sources of a part that may use more than the part's rule allows, with the reason: a file, or
+# a folder (ending in '/') for every file under it.
 EXCEPTIONS = {
-    # (none yet: the window and batch smoothers' sources will list factors and ceres here)
+    # The factor-graph smoothers (window, batch, crlb) pose the voyage in Ceres with our factors;
+    # their public header (solvers/smoother.h) stays free of both.
+    "solvers/src/smoothers/": {"factors", "ceres"},
 }
+
+
+def exceptions_for(rel):
+    extra = set(EXCEPTIONS.get(rel, set()))
+    for key, libs in EXCEPTIONS.items():
+        if key.endswith("/") and rel.startswith(key):
+            extra |= libs
+    return extra
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 C_HEADERS = {"unistd.h", "math.h", "stdlib.h", "stdio.h", "string.h"}
@@ -68,7 +79,7 @@ def check(source_dir):
                 libs = public_libs if public else source_libs
                 if libs is None:
                     libs = source_libs
-                extra = EXCEPTIONS.get(rel, set())
+                extra = exceptions_for(rel)
                 with open(path, encoding="utf-8") as f:
                     for lineno, line in enumerate(f, 1):
                         m = INCLUDE.match(line)

@@ -7,11 +7,14 @@
 
 namespace seanav::estimators {
 
-EstimatorInfo Ins();       // ins.cc
-EstimatorInfo GnssOnly();  // gnss.cc
-EstimatorInfo PaperEkf();  // paper_ekf.cc
-EstimatorInfo Eskf();      // eskf.cc
-EstimatorInfo Rts();       // rts.cc
+EstimatorInfo Ins();             // ins.cc
+EstimatorInfo GnssOnly();        // gnss.cc
+EstimatorInfo PaperEkf();        // paper_ekf.cc
+EstimatorInfo Eskf();            // eskf.cc
+EstimatorInfo Rts();             // rts.cc
+EstimatorInfo BatchSmoother();   // smoothers.cc
+EstimatorInfo WindowSmoother();  // smoothers.cc
+EstimatorInfo Crlb();            // smoothers.cc
 
 /// The info of an estimator built on the error-state filter with a preset (ins, paper_ekf,
 /// eskf): its options are BindFilterOptions' with the preset's defaults.

@@ -58,6 +58,16 @@ struct InnovationKind {
   std::vector<std::string> components;
 };
 
+/// A lower bound on the estimation error at one epoch (the `crlb` estimator, docs/smoothers.md):
+/// 1-sigma per error-state component (m, m/s, rad, rad/s, m/s^2), the square roots of the bound
+/// covariance's diagonal, in the filter's error-state order.
+struct BoundEpoch {
+  TimeNs t = 0;
+  Vector15d smoothing = Vector15d::Zero();  ///< S: given every measurement of the voyage
+  Vector15d filtering = Vector15d::Zero();  ///< F: given the measurements up to t
+  Vector15d lag = Vector15d::Zero();        ///< L: given the measurements up to a fixed lag after t
+};
+
 /// Named values as text, in order: {key, value} (estimator options as given or as used).
 using OptionValues = std::vector<std::pair<std::string, std::string>>;
 
@@ -70,6 +80,11 @@ struct Trajectory {
   bool antenna_positions = false;
   std::vector<EstimateEpoch> epochs;  ///< at measurement epochs, with covariance
   std::vector<StateEstimate> dense;   ///< optional denser output (e.g. IMU rate), no covariance
+  /// A fixed-lag smoother's estimate of its newest state as each epoch arrives (epochs holds
+  /// each state's lagged estimate, made when it leaves the window). Empty for other estimators.
+  std::vector<EstimateEpoch> online;
+  /// Bounds instead of estimates (`crlb`; epochs is then empty: nothing to score).
+  std::vector<BoundEpoch> bounds;
   std::vector<Innovation> innovations;
   /// The kinds in `innovations` with their component names (one entry per kind).
   std::vector<InnovationKind> innovation_kinds;

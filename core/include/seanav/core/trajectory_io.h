@@ -15,6 +15,14 @@ namespace seanav {
 /// sigma_ba_x..z_m_s2. Absent parts (a GNSS-only solution has no attitude) are written as empty
 /// fields. Throws DataError if the file cannot be written.
 void WriteEstimateCsv(const std::string& path, const Trajectory& t);
+/// The same columns for another list of epochs of t (a fixed-lag smoother's online estimates,
+/// estimate_online.csv).
+void WriteEstimateCsv(const std::string& path, const Trajectory& t,
+                      const std::vector<EstimateEpoch>& epochs);
+/// bound.csv: t_s, then for each bound (S smoothing, F filtering, L lag) the 15 sigmas in the
+/// error-state order with estimate.csv's names and units: S_sigma_n_m ... S_sigma_ba_z_m_s2,
+/// F_..., L_... (attitude in deg).
+void WriteBoundCsv(const std::string& path, const Trajectory& t);
 /// estimate_dense.csv: the dense output, same columns without the sigmas.
 void WriteDenseCsv(const std::string& path, const Trajectory& t);
 /// innovations.csv, one row per innovation component (any measurement kind):

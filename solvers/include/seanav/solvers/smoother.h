@@ -1,0 +1,107 @@
+// The factor-graph smoothers and the Cramer-Rao bound (docs/smoothers.md).
+//
+// The voyage as nonlinear least squares: one state (core/state.h ImuState: p_w, q_wb, v_w, b_g,
+// b_a in the world frame) at the initial time, at every measurement epoch and, inside a gap of
+// the measurements, every key_interval; consecutive states linked by an ImuFactor over the IMU
+// rows between them (split at the state times, as the filter splits them at fix times); each
+// measurement a MeasurementFactor through its kind's one model (the filter's); a PriorFactor on
+// the first state from the data set's initial estimate and sigmas and its IMU section's bias
+// sigmas, mapped by core's FilterCovarianceToTangent. The factors are those of seanav::factors;
+// the measurements are the filter's (ScheduleMeasurements), so filter and smoother see the same
+// data.
+//
+//  - `batch`: one problem over the whole voyage, started from the `rts` solution and solved by
+//    Levenberg-Marquardt with sparse normal Cholesky. Marginal covariances of every state from
+//    the block-tridiagonal information at the solution (RunBatch).
+//  - `window`: the fixed-lag smoother. Each epoch adds a state predicted by the IMU, checks each
+//    new measurement against the window's prediction (chi-square), solves a few iterations warm
+//    started, and when the window spans more than `window` seconds marginalizes the oldest state
+//    by a Schur complement into a MarginalizationFactor on the next (RunWindow). Outputs the
+//    lagged estimate of each state as it leaves (`epochs`) and the estimate of the newest state
+//    at each epoch (`online`).
+//  - `crlb`: the posterior Cramer-Rao bound (Tichavsky et al. 1998) from the Fisher information
+//    of the same factors at the true states and biases: smoothing, filtering and lag bounds
+//    (RunCrlb; `bounds`).
+// Covariances are in the filter's error-state convention (core/error_state.h), from our own
+// factorization of the information.
+#pragma once
+
+#include <string>
+
+#include "seanav/core/dataset.h"
+#include "seanav/core/estimate.h"
+#include "seanav/solvers/options.h"
+
+namespace seanav {
+
+struct SmootherOptions {
+  bool use_position = true;   ///< GNSS position factors
+  bool use_velocity = true;   ///< GNSS velocity factors (when the data set has them)
+  bool use_lever_arm = true;  ///< false: the antenna taken at the IMU
+  /// GNSS errors correlated in time (the data set's gnss.correlated) weighted by the information
+  /// they carry, as the filter's honest noise does (docs/estimators.md). No effect on a data set
+  /// that states none.
+  bool unmodelled_noise = true;
+  /// s: longest step between states inside a gap of the measurements (no IMU factor spans more).
+  double key_interval = 1.0;
+  /// s: the fixed-lag window (`window`, and the lag bound of `crlb`): a state leaves when the
+  /// newest is more than this after it. 10 s at 1 Hz GNSS holds 11 states.
+  double window = 10.0;
+  /// Robust loss on the measurement factors: none, huber or cauchy, with its scale in whitened
+  /// units (sigmas of the residual's norm).
+  enum class Loss { kNone, kHuber, kCauchy };
+  Loss loss = Loss::kNone;
+  double loss_scale = 3.0;
+  /// `window`: chi-square check of each new measurement against the window's prediction, with the
+  /// measurement's dof (0 = none). 0.999: 16.27 for 3 dof.
+  double gate_probability = 0.999;
+  /// Solver iterations per epoch (`window`) and for the whole voyage (`batch`).
+  int window_iterations = 3;
+  int batch_iterations = 50;
+  /// ImuFactor::Relinearize policy: a factor's preintegration is redone at its first state's
+  /// bias estimate when that has moved from the linearization point by more than these (infinity
+  /// norm); below them the first-order bias correction is used. Defaults: the preintegration's
+  /// own re-integration thresholds.
+  double relinearize_gyro_bias = 1e-3;   ///< rad/s
+  double relinearize_accel_bias = 5e-2;  ///< m/s^2
+  bool dense_output = false;  ///< also output the state at every IMU row (from the smoothed states)
+
+  std::string Validate() const;
+};
+
+/// Binds every option to `table` (seanav-run --set, --list).
+void BindSmootherOptions(SmootherOptions* o, OptionTable* table);
+
+/// What a batch solve did (for tests and the log).
+struct BatchReport {
+  int iterations = 0;
+  int relinearizations = 0;        ///< IMU factors re-integrated at a moved bias
+  double initial_cost = 0.0;       ///< 1/2 |r|^2 at the rts start
+  double final_cost = 0.0;         ///< at the solution
+  int num_residuals = 0;           ///< m
+  int num_tangent_parameters = 0;  ///< n (15 per state)
+  bool usable = true;              ///< Ceres' IsSolutionUsable
+  double solve_seconds = 0.0, covariance_seconds = 0.0;
+};
+
+/// What a window run did, per epoch (for the speed benchmark and the log).
+struct WindowReport {
+  std::vector<double> epoch_seconds;  ///< wall time per epoch: solve, marginalization, covariance
+  std::vector<double> solve_seconds, marginalization_seconds, covariance_seconds,
+      preintegration_seconds;
+  int max_states = 0;           ///< largest number of states in the window
+  int max_residual_blocks = 0;  ///< and of residual blocks in its problem
+  int unusable_solves = 0;
+  int relinearizations = 0;
+  int rejected = 0;  ///< measurements refused by the chi-square check
+};
+
+/// `batch`. Throws std::invalid_argument for unusable input.
+Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* report = nullptr);
+/// `window`.
+Trajectory RunWindow(const Dataset& d, const SmootherOptions& o, WindowReport* report = nullptr);
+/// `crlb`: needs the data set's truth at every state time (throws std::invalid_argument naming
+/// the first state time without one).
+Trajectory RunCrlb(const Dataset& d, const SmootherOptions& o);
+
+}  // namespace seanav

@@ -1,0 +1,206 @@
+// `batch`: the whole voyage as one problem (docs/smoothers.md).
+#include <ceres/ceres.h>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "chain.h"
+#include "seanav/factors/imu_factor.h"
+#include "seanav/factors/measurement_factor.h"
+#include "seanav/factors/prior_factor.h"
+#include "seanav/factors/so3_manifold.h"
+#include "seanav/solvers/estimator.h"
+
+namespace seanav {
+namespace {
+
+using smoothers::Linearized;
+using smoothers::StateBlocks;
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// The rts estimate at each of its epochs, by time.
+std::map<TimeNs, NominalState> RtsStart(const Dataset& d, const SmootherOptions& o,
+                                        const EarthModel& earth) {
+  const auto text = [](bool b) { return std::string(b ? "true" : "false"); };
+  const OptionValues values = {{"use_position", text(o.use_position)},
+                               {"use_velocity", text(o.use_velocity)},
+                               {"use_lever_arm", text(o.use_lever_arm)},
+                               {"unmodelled_noise", text(o.unmodelled_noise)}};
+  const Trajectory rts = MakeEstimator("rts", values)->Run(d);
+  std::map<TimeNs, NominalState> out;
+  for (const EstimateEpoch& e : rts.epochs) {
+    NominalState x;
+    x.nav.t = e.t;
+    x.nav.pos_llh_or_ned = earth.FromGeodetic(e.pos);
+    x.nav.v_n = e.v_n;
+    x.nav.q_nb = e.q_nb;
+    x.b_g = e.b_g;
+    x.b_a = e.b_a;
+    out[e.t] = x;
+  }
+  return out;
+}
+
+struct Factor {
+  std::unique_ptr<ceres::CostFunction> cost;
+  std::unique_ptr<ceres::LossFunction> loss;
+  std::size_t node = 0;
+  bool two = false;  ///< on node and node + 1
+  factors::ImuFactor* imu = nullptr;
+};
+
+}  // namespace
+
+Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* report) {
+  const auto t_start = std::chrono::steady_clock::now();
+  smoothers::Setup s = smoothers::MakeSetup(d, o);
+  const EarthModel& earth = *s.earth;
+  const std::size_t n = s.nodes.size();
+  const std::map<TimeNs, NominalState> start = RtsStart(d, o, earth);
+
+  // Initial values: rts where it has an epoch, IMU propagation from the state before elsewhere.
+  std::vector<StateBlocks> x(n);
+  std::vector<Factor> factors;
+  {
+    const auto it = start.find(s.nodes[0].t);
+    x[0].Set(ToImuState(earth, it != start.end() ? it->second : s.x0));
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) {
+      Preintegrator pim(s.preintegration, x[k - 1].Get().bias);
+      for (const ImuIncrement& inc : s.imu[k - 1]) pim.Integrate(inc);
+      const auto it = start.find(s.nodes[k].t);
+      x[k].Set(it != start.end() ? ToImuState(earth, it->second)
+                                 : PredictState(pim, x[k - 1].Get()));
+      Factor f;
+      f.imu = factors::ImuFactor::Create(pim);
+      f.cost.reset(f.imu);
+      f.node = k - 1;
+      f.two = true;
+      factors.push_back(std::move(f));
+    }
+    const ImuState sk = x[k].Get();
+    for (std::size_t i : s.nodes[k].measurements) {
+      const ScheduledMeasurement& sm = s.meas[i];
+      Measurement m = sm.m;
+      m.R = smoothers::FactorCovariance(sm);
+      Factor f;
+      f.cost.reset(factors::MeasurementFactor::Create(
+          sm.model, m, MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b)));
+      f.loss = smoothers::MakeLoss(o);
+      f.node = k;
+      factors.push_back(std::move(f));
+    }
+  }
+  {
+    Factor f;
+    f.cost.reset(factors::PriorFactor::Create(ToImuState(earth, s.x0),
+                                              FilterCovarianceToTangent(earth, s.x0, s.P0)));
+    f.node = 0;
+    factors.push_back(std::move(f));
+  }
+
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  factors::RightQuaternionManifold quaternion;
+  for (StateBlocks& b : x) {
+    problem.AddParameterBlock(b.p, 3);
+    problem.AddParameterBlock(b.q, 4, &quaternion);
+    problem.AddParameterBlock(b.v, 3);
+    problem.AddParameterBlock(b.bg, 3);
+    problem.AddParameterBlock(b.ba, 3);
+  }
+  const auto blocks_of = [&](const Factor& f) {
+    std::vector<double*> p;
+    for (std::size_t j = f.node; j <= f.node + (f.two ? 1 : 0); ++j)
+      for (int i = 0; i < 5; ++i) p.push_back(x[j].block(i));
+    return p;
+  };
+  int num_residuals = 0;
+  for (const Factor& f : factors) {
+    problem.AddResidualBlock(f.cost.get(), f.loss.get(), blocks_of(f));
+    num_residuals += f.cost->num_residuals();
+  }
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = o.batch_iterations;
+  so.num_threads = 1;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-12;
+  so.logging_type = ceres::SILENT;
+  // Started from rts, next to the solution: Gauss-Newton steps from the first iteration.
+  so.initial_trust_region_radius = 1e12;
+  BatchReport rep;
+  rep.num_residuals = num_residuals;
+  rep.num_tangent_parameters = static_cast<int>(kErrorStateDim * n);
+  Trajectory t;
+  t.estimator = "batch";
+  // Relinearization policy (SmootherOptions): after a solve, every IMU factor whose first
+  // state's bias left the thresholds is re-integrated at it, and the problem solved again.
+  for (int round = 0; round < 5; ++round) {
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (round == 0) rep.initial_cost = summary.initial_cost;
+    rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    rep.final_cost = summary.final_cost;
+    rep.usable = summary.IsSolutionUsable();
+    if (!rep.usable) {
+      t.log.push_back("t = " + FormatTime(s.nodes[0].t) + " s: batch solve unusable (" +
+                      summary.message + ")");
+      break;
+    }
+    int moved = 0;
+    for (Factor& f : factors) {
+      if (!f.imu) continue;
+      const ImuBias b = x[f.node].Get().bias;
+      const ImuBias& lin = f.imu->preintegrator().deltas().bias;
+      if ((b.gyro - lin.gyro).lpNorm<Eigen::Infinity>() > o.relinearize_gyro_bias ||
+          (b.accel - lin.accel).lpNorm<Eigen::Infinity>() > o.relinearize_accel_bias) {
+        f.imu->Relinearize(b);
+        ++moved;
+      }
+    }
+    rep.relinearizations += moved;
+    if (moved == 0) break;
+  }
+  const auto t_solved = std::chrono::steady_clock::now();
+
+  // Marginal covariances from the information at the solution.
+  smoothers::ChainInformation info(n);
+  for (const Factor& f : factors) {
+    const std::vector<double*> p = blocks_of(f);
+    info.Add(f.node, smoothers::Linearize(*f.cost, f.loss.get(), p.data()));
+  }
+  const std::vector<Matrix15d> sigma = smoothers::Marginals(info);
+  std::vector<NominalState> xs(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!s.nodes[k].key)
+      t.epochs.push_back(smoothers::Output(earth, x[k].Get(), s.nodes[k].t, sigma[k]));
+    xs[k] = ToNominalState(earth, x[k].Get(), s.nodes[k].t);
+  }
+  const auto t_cov = std::chrono::steady_clock::now();
+  rep.solve_seconds = Seconds(t_start, t_solved);
+  rep.covariance_seconds = Seconds(t_solved, t_cov);
+  if (o.dense_output) smoothers::DenseFromStates(d, s.earth_options, xs, &t);
+  t.log.push_back("t = " + FormatTime(s.nodes.back().t) + " s: batch over " + std::to_string(n) +
+                  " states, " + std::to_string(rep.iterations) + " iterations, cost " +
+                  std::to_string(rep.initial_cost) + " -> " + std::to_string(rep.final_cost) +
+                  " for " + std::to_string(rep.num_residuals) + " residuals and " +
+                  std::to_string(rep.num_tangent_parameters) + " parameters, " +
+                  std::to_string(rep.relinearizations) + " IMU factors re-integrated");
+  if (report) *report = rep;
+  return t;
+}
+
+}  // namespace seanav

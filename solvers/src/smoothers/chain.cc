@@ -1,0 +1,344 @@
+#include "chain.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "seanav/core/mechanization.h"
+#include "seanav/factors/so3_manifold.h"
+
+namespace seanav::smoothers {
+
+Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
+  if (const std::string e = o.Validate(); !e.empty()) throw std::invalid_argument("options: " + e);
+  if (d.imu.empty()) throw std::invalid_argument("the data set has no IMU rows");
+  Setup s;
+  s.earth_options = d.info.earth;
+  s.earth = std::make_unique<EarthModel>(s.earth_options);
+  InitialFromDataset(d, s.earth_options, &s.x0, &s.P0);
+  FilterOptions fo = EskfOptions();
+  fo.use_position = o.use_position;
+  fo.use_velocity = o.use_velocity;
+  fo.use_lever_arm = o.use_lever_arm;
+  fo.unmodelled_noise = o.unmodelled_noise;
+  s.meas = ScheduleMeasurements(d, fo, *s.earth, &s.models);
+
+  PreintegrationOptions& p = s.preintegration;
+  const ImuNoiseParams& n = d.info.imu_noise;
+  p.gyro_noise_density = n.gyro_noise;
+  p.accel_noise_density = n.accel_noise;
+  p.gyro_bias_rw_density = n.gyro_bias_rw;
+  p.accel_bias_rw_density = n.accel_bias_rw;
+  p.earth = s.earth_options;
+  if (const std::string e = p.Validate(); !e.empty())
+    throw std::invalid_argument("the data set's IMU noise: " + e);
+
+  // State times: the start, every measurement epoch, and key states inside gaps so that no
+  // interval exceeds key_interval (a last step shorter than a quarter of it is merged).
+  const TimeNs t0 = s.x0.nav.t, t_end = d.imu.back().t;
+  const TimeNs key = SecondsToNs(o.key_interval);
+  std::vector<TimeNs> times{t0};
+  std::vector<bool> is_key{false};
+  const auto fill_to = [&](TimeNs to) {
+    while (to - times.back() > key + key / 4) {
+      times.push_back(times.back() + key);
+      is_key.push_back(true);
+    }
+  };
+  for (const ScheduledMeasurement& m : s.meas) {
+    if (m.m.t > t_end) break;
+    if (m.m.t == times.back()) continue;
+    fill_to(m.m.t);
+    times.push_back(m.m.t);
+    is_key.push_back(false);
+  }
+  fill_to(t_end);
+  if (t_end - times.back() >= key / 4) {
+    times.push_back(t_end);
+    is_key.push_back(true);
+  }
+  s.nodes.resize(times.size());
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    s.nodes[k].t = times[k];
+    s.nodes[k].key = is_key[k];
+  }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < s.meas.size(); ++i) {
+    while (k < times.size() && times[k] < s.meas[i].m.t) ++k;
+    if (k == times.size()) break;  // after the last IMU row: not used
+    s.nodes[k].measurements.push_back(i);
+  }
+
+  // The IMU rows split at the state times.
+  s.imu.resize(times.size() > 0 ? times.size() - 1 : 0);
+  std::size_t next = 1;  // the next state to reach
+  TimeNs t_prev = t0;
+  s.nodes[0].w_ib_b = d.imu.front().w_b;
+  s.nodes[0].f_b = d.imu.front().f_b;
+  for (const ImuSample& row : d.imu) {
+    if (row.t <= t_prev) continue;  // rows before the start
+    const ImuIncrement inc = ImuIncrement::FromSample(row, t_prev);
+    TimeNs cur = t_prev;
+    while (next < times.size() && times[next] <= row.t) {
+      if (times[next] > cur) {
+        s.imu[next - 1].push_back(inc.Part(times[next] - cur));
+        cur = times[next];
+      }
+      s.nodes[next].w_ib_b = row.w_b;
+      s.nodes[next].f_b = row.f_b;
+      ++next;
+    }
+    if (row.t > cur && next < times.size()) s.imu[next - 1].push_back(inc.Part(row.t - cur));
+    t_prev = row.t;
+  }
+  for (std::size_t j = 0; j < s.imu.size(); ++j)
+    if (s.imu[j].empty())
+      throw std::invalid_argument("no IMU rows between the states at t = " + FormatTime(times[j]) +
+                                  " s and " + FormatTime(times[j + 1]) + " s");
+  return s;
+}
+
+const Eigen::MatrixXd& FactorCovariance(const ScheduledMeasurement& m) {
+  return m.R_gain.size() ? m.R_gain : m.m.R;
+}
+
+void StateBlocks::Set(const ImuState& s) {
+  const Eigen::Vector4d qc = s.q_wb.normalized().coeffs();
+  std::copy(s.p_w.data(), s.p_w.data() + 3, p);
+  std::copy(qc.data(), qc.data() + 4, q);
+  std::copy(s.v_w.data(), s.v_w.data() + 3, v);
+  std::copy(s.bias.gyro.data(), s.bias.gyro.data() + 3, bg);
+  std::copy(s.bias.accel.data(), s.bias.accel.data() + 3, ba);
+}
+
+ImuState StateBlocks::Get() const {
+  ImuState s;
+  s.p_w = Eigen::Map<const Eigen::Vector3d>(p);
+  s.q_wb = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(q)).normalized();
+  s.v_w = Eigen::Map<const Eigen::Vector3d>(v);
+  s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(bg);
+  s.bias.accel = Eigen::Map<const Eigen::Vector3d>(ba);
+  return s;
+}
+
+double* StateBlocks::block(int i) {
+  double* const b[5] = {p, q, v, bg, ba};
+  return b[i];
+}
+
+Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* loss,
+                     double const* const* params) {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  static const factors::RightQuaternionManifold kQuaternion;
+  static constexpr int kTangentOffset[5] = {tangent::kPos, tangent::kAtt, tangent::kVel,
+                                            tangent::kBg, tangent::kBa};
+  const int m = f.num_residuals();
+  const std::vector<int32_t>& sizes = f.parameter_block_sizes();
+  const int nb = static_cast<int>(sizes.size());
+  if (nb != 5 && nb != 10)
+    throw std::logic_error("a smoother factor reads 5 or 10 parameter blocks");
+  std::vector<RowMajor> jac(static_cast<std::size_t>(nb));
+  std::vector<double*> jp(static_cast<std::size_t>(nb));
+  for (int i = 0; i < nb; ++i) {
+    jac[static_cast<std::size_t>(i)].resize(m, sizes[static_cast<std::size_t>(i)]);
+    jp[static_cast<std::size_t>(i)] = jac[static_cast<std::size_t>(i)].data();
+  }
+  Linearized l;
+  l.r.resize(m);
+  if (!f.Evaluate(params, l.r.data(), jp.data()) || !l.r.allFinite())
+    throw std::runtime_error("a factor could not be evaluated (non-finite residual)");
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, kErrorStateDim * (nb / 5));
+  for (int i = 0; i < nb; ++i) {
+    const int col = kErrorStateDim * (i / 5) + kTangentOffset[i % 5];
+    const RowMajor& a = jac[static_cast<std::size_t>(i)];
+    if (i % 5 == 1) {
+      Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus;
+      kQuaternion.PlusJacobian(params[i], plus.data());
+      J.middleCols<3>(col) = a * plus;
+    } else {
+      J.middleCols<3>(col) = a;
+    }
+  }
+  const double sq = l.r.squaredNorm();
+  l.cost = 0.5 * sq;
+  l.g = J.transpose() * l.r;
+  if (loss == nullptr) {
+    l.J = std::move(J);
+    return l;
+  }
+  double rho[3];
+  loss->Evaluate(sq, rho);
+  l.cost = 0.5 * rho[0];
+  l.weight = rho[1];
+  l.g *= rho[1];
+  // The Gauss-Newton Hessian of 1/2 rho(|r|^2): J^T (rho' I + 2 rho'' r r^T) J. Along r the
+  // curvature rho' + 2 rho'' |r|^2 turns negative deep in a redescending loss (Cauchy beyond
+  // |r| = 1): there the residual carries no information, so it is clamped at 0.
+  const double along = std::max(0.0, rho[1] + 2.0 * rho[2] * sq);
+  if (sq > 0.0) {
+    const Eigen::VectorXd u = l.r / std::sqrt(sq);
+    const Eigen::RowVectorXd uJ = u.transpose() * J;
+    l.J = std::sqrt(rho[1]) * (J - u * uJ) + std::sqrt(along) * (u * uJ);
+  } else {
+    l.J = std::sqrt(rho[1]) * J;
+  }
+  return l;
+}
+
+void ChainInformation::Resize(std::size_t n) {
+  unary.assign(n, Matrix15d::Zero());
+  g.assign(n, Vector15d::Zero());
+  const std::size_t m = n > 0 ? n - 1 : 0;
+  a.assign(m, Matrix15d::Zero());
+  c.assign(m, Matrix15d::Zero());
+  e.assign(m, Matrix15d::Zero());
+}
+
+void ChainInformation::Add(std::size_t k, const Linearized& l) {
+  constexpr int N = kErrorStateDim;
+  if (l.J.cols() == N) {
+    unary[k] += l.J.transpose() * l.J;
+    g[k] += l.g;
+    return;
+  }
+  const auto Ji = l.J.leftCols<N>();
+  const auto Jj = l.J.rightCols<N>();
+  a[k] += Ji.transpose() * Ji;
+  c[k] += Ji.transpose() * Jj;
+  e[k] += Jj.transpose() * Jj;
+  g[k] += l.g.head<N>();
+  g[k + 1] += l.g.tail<N>();
+}
+
+Matrix15d ChainInformation::Diagonal(std::size_t k) const {
+  Matrix15d d = unary[k];
+  if (k > 0) d += e[k - 1];
+  if (k + 1 < size()) d += a[k];
+  return d;
+}
+
+Matrix15d InverseSpd(const Matrix15d& m, const char* what) {
+  // Scaled to a unit diagonal first: the state mixes metres with rad/s, and its information
+  // spans 12 orders of magnitude.
+  const Vector15d d = m.diagonal();
+  if (!m.allFinite() || (d.array() <= 0.0).any())
+    throw std::runtime_error(std::string(what) + ": the information is not positive definite");
+  const Vector15d s = d.cwiseSqrt().cwiseInverse();
+  const Matrix15d scaled = s.asDiagonal() * (0.5 * (m + m.transpose())) * s.asDiagonal();
+  const Eigen::LLT<Matrix15d> llt(scaled);
+  if (llt.info() != Eigen::Success)
+    throw std::runtime_error(std::string(what) + ": the information is not positive definite");
+  const Matrix15d inv = s.asDiagonal() * llt.solve(Matrix15d::Identity()) * s.asDiagonal();
+  return 0.5 * (inv + inv.transpose());
+}
+
+std::vector<Matrix15d> Marginals(const ChainInformation& info) {
+  const std::size_t n = info.size();
+  std::vector<Matrix15d> s_inv(n), sigma(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Matrix15d s = info.Diagonal(k);
+    if (k > 0) s -= info.c[k - 1].transpose() * s_inv[k - 1] * info.c[k - 1];
+    s_inv[k] = InverseSpd(s, "marginal covariances");
+  }
+  if (n == 0) return sigma;
+  sigma[n - 1] = s_inv[n - 1];
+  for (std::size_t k = n - 1; k-- > 0;) {
+    const Matrix15d t = s_inv[k] * info.c[k];
+    sigma[k] = s_inv[k] + t * sigma[k + 1] * t.transpose();
+    sigma[k] = 0.5 * (sigma[k] + sigma[k].transpose());
+  }
+  return sigma;
+}
+
+std::vector<Matrix15d> FilteringInformation(const ChainInformation& info) {
+  const std::size_t n = info.size();
+  std::vector<Matrix15d> j(n);
+  if (n == 0) return j;
+  j[0] = info.unary[0];
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const Matrix15d inv = InverseSpd(j[k] + info.a[k], "filtering information");
+    j[k + 1] = info.unary[k + 1] + info.e[k] - info.c[k].transpose() * inv * info.c[k];
+    j[k + 1] = 0.5 * (j[k + 1] + j[k + 1].transpose());
+  }
+  return j;
+}
+
+Matrix15d LagInformation(const ChainInformation& info, const std::vector<Matrix15d>& filtering,
+                         std::size_t k, std::size_t n) {
+  if (n <= k) return filtering[k];
+  Matrix15d r = info.unary[n] + info.e[n - 1];
+  for (std::size_t j = n - 1; j > k; --j) {
+    const Matrix15d inv = InverseSpd(r, "lag information");
+    r = info.unary[j] + info.e[j - 1] + info.a[j] - info.c[j] * inv * info.c[j].transpose();
+  }
+  const Matrix15d inv = InverseSpd(r, "lag information");
+  Matrix15d out = filtering[k] + info.a[k] - info.c[k] * inv * info.c[k].transpose();
+  return 0.5 * (out + out.transpose());
+}
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(const SmootherOptions& o) {
+  switch (o.loss) {
+    case SmootherOptions::Loss::kHuber:
+      return std::make_unique<ceres::HuberLoss>(o.loss_scale);
+    case SmootherOptions::Loss::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(o.loss_scale);
+    case SmootherOptions::Loss::kNone:
+      break;
+  }
+  return nullptr;
+}
+
+void DenseFromStates(const Dataset& d, const EarthModelOptions& earth_options,
+                     const std::vector<NominalState>& xs, Trajectory* t) {
+  if (xs.empty()) return;
+  MechanizationOptions mo;
+  mo.earth = earth_options;
+  const EarthModel earth(earth_options);
+  std::size_t k = 0;
+  Strapdown ins(mo, xs[0].nav);
+  TimeNs t_prev = xs[0].nav.t;
+  auto emit = [&](const NavState& s, const NominalState& b) {
+    NominalState x = b;
+    x.nav = s;
+    t->dense.push_back(ToEstimate(earth, x));
+  };
+  auto step = [&](const ImuIncrement& p) {
+    ImuIncrement c = p;
+    c.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
+    c.dv -= xs[k].b_a * NsToSeconds(p.dt);
+    ins.Step(c);
+  };
+  emit(xs[0].nav, xs[0]);
+  for (const ImuSample& s : d.imu) {
+    if (s.t <= t_prev) continue;
+    const ImuIncrement inc = ImuIncrement::FromSample(s, t_prev);
+    TimeNs cur = t_prev;
+    while (k + 1 < xs.size() && xs[k + 1].nav.t <= s.t) {
+      const TimeNs te = xs[k + 1].nav.t;
+      if (te > cur) {
+        step(inc.Part(te - cur));
+        cur = te;
+      }
+      ++k;
+      ins.SetState(xs[k].nav);
+    }
+    if (s.t > cur) step(inc.Part(s.t - cur));
+    emit(ins.state(), xs[k]);
+    t_prev = s.t;
+  }
+}
+
+EstimateEpoch Output(const EarthModel& earth, const ImuState& s, TimeNs t,
+                     const Matrix15d& P_tangent) {
+  const NominalState x = ToNominalState(earth, s, t);
+  return ToEstimate(earth, x, TangentCovarianceToFilter(earth, x, P_tangent));
+}
+
+double ChiSquareQuantile(double p, int dof) {
+  return boost::math::quantile(boost::math::chi_squared(dof), p);
+}
+
+}  // namespace seanav::smoothers

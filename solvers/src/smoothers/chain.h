@@ -1,0 +1,130 @@
+// Internal to the smoothers (docs/smoothers.md): the voyage as a chain of states, the
+// linearization of its factors into a block-tridiagonal information matrix, and the recursions
+// that invert it (marginal covariances, the filtering and lag informations).
+#pragma once
+
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "seanav/core/dataset.h"
+#include "seanav/core/measurement.h"
+#include "seanav/core/preintegration.h"
+#include "seanav/core/state.h"
+#include "seanav/solvers/eskf.h"
+#include "seanav/solvers/smoother.h"
+
+namespace seanav::smoothers {
+
+/// One state of the chain.
+struct Node {
+  TimeNs t = 0;
+  std::vector<std::size_t> measurements;  ///< indices into Setup::meas valid at t
+  /// A key state inside a gap of the measurements (or after the last one): in the dense output,
+  /// not among the output epochs, which are the measurement epochs as the filters' are.
+  bool key = false;
+  /// Raw gyro rate and specific force of the IMU row whose interval holds t (the measurement
+  /// context's auxiliary inputs; a smoother removes no bias from them).
+  Eigen::Vector3d w_ib_b = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_b = Eigen::Vector3d::Zero();
+};
+
+/// Everything a smoother derives from the data set before solving.
+struct Setup {
+  EarthModelOptions earth_options;
+  std::unique_ptr<EarthModel> earth;
+  NominalState x0;     ///< the data set's initial estimate
+  ErrorCovariance P0;  ///< and its covariance (filter convention)
+  std::vector<std::unique_ptr<MeasurementModel>> models;
+  std::vector<ScheduledMeasurement> meas;
+  PreintegrationOptions preintegration;
+  std::vector<Node> nodes;
+  /// imu[k]: the increments from nodes[k].t to nodes[k + 1].t.
+  std::vector<std::vector<ImuIncrement>> imu;
+};
+
+/// Throws std::invalid_argument for an unusable data set (no IMU rows, a gap in them).
+Setup MakeSetup(const Dataset& d, const SmootherOptions& o);
+
+/// The measurements' covariance for a factor: R_gain where the schedule has one (honest noise),
+/// else R.
+const Eigen::MatrixXd& FactorCovariance(const ScheduledMeasurement& m);
+
+/// The five parameter blocks of one state, in the factors' order: p_w, q_wb (x y z w), v_w, b_g,
+/// b_a.
+struct StateBlocks {
+  double p[3], q[4], v[3], bg[3], ba[3];
+  void Set(const ImuState& s);
+  ImuState Get() const;
+  double* block(int i);
+};
+
+/// A whitened residual and its Jacobian with respect to the tangents of the one or two
+/// consecutive states it reads (15 or 30 columns: core's tangent order), under a robust loss
+/// with the Triggs correction (Triggs et al. 1999, "Bundle adjustment - a modern synthesis",
+/// Sec. 4.3; what Ceres' solver uses), so that J^T J is the Gauss-Newton Hessian of rho.
+struct Linearized {
+  Eigen::VectorXd r;    ///< the factor's whitened residual
+  Eigen::MatrixXd J;    ///< corrected: J^T J is the information
+  Eigen::VectorXd g;    ///< the gradient of 1/2 rho(|r|^2) on the tangents: rho' J_raw^T r
+  double cost = 0.0;    ///< 1/2 rho(|r|^2)
+  double weight = 1.0;  ///< rho'(|r|^2): 1 without a loss or inside its quadratic part
+};
+/// `params` the 5 or 10 blocks (one or two states). Throws std::runtime_error if the cost
+/// function fails.
+Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* loss,
+                     double const* const* params);
+
+/// The information (Gauss-Newton Hessian) and gradient of a chain's factors, block-tridiagonal:
+/// unary[k] from factors on state k alone; a[k], c[k], e[k] the (k,k), (k,k+1) and (k+1,k+1)
+/// blocks of the factors between k and k + 1; g the gradient J^T r per state.
+struct ChainInformation {
+  std::vector<Matrix15d> unary, a, c, e;
+  std::vector<Vector15d> g;
+  explicit ChainInformation(std::size_t n = 0) { Resize(n); }
+  void Resize(std::size_t n);
+  std::size_t size() const { return unary.size(); }
+  /// Adds a linearized factor on state k (15 columns) or on k and k + 1 (30 columns).
+  void Add(std::size_t k, const Linearized& l);
+  /// The diagonal block of the whole information at k.
+  Matrix15d Diagonal(std::size_t k) const;
+};
+
+/// The diagonal blocks of the inverse of the whole information (the marginal covariances), by
+/// the block-tridiagonal recursion: forward S_0 = D_0, S_k = D_k - C_{k-1}^T S_{k-1}^-1 C_{k-1};
+/// backward Sigma_N = S_N^-1, Sigma_k = S_k^-1 + S_k^-1 C_k Sigma_{k+1} C_k^T S_k^-1 (the block
+/// LDL^T of the information and Takahashi's recursion for its inverse; Rauch, Tung and Striebel
+/// 1965 in information form). Linear in the number of states. Throws std::runtime_error if a
+/// pivot is not positive definite.
+std::vector<Matrix15d> Marginals(const ChainInformation& info);
+/// The filtering information of every state (its information given the factors up to it):
+/// J_0 = U_0, J_{k+1} = U_{k+1} + e_k - c_k^T (J_k + a_k)^-1 c_k (Tichavsky et al. 1998, Eq. 21
+/// with D11 = a_k, D12 = c_k, D22 = e_k + U_{k+1}).
+std::vector<Matrix15d> FilteringInformation(const ChainInformation& info);
+/// The information of state k given the factors up to state n >= k, from J_k (its filtering
+/// information): the chain k..n with J_k + a_k at k, eliminated backwards from n.
+Matrix15d LagInformation(const ChainInformation& info, const std::vector<Matrix15d>& filtering,
+                         std::size_t k, std::size_t n);
+
+/// Inverse of a symmetric positive definite matrix (throws std::runtime_error otherwise).
+Matrix15d InverseSpd(const Matrix15d& m, const char* what);
+
+/// The robust loss of the options (null for none).
+std::unique_ptr<ceres::LossFunction> MakeLoss(const SmootherOptions& o);
+
+/// IMU-rate output from smoothed states (the mechanization with each state's biases up to the
+/// next state, which takes over), as `rts` makes its dense output.
+void DenseFromStates(const Dataset& d, const EarthModelOptions& earth,
+                     const std::vector<NominalState>& xs, Trajectory* t);
+
+/// A state estimate as estimator output with its tangent covariance mapped to the filter's.
+EstimateEpoch Output(const EarthModel& earth, const ImuState& s, TimeNs t,
+                     const Matrix15d& P_tangent);
+
+/// Chi-square quantile (Boost.Math) of `dof` at probability p.
+double ChiSquareQuantile(double p, int dof);
+
+}  // namespace seanav::smoothers

@@ -1,0 +1,113 @@
+// `crlb`: the posterior Cramer-Rao bound of the smoothers' problem (docs/smoothers.md).
+//
+// The Fisher information of the factors at the true states and biases (truth.csv), prior
+// included: for a Gaussian factor r(x) (whitened) it is J^T J at the truth, the same
+// block-tridiagonal matrix the smoothers factorize at their estimate. From it (Tichavsky,
+// Muravchik and Nehorai 1998, "Posterior Cramer-Rao bounds for discrete-time nonlinear
+// filtering", IEEE Trans. Signal Processing 46(5)):
+//  - S (smoothing): the diagonal blocks of its inverse;
+//  - F (filtering): the forward recursion J_{k+1} = D22 - D21 (J_k + D11)^-1 D12;
+//  - L (lag): the information of state k given the factors up to the first state more than
+//    `window` seconds after it (what `window` has used when state k leaves it).
+// The bound holds for the model: on model-matched data. Each seed's true biases differ, so
+// Monte Carlo averages it over the seeds.
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+#include "chain.h"
+#include "seanav/factors/imu_factor.h"
+#include "seanav/factors/measurement_factor.h"
+#include "seanav/factors/prior_factor.h"
+
+namespace seanav {
+
+Trajectory RunCrlb(const Dataset& d, const SmootherOptions& o) {
+  if (d.truth.empty())
+    throw std::invalid_argument(
+        "crlb needs the data set's truth (truth.csv): the bound is the information at the true "
+        "states, and this data set has none");
+  smoothers::Setup s = smoothers::MakeSetup(d, o);
+  const EarthModel& earth = *s.earth;
+  const std::size_t n = s.nodes.size();
+  std::map<TimeNs, const TruthRecord*> truth;
+  for (const TruthRecord& r : d.truth) truth[r.t] = &r;
+  std::vector<smoothers::StateBlocks> x(n);
+  std::vector<NominalState> nominal(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto it = truth.find(s.nodes[k].t);
+    if (it == truth.end())
+      throw std::invalid_argument("crlb: no truth row at t = " + FormatTime(s.nodes[k].t) +
+                                  " s, a state time (the truth rate must include every GNSS "
+                                  "epoch and key state; key_interval " +
+                                  std::to_string(o.key_interval) + " s)");
+    const TruthRecord& r = *it->second;
+    NominalState& xn = nominal[k];
+    xn.nav.t = r.t;
+    xn.nav.pos_llh_or_ned = earth.FromGeodetic(r.pos);
+    xn.nav.v_n = r.v_n;
+    xn.nav.q_nb = r.q_nb;
+    xn.b_g = r.b_g;
+    xn.b_a = r.b_a;
+    x[k].Set(ToImuState(earth, xn));
+  }
+  const auto blocks = [&](std::size_t k, bool two) {
+    std::vector<double*> p;
+    for (std::size_t j = k; j <= k + (two ? 1 : 0); ++j)
+      for (int i = 0; i < 5; ++i) p.push_back(x[j].block(i));
+    return p;
+  };
+  smoothers::ChainInformation info(n);
+  {
+    // The prior's information, P0^-1 mapped to the tangent, at the true initial state.
+    std::unique_ptr<ceres::CostFunction> prior(factors::PriorFactor::Create(
+        x[0].Get(), FilterCovarianceToTangent(earth, nominal[0], s.P0)));
+    const std::vector<double*> p = blocks(0, false);
+    info.Add(0, smoothers::Linearize(*prior, nullptr, p.data()));
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const ImuState sk = x[k].Get();
+    for (std::size_t i : s.nodes[k].measurements) {
+      const ScheduledMeasurement& sm = s.meas[i];
+      Measurement m = sm.m;
+      m.R = smoothers::FactorCovariance(sm);
+      std::unique_ptr<ceres::CostFunction> f(factors::MeasurementFactor::Create(
+          sm.model, m, MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b)));
+      const std::vector<double*> p = blocks(k, false);
+      info.Add(k, smoothers::Linearize(*f, nullptr, p.data()));
+    }
+    if (k + 1 < n) {
+      Preintegrator pim(s.preintegration, sk.bias);
+      for (const ImuIncrement& inc : s.imu[k]) pim.Integrate(inc);
+      std::unique_ptr<ceres::CostFunction> f(factors::ImuFactor::Create(pim));
+      const std::vector<double*> p = blocks(k, true);
+      info.Add(k, smoothers::Linearize(*f, nullptr, p.data()));
+    }
+  }
+  const std::vector<Matrix15d> smoothing = smoothers::Marginals(info);
+  const std::vector<Matrix15d> filtering = smoothers::FilteringInformation(info);
+  const TimeNs lag = SecondsToNs(o.window);
+  Trajectory t;
+  t.estimator = "crlb";
+  std::size_t last = 0;  // the first state more than `window` after state k (or the last state)
+  for (std::size_t k = 0; k < n; ++k) {
+    while (last + 1 < n && s.nodes[last].t - s.nodes[k].t <= lag) ++last;
+    if (s.nodes[k].key) continue;  // the estimators output measurement epochs only
+    const auto sigma = [&](const Matrix15d& P_tangent) -> Vector15d {
+      return TangentCovarianceToFilter(earth, nominal[k], P_tangent)
+          .diagonal()
+          .cwiseMax(0.0)
+          .cwiseSqrt();
+    };
+    BoundEpoch b;
+    b.t = s.nodes[k].t;
+    b.smoothing = sigma(smoothing[k]);
+    b.filtering = sigma(smoothers::InverseSpd(filtering[k], "crlb filtering bound"));
+    b.lag = sigma(smoothers::InverseSpd(smoothers::LagInformation(info, filtering, k, last),
+                                        "crlb lag bound"));
+    t.bounds.push_back(b);
+  }
+  return t;
+}
+
+}  // namespace seanav

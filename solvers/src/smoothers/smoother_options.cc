@@ -1,0 +1,79 @@
+// SmootherOptions: validation and the option table (seanav-run --set, --list).
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "seanav/solvers/smoother.h"
+
+namespace seanav {
+
+std::string SmootherOptions::Validate() const {
+  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+  if (!positive(key_interval) || key_interval > 60.0) return "key_interval must be in (0, 60] s";
+  if (!positive(window)) return "window must be finite and > 0 s";
+  if (!positive(loss_scale)) return "loss_scale must be finite and > 0";
+  if (!(gate_probability >= 0.0 && gate_probability < 1.0))
+    return "gate_probability must be in [0, 1)";
+  if (window_iterations < 1 || batch_iterations < 1) return "iterations must be >= 1";
+  if (!(relinearize_gyro_bias > 0.0) || !(relinearize_accel_bias > 0.0))
+    return "relinearize thresholds must be > 0";
+  return {};
+}
+
+void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
+  const double inf = std::numeric_limits<double>::infinity();
+  t->Bool("use_position", &o->use_position, "GNSS position factors");
+  t->Bool("use_velocity", &o->use_velocity, "GNSS velocity factors (when the data set has them)");
+  t->Bool("use_lever_arm", &o->use_lever_arm, "false: the antenna taken at the IMU");
+  t->Bool("unmodelled_noise", &o->unmodelled_noise,
+          "weight GNSS errors correlated in time by the information they carry (gnss.correlated)");
+  t->Number("key_interval", &o->key_interval, "s",
+            "longest step between states inside a gap of the measurements", 0.0, 60.0, true);
+  t->Number("window", &o->window, "s",
+            "fixed lag: a state leaves the window when the newest is more than this after it", 0.0,
+            inf, true);
+  t->Custom(
+      {"loss", "none|huber|cauchy", "", "", "robust loss on the measurement factors", ""},
+      [o](const std::string& v) {
+        if (v == "none") {
+          o->loss = SmootherOptions::Loss::kNone;
+        } else if (v == "huber") {
+          o->loss = SmootherOptions::Loss::kHuber;
+        } else if (v == "cauchy") {
+          o->loss = SmootherOptions::Loss::kCauchy;
+        } else {
+          throw std::invalid_argument("option 'loss': expected one of none|huber|cauchy, got '" +
+                                      v + "'");
+        }
+      },
+      [o] {
+        switch (o->loss) {
+          case SmootherOptions::Loss::kHuber:
+            return std::string("huber");
+          case SmootherOptions::Loss::kCauchy:
+            return std::string("cauchy");
+          case SmootherOptions::Loss::kNone:
+            break;
+        }
+        return std::string("none");
+      });
+  t->Number("loss_scale", &o->loss_scale, "sigma",
+            "the loss's scale, in whitened residual units (Huber: quadratic up to this norm)", 0.0,
+            inf, true);
+  t->Number("gate_probability", &o->gate_probability, "",
+            "window: chi-square check of each new measurement against the prediction (0 = none)",
+            0.0, 1.0, false, true);
+  t->Integer("window_iterations", &o->window_iterations,
+             "window: solver iterations per epoch (warm started)", 1, 1000);
+  t->Integer("batch_iterations", &o->batch_iterations, "batch: solver iterations", 1, 100000);
+  t->Number("relinearize_gyro_bias", &o->relinearize_gyro_bias, "rad/s",
+            "re-integrate an IMU factor when its first state's gyro bias moved more than this", 0.0,
+            inf, true);
+  t->Number("relinearize_accel_bias", &o->relinearize_accel_bias, "m/s^2",
+            "re-integrate an IMU factor when its first state's accel bias moved more than this",
+            0.0, inf, true);
+  t->Bool("dense_output", &o->dense_output, "also output the state at every IMU row");
+}
+
+}  // namespace seanav

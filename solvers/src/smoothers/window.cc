@@ -1,0 +1,352 @@
+// `window`: the fixed-lag smoother with marginalization (docs/smoothers.md).
+//
+// One persistent ceres::Problem with fast removal; the window owns its cost functions. Per epoch:
+//  1. preintegrate the IMU from the newest state, predict the new state (PredictState) and add it
+//     with its ImuFactor;
+//  2. the prediction's covariance from the window's information (the newest state's filtering
+//     information, then the new factor): each new measurement's innovation, NIS and chi-square
+//     check against it; accepted ones become factors (with the robust loss, if any);
+//  3. a few Levenberg-Marquardt iterations warm started from the current values;
+//  4. IMU factors whose first state's bias moved past the thresholds are re-integrated there;
+//  5. the information at the solution: the newest state's covariance (the online estimate);
+//  6. while the window spans more than `window` seconds: the oldest state's marginal covariance
+//     (its lagged estimate), then its Schur complement onto the next state as a
+//     MarginalizationFactor (Jacobian fixed at this linearization point), and its removal.
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <deque>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "chain.h"
+#include "seanav/factors/imu_factor.h"
+#include "seanav/factors/marginalization_factor.h"
+#include "seanav/factors/measurement_factor.h"
+#include "seanav/factors/prior_factor.h"
+#include "seanav/factors/so3_manifold.h"
+
+namespace seanav {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+struct Factor {
+  std::unique_ptr<ceres::CostFunction> cost;
+  std::unique_ptr<ceres::LossFunction> loss;
+  ceres::ResidualBlockId id = nullptr;
+};
+
+// One state in the window, its unary factors (prior or marginalization factor, measurements)
+// and the IMU factor to the next state.
+struct Slot {
+  std::size_t node = 0;
+  smoothers::StateBlocks x;
+  std::vector<std::unique_ptr<Factor>> unary;
+  std::unique_ptr<Factor> imu;  ///< to the next state (null for the newest)
+  factors::ImuFactor* imu_factor = nullptr;
+};
+
+class Window {
+ public:
+  Window(const smoothers::Setup& s, const SmootherOptions& o) : s_(s), o_(o) {
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.enable_fast_removal = true;
+    problem_ = std::make_unique<ceres::Problem>(po);
+    so_.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    so_.max_num_iterations = o.window_iterations;
+    so_.num_threads = 1;
+    so_.function_tolerance = 1e-12;
+    so_.gradient_tolerance = 1e-12;
+    so_.parameter_tolerance = 1e-12;
+    so_.logging_type = ceres::SILENT;
+    // Started next to the solution (the prediction, the last solve): a wide trust region makes
+    // the first steps Gauss-Newton's instead of Levenberg-Marquardt's cautious default (1e4).
+    so_.initial_trust_region_radius = 1e12;
+  }
+
+  Trajectory Run(WindowReport* report) {
+    const EarthModel& earth = *s_.earth;
+    Trajectory t;
+    t.estimator = "window";
+    for (const auto& m : s_.models) t.innovation_kinds.push_back({m->kind(), m->components()});
+    WindowReport rep;
+    // The first state with its prior.
+    AddSlot(0, ToImuState(earth, s_.x0));
+    {
+      auto f = std::make_unique<Factor>();
+      f->cost.reset(factors::PriorFactor::Create(ToImuState(earth, s_.x0),
+                                                 FilterCovarianceToTangent(earth, s_.x0, s_.P0)));
+      AddUnary(0, std::move(f));
+    }
+    t.online.push_back(ToEstimate(earth, s_.x0, s_.P0));
+    newest_info_ = InverseOf(s_.P0, earth, s_.x0);
+    std::vector<NominalState> lagged;
+    const TimeNs lag = SecondsToNs(o_.window);
+    for (std::size_t k = 1; k < s_.nodes.size(); ++k) {
+      const auto t0 = Clock::now();
+      Slot& prev = win_.back();
+      const ImuState x_prev = prev.x.Get();
+      Preintegrator pim(s_.preintegration, x_prev.bias);
+      for (const ImuIncrement& inc : s_.imu[k - 1]) pim.Integrate(inc);
+      const ImuState x_pred = PredictState(pim, x_prev);
+      const auto t1 = Clock::now();
+      AddSlot(k, x_pred);
+      {
+        auto f = std::make_unique<Factor>();
+        prev_of_newest()->imu_factor = factors::ImuFactor::Create(pim);
+        f->cost.reset(prev_of_newest()->imu_factor);
+        f->id = problem_->AddResidualBlock(f->cost.get(), nullptr, Blocks(win_.size() - 2, true));
+        prev_of_newest()->imu = std::move(f);
+      }
+      // The prediction's covariance: the newest state's filtering information, then the new
+      // IMU factor (J+ = e - c^T (J + a)^-1 c).
+      const smoothers::Linearized li = LinearizeImu(win_.size() - 2);
+      const auto Ji = li.J.leftCols<kErrorStateDim>();
+      const auto Jj = li.J.rightCols<kErrorStateDim>();
+      const Matrix15d P_pred = smoothers::InverseSpd(
+          Jj.transpose() * Jj -
+              (Ji.transpose() * Jj).transpose() *
+                  smoothers::InverseSpd(newest_info_ + Ji.transpose() * Ji, "window prediction") *
+                  (Ji.transpose() * Jj),
+          "window prediction");
+      const smoothers::Node& node = s_.nodes[k];
+      const MeasurementContext ctx = MakeContext(earth, x_pred, node.w_ib_b, node.f_b);
+      for (std::size_t i : node.measurements) {
+        const ScheduledMeasurement& sm = s_.meas[i];
+        Eigen::MatrixXd H;
+        Innovation in;
+        in.t = sm.m.t;
+        in.kind = sm.model->kind();
+        in.y = sm.model->Innovation(x_pred, ctx, sm.m.z, &H);
+        in.S = H * P_pred * H.transpose() + sm.m.R;
+        in.nis = in.y.dot(in.S.ldlt().solve(in.y));
+        in.rejected = o_.gate_probability > 0.0 && in.nis > Gate(static_cast<int>(in.y.size()));
+        rep.rejected += in.rejected;
+        t.innovations.push_back(in);
+        if (in.rejected) continue;
+        Measurement m = sm.m;
+        m.R = smoothers::FactorCovariance(sm);
+        auto f = std::make_unique<Factor>();
+        f->cost.reset(factors::MeasurementFactor::Create(sm.model, m, ctx));
+        f->loss = smoothers::MakeLoss(o_);
+        AddUnary(win_.size() - 1, std::move(f));
+      }
+      // Solve, warm started; an unusable solve is undone (the prediction kept) and reported.
+      std::vector<smoothers::StateBlocks> saved;
+      for (const Slot& sl : win_) saved.push_back(sl.x);
+      ceres::Solver::Summary summary;
+      ceres::Solve(so_, problem_.get(), &summary);
+      if (!summary.IsSolutionUsable()) {
+        for (std::size_t j = 0; j < win_.size(); ++j) win_[j].x = saved[j];
+        ++rep.unusable_solves;
+        t.log.push_back("t = " + FormatTime(node.t) + " s: window solve unusable (" +
+                        summary.message + "); kept the prediction");
+      }
+      for (Slot& sl : win_) {
+        if (!sl.imu_factor) continue;
+        const ImuBias b = sl.x.Get().bias;
+        const ImuBias& lin = sl.imu_factor->preintegrator().deltas().bias;
+        if ((b.gyro - lin.gyro).lpNorm<Eigen::Infinity>() > o_.relinearize_gyro_bias ||
+            (b.accel - lin.accel).lpNorm<Eigen::Infinity>() > o_.relinearize_accel_bias) {
+          sl.imu_factor->Relinearize(b);
+          ++rep.relinearizations;
+        }
+      }
+      const auto t2 = Clock::now();
+      // The information at the solution: the online estimate.
+      smoothers::ChainInformation info = Information();
+      std::vector<Matrix15d> filtering = smoothers::FilteringInformation(info);
+      newest_info_ = filtering.back();
+      if (!node.key)
+        t.online.push_back(smoothers::Output(earth, win_.back().x.Get(), node.t,
+                                             smoothers::InverseSpd(newest_info_, "window online")));
+      const auto t3 = Clock::now();
+      double marg_s = 0.0;
+      while (win_.size() > 1 && node.t - s_.nodes[win_.front().node].t > lag) {
+        const auto m0 = Clock::now();
+        const Slot& front = win_.front();
+        if (!s_.nodes[front.node].key) {
+          const Matrix15d P = smoothers::InverseSpd(
+              smoothers::LagInformation(info, filtering, 0, info.size() - 1), "window lagged");
+          t.epochs.push_back(smoothers::Output(earth, front.x.Get(), s_.nodes[front.node].t, P));
+        }
+        lagged.push_back(ToNominalState(earth, front.x.Get(), s_.nodes[front.node].t));
+        MarginalizeFront();
+        info = Information();
+        filtering = smoothers::FilteringInformation(info);
+        marg_s += Seconds(m0, Clock::now());
+      }
+      const auto t4 = Clock::now();
+      rep.preintegration_seconds.push_back(Seconds(t0, t1));
+      rep.solve_seconds.push_back(Seconds(t1, t2));
+      rep.covariance_seconds.push_back(Seconds(t2, t3) + Seconds(t3, t4) - marg_s);
+      rep.marginalization_seconds.push_back(marg_s);
+      rep.epoch_seconds.push_back(Seconds(t0, t4));
+      rep.max_states = std::max(rep.max_states, static_cast<int>(win_.size()));
+      rep.max_residual_blocks = std::max(rep.max_residual_blocks, problem_->NumResidualBlocks());
+    }
+    // The states still in the window at the end: their smoothed marginals.
+    const std::vector<Matrix15d> sigma = smoothers::Marginals(Information());
+    for (std::size_t j = 0; j < win_.size(); ++j) {
+      const TimeNs tj = s_.nodes[win_[j].node].t;
+      if (!s_.nodes[win_[j].node].key)
+        t.epochs.push_back(smoothers::Output(earth, win_[j].x.Get(), tj, sigma[j]));
+      lagged.push_back(ToNominalState(earth, win_[j].x.Get(), tj));
+    }
+    if (o_.dense_output) smoothers::DenseFromStates(d_ref(), s_.earth_options, lagged, &t);
+    if (report) *report = rep;
+    return t;
+  }
+
+  void set_dataset(const Dataset* d) { d_ = d; }
+
+ private:
+  const Dataset& d_ref() const { return *d_; }
+
+  Slot* prev_of_newest() { return &win_[win_.size() - 2]; }
+
+  static Matrix15d InverseOf(const ErrorCovariance& P0, const EarthModel& earth,
+                             const NominalState& x0) {
+    return smoothers::InverseSpd(FilterCovarianceToTangent(earth, x0, P0), "window prior");
+  }
+
+  double Gate(int dof) {
+    if (static_cast<int>(gates_.size()) <= dof) gates_.resize(static_cast<std::size_t>(dof) + 1);
+    double& g = gates_[static_cast<std::size_t>(dof)];
+    if (g == 0.0) g = smoothers::ChiSquareQuantile(o_.gate_probability, dof);
+    return g;
+  }
+
+  void AddSlot(std::size_t node, const ImuState& x) {
+    win_.emplace_back();
+    Slot& sl = win_.back();
+    sl.node = node;
+    sl.x.Set(x);
+    problem_->AddParameterBlock(sl.x.p, 3);
+    problem_->AddParameterBlock(sl.x.q, 4, &quaternion_);
+    problem_->AddParameterBlock(sl.x.v, 3);
+    problem_->AddParameterBlock(sl.x.bg, 3);
+    problem_->AddParameterBlock(sl.x.ba, 3);
+  }
+
+  // The parameter blocks of slot j (and j + 1).
+  std::vector<double*> Blocks(std::size_t j, bool two) {
+    std::vector<double*> p;
+    for (std::size_t i = j; i <= j + (two ? 1 : 0); ++i)
+      for (int b = 0; b < 5; ++b) p.push_back(win_[i].x.block(b));
+    return p;
+  }
+
+  void AddUnary(std::size_t j, std::unique_ptr<Factor> f) {
+    f->id = problem_->AddResidualBlock(f->cost.get(), f->loss.get(), Blocks(j, false));
+    win_[j].unary.push_back(std::move(f));
+  }
+
+  smoothers::Linearized LinearizeImu(std::size_t j) {
+    const std::vector<double*> p = Blocks(j, true);
+    return smoothers::Linearize(*win_[j].imu->cost, nullptr, p.data());
+  }
+
+  smoothers::ChainInformation Information() {
+    smoothers::ChainInformation info(win_.size());
+    for (std::size_t j = 0; j < win_.size(); ++j) {
+      const std::vector<double*> p = Blocks(j, false);
+      for (const auto& f : win_[j].unary)
+        info.Add(j, smoothers::Linearize(*f->cost, f->loss.get(), p.data()));
+      if (win_[j].imu) info.Add(j, LinearizeImu(j));
+    }
+    return info;
+  }
+
+  // The oldest state out by a Schur complement: the linearized cost of its factors over (x_0,
+  // x_1), minimized over x_0, is 1/2 |r0 + J (x_1 (-) x_1,lin)|^2 + const with J^T J = H11 -
+  // H10 H00^-1 H01 and J^T r0 = g1 - H10 H00^-1 g0.
+  void MarginalizeFront() {
+    constexpr int N = kErrorStateDim;
+    Slot& front = win_.front();
+    Eigen::Matrix<double, 2 * N, 2 * N> H = Eigen::Matrix<double, 2 * N, 2 * N>::Zero();
+    Eigen::Matrix<double, 2 * N, 1> g = Eigen::Matrix<double, 2 * N, 1>::Zero();
+    {
+      const std::vector<double*> p = Blocks(0, false);
+      for (const auto& f : front.unary) {
+        const smoothers::Linearized l = smoothers::Linearize(*f->cost, f->loss.get(), p.data());
+        H.topLeftCorner<N, N>() += l.J.transpose() * l.J;
+        g.head<N>() += l.g;
+      }
+      const smoothers::Linearized l = LinearizeImu(0);
+      H += l.J.transpose() * l.J;
+      g += l.g;
+    }
+    const Matrix15d H00inv = smoothers::InverseSpd(H.topLeftCorner<N, N>(), "marginalization");
+    const Matrix15d H10 = H.bottomLeftCorner<N, N>();
+    Matrix15d Hm = H.bottomRightCorner<N, N>() - H10 * H00inv * H10.transpose();
+    Hm = 0.5 * (Hm + Hm.transpose());
+    const Vector15d gm = g.tail<N>() - H10 * H00inv * g.head<N>();
+    // Square root by eigen-decomposition of the diagonally scaled information (metres and rad/s
+    // differ by 12 orders of magnitude): Hm = D Hs D, D = diag(Hm)^1/2, Hs = V L V^T, so
+    // J = L^1/2 V^T D and r0 = L^-1/2 V^T D^-1 gm; directions below 1e-12 of the largest
+    // eigenvalue of Hs carry no information and are dropped.
+    const Vector15d dm = Hm.diagonal().cwiseMax(1e-300).cwiseSqrt();
+    const Matrix15d Hs = dm.cwiseInverse().asDiagonal() * Hm * dm.cwiseInverse().asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Matrix15d> eig(Hs);
+    const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+    int kept = 0;
+    for (int i = 0; i < N; ++i) kept += eig.eigenvalues()(i) > floor;
+    Eigen::MatrixXd J(kept, N);
+    Eigen::VectorXd r0(kept);
+    const Vector15d gs = gm.cwiseQuotient(dm);
+    for (int i = 0, row = 0; i < N; ++i) {
+      const double lambda = eig.eigenvalues()(i);
+      if (!(lambda > floor)) continue;
+      J.row(row) = std::sqrt(lambda) * eig.eigenvectors().col(i).transpose() * dm.asDiagonal();
+      r0(row) = eig.eigenvectors().col(i).dot(gs) / std::sqrt(lambda);
+      ++row;
+    }
+    // Remove the oldest state's factors and blocks.
+    for (auto& f : front.unary) problem_->RemoveResidualBlock(f->id);
+    problem_->RemoveResidualBlock(front.imu->id);
+    for (int b = 0; b < 5; ++b) problem_->RemoveParameterBlock(front.x.block(b));
+    win_.pop_front();
+    // The prior on the new oldest state, linearized at its current value.
+    Slot& next = win_.front();
+    std::vector<factors::MarginalizationFactor::Block> blocks(5);
+    const int sizes[5] = {3, 4, 3, 3, 3};
+    for (int b = 0; b < 5; ++b) {
+      blocks[static_cast<std::size_t>(b)].x_lin.assign(next.x.block(b), next.x.block(b) + sizes[b]);
+      blocks[static_cast<std::size_t>(b)].manifold = b == 1 ? &quaternion_ : nullptr;
+    }
+    auto f = std::make_unique<Factor>();
+    f->cost.reset(factors::MarginalizationFactor::Create(std::move(blocks), r0, J));
+    AddUnary(0, std::move(f));
+  }
+
+  const smoothers::Setup& s_;
+  const SmootherOptions& o_;
+  const Dataset* d_ = nullptr;
+  factors::RightQuaternionManifold quaternion_;
+  std::deque<Slot> win_;  // before the problem: destroyed after it
+  std::unique_ptr<ceres::Problem> problem_;
+  ceres::Solver::Options so_;
+  Matrix15d newest_info_ = Matrix15d::Identity();
+  std::vector<double> gates_;
+};
+
+}  // namespace
+
+Trajectory RunWindow(const Dataset& d, const SmootherOptions& o, WindowReport* report) {
+  const smoothers::Setup s = smoothers::MakeSetup(d, o);
+  Window w(s, o);
+  w.set_dataset(&d);
+  return w.Run(report);
+}
+
+}  // namespace seanav
