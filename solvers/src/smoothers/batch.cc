@@ -73,7 +73,9 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) {
-      Preintegrator pim(s.preintegration, x[k - 1].Get().bias);
+      const ImuBias initial_bias{s.x0.b_g, s.x0.b_a};
+      Preintegrator pim(s.preintegration,
+                        o.imu_bias_at_initial ? initial_bias : x[k - 1].Get().bias);
       for (const ImuIncrement& inc : s.imu[k - 1]) pim.Integrate(inc);
       const auto it = start.find(s.nodes[k].t);
       x[k].Set(it != start.end() ? ToImuState(earth, it->second)
@@ -135,9 +137,9 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.max_num_iterations = o.batch_iterations;
   so.num_threads = 1;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-12;
+  so.function_tolerance = o.function_tolerance;
+  so.gradient_tolerance = 1e-20;
+  so.parameter_tolerance = 1e-20;
   so.logging_type = ceres::SILENT;
   // Started from rts, next to the solution: Gauss-Newton steps from the first iteration.
   so.initial_trust_region_radius = 1e12;
@@ -148,7 +150,8 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
   t.estimator = "batch";
   // Relinearization policy (SmootherOptions): after a solve, every IMU factor whose first
   // state's bias left the thresholds is re-integrated at it, and the problem solved again.
-  for (int round = 0; round < 5; ++round) {
+  constexpr int kRounds = 10;
+  for (int round = 0; round < kRounds; ++round) {
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     if (round == 0) rep.initial_cost = summary.initial_cost;
@@ -160,6 +163,7 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
                       summary.message + ")");
       break;
     }
+    if (round + 1 == kRounds) break;  // the last action is a solve
     int moved = 0;
     for (Factor& f : factors) {
       if (!f.imu) continue;

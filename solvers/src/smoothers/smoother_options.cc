@@ -16,6 +16,8 @@ std::string SmootherOptions::Validate() const {
   if (!(gate_probability >= 0.0 && gate_probability < 1.0))
     return "gate_probability must be in [0, 1)";
   if (window_iterations < 1 || batch_iterations < 1) return "iterations must be >= 1";
+  if (!(function_tolerance > 0.0 && function_tolerance < 1.0))
+    return "function_tolerance must be in (0, 1)";
   if (!(relinearize_gyro_bias > 0.0) || !(relinearize_accel_bias > 0.0))
     return "relinearize thresholds must be > 0";
   return {};
@@ -67,12 +69,17 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
   t->Integer("window_iterations", &o->window_iterations,
              "window: solver iterations per epoch (warm started)", 1, 1000);
   t->Integer("batch_iterations", &o->batch_iterations, "batch: solver iterations", 1, 100000);
+  t->Number("function_tolerance", &o->function_tolerance, "",
+            "a solve stops when an iteration changes the cost by less than this fraction", 0.0, 1.0,
+            true, true);
   t->Number("relinearize_gyro_bias", &o->relinearize_gyro_bias, "rad/s",
             "re-integrate an IMU factor when its first state's gyro bias moved more than this", 0.0,
             inf, true);
   t->Number("relinearize_accel_bias", &o->relinearize_accel_bias, "m/s^2",
             "re-integrate an IMU factor when its first state's accel bias moved more than this",
             0.0, inf, true);
+  t->Bool("imu_bias_at_initial", &o->imu_bias_at_initial,
+          "integrate every IMU factor at the initial bias estimate (else at its state's estimate)");
   t->Bool("dense_output", &o->dense_output, "also output the state at every IMU row");
 }
 

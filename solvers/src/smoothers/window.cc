@@ -64,9 +64,9 @@ class Window {
     so_.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so_.max_num_iterations = o.window_iterations;
     so_.num_threads = 1;
-    so_.function_tolerance = 1e-12;
-    so_.gradient_tolerance = 1e-12;
-    so_.parameter_tolerance = 1e-12;
+    so_.function_tolerance = o.function_tolerance;
+    so_.gradient_tolerance = 1e-20;
+    so_.parameter_tolerance = 1e-20;
     so_.logging_type = ceres::SILENT;
     // Started next to the solution (the prediction, the last solve): a wide trust region makes
     // the first steps Gauss-Newton's instead of Levenberg-Marquardt's cautious default (1e4).
@@ -95,7 +95,8 @@ class Window {
       const auto t0 = Clock::now();
       Slot& prev = win_.back();
       const ImuState x_prev = prev.x.Get();
-      Preintegrator pim(s_.preintegration, x_prev.bias);
+      const ImuBias initial_bias{s_.x0.b_g, s_.x0.b_a};
+      Preintegrator pim(s_.preintegration, o_.imu_bias_at_initial ? initial_bias : x_prev.bias);
       for (const ImuIncrement& inc : s_.imu[k - 1]) pim.Integrate(inc);
       const ImuState x_pred = PredictState(pim, x_prev);
       const auto t1 = Clock::now();
@@ -145,12 +146,14 @@ class Window {
       for (const Slot& sl : win_) saved.push_back(sl.x);
       ceres::Solver::Summary summary;
       ceres::Solve(so_, problem_.get(), &summary);
+      rep.final_cost = summary.final_cost;
       if (!summary.IsSolutionUsable()) {
         for (std::size_t j = 0; j < win_.size(); ++j) win_[j].x = saved[j];
         ++rep.unusable_solves;
         t.log.push_back("t = " + FormatTime(node.t) + " s: window solve unusable (" +
                         summary.message + "); kept the prediction");
       }
+      relinearized_last_ = false;
       for (Slot& sl : win_) {
         if (!sl.imu_factor) continue;
         const ImuBias b = sl.x.Get().bias;
@@ -159,6 +162,7 @@ class Window {
             (b.accel - lin.accel).lpNorm<Eigen::Infinity>() > o_.relinearize_accel_bias) {
           sl.imu_factor->Relinearize(b);
           ++rep.relinearizations;
+          relinearized_last_ = true;
         }
       }
       const auto t2 = Clock::now();
@@ -194,7 +198,13 @@ class Window {
       rep.max_states = std::max(rep.max_states, static_cast<int>(win_.size()));
       rep.max_residual_blocks = std::max(rep.max_residual_blocks, problem_->NumResidualBlocks());
     }
-    // The states still in the window at the end: their smoothed marginals.
+    // The states still in the window at the end: solved once more if IMU factors were
+    // re-integrated after the last solve, then their smoothed marginals.
+    if (relinearized_last_) {
+      ceres::Solver::Summary summary;
+      ceres::Solve(so_, problem_.get(), &summary);
+      rep.final_cost = summary.final_cost;
+    }
     const std::vector<Matrix15d> sigma = smoothers::Marginals(Information());
     for (std::size_t j = 0; j < win_.size(); ++j) {
       const TimeNs tj = s_.nodes[win_[j].node].t;
@@ -338,6 +348,7 @@ class Window {
   ceres::Solver::Options so_;
   Matrix15d newest_info_ = Matrix15d::Identity();
   std::vector<double> gates_;
+  bool relinearized_last_ = false;  ///< IMU factors re-integrated after the last solve
 };
 
 }  // namespace

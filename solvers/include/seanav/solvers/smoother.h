@@ -58,12 +58,20 @@ struct SmootherOptions {
   /// Solver iterations per epoch (`window`) and for the whole voyage (`batch`).
   int window_iterations = 3;
   int batch_iterations = 50;
+  /// A solve stops when an iteration changes the cost by less than this fraction (Ceres'
+  /// function tolerance; its gradient and parameter tolerances are set far below it).
+  double function_tolerance = 1e-12;
   /// ImuFactor::Relinearize policy: a factor's preintegration is redone at its first state's
   /// bias estimate when that has moved from the linearization point by more than these (infinity
   /// norm); below them the first-order bias correction is used. Defaults: the preintegration's
   /// own re-integration thresholds.
   double relinearize_gyro_bias = 1e-3;   ///< rad/s
   double relinearize_accel_bias = 5e-2;  ///< m/s^2
+  /// Where an IMU factor is first integrated (and its whitening computed, which re-integration
+  /// keeps): at its first state's bias estimate when it is made (the rts solution for batch, the
+  /// window's estimate for window), or at the data set's initial bias estimate for every factor
+  /// (then, without re-integration, window and batch pose the same problem).
+  bool imu_bias_at_initial = false;
   bool dense_output = false;  ///< also output the state at every IMU row (from the smoothed states)
 
   std::string Validate() const;
@@ -93,7 +101,8 @@ struct WindowReport {
   int max_residual_blocks = 0;  ///< and of residual blocks in its problem
   int unusable_solves = 0;
   int relinearizations = 0;
-  int rejected = 0;  ///< measurements refused by the chi-square check
+  int rejected = 0;         ///< measurements refused by the chi-square check
+  double final_cost = 0.0;  ///< of the last solve (the window's problem, prior included)
 };
 
 /// `batch`. Throws std::invalid_argument for unusable input.

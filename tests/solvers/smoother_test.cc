@@ -1,0 +1,299 @@
+// The smoothers (window, batch) and the bound (crlb) against independent references: the
+// block-tridiagonal recursions against dense inverses, the robust-loss Hessian against its
+// closed form, batch's cost against the chi-square expectation, batch against rts and window's
+// online estimate against eskf (the same problem solved another way), and window against batch
+// when no state leaves it. Fixed seeds; lines "[figure]" are quoted in the closing notes.
+#include "seanav/solvers/smoother.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "../../solvers/src/smoothers/chain.h"
+#include "seanav/core/earth.h"
+#include "seanav/sim/simulate.h"
+#include "seanav/solvers/estimator.h"
+
+namespace seanav {
+namespace {
+
+using smoothers::ChainInformation;
+
+sim::Scenario Load(const std::string& name) {
+  return sim::LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/" + name + ".yaml");
+}
+
+const Dataset& Coastal() {
+  static const Dataset d = [] {
+    sim::SimulationOptions so;
+    so.seed = 3;
+    return sim::Simulate(Load("coastal"), so);
+  }();
+  return d;
+}
+
+Matrix15d RandomSpd(std::mt19937* rng, double scale) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Matrix<double, 15, 20> a;
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = n(*rng);
+  return scale * a * a.transpose() / 20.0;
+}
+
+// A random chain: unary blocks on every state, a coupling between neighbours (as an IMU factor's
+// information: positive semidefinite over the pair).
+ChainInformation RandomChain(std::size_t n, std::mt19937* rng) {
+  ChainInformation info(n);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (std::size_t k = 0; k < n; ++k) info.unary[k] = RandomSpd(rng, 0.3);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    Eigen::Matrix<double, 15, 30> j;
+    for (int i = 0; i < j.size(); ++i) j.data()[i] = g(*rng);
+    const Eigen::Matrix<double, 30, 30> h = j.transpose() * j;
+    info.a[k] = h.topLeftCorner<15, 15>();
+    info.c[k] = h.topRightCorner<15, 15>();
+    info.e[k] = h.bottomRightCorner<15, 15>();
+  }
+  return info;
+}
+
+// The dense information of states 0..last from the factors among them (the unary ones and the
+// couplings within the range).
+Eigen::MatrixXd Dense(const ChainInformation& info, std::size_t last) {
+  const std::size_t n = last + 1;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(15 * n, 15 * n);
+  for (std::size_t k = 0; k < n; ++k) h.block<15, 15>(15 * k, 15 * k) += info.unary[k];
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    h.block<15, 15>(15 * k, 15 * k) += info.a[k];
+    h.block<15, 15>(15 * k, 15 * (k + 1)) += info.c[k];
+    h.block<15, 15>(15 * (k + 1), 15 * k) += info.c[k].transpose();
+    h.block<15, 15>(15 * (k + 1), 15 * (k + 1)) += info.e[k];
+  }
+  return h;
+}
+
+double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / b.norm();
+}
+
+TEST(SmootherChain, RecursionsEqualDenseInverses) {
+  std::mt19937 rng(7);
+  const std::size_t n = 12;
+  const ChainInformation info = RandomChain(n, &rng);
+  const Eigen::MatrixXd full = Dense(info, n - 1).inverse();
+  const std::vector<Matrix15d> sigma = smoothers::Marginals(info);
+  const std::vector<Matrix15d> filtering = smoothers::FilteringInformation(info);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    worst = std::max(worst, RelativeError(sigma[k], full.block<15, 15>(15 * k, 15 * k)));
+    // Filtering: the marginal of the last state of the chain cut after k.
+    const Eigen::MatrixXd upto = Dense(info, k).inverse();
+    worst =
+        std::max(worst, RelativeError(filtering[k].inverse(), upto.block<15, 15>(15 * k, 15 * k)));
+    // Lag: state k in the chain cut after k + 3.
+    const std::size_t last = std::min(n - 1, k + 3);
+    const Eigen::MatrixXd lag = Dense(info, last).inverse();
+    worst =
+        std::max(worst, RelativeError(smoothers::LagInformation(info, filtering, k, last).inverse(),
+                                      lag.block<15, 15>(15 * k, 15 * k)));
+  }
+  std::printf("[figure] chain recursions vs dense inverses, 12 states: %.1e relative\n", worst);
+  EXPECT_LT(worst, 1e-9);
+}
+
+// A residual r(x) = x - z in 3-D with a robust loss: Linearize's J^T J must be the Gauss-Newton
+// Hessian of 1/2 rho(|r|^2), J_raw^T (rho' I + 2 rho'' r r^T) J_raw, where positive.
+class Offset final : public ceres::CostFunction {
+ public:
+  Offset() {
+    set_num_residuals(3);
+    for (int i = 0; i < 5; ++i) mutable_parameter_block_sizes()->push_back(i == 1 ? 4 : 3);
+  }
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    for (int i = 0; i < 3; ++i) r[i] = p[0][i] - (i == 0 ? 2.0 : 0.5);
+    if (j)
+      for (int b = 0; b < 5; ++b)
+        if (j[b]) {
+          const int size = b == 1 ? 4 : 3;
+          for (int i = 0; i < 3 * size; ++i) j[b][i] = 0.0;
+          if (b == 0)
+            for (int i = 0; i < 3; ++i) j[0][i * 3 + i] = 1.0;
+        }
+    return true;
+  }
+};
+
+TEST(SmootherChain, RobustLossGivesTheGaussNewtonHessianOfRho) {
+  smoothers::StateBlocks x;
+  x.Set(ImuState{});
+  const std::vector<double*> p = {x.p, x.q, x.v, x.bg, x.ba};
+  const Offset f;
+  for (double scale : {0.5, 3.0, 30.0}) {
+    const ceres::CauchyLoss cauchy(scale);
+    const ceres::HuberLoss huber(scale);
+    for (const ceres::LossFunction* loss : {static_cast<const ceres::LossFunction*>(&cauchy),
+                                            static_cast<const ceres::LossFunction*>(&huber)}) {
+      const smoothers::Linearized l = smoothers::Linearize(f, loss, p.data());
+      const Eigen::Vector3d r = l.r;
+      const double s = r.squaredNorm();
+      double rho[3];
+      loss->Evaluate(s, rho);
+      Eigen::Matrix3d expected = rho[1] * Eigen::Matrix3d::Identity();
+      const double along = std::max(0.0, rho[1] + 2.0 * rho[2] * s);
+      expected += (along - rho[1]) * r * r.transpose() / s;
+      const Eigen::Matrix3d got = (l.J.transpose() * l.J).topLeftCorner<3, 3>();
+      EXPECT_LT((got - expected).norm(), 1e-12 * expected.norm()) << "scale " << scale;
+      EXPECT_NEAR(l.g(0), rho[1] * r(0), 1e-12);
+    }
+  }
+}
+
+struct Compared {
+  double pos = 0.0, vel = 0.0, yaw = 0.0;  // in sigmas of the second estimate
+};
+
+// Per epoch (matched by time), |a - b| over b's sigma; the q-quantile over the epochs after
+// t_min (s).
+Compared Compare(const std::vector<EstimateEpoch>& a, const std::vector<EstimateEpoch>& b,
+                 double t_min, double q) {
+  std::vector<double> pos, vel, yaw;
+  std::size_t j = 0;
+  for (const EstimateEpoch& x : a) {
+    while (j < b.size() && b[j].t < x.t) ++j;
+    if (j == b.size() || b[j].t != x.t || NsToSeconds(x.t) < t_min) continue;
+    const EstimateEpoch& y = b[j];
+    const Eigen::Vector3d dp = earth::NedDifference(x.pos, y.pos);
+    for (int i = 0; i < 3; ++i) {
+      pos.push_back(std::abs(dp(i)) / std::sqrt(y.P(kPos + i, kPos + i)));
+      vel.push_back(std::abs(x.v_n(i) - y.v_n(i)) / std::sqrt(y.P(kVel + i, kVel + i)));
+    }
+    const Eigen::Vector3d phi = so3::Log(Eigen::Matrix3d(
+        (x.q_nb * y.q_nb.conjugate()).normalized().toRotationMatrix()));  // n-side error
+    yaw.push_back(std::abs(phi(2)) / std::sqrt(y.P(kAtt + 2, kAtt + 2)));
+  }
+  const auto quantile = [q](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? NAN : v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  };
+  return {quantile(pos), quantile(vel), quantile(yaw)};
+}
+
+OptionValues GateOff() { return {{"gate_probability", "0"}}; }
+
+// batch minimizes the same cost rts approximates by linearization: at the 99th percentile of
+// epochs within 0.1 sigma (rts's). The gate is off: its 0.1% false alarms would otherwise
+// remove different fixes from each.
+TEST(Smoothers, BatchAgreesWithRts) {
+  const Trajectory rts = MakeEstimator("rts", GateOff())->Run(Coastal());
+  const Trajectory batch = MakeEstimator("batch")->Run(Coastal());
+  const Compared c = Compare(batch.epochs, rts.epochs, 0.0, 0.99);
+  std::printf(
+      "[figure] coastal seed 3, batch vs rts at the 99th percentile of epochs: position "
+      "%.3f, velocity %.3f, yaw %.3f sigma\n",
+      c.pos, c.vel, c.yaw);
+  EXPECT_LT(c.pos, 0.1);
+  EXPECT_LT(c.vel, 0.1);
+  EXPECT_LT(c.yaw, 0.1);
+}
+
+// The window's newest state is the filter's estimate of the same problem: after 300 s within
+// 0.05 sigma at every epoch.
+TEST(Smoothers, WindowOnlineAgreesWithEskf) {
+  const Trajectory eskf = MakeEstimator("eskf", GateOff())->Run(Coastal());
+  const Trajectory window = MakeEstimator("window", GateOff())->Run(Coastal());
+  const Compared c = Compare(window.online, eskf.epochs, 300.0, 1.0);
+  std::printf(
+      "[figure] coastal seed 3, window online vs eskf after 300 s, worst epoch: "
+      "position %.3f, velocity %.3f, yaw %.3f sigma\n",
+      c.pos, c.vel, c.yaw);
+  EXPECT_LT(c.pos, 0.05);
+  EXPECT_LT(c.vel, 0.05);
+  EXPECT_LT(c.yaw, 0.05);
+}
+
+// At the optimum of a model-matched problem, 2 * cost is chi-square with m - n degrees of
+// freedom: the cost lies within 3 standard deviations, sqrt((m - n) / 2), of (m - n) / 2.
+TEST(Smoothers, BatchCostIsItsChiSquareExpectation) {
+  BatchReport r;
+  (void)RunBatch(Coastal(), SmootherOptions{}, &r);
+  const double dof = r.num_residuals - r.num_tangent_parameters;
+  const double z = (r.final_cost - dof / 2.0) / std::sqrt(dof / 2.0);
+  std::printf(
+      "[figure] coastal seed 3 batch: cost %.1f -> %.1f in %d iterations; (m - n)/2 = "
+      "%.1f, %.2f standard deviations off\n",
+      r.initial_cost, r.final_cost, r.iterations, dof / 2.0, z);
+  EXPECT_TRUE(r.usable);
+  EXPECT_LT(std::abs(z), 3.0);
+  EXPECT_LT(r.initial_cost - r.final_cost, 50.0);  // rts starts next to the optimum
+}
+
+// A window longer than the voyage, solved to convergence with the same bias linearization
+// points, holds the batch problem: the same solution.
+TEST(Smoothers, WindowLongerThanTheVoyageEqualsBatch) {
+  sim::SimulationOptions so;
+  so.seed = 2;
+  const Dataset d = sim::Simulate(Load("paper_turn"), so);
+  SmootherOptions o;
+  o.window = 1e6;
+  o.window_iterations = 100;
+  o.batch_iterations = 100;
+  o.function_tolerance = 1e-15;  // to convergence
+  o.gate_probability = 0.0;
+  // The same bias linearization points: every IMU factor integrated at the initial bias
+  // estimate and never re-integrated (re-integration keeps a factor's first whitening, so the
+  // cost functions are equal only if the factors were made at the same bias).
+  o.imu_bias_at_initial = true;
+  o.relinearize_gyro_bias = 1e9;
+  o.relinearize_accel_bias = 1e9;
+  WindowReport wr;
+  BatchReport br;
+  const Trajectory window = RunWindow(d, o, &wr);
+  const Trajectory batch = RunBatch(d, o, &br);
+  EXPECT_NEAR(wr.final_cost, br.final_cost, 1e-6 * br.final_cost);
+  ASSERT_EQ(window.epochs.size(), batch.epochs.size());
+  double dp = 0.0, dv = 0.0, da = 0.0;
+  for (std::size_t k = 0; k < batch.epochs.size(); ++k) {
+    const EstimateEpoch &w = window.epochs[k], &b = batch.epochs[k];
+    ASSERT_EQ(w.t, b.t);
+    dp = std::max(dp, earth::NedDifference(w.pos, b.pos).cwiseAbs().maxCoeff());
+    dv = std::max(dv, (w.v_n - b.v_n).cwiseAbs().maxCoeff());
+    // Attitude without regard to the quaternion's sign.
+    da = std::max(da, so3::Log(Eigen::Matrix3d((w.q_nb * b.q_nb.conjugate()).toRotationMatrix()))
+                          .cwiseAbs()
+                          .maxCoeff());
+  }
+  std::printf(
+      "[figure] paper_turn seed 2, window (no state leaves) vs batch: %.1e m, %.1e m/s, "
+      "%.1e rad\n",
+      dp, dv, da);
+  EXPECT_LT(dp, 1e-5);
+  EXPECT_LT(dv, 1e-7);
+  EXPECT_LT(da, 1e-7);
+}
+
+TEST(Smoothers, CrlbOrdersItsBoundsAndNeedsTheTruth) {
+  const Trajectory b = MakeEstimator("crlb")->Run(Coastal());
+  ASSERT_FALSE(b.bounds.empty());
+  EXPECT_TRUE(b.epochs.empty());
+  int disordered = 0;
+  for (const BoundEpoch& e : b.bounds)
+    for (int i = 0; i < kErrorStateDim; ++i)
+      disordered +=
+          !(e.smoothing(i) <= e.lag(i) * (1 + 1e-9) && e.lag(i) <= e.filtering(i) * (1 + 1e-9));
+  EXPECT_EQ(disordered, 0) << "S <= L <= F in every component";
+  Dataset no_truth = Coastal();
+  no_truth.truth.clear();
+  try {
+    (void)MakeEstimator("crlb")->Run(no_truth);
+    FAIL() << "crlb ran without a truth";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("truth"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace seanav
