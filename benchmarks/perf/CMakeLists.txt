@@ -13,3 +13,6 @@ seanav_add_benchmark(bench_preintegration bench_preintegration.cc)
 seanav_add_benchmark(bench_simulator bench_simulator.cc)
 target_compile_definitions(bench_simulator
                            PRIVATE SEANAV_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+seanav_add_benchmark(bench_smoothers bench_smoothers.cc)
+target_compile_definitions(bench_smoothers
+                           PRIVATE SEANAV_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -63,6 +63,7 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
   const EarthModel& earth = *s.earth;
   const std::size_t n = s.nodes.size();
   const std::map<TimeNs, NominalState> start = RtsStart(d, o, earth);
+  const auto t_rts = std::chrono::steady_clock::now();
 
   // Initial values: rts where it has an epoch, IMU propagation from the state before elsewhere.
   std::vector<StateBlocks> x(n);
@@ -133,6 +134,7 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
     num_residuals += f.cost->num_residuals();
   }
 
+  const auto t_setup = std::chrono::steady_clock::now();
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.max_num_iterations = o.batch_iterations;
@@ -194,7 +196,9 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
     xs[k] = ToNominalState(earth, x[k].Get(), s.nodes[k].t);
   }
   const auto t_cov = std::chrono::steady_clock::now();
-  rep.solve_seconds = Seconds(t_start, t_solved);
+  rep.start_seconds = Seconds(t_start, t_rts);
+  rep.setup_seconds = Seconds(t_rts, t_setup);
+  rep.solve_seconds = Seconds(t_setup, t_solved);
   rep.covariance_seconds = Seconds(t_solved, t_cov);
   if (o.dense_output) smoothers::DenseFromStates(d, s.earth_options, xs, &t);
   t.log.push_back("t = " + FormatTime(s.nodes.back().t) + " s: batch over " + std::to_string(n) +

@@ -131,7 +131,8 @@ double* StateBlocks::block(int i) {
 
 Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* loss,
                      double const* const* params) {
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using RowMajor =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxResiduals, 4>;
   static const factors::RightQuaternionManifold kQuaternion;
   static constexpr int kTangentOffset[5] = {tangent::kPos, tangent::kAtt, tangent::kVel,
                                             tangent::kBg, tangent::kBa};
@@ -140,20 +141,21 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
   const int nb = static_cast<int>(sizes.size());
   if (nb != 5 && nb != 10)
     throw std::logic_error("a smoother factor reads 5 or 10 parameter blocks");
-  std::vector<RowMajor> jac(static_cast<std::size_t>(nb));
-  std::vector<double*> jp(static_cast<std::size_t>(nb));
+  if (m > kMaxResiduals) throw std::logic_error("a smoother factor has more than 15 residuals");
+  RowMajor jac[10];
+  double* jp[10];
   for (int i = 0; i < nb; ++i) {
-    jac[static_cast<std::size_t>(i)].resize(m, sizes[static_cast<std::size_t>(i)]);
-    jp[static_cast<std::size_t>(i)] = jac[static_cast<std::size_t>(i)].data();
+    jac[i].resize(m, sizes[static_cast<std::size_t>(i)]);
+    jp[i] = jac[i].data();
   }
   Linearized l;
   l.r.resize(m);
-  if (!f.Evaluate(params, l.r.data(), jp.data()) || !l.r.allFinite())
+  if (!f.Evaluate(params, l.r.data(), jp) || !l.r.allFinite())
     throw std::runtime_error("a factor could not be evaluated (non-finite residual)");
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, kErrorStateDim * (nb / 5));
+  FactorJacobian J = FactorJacobian::Zero(m, kErrorStateDim * (nb / 5));
   for (int i = 0; i < nb; ++i) {
     const int col = kErrorStateDim * (i / 5) + kTangentOffset[i % 5];
-    const RowMajor& a = jac[static_cast<std::size_t>(i)];
+    const RowMajor& a = jac[i];
     if (i % 5 == 1) {
       Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus;
       kQuaternion.PlusJacobian(params[i], plus.data());
@@ -179,8 +181,9 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
   // |r| = 1): there the residual carries no information, so it is clamped at 0.
   const double along = std::max(0.0, rho[1] + 2.0 * rho[2] * sq);
   if (sq > 0.0) {
-    const Eigen::VectorXd u = l.r / std::sqrt(sq);
-    const Eigen::RowVectorXd uJ = u.transpose() * J;
+    const ResidualVector u = l.r / std::sqrt(sq);
+    const Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 2 * kErrorStateDim> uJ =
+        u.transpose() * J;
     l.J = std::sqrt(rho[1]) * (J - u * uJ) + std::sqrt(along) * (u * uJ);
   } else {
     l.J = std::sqrt(rho[1]) * J;
@@ -200,15 +203,16 @@ void ChainInformation::Resize(std::size_t n) {
 void ChainInformation::Add(std::size_t k, const Linearized& l) {
   constexpr int N = kErrorStateDim;
   if (l.J.cols() == N) {
-    unary[k] += l.J.transpose() * l.J;
+    unary[k].noalias() += l.J.transpose() * l.J;
     g[k] += l.g;
     return;
   }
-  const auto Ji = l.J.leftCols<N>();
-  const auto Jj = l.J.rightCols<N>();
-  a[k] += Ji.transpose() * Ji;
-  c[k] += Ji.transpose() * Jj;
-  e[k] += Jj.transpose() * Jj;
+  const Eigen::Matrix<double, Eigen::Dynamic, 2 * N, 0, kMaxResiduals, 2 * N> J = l.J;
+  Eigen::Matrix<double, 2 * N, 2 * N> h;
+  h.noalias() = J.transpose() * J;
+  a[k] += h.topLeftCorner<N, N>();
+  c[k] += h.topRightCorner<N, N>();
+  e[k] += h.bottomRightCorner<N, N>();
   g[k] += l.g.head<N>();
   g[k + 1] += l.g.tail<N>();
 }

@@ -62,19 +62,26 @@ struct StateBlocks {
   double* block(int i);
 };
 
+/// At most 15 residuals and two states: fixed-capacity storage, no allocation per factor.
+inline constexpr int kMaxResiduals = 15;
+using ResidualVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxResiduals, 1>;
+using FactorJacobian =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxResiduals, 2 * kErrorStateDim>;
+using FactorGradient = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * kErrorStateDim, 1>;
+
 /// A whitened residual and its Jacobian with respect to the tangents of the one or two
 /// consecutive states it reads (15 or 30 columns: core's tangent order), under a robust loss
 /// with the Triggs correction (Triggs et al. 1999, "Bundle adjustment - a modern synthesis",
-/// Sec. 4.3; what Ceres' solver uses), so that J^T J is the Gauss-Newton Hessian of rho.
+/// Sec. 4.3), so that J^T J is the Gauss-Newton Hessian of rho.
 struct Linearized {
-  Eigen::VectorXd r;    ///< the factor's whitened residual
-  Eigen::MatrixXd J;    ///< corrected: J^T J is the information
-  Eigen::VectorXd g;    ///< the gradient of 1/2 rho(|r|^2) on the tangents: rho' J_raw^T r
+  ResidualVector r;     ///< the factor's whitened residual
+  FactorJacobian J;     ///< corrected: J^T J is the information
+  FactorGradient g;     ///< the gradient of 1/2 rho(|r|^2) on the tangents: rho' J_raw^T r
   double cost = 0.0;    ///< 1/2 rho(|r|^2)
   double weight = 1.0;  ///< rho'(|r|^2): 1 without a loss or inside its quadratic part
 };
 /// `params` the 5 or 10 blocks (one or two states). Throws std::runtime_error if the cost
-/// function fails.
+/// function fails, std::logic_error for more than kMaxResiduals residuals.
 Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* loss,
                      double const* const* params);
 

@@ -72,6 +72,35 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
   t->Number("function_tolerance", &o->function_tolerance, "",
             "a solve stops when an iteration changes the cost by less than this fraction", 0.0, 1.0,
             true, true);
+  t->Custom(
+      {"window_linear_solver", "sparse_normal_cholesky|dense_normal_cholesky|dense_qr", "", "",
+       "window: Ceres' linear solver", ""},
+      [o](const std::string& v) {
+        using L = SmootherOptions::LinearSolver;
+        if (v == "sparse_normal_cholesky") {
+          o->window_linear_solver = L::kSparseNormalCholesky;
+        } else if (v == "dense_normal_cholesky") {
+          o->window_linear_solver = L::kDenseNormalCholesky;
+        } else if (v == "dense_qr") {
+          o->window_linear_solver = L::kDenseQr;
+        } else {
+          throw std::invalid_argument(
+              "option 'window_linear_solver': expected one of "
+              "sparse_normal_cholesky|dense_normal_cholesky|dense_qr, got '" +
+              v + "'");
+        }
+      },
+      [o] {
+        switch (o->window_linear_solver) {
+          case SmootherOptions::LinearSolver::kDenseNormalCholesky:
+            return std::string("dense_normal_cholesky");
+          case SmootherOptions::LinearSolver::kDenseQr:
+            return std::string("dense_qr");
+          case SmootherOptions::LinearSolver::kSparseNormalCholesky:
+            break;
+        }
+        return std::string("sparse_normal_cholesky");
+      });
   t->Number("relinearize_gyro_bias", &o->relinearize_gyro_bias, "rad/s",
             "re-integrate an IMU factor when its first state's gyro bias moved more than this", 0.0,
             inf, true);

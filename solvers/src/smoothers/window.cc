@@ -61,7 +61,17 @@ class Window {
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     po.enable_fast_removal = true;
     problem_ = std::make_unique<ceres::Problem>(po);
-    so_.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    switch (o.window_linear_solver) {
+      case SmootherOptions::LinearSolver::kDenseNormalCholesky:
+        so_.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+        break;
+      case SmootherOptions::LinearSolver::kDenseQr:
+        so_.linear_solver_type = ceres::DENSE_QR;
+        break;
+      case SmootherOptions::LinearSolver::kSparseNormalCholesky:
+        so_.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+        break;
+    }
     so_.max_num_iterations = o.window_iterations;
     so_.num_threads = 1;
     so_.function_tolerance = o.function_tolerance;
@@ -185,8 +195,11 @@ class Window {
         }
         lagged.push_back(ToNominalState(earth, front.x.Get(), s_.nodes[front.node].t));
         MarginalizeFront();
-        info = Information();
-        filtering = smoothers::FilteringInformation(info);
+        if (win_.size() > 1 && node.t - s_.nodes[win_.front().node].t > lag) {
+          // Another state leaves (after a gap): its lag information needs the new window's.
+          info = Information();
+          filtering = smoothers::FilteringInformation(info);
+        }
         marg_s += Seconds(m0, Clock::now());
       }
       const auto t4 = Clock::now();

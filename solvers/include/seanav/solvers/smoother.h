@@ -55,12 +55,20 @@ struct SmootherOptions {
   /// `window`: chi-square check of each new measurement against the window's prediction, with the
   /// measurement's dof (0 = none). 0.999: 16.27 for 3 dof.
   double gate_probability = 0.999;
-  /// Solver iterations per epoch (`window`) and for the whole voyage (`batch`).
-  int window_iterations = 3;
+  /// Solver iterations per epoch (`window`) and for the whole voyage (`batch`). The window
+  /// solves all its states again at every epoch, so each state gets one iteration per epoch it
+  /// spends there (11 at 10 s and 1 Hz): on coastal one per epoch gave the same lagged estimates
+  /// as three to 0.002 sigma, at 0.95 ms per epoch against 1.39 (bench_smoothers, docs).
+  int window_iterations = 1;
   int batch_iterations = 50;
   /// A solve stops when an iteration changes the cost by less than this fraction (Ceres'
-  /// function tolerance; its gradient and parameter tolerances are set far below it).
-  double function_tolerance = 1e-12;
+  /// function tolerance; its gradient and parameter tolerances are set far below it). Below
+  /// about 1e-12 the cost's own rounding (1e-8 on an hour's cost of 1e4) makes iterations that
+  /// only fail.
+  double function_tolerance = 1e-10;
+  /// The window's linear solver (measured in bench_smoothers, docs/smoothers.md).
+  enum class LinearSolver { kSparseNormalCholesky, kDenseNormalCholesky, kDenseQr };
+  LinearSolver window_linear_solver = LinearSolver::kSparseNormalCholesky;
   /// ImuFactor::Relinearize policy: a factor's preintegration is redone at its first state's
   /// bias estimate when that has moved from the linearization point by more than these (infinity
   /// norm); below them the first-order bias correction is used. Defaults: the preintegration's
@@ -89,6 +97,8 @@ struct BatchReport {
   int num_residuals = 0;           ///< m
   int num_tangent_parameters = 0;  ///< n (15 per state)
   bool usable = true;              ///< Ceres' IsSolutionUsable
+  double start_seconds = 0.0;      ///< wall time of the rts start
+  double setup_seconds = 0.0;      ///< the states, preintegration and the problem
   double solve_seconds = 0.0, covariance_seconds = 0.0;
 };
 
