@@ -2,6 +2,7 @@
 // figures and their mean with its standard error over seeds (docs/estimators.md,
 // "Monte-Carlo runs"). The seed of the benchmark suite to come.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <cmath>
@@ -38,6 +39,19 @@ struct RunFigures {
   std::size_t outliers = 0, outliers_accepted = 0;  ///< position fixes that are
   std::size_t reacquisitions = 0;                   ///< re-acquisitions (all kinds)
   std::vector<int> returns;  ///< per outage: the first accepted position fix after it (1 = first)
+  /// Per epoch (time order): |dp|^2 (m^2) and the yaw error component phi_d^2 (rad^2), for the
+  /// ratio to a bound; mean NEES of the 5 blocks (position, velocity, attitude, b_g, b_a).
+  std::vector<TimeNs> times;
+  std::vector<double> err2_pos, err2_yaw;
+  double nees[6] = {0, 0, 0, 0, 0, 0};  ///< ... and yaw alone (phi_d, 1 dof)
+};
+
+// A run's Cramer-Rao bounds per epoch (crlb): the 3D position variance and the yaw variance of
+// each bound (S, F, L).
+struct RunBound {
+  std::uint64_t seed = 0;
+  std::vector<TimeNs> times;
+  std::vector<double> pos[3], yaw[3];  ///< [S, F, L], m^2 and rad^2
 };
 
 // A fix is an outlier when its actual error (against the truth's antenna at its stamp) lies
@@ -54,6 +68,24 @@ RunFigures Score(const Dataset& d, const Trajectory& t, const std::string& model
   const eval::Summary s = eval::Summarize(e);
   f.rms3d = s.norm3d.rms;
   f.nees_pos = s.mean_nees_pos;
+  std::size_t n_nees[6] = {0, 0, 0, 0, 0, 0};
+  for (std::size_t k = 0; k < e.epochs.size(); ++k) {
+    const eval::EpochError& x = e.epochs[k];
+    f.times.push_back(x.t);
+    f.err2_pos.push_back(x.dp_n.squaredNorm());
+    f.err2_yaw.push_back(x.phi_n(2) * x.phi_n(2));
+    const EstimateEpoch& est = t.epochs[k];  // ComputeErrors keeps the epochs' order
+    const double yaw = est.has_covariance && t.has_attitude
+                           ? x.phi_n(2) * x.phi_n(2) / est.P(kAtt + 2, kAtt + 2)
+                           : NAN;
+    const double v[6] = {x.nees_pos, x.nees_vel, x.nees_att, x.nees_bg, x.nees_ba, yaw};
+    for (int i = 0; i < 6; ++i)
+      if (std::isfinite(v[i])) {
+        f.nees[i] += v[i];
+        ++n_nees[i];
+      }
+  }
+  for (int i = 0; i < 6; ++i) f.nees[i] = n_nees[i] ? f.nees[i] / n_nees[i] : NAN;
   // Which fixes are outliers.
   std::map<TimeNs, bool> outlier;
   const TimeNs latency = SecondsToNs(d.info.gnss.latency);
@@ -121,6 +153,31 @@ std::vector<std::string> SplitList(const std::string& s) {
   return v;
 }
 
+RunBound BoundOf(const Trajectory& t, std::uint64_t seed) {
+  RunBound b;
+  b.seed = seed;
+  for (const BoundEpoch& e : t.bounds) {
+    b.times.push_back(e.t);
+    const Vector15d* s[3] = {&e.smoothing, &e.filtering, &e.lag};
+    for (int i = 0; i < 3; ++i) {
+      b.pos[i].push_back(s[i]->segment<3>(kPos).squaredNorm());
+      b.yaw[i].push_back((*s[i])(kAtt + 2) * (*s[i])(kAtt + 2));
+    }
+  }
+  return b;
+}
+
+// The bound an estimator is compared with: batch and rts use every measurement (S), window's
+// lagged estimates the measurements up to the lag (L), filters and window's online estimates
+// those up to the epoch (F).
+int BoundFor(const std::string& label) {
+  const std::string name = label.substr(0, label.find(':'));
+  if (label.find("/online") != std::string::npos) return 1;
+  if (name == "batch" || name == "rts") return 0;
+  if (name == "window") return 2;
+  return 1;
+}
+
 // An estimator entry: NAME[:KEY=VALUE[:KEY=VALUE...]], its own options after the common ones.
 struct EstimatorSpec {
   std::string label, name;
@@ -167,8 +224,10 @@ int main(int argc, char** argv) {
       "Simulates each seed in each model, runs every estimator on the same data and prints per\n"
       "run: 3D position RMS (m), mean position NEES (3 dof), the share of valid position fixes\n"
       "gated, outliers accepted, re-acquisitions, and for each GNSS outage the first accepted\n"
-      "position fix after it. Then the mean over seeds with its standard error, and, with two\n"
-      "models, the per-seed ratio of the second's RMS to the first's.\n\nOptions");
+      "position fix after it. Then the mean over seeds with its standard error, the mean NEES of\n"
+      "each 3-dof block, with --bound each estimator's RMS over the Cramer-Rao bound, and, with\n"
+      "two models, the per-seed ratio of the second's RMS to the first's. `window` is scored\n"
+      "twice: its lagged estimates and its online ones (window/online).\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
       "scenario", po::value(&scenario_arg), "scenario name (data/scenarios) or YAML file")(
       "grade", po::value(&grade)->default_value("industrial"), "IMU grade")(
@@ -181,8 +240,12 @@ int main(int argc, char** argv) {
       "first-seed", po::value(&first_seed)->default_value(0), "the first seed")(
       "jobs,j", po::value(&jobs)->default_value(0), "parallel runs (0 = the number of cores)")(
       "set", po::value(&sets)->composing(),
-      "KEY=VALUE: an option of every estimator that has it (repeatable)")("quiet,q",
-                                                                          "no progress on stderr");
+      "KEY=VALUE: an option of every estimator that has it (repeatable)")(
+      "bound",
+      "also run crlb on the model-matched runs and print each estimator's RMS over its bound "
+      "(batch, rts: smoothing; window: lag; filters and window/online: filtering), with the "
+      "bound averaged over the seeds, and the mean NEES of every 3-dof block")(
+      "quiet,q", "no progress on stderr");
   po::variables_map vm;
   if (const int rc = app::ParseCommandLine("seanav-mc", argc, argv, opts, &vm); rc >= 0) return rc;
   if (scenario_arg.empty()) {
@@ -202,7 +265,11 @@ int main(int argc, char** argv) {
     for (const std::string& x : SplitList(estimators_arg)) {
       specs.push_back(ParseSpec(x));
       estimators.push_back(x);
+      if (specs.back().name == "window") estimators.push_back(x + "/online");
     }
+    const bool with_bound = vm.count("bound") > 0;
+    const EstimatorSpec crlb_spec = ParseSpec("crlb");
+    if (with_bound) (void)MakeEstimator("crlb", OptionsFor(crlb_spec, OptionValues{}));
     OptionValues options;
     for (const std::string& s : sets) options.push_back(ParseOptionAssignment(s));
     // Fail on a bad estimator, option, grade or model before any run.
@@ -233,6 +300,7 @@ int main(int argc, char** argv) {
     for (int s = 0; s < seeds; ++s)
       for (const std::string& m : models) work.push_back({first_seed + s, m});
     std::vector<std::vector<RunFigures>> results(work.size());
+    std::vector<RunBound> bounds(work.size());
     std::vector<std::vector<std::string>> logs(work.size());
     std::atomic<std::size_t> next{0}, done{0};
     std::mutex io;
@@ -250,9 +318,17 @@ int main(int argc, char** argv) {
           so.model = work[k].model;
           so.seed = work[k].seed;
           const Dataset d = Simulate(sc, so);
+          if (with_bound && work[k].model == "matched")
+            bounds[k] =
+                BoundOf(MakeEstimator("crlb", OptionsFor(crlb_spec, options))->Run(d), so.seed);
           for (const EstimatorSpec& e : specs) {
             const Trajectory t = MakeEstimator(e.name, OptionsFor(e, options))->Run(d);
             results[k].push_back(Score(d, t, work[k].model, e.label));
+            if (!t.online.empty()) {
+              Trajectory online = t;
+              online.epochs = t.online;
+              results[k].push_back(Score(d, online, work[k].model, e.label + "/online"));
+            }
             for (const std::string& l : t.log)
               logs[k].push_back(e.label + " " + work[k].model + " seed " +
                                 std::to_string(work[k].seed) + ": " + l);
@@ -315,6 +391,80 @@ int main(int argc, char** argv) {
             "%-10s %-24s %9.3f +- %-5.3f %8.2f +- %-5.2f %8.3f +- %-6.3f %7.2f (%zu/%zu) %8zu %d\n",
             m.c_str(), e.c_str(), a.mean, a.se, b.mean, b.se, c.mean, c.se,
             out ? 100.0 * acc / out : 0.0, acc, out, reacq, worst);
+      }
+    if (with_bound) {
+      // The bound averaged over the seeds (each seed's true biases differ), per epoch, then
+      // over the epochs; each seed's RMS over it; mean, standard error and 95% interval.
+      std::map<TimeNs, std::array<double, 6>> sum;
+      std::size_t n_bound = 0;
+      for (const RunBound& b : bounds) {
+        if (b.times.empty()) continue;
+        ++n_bound;
+        for (std::size_t i = 0; i < b.times.size(); ++i) {
+          std::array<double, 6>& a = sum[b.times[i]];
+          for (int j = 0; j < 3; ++j) {
+            a[static_cast<std::size_t>(j)] += b.pos[j][i];
+            a[static_cast<std::size_t>(3 + j)] += b.yaw[j][i];
+          }
+        }
+      }
+      std::printf(
+          "\nRMS over the Cramer-Rao bound (matched runs, bound averaged over %zu seeds; "
+          "mean +- standard error [95%% interval])\n",
+          n_bound);
+      std::printf("%-24s %5s %32s %32s %8s\n", "estimator", "bound", "3D position per seed",
+                  "yaw per seed", "pooled");
+      const char* bound_names[3] = {"S", "F", "L"};
+      for (const std::string& e : estimators) {
+        const int which = BoundFor(e);
+        std::vector<double> rp, ry;
+        double pooled_e = 0.0, pooled_b = 0.0;  // all seeds' squared errors over the bound's
+        for (const auto& rs : results)
+          for (const RunFigures& f : rs) {
+            if (f.model != "matched" || f.estimator != e) continue;
+            double ep = 0.0, ey = 0.0, bp = 0.0, by = 0.0;
+            std::size_t n = 0;
+            for (std::size_t i = 0; i < f.times.size(); ++i) {
+              const auto it = sum.find(f.times[i]);
+              if (it == sum.end()) continue;
+              ep += f.err2_pos[i];
+              ey += f.err2_yaw[i];
+              bp += it->second[static_cast<std::size_t>(which)] / n_bound;
+              by += it->second[static_cast<std::size_t>(3 + which)] / n_bound;
+              ++n;
+            }
+            if (n == 0 || bp <= 0.0 || by <= 0.0) continue;
+            rp.push_back(std::sqrt(ep / bp));
+            ry.push_back(std::sqrt(ey / by));
+            pooled_e += ep;
+            pooled_b += bp;
+          }
+        const MeanSe a = Stat(rp), b = Stat(ry);
+        std::printf("%-24s %5s %8.3f +- %.3f [%.3f, %.3f] %8.3f +- %.3f [%.3f, %.3f] %8.3f\n",
+                    e.c_str(), bound_names[which], a.mean, a.se, a.mean - 1.96 * a.se,
+                    a.mean + 1.96 * a.se, b.mean, b.se, b.mean - 1.96 * b.se, b.mean + 1.96 * b.se,
+                    pooled_b > 0.0 ? std::sqrt(pooled_e / pooled_b) : NAN);
+      }
+    }
+    std::printf(
+        "\nmean NEES per block over epochs, mean +- standard error over seeds (3 for a "
+        "consistent 3-dof block, 1 for yaw)\n");
+    std::printf("%-10s %-24s %16s %16s %16s %16s %16s %16s\n", "model", "estimator", "position",
+                "velocity", "attitude", "gyro bias", "accel bias", "yaw");
+    for (const std::string& m : models)
+      for (const std::string& e : estimators) {
+        std::vector<double> v[6];
+        for (const auto& rs : results)
+          for (const RunFigures& f : rs)
+            if (f.model == m && f.estimator == e)
+              for (int i = 0; i < 6; ++i)
+                if (std::isfinite(f.nees[i])) v[i].push_back(f.nees[i]);
+        std::printf("%-10s %-24s", m.c_str(), e.c_str());
+        for (int i = 0; i < 6; ++i) {
+          const MeanSe a = Stat(v[i]);
+          std::printf(" %8.3f +- %-5.3f", a.mean, a.se);
+        }
+        std::printf("\n");
       }
     if (models.size() == 2) {
       std::printf("\nper-seed ratio of rms3d, %s / %s (mean +- standard error)\n",

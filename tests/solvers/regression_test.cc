@@ -1,4 +1,4 @@
-// Accuracy regression for the filters (fixed seeds). Two guards:
+// Accuracy regression for the filters, the smoothers and the bound (fixed seeds). Two guards:
 //  1. data/baselines/filters.yaml: the metrics measured when the baseline was last accepted,
 //     each with a relative tolerance. Regenerate after an intended change with
 //       SEANAV_UPDATE_BASELINES=1 build/release/bin/solvers_regression_test
@@ -50,6 +50,11 @@ const Case kCases[] = {
     {"harbour", "matched", "rts", 0.6, 1.0},
     {"coastal", "matched", "eskf", 1.0, 3.0},
     {"coastal", "matched", "rts", 0.6, 1.0},
+    // The smoothers (window: its lagged estimates), and the bound, whose "h_rms_m" and
+    // "yaw_rms_deg" are the RMS of its smoothing sigmas (Measure).
+    {"coastal", "matched", "window", 0.8, 2.0},
+    {"coastal", "matched", "batch", 0.6, 1.0},
+    {"coastal", "matched", "crlb", 0.5, 0.6},
     // Realistic sensors: honest noise and, on the trawler's outages, re-acquisition.
     {"coastal", "realistic", "eskf", 1.0, 3.0, 6.0},
     {"trawler", "realistic", "eskf", 1.5, 3.0, 6.0},
@@ -57,7 +62,26 @@ const Case kCases[] = {
 };
 
 std::map<std::string, double> Measure(const Dataset& d, const std::string& estimator) {
-  const eval::Summary s = eval::Summarize(eval::ComputeErrors(MakeEstimator(estimator)->Run(d), d));
+  const Trajectory t = MakeEstimator(estimator)->Run(d);
+  if (!t.bounds.empty()) {
+    // A bound: the RMS over the epochs of its horizontal and yaw sigmas, S, F and L.
+    double h[3] = {0, 0, 0}, yaw[3] = {0, 0, 0};
+    for (const BoundEpoch& b : t.bounds) {
+      const Vector15d* v[3] = {&b.smoothing, &b.filtering, &b.lag};
+      for (int i = 0; i < 3; ++i) {
+        h[i] += v[i]->segment<2>(kPos).squaredNorm();
+        yaw[i] += (*v[i])(kAtt + 2) * (*v[i])(kAtt + 2);
+      }
+    }
+    const double n = static_cast<double>(t.bounds.size()), deg = 180.0 / M_PI;
+    return {{"h_rms_m", std::sqrt(h[0] / n)},
+            {"yaw_rms_deg", std::sqrt(yaw[0] / n) * deg},
+            {"filtering_h_rms_m", std::sqrt(h[1] / n)},
+            {"filtering_yaw_rms_deg", std::sqrt(yaw[1] / n) * deg},
+            {"lag_h_rms_m", std::sqrt(h[2] / n)},
+            {"lag_yaw_rms_deg", std::sqrt(yaw[2] / n) * deg}};
+  }
+  const eval::Summary s = eval::Summarize(eval::ComputeErrors(t, d));
   return {{"h_rms_m", s.horizontal.rms},
           {"h_p95_m", s.horizontal.p95},
           {"d_rms_m", s.down.rms},
@@ -93,11 +117,22 @@ TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
     }
     const std::map<std::string, double> m = Measure(data[set], c.estimator);
     const std::string key = set + "/" + c.estimator + "/seed0";
-    std::printf(
-        "[figure] %-28s h_rms %.3f m  h_p95 %.3f m  vel_rms %.4f m/s  yaw_rms %.3f deg  NEES pos "
-        "%.2f\n",
-        key.c_str(), m.at("h_rms_m"), m.at("h_p95_m"), m.at("vel_rms_m_s"), m.at("yaw_rms_deg"),
-        m.at("nees_pos"));
+    if (m.count("nees_pos")) {
+      std::printf(
+          "[figure] %-28s h_rms %.3f m  h_p95 %.3f m  vel_rms %.4f m/s  yaw_rms %.3f deg  NEES "
+          "pos %.2f\n",
+          key.c_str(), m.at("h_rms_m"), m.at("h_p95_m"), m.at("vel_rms_m_s"), m.at("yaw_rms_deg"),
+          m.at("nees_pos"));
+    } else {
+      std::printf(
+          "[figure] %-28s bound sigmas (RMS): horizontal S %.3f F %.3f L %.3f m, yaw S "
+          "%.3f F %.3f L %.3f deg\n",
+          key.c_str(), m.at("h_rms_m"), m.at("filtering_h_rms_m"), m.at("lag_h_rms_m"),
+          m.at("yaw_rms_deg"), m.at("filtering_yaw_rms_deg"), m.at("lag_yaw_rms_deg"));
+      // The bound's order cannot move with a baseline either: S <= L <= F.
+      EXPECT_LE(m.at("h_rms_m"), m.at("lag_h_rms_m")) << key;
+      EXPECT_LE(m.at("lag_h_rms_m"), m.at("filtering_h_rms_m")) << key;
+    }
     EXPECT_LT(m.at("h_rms_m"), c.max_h_rms) << key << ": absolute bound";
     EXPECT_LT(m.at("yaw_rms_deg"), c.max_yaw_rms_deg) << key << ": absolute bound";
     if (c.max_nees_pos > 0.0) {
@@ -117,7 +152,7 @@ TEST(Regression, FiltersAgainstBaselinesAndAbsoluteBounds) {
   if (update) {
     YAML::Emitter em;
     em << YAML::Comment(
-              "Filter accuracy baselines, fixed seed 0, written by "
+              "Filter, smoother and bound accuracy baselines, fixed seed 0, written by "
               "tests/solvers/regression_test.cc "
               "with SEANAV_UPDATE_BASELINES=1. Absolute bounds live in the test.")
        << out;

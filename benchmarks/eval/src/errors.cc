@@ -177,6 +177,16 @@ ErrorSeries ErrorsAt(const Trajectory& traj, const std::vector<Estimate>& estima
       e.roll = e.pitch = e.yaw = kNaN;
       e.nees_att = kNaN;
     }
+    if (traj.has_biases) {
+      e.db_g = tr.b_g - est.b_g;
+      e.db_a = tr.b_a - est.b_a;
+      e.nees_bg = P ? Mahalanobis2(e.db_g, P->block<3, 3>(kBg, kBg)) : kNaN;
+      e.nees_ba = P ? Mahalanobis2(e.db_a, P->block<3, 3>(kBa, kBa)) : kNaN;
+    } else {
+      e.db_g.setConstant(kNaN);
+      e.db_a.setConstant(kNaN);
+      e.nees_bg = e.nees_ba = kNaN;
+    }
     out.epochs.push_back(e);
   }
   return out;

@@ -64,6 +64,9 @@ struct EpochError {
   double nees_pos = 0.0;  ///< dp^T P_pos^-1 dp (3 dof)
   double nees_vel = 0.0;  ///< dv^T P_vel^-1 dv (3 dof)
   double nees_att = 0.0;  ///< phi^T P_att^-1 phi (3 dof)
+  /// Bias errors, true - est (rad/s, m/s^2), and their NEES (3 dof each); NaN without biases.
+  Eigen::Vector3d db_g = Eigen::Vector3d::Zero(), db_a = Eigen::Vector3d::Zero();
+  double nees_bg = 0.0, nees_ba = 0.0;
 };
 
 struct ErrorSeries {
