@@ -86,7 +86,7 @@ BENCHMARK(BM_Window)
     ->Args({1, 0, 2})
     ->Args({1, 1, 3})
     ->Args({1, 2, 3})
-    ->Args({24, 0, 3})
+    ->Args({24, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

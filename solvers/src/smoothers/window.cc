@@ -89,6 +89,14 @@ class Window {
     t.estimator = "window";
     for (const auto& m : s_.models) t.innovation_kinds.push_back({m->kind(), m->components()});
     WindowReport rep;
+    // Outputs sized once: growing a vector of 86400 epochs (1.9 kB each) by copying stalled one
+    // epoch of the 24 h voyage for half a second.
+    t.epochs.reserve(s_.nodes.size());
+    t.online.reserve(s_.nodes.size());
+    t.innovations.reserve(s_.meas.size());
+    for (auto* v : {&rep.epoch_seconds, &rep.solve_seconds, &rep.marginalization_seconds,
+                    &rep.covariance_seconds, &rep.preintegration_seconds})
+      v->reserve(s_.nodes.size());
     // The first state with its prior.
     AddSlot(0, ToImuState(earth, s_.x0));
     {
