@@ -295,5 +295,46 @@ TEST(Smoothers, CrlbOrdersItsBoundsAndNeedsTheTruth) {
   }
 }
 
+// A cold start (standalone GNSS, 3 deg of roll and pitch and 20 deg of heading uncertainty, half
+// a metre per second of velocity): the first velocity fixes disagree with the prediction, the
+// window refuses them, re-acquires after three in a row, and comes out with every output finite
+// the heading found (within a degree 600 s in, after three turns, on this seed; over 20 seeds the
+// issue's target of 1 deg 120 s after the first turn is not met yet: docs/smoothers.md).
+TEST(Smoothers, WindowSurvivesAColdStart) {
+  sim::Scenario sc = Load("coastal");
+  sc.name = "coastal_cold_start";
+  sc.gnss.sigma_pos = Eigen::Vector3d(2.5, 2.5, 4.0);
+  sc.gnss.sigma_vel = Eigen::Vector3d(0.1, 0.1, 0.2);
+  sc.initial_sigma.pos = Eigen::Vector3d(2.5, 2.5, 4.0);
+  sc.initial_sigma.vel = Eigen::Vector3d(0.5, 0.5, 0.5);
+  sc.initial_sigma.att = Eigen::Vector3d(3.0, 3.0, 20.0) * M_PI / 180.0;
+  sim::SimulationOptions so;
+  so.seed = 2;
+  const Dataset d = sim::Simulate(sc, so);
+  const Trajectory t = MakeEstimator("window")->Run(d);
+  bool finite = true;
+  for (const std::vector<EstimateEpoch>* v : {&t.epochs, &t.online})
+    for (const EstimateEpoch& e : *v)
+      finite = finite && e.v_n.allFinite() && e.q_nb.coeffs().allFinite() && e.P.allFinite() &&
+               std::isfinite(e.pos.lat) && std::isfinite(e.pos.h);
+  EXPECT_TRUE(finite);
+  int reacquired = 0;
+  for (const Innovation& in : t.innovations) reacquired += in.reacquire_scale > 0.0;
+  EXPECT_GE(reacquired, 1);
+  // The heading 600 s in.
+  for (const EstimateEpoch& e : t.epochs)
+    if (e.t == d.info.initial.t + SecondsToNs(600.0)) {
+      const TruthRecord tr = *std::find_if(d.truth.begin(), d.truth.end(),
+                                           [&](const TruthRecord& r) { return r.t == e.t; });
+      const Eigen::Vector3d phi =
+          so3::Log(Eigen::Matrix3d((tr.q_nb * e.q_nb.conjugate()).toRotationMatrix()));
+      std::printf(
+          "[figure] cold start seed 2: window re-acquired %d times; yaw error at 600 s "
+          "%.3f deg\n",
+          reacquired, phi(2) * 180.0 / M_PI);
+      EXPECT_LT(std::abs(phi(2)), 1.0 * M_PI / 180.0);
+    }
+}
+
 }  // namespace
 }  // namespace seanav

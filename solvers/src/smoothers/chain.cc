@@ -1,6 +1,7 @@
 #include "chain.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
@@ -233,10 +234,29 @@ Matrix15d InverseSpd(const Matrix15d& m, const char* what) {
   const Vector15d s = d.cwiseSqrt().cwiseInverse();
   const Matrix15d scaled = s.asDiagonal() * (0.5 * (m + m.transpose())) * s.asDiagonal();
   const Eigen::LLT<Matrix15d> llt(scaled);
-  if (llt.info() != Eigen::Success)
-    throw std::runtime_error(std::string(what) + ": the information is not positive definite");
-  const Matrix15d inv = s.asDiagonal() * llt.solve(Matrix15d::Identity()) * s.asDiagonal();
+  Matrix15d inv_scaled;
+  if (llt.info() == Eigen::Success) {
+    inv_scaled = llt.solve(Matrix15d::Identity());
+  } else {
+    // Positive semidefinite to rounding only (a direction left with almost no information, as
+    // when every position fix of a window was refused): the eigenvalues floored at 1e-12 of the
+    // largest, so the covariance there is large instead of undefined, and counted.
+    const Eigen::SelfAdjointEigenSolver<Matrix15d> eig(scaled);
+    const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+    if (!(eig.eigenvalues().maxCoeff() > 0.0))
+      throw std::runtime_error(std::string(what) + ": the information is not positive definite");
+    inv_scaled = eig.eigenvectors() *
+                 eig.eigenvalues().cwiseMax(floor).cwiseInverse().asDiagonal() *
+                 eig.eigenvectors().transpose();
+    ++FlooredInversions();
+  }
+  const Matrix15d inv = s.asDiagonal() * inv_scaled * s.asDiagonal();
   return 0.5 * (inv + inv.transpose());
+}
+
+int& FlooredInversions() {
+  thread_local int n = 0;
+  return n;
 }
 
 std::vector<Matrix15d> Marginals(const ChainInformation& info) {

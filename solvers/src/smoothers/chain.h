@@ -116,8 +116,13 @@ std::vector<Matrix15d> FilteringInformation(const ChainInformation& info);
 Matrix15d LagInformation(const ChainInformation& info, const std::vector<Matrix15d>& filtering,
                          std::size_t k, std::size_t n);
 
-/// Inverse of a symmetric positive definite matrix (throws std::runtime_error otherwise).
+/// Inverse of a symmetric positive definite matrix, after scaling it to a unit diagonal. A
+/// matrix positive semidefinite to rounding only has its scaled eigenvalues floored at 1e-12 of
+/// the largest (counted in FlooredInversions); throws std::runtime_error for a non-finite one or
+/// one without any positive direction.
 Matrix15d InverseSpd(const Matrix15d& m, const char* what);
+/// How many InverseSpd calls of this thread had to floor eigenvalues.
+int& FlooredInversions();
 
 /// The robust loss of the options (null for none).
 std::unique_ptr<ceres::LossFunction> MakeLoss(const SmootherOptions& o);

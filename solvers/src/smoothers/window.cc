@@ -17,8 +17,10 @@
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <deque>
+#include <map>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "chain.h"
@@ -110,6 +112,7 @@ class Window {
     std::vector<NominalState> lagged;
     const TimeNs lag = SecondsToNs(o_.window);
     for (std::size_t k = 1; k < s_.nodes.size(); ++k) {
+      current_t_ = s_.nodes[k].t;
       const auto t0 = Clock::now();
       Slot& prev = win_.back();
       const ImuState x_prev = prev.x.Get();
@@ -149,6 +152,18 @@ class Window {
         in.S = H * P_pred * H.transpose() + sm.m.R;
         in.nis = in.y.dot(in.S.ldlt().solve(in.y));
         in.rejected = o_.gate_probability > 0.0 && in.nis > Gate(static_cast<int>(in.y.size()));
+        // Re-acquisition: after kReacquireAfter refused measurements of a kind in a row, the
+        // next is taken without the check (the window re-solves its states with it, so a run of
+        // consistent fixes pulls a drifted window back, which a filter cannot do).
+        int& run = rejected_run_[in.kind];
+        if (in.rejected && run >= kReacquireAfter) {
+          in.rejected = false;
+          in.reacquire_scale = 1.0;
+          t.log.push_back("t = " + FormatTime(in.t) + " s: window took a " + in.kind +
+                          " measurement (NIS " + std::to_string(in.nis) + ") after " +
+                          std::to_string(run) + " refused in a row");
+        }
+        run = in.rejected ? run + 1 : 0;
         rep.rejected += in.rejected;
         t.innovations.push_back(in);
         if (in.rejected) continue;
@@ -233,6 +248,11 @@ class Window {
         t.epochs.push_back(smoothers::Output(earth, win_[j].x.Get(), tj, sigma[j]));
       lagged.push_back(ToNominalState(earth, win_[j].x.Get(), tj));
     }
+    if (smoothers::FlooredInversions() > 0)
+      t.log.push_back("t = " + FormatTime(s_.nodes.back().t) +
+                      " s: " + std::to_string(smoothers::FlooredInversions()) +
+                      " covariances of the window had directions without information "
+                      "(eigenvalues floored at 1e-12)");
     if (o_.dense_output) smoothers::DenseFromStates(d_ref(), s_.earth_options, lagged, &t);
     if (report) *report = rep;
     return t;
@@ -370,15 +390,26 @@ class Window {
   Matrix15d newest_info_ = Matrix15d::Identity();
   std::vector<double> gates_;
   bool relinearized_last_ = false;  ///< IMU factors re-integrated after the last solve
+  static constexpr int kReacquireAfter = 3;
+  std::map<std::string, int> rejected_run_;  ///< refused measurements in a row, per kind
+
+ public:
+  TimeNs current_t_ = 0;  ///< the epoch being processed (for error messages)
 };
 
 }  // namespace
 
 Trajectory RunWindow(const Dataset& d, const SmootherOptions& o, WindowReport* report) {
   const smoothers::Setup s = smoothers::MakeSetup(d, o);
+  smoothers::FlooredInversions() = 0;
   Window w(s, o);
   w.set_dataset(&d);
-  return w.Run(report);
+  try {
+    return w.Run(report);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("window, at the epoch t = " + FormatTime(w.current_t_) +
+                             " s: " + e.what());
+  }
 }
 
 }  // namespace seanav
