@@ -336,5 +336,23 @@ TEST(Smoothers, WindowSurvivesAColdStart) {
     }
 }
 
+// First-estimate Jacobians change only how the oldest state's factors are linearized, at
+// points within a fraction of a sigma of each other on model-matched data: the lagged estimates
+// stay within 0.1 sigma of the plain window's at the 99th percentile (a wrong Jacobian, such as
+// the quaternion block's mapping, would move them by sigmas or stop the solve).
+TEST(Smoothers, FirstEstimateJacobiansChangeLittleWhereLinearizationIsGood) {
+  const Trajectory plain = MakeEstimator("window")->Run(Coastal());
+  const Trajectory fej =
+      MakeEstimator("window", {{"first_estimate_jacobians", "true"}})->Run(Coastal());
+  const Compared c = Compare(fej.epochs, plain.epochs, 0.0, 0.99);
+  std::printf(
+      "[figure] coastal seed 3, window with first-estimate Jacobians vs plain, 99th "
+      "percentile: position %.4f, velocity %.4f, yaw %.4f sigma\n",
+      c.pos, c.vel, c.yaw);
+  EXPECT_LT(c.pos, 0.1);
+  EXPECT_LT(c.vel, 0.1);
+  EXPECT_LT(c.yaw, 0.1);
+}
+
 }  // namespace
 }  // namespace seanav

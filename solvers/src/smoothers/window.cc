@@ -15,6 +15,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -42,6 +43,67 @@ struct Factor {
   std::unique_ptr<ceres::CostFunction> cost;
   std::unique_ptr<ceres::LossFunction> loss;
   ceres::ResidualBlockId id = nullptr;
+  /// First-estimate Jacobians: `cost` with the Jacobians of its first state's blocks held at
+  /// that state's linearization point (null: plain).
+  std::unique_ptr<ceres::CostFunction> first_estimate;
+  const ceres::CostFunction& active() const { return first_estimate ? *first_estimate : *cost; }
+};
+
+// A cost function whose Jacobians with respect to its first five blocks (one state) are those at
+// fixed values x_lin (the state's linearization point in the marginalization prior), its residual
+// and other Jacobians those at the current values: first-estimate Jacobians (Huang, Mourikis and
+// Roumeliotis 2010, "Observability-based rules for designing consistent EKF SLAM estimators";
+// Leutenegger et al. 2015 for the sliding window). The quaternion block's ambient Jacobian is the
+// tangent one at x_lin times MinusJacobian at the current value, so that Ceres' product with
+// PlusJacobian there gives the tangent Jacobian at x_lin back.
+class FirstEstimateCost final : public ceres::CostFunction {
+ public:
+  FirstEstimateCost(const ceres::CostFunction* inner, const smoothers::StateBlocks& x_lin)
+      : inner_(inner), x_lin_(x_lin) {
+    set_num_residuals(inner->num_residuals());
+    *mutable_parameter_block_sizes() = inner->parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* p, double* r, double** jac) const override {
+    if (!inner_->Evaluate(p, r, jac)) return false;
+    if (!jac) return true;
+    const int m = num_residuals();
+    const std::size_t nb = parameter_block_sizes().size();
+    std::vector<const double*> q(p, p + nb);
+    smoothers::StateBlocks lin = x_lin_;
+    for (int b = 0; b < 5; ++b) q[static_cast<std::size_t>(b)] = lin.block(b);
+    std::vector<std::vector<double>> j0(5);
+    std::vector<double*> jp(nb, nullptr);
+    for (int b = 0; b < 5; ++b) {
+      if (!jac[b]) continue;
+      j0[static_cast<std::size_t>(b)].resize(
+          static_cast<std::size_t>(m * parameter_block_sizes()[static_cast<std::size_t>(b)]));
+      jp[static_cast<std::size_t>(b)] = j0[static_cast<std::size_t>(b)].data();
+    }
+    std::vector<double> r0(static_cast<std::size_t>(m));
+    if (!inner_->Evaluate(q.data(), r0.data(), jp.data())) return false;
+    static const factors::RightQuaternionManifold kQ;
+    for (int b = 0; b < 5; ++b) {
+      if (!jac[b]) continue;
+      const int size = parameter_block_sizes()[static_cast<std::size_t>(b)];
+      if (b != 1) {
+        std::copy(j0[static_cast<std::size_t>(b)].begin(), j0[static_cast<std::size_t>(b)].end(),
+                  jac[b]);
+        continue;
+      }
+      using Amb = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
+      const Eigen::Map<const Amb> a(j0[1].data(), m, size);
+      Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus;
+      kQ.PlusJacobian(lin.q, plus.data());
+      Eigen::Matrix<double, 3, 4, Eigen::RowMajor> minus;
+      kQ.MinusJacobian(p[1], minus.data());
+      Eigen::Map<Amb>(jac[1], m, size) = (a * plus) * minus;
+    }
+    return true;
+  }
+
+ private:
+  const ceres::CostFunction* inner_;
+  smoothers::StateBlocks x_lin_;
 };
 
 // One state in the window, its unary factors (prior or marginalization factor, measurements)
@@ -304,7 +366,7 @@ class Window {
 
   smoothers::Linearized LinearizeImu(std::size_t j) {
     const std::vector<double*> p = Blocks(j, true);
-    return smoothers::Linearize(*win_[j].imu->cost, nullptr, p.data());
+    return smoothers::Linearize(win_[j].imu->active(), nullptr, p.data());
   }
 
   smoothers::ChainInformation Information() {
@@ -312,7 +374,7 @@ class Window {
     for (std::size_t j = 0; j < win_.size(); ++j) {
       const std::vector<double*> p = Blocks(j, false);
       for (const auto& f : win_[j].unary)
-        info.Add(j, smoothers::Linearize(*f->cost, f->loss.get(), p.data()));
+        info.Add(j, smoothers::Linearize(f->active(), f->loss.get(), p.data()));
       if (win_[j].imu) info.Add(j, LinearizeImu(j));
     }
     return info;
@@ -329,7 +391,7 @@ class Window {
     {
       const std::vector<double*> p = Blocks(0, false);
       for (const auto& f : front.unary) {
-        const smoothers::Linearized l = smoothers::Linearize(*f->cost, f->loss.get(), p.data());
+        const smoothers::Linearized l = smoothers::Linearize(f->active(), f->loss.get(), p.data());
         H.topLeftCorner<N, N>() += l.J.transpose() * l.J;
         g.head<N>() += l.g;
       }
@@ -378,6 +440,22 @@ class Window {
     auto f = std::make_unique<Factor>();
     f->cost.reset(factors::MarginalizationFactor::Create(std::move(blocks), r0, J));
     AddUnary(0, std::move(f));
+    if (o_.first_estimate_jacobians) {
+      // The new oldest state's other factors: Jacobians of its blocks held at x_lin from now on
+      // (its factors made after it became the oldest: none; it has all its measurements).
+      Slot& front_now = win_.front();
+      std::vector<Factor*> others;
+      for (std::size_t u = 0; u + 1 < front_now.unary.size(); ++u)
+        others.push_back(front_now.unary[u].get());
+      if (front_now.imu) others.push_back(front_now.imu.get());
+      for (Factor* h : others) {
+        if (h->first_estimate) continue;
+        const bool two = h == front_now.imu.get();
+        problem_->RemoveResidualBlock(h->id);
+        h->first_estimate = std::make_unique<FirstEstimateCost>(h->cost.get(), front_now.x);
+        h->id = problem_->AddResidualBlock(h->first_estimate.get(), h->loss.get(), Blocks(0, two));
+      }
+    }
   }
 
   const smoothers::Setup& s_;

@@ -80,6 +80,11 @@ struct SmootherOptions {
   /// window's estimate for window), or at the data set's initial bias estimate for every factor
   /// (then, without re-integration, window and batch pose the same problem).
   bool imu_bias_at_initial = false;
+  /// `window`: the factors of the oldest state other than its marginalization prior take their
+  /// Jacobians of that state's blocks at the prior's linearization point (first-estimate
+  /// Jacobians), so that the prior and they agree on what is observable; false re-linearizes them
+  /// at every iteration (plain).
+  bool first_estimate_jacobians = false;
   bool dense_output = false;  ///< also output the state at every IMU row (from the smoothed states)
 
   std::string Validate() const;
