@@ -49,7 +49,6 @@ struct RunFigures {
 // A run's Cramer-Rao bounds per epoch (crlb): the 3D position variance and the yaw variance of
 // each bound (S, F, L).
 struct RunBound {
-  std::uint64_t seed = 0;
   std::vector<TimeNs> times;
   std::vector<double> pos[3], yaw[3];  ///< [S, F, L], m^2 and rad^2
 };
@@ -153,9 +152,8 @@ std::vector<std::string> SplitList(const std::string& s) {
   return v;
 }
 
-RunBound BoundOf(const Trajectory& t, std::uint64_t seed) {
+RunBound BoundOf(const Trajectory& t) {
   RunBound b;
-  b.seed = seed;
   for (const BoundEpoch& e : t.bounds) {
     b.times.push_back(e.t);
     const Vector15d* s[3] = {&e.smoothing, &e.filtering, &e.lag};
@@ -319,8 +317,7 @@ int main(int argc, char** argv) {
           so.seed = work[k].seed;
           const Dataset d = Simulate(sc, so);
           if (with_bound && work[k].model == "matched")
-            bounds[k] =
-                BoundOf(MakeEstimator("crlb", OptionsFor(crlb_spec, options))->Run(d), so.seed);
+            bounds[k] = BoundOf(MakeEstimator("crlb", OptionsFor(crlb_spec, options))->Run(d));
           for (const EstimatorSpec& e : specs) {
             const Trajectory t = MakeEstimator(e.name, OptionsFor(e, options))->Run(d);
             results[k].push_back(Score(d, t, work[k].model, e.label));

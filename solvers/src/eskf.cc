@@ -1,7 +1,6 @@
 #include "seanav/solvers/eskf.h"
 
 #include <algorithm>
-#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "chi_square.h"
 #include "seanav/core/csv.h"
 #include "seanav/core/earth.h"
 #include "seanav/core/gnss_measurement.h"
@@ -28,10 +28,6 @@ Vec15 NavigationScale(double s) {
   Vec15 d = Vec15::Ones();
   d.head<9>().setConstant(std::sqrt(s));
   return d;
-}
-
-double ChiSquareQuantile(int dof, double p) {
-  return boost::math::quantile(boost::math::chi_squared(static_cast<double>(dof)), p);
 }
 
 }  // namespace
@@ -226,7 +222,7 @@ double ErrorStateFilter::Gate(int dof) {
   if (opt_.gate_probability <= 0.0) return 0.0;
   if (static_cast<int>(gates_.size()) <= dof) gates_.resize(static_cast<std::size_t>(dof) + 1, 0.0);
   double& g = gates_[static_cast<std::size_t>(dof)];
-  if (g == 0.0) g = ChiSquareQuantile(dof, opt_.gate_probability);
+  if (g == 0.0) g = internal::ChiSquareQuantile(dof, opt_.gate_probability);
   return g;
 }
 
@@ -433,7 +429,7 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
   const int dim = static_cast<int>(y.size());
   const int dof = dim * (opt_.reacquire_after - 2);
   const double stat = LineFitChiSquare(run);
-  const double limit = dof > 0 ? ChiSquareQuantile(dof, opt_.reacquire_probability) : 0.0;
+  const double limit = dof > 0 ? internal::ChiSquareQuantile(dof, opt_.reacquire_probability) : 0.0;
   if (dof > 0 && !(stat <= limit)) return;  // the run disagrees with itself: an outlier in it
   // The scale s of the navigation covariance (position, velocity, attitude: P -> D P D with
   // D = sqrt(s) there, 1 on the biases) at which the newest innovation is typical:

@@ -163,14 +163,15 @@ ImuSample Truth::MeanImu(TimeNs t_begin, TimeNs t_end) const {
   // cursor only moves forward.
   static constexpr double kX[2] = {-0.5773502691896258, 0.5773502691896258};
   const double a = NsToSeconds(t_begin - t0_), b = NsToSeconds(t_end - t0_);
-  // Split where the profiles have kinks inside (a, b).
-  std::vector<double> cuts{a};
-  for (double s : voyage_.boundaries())
-    if (s > a && s < b) cuts.push_back(s);
-  cuts.push_back(b);
+  // Split where the profiles have kinks inside (a, b): the ascending boundaries after a, found
+  // by bisection (this runs once per IMU row).
+  const std::vector<double>& kinks = voyage_.boundaries();
+  auto next_kink = std::upper_bound(kinks.begin(), kinks.end(), a);
   Eigen::Vector3d w = Eigen::Vector3d::Zero(), f = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-    const double mid = 0.5 * (cuts[i] + cuts[i + 1]), half = 0.5 * (cuts[i + 1] - cuts[i]);
+  for (double lo = a; lo < b;) {
+    const double hi = next_kink != kinks.end() && *next_kink < b ? *next_kink++ : b;
+    const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+    lo = hi;
     // The positions in ascending order (the cursor moves forward), then the motion, with the
     // wave phases rotated from one anchor in the middle (any nearby time and displacement
     // serves: the rotation uses the nodes' own).

@@ -1,11 +1,12 @@
 // `rts`: the Rauch-Tung-Striebel smoother over an eskf run (solvers/rts.h), the closed-loop
 // reset accounted for. Its options are the filter's (eskf defaults); dense output re-propagates
-// the mechanization from each smoothed epoch with its smoothed biases.
+// the mechanization from each smoothed epoch with its smoothed biases (DenseFromStates).
 #include "seanav/solvers/rts.h"
 
 #include <memory>
 #include <vector>
 
+#include "../dense_output.h"
 #include "estimators.h"
 #include "seanav/core/mechanization.h"
 
@@ -44,51 +45,15 @@ class RtsEstimator : public Estimator {
     for (std::size_t k = 0; k < xs.size(); ++k) {
       t.epochs.push_back(ToEstimate(earth, xs[k], Ps[k]));
     }
-    if (opt_.dense_output) Repropagate(d, xs, &t);
+    if (opt_.dense_output) {
+      MechanizationOptions mo = opt_.mechanization;
+      mo.earth = ProcessingEarth(d, opt_);
+      internal::DenseFromStates(d, mo, xs, &t);
+    }
     return t;
   }
 
  private:
-  // IMU-rate output: from each smoothed epoch, the mechanization with the smoothed biases up to
-  // the next epoch (where the next smoothed state takes over).
-  void Repropagate(const Dataset& d, const std::vector<NominalState>& xs, Trajectory* t) const {
-    MechanizationOptions mo = opt_.mechanization;
-    mo.earth = ProcessingEarth(d, opt_);
-    const EarthModel earth(mo.earth);
-    std::size_t k = 0;
-    Strapdown ins(mo, xs[0].nav);
-    TimeNs t_prev = d.info.initial.t;
-    auto emit = [&](const NavState& s, const NominalState& b) {
-      NominalState x = b;
-      x.nav = s;
-      t->dense.push_back(ToEstimate(earth, x));
-    };
-    emit(xs[0].nav, xs[0]);
-    for (const ImuSample& s : d.imu) {
-      ImuIncrement inc = ImuIncrement::FromSample(s, t_prev);
-      TimeNs cur = t_prev;
-      while (k + 1 < xs.size() && xs[k + 1].nav.t <= s.t) {
-        const TimeNs te = xs[k + 1].nav.t;
-        if (te > cur) {
-          ImuIncrement p = inc.Part(te - cur);
-          p.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
-          p.dv -= xs[k].b_a * NsToSeconds(p.dt);
-          ins.Step(p);
-          cur = te;
-        }
-        ++k;
-        ins.SetState(xs[k].nav);
-      }
-      if (s.t > cur) {
-        ImuIncrement p = inc.Part(s.t - cur);
-        p.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
-        p.dv -= xs[k].b_a * NsToSeconds(p.dt);
-        ins.Step(p);
-      }
-      emit(ins.state(), xs[k]);
-      t_prev = s.t;
-    }
-  }
   FilterOptions opt_;
 };
 

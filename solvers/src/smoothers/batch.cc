@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../dense_output.h"
 #include "chain.h"
 #include "seanav/factors/imu_factor.h"
 #include "seanav/factors/measurement_factor.h"
@@ -109,11 +110,7 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
     factors.push_back(std::move(f));
   }
 
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
+  ceres::Problem problem(smoothers::ProblemOptions(false));
   factors::RightQuaternionManifold quaternion;
   for (StateBlocks& b : x) {
     problem.AddParameterBlock(b.p, 3);
@@ -123,10 +120,7 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
     problem.AddParameterBlock(b.ba, 3);
   }
   const auto blocks_of = [&](const Factor& f) {
-    std::vector<double*> p;
-    for (std::size_t j = f.node; j <= f.node + (f.two ? 1 : 0); ++j)
-      for (int i = 0; i < 5; ++i) p.push_back(x[j].block(i));
-    return p;
+    return smoothers::BlockPointers(&x[f.node], f.two ? &x[f.node + 1] : nullptr);
   };
   int num_residuals = 0;
   for (const Factor& f : factors) {
@@ -135,16 +129,8 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
   }
 
   const auto t_setup = std::chrono::steady_clock::now();
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = o.batch_iterations;
-  so.num_threads = 1;
-  so.function_tolerance = o.function_tolerance;
-  so.gradient_tolerance = 1e-20;
-  so.parameter_tolerance = 1e-20;
-  so.logging_type = ceres::SILENT;
-  // Started from rts, next to the solution: Gauss-Newton steps from the first iteration.
-  so.initial_trust_region_radius = 1e12;
+  const ceres::Solver::Options so =
+      smoothers::SolverOptions(o, ceres::SPARSE_NORMAL_CHOLESKY, o.batch_iterations);
   BatchReport rep;
   rep.num_residuals = num_residuals;
   rep.num_tangent_parameters = static_cast<int>(kErrorStateDim * n);
@@ -170,9 +156,7 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
     for (Factor& f : factors) {
       if (!f.imu) continue;
       const ImuBias b = x[f.node].Get().bias;
-      const ImuBias& lin = f.imu->preintegrator().deltas().bias;
-      if ((b.gyro - lin.gyro).lpNorm<Eigen::Infinity>() > o.relinearize_gyro_bias ||
-          (b.accel - lin.accel).lpNorm<Eigen::Infinity>() > o.relinearize_accel_bias) {
+      if (smoothers::BiasMoved(*f.imu, b, o)) {
         f.imu->Relinearize(b);
         ++moved;
       }
@@ -200,7 +184,7 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
   rep.setup_seconds = Seconds(t_rts, t_setup);
   rep.solve_seconds = Seconds(t_setup, t_solved);
   rep.covariance_seconds = Seconds(t_solved, t_cov);
-  if (o.dense_output) smoothers::DenseFromStates(d, s.earth_options, xs, &t);
+  if (o.dense_output) internal::DenseFromStates(d, s.mechanization, xs, &t);
   t.log.push_back("t = " + FormatTime(s.nodes.back().t) + " s: batch over " + std::to_string(n) +
                   " states, " + std::to_string(rep.iterations) + " iterations, cost " +
                   std::to_string(rep.initial_cost) + " -> " + std::to_string(rep.final_cost) +

@@ -3,12 +3,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "seanav/core/mechanization.h"
 #include "seanav/factors/so3_manifold.h"
 
 namespace seanav::smoothers {
@@ -19,6 +17,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   Setup s;
   s.earth_options = d.info.earth;
   s.earth = std::make_unique<EarthModel>(s.earth_options);
+  s.mechanization.earth = s.earth_options;
   InitialFromDataset(d, s.earth_options, &s.x0, &s.P0);
   FilterOptions fo = EskfOptions();
   fo.use_position = o.use_position;
@@ -166,7 +165,6 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
     }
   }
   const double sq = l.r.squaredNorm();
-  l.cost = 0.5 * sq;
   l.g = J.transpose() * l.r;
   if (loss == nullptr) {
     l.J = std::move(J);
@@ -174,8 +172,6 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
   }
   double rho[3];
   loss->Evaluate(sq, rho);
-  l.cost = 0.5 * rho[0];
-  l.weight = rho[1];
   l.g *= rho[1];
   // The Gauss-Newton Hessian of 1/2 rho(|r|^2): J^T (rho' I + 2 rho'' r r^T) J. Along r the
   // curvature rho' + 2 rho'' |r|^2 turns negative deep in a redescending loss (Cauchy beyond
@@ -315,54 +311,47 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const SmootherOptions& o) {
   return nullptr;
 }
 
-void DenseFromStates(const Dataset& d, const EarthModelOptions& earth_options,
-                     const std::vector<NominalState>& xs, Trajectory* t) {
-  if (xs.empty()) return;
-  MechanizationOptions mo;
-  mo.earth = earth_options;
-  const EarthModel earth(earth_options);
-  std::size_t k = 0;
-  Strapdown ins(mo, xs[0].nav);
-  TimeNs t_prev = xs[0].nav.t;
-  auto emit = [&](const NavState& s, const NominalState& b) {
-    NominalState x = b;
-    x.nav = s;
-    t->dense.push_back(ToEstimate(earth, x));
-  };
-  auto step = [&](const ImuIncrement& p) {
-    ImuIncrement c = p;
-    c.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
-    c.dv -= xs[k].b_a * NsToSeconds(p.dt);
-    ins.Step(c);
-  };
-  emit(xs[0].nav, xs[0]);
-  for (const ImuSample& s : d.imu) {
-    if (s.t <= t_prev) continue;
-    const ImuIncrement inc = ImuIncrement::FromSample(s, t_prev);
-    TimeNs cur = t_prev;
-    while (k + 1 < xs.size() && xs[k + 1].nav.t <= s.t) {
-      const TimeNs te = xs[k + 1].nav.t;
-      if (te > cur) {
-        step(inc.Part(te - cur));
-        cur = te;
-      }
-      ++k;
-      ins.SetState(xs[k].nav);
-    }
-    if (s.t > cur) step(inc.Part(s.t - cur));
-    emit(ins.state(), xs[k]);
-    t_prev = s.t;
-  }
+ceres::Problem::Options ProblemOptions(bool fast_removal) {
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.enable_fast_removal = fast_removal;
+  return po;
+}
+
+ceres::Solver::Options SolverOptions(const SmootherOptions& o, ceres::LinearSolverType solver,
+                                     int max_iterations) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = solver;
+  so.max_num_iterations = max_iterations;
+  so.num_threads = 1;
+  so.function_tolerance = o.function_tolerance;
+  so.gradient_tolerance = 1e-20;
+  so.parameter_tolerance = 1e-20;
+  so.logging_type = ceres::SILENT;
+  so.initial_trust_region_radius = 1e12;
+  return so;
+}
+
+bool BiasMoved(const factors::ImuFactor& f, const ImuBias& b, const SmootherOptions& o) {
+  const ImuBias& lin = f.preintegrator().deltas().bias;
+  return (b.gyro - lin.gyro).lpNorm<Eigen::Infinity>() > o.relinearize_gyro_bias ||
+         (b.accel - lin.accel).lpNorm<Eigen::Infinity>() > o.relinearize_accel_bias;
+}
+
+std::vector<double*> BlockPointers(StateBlocks* a, StateBlocks* b) {
+  std::vector<double*> p;
+  for (StateBlocks* s : {a, b})
+    if (s)
+      for (int i = 0; i < 5; ++i) p.push_back(s->block(i));
+  return p;
 }
 
 EstimateEpoch Output(const EarthModel& earth, const ImuState& s, TimeNs t,
                      const Matrix15d& P_tangent) {
   const NominalState x = ToNominalState(earth, s, t);
   return ToEstimate(earth, x, TangentCovarianceToFilter(earth, x, P_tangent));
-}
-
-double ChiSquareQuantile(double p, int dof) {
-  return boost::math::quantile(boost::math::chi_squared(dof), p);
 }
 
 }  // namespace seanav::smoothers

@@ -5,6 +5,8 @@
 
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
 
 #include <Eigen/Core>
 #include <memory>
@@ -12,8 +14,10 @@
 
 #include "seanav/core/dataset.h"
 #include "seanav/core/measurement.h"
+#include "seanav/core/mechanization.h"
 #include "seanav/core/preintegration.h"
 #include "seanav/core/state.h"
+#include "seanav/factors/imu_factor.h"
 #include "seanav/solvers/eskf.h"
 #include "seanav/solvers/smoother.h"
 
@@ -35,6 +39,7 @@ struct Node {
 /// Everything a smoother derives from the data set before solving.
 struct Setup {
   EarthModelOptions earth_options;
+  MechanizationOptions mechanization;  ///< of the dense output: default, in earth_options
   std::unique_ptr<EarthModel> earth;
   NominalState x0;     ///< the data set's initial estimate
   ErrorCovariance P0;  ///< and its covariance (filter convention)
@@ -74,11 +79,9 @@ using FactorGradient = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * kErrorSta
 /// with the Triggs correction (Triggs et al. 1999, "Bundle adjustment - a modern synthesis",
 /// Sec. 4.3), so that J^T J is the Gauss-Newton Hessian of rho.
 struct Linearized {
-  ResidualVector r;     ///< the factor's whitened residual
-  FactorJacobian J;     ///< corrected: J^T J is the information
-  FactorGradient g;     ///< the gradient of 1/2 rho(|r|^2) on the tangents: rho' J_raw^T r
-  double cost = 0.0;    ///< 1/2 rho(|r|^2)
-  double weight = 1.0;  ///< rho'(|r|^2): 1 without a loss or inside its quadratic part
+  ResidualVector r;  ///< the factor's whitened residual
+  FactorJacobian J;  ///< corrected: J^T J is the information
+  FactorGradient g;  ///< the gradient of 1/2 rho(|r|^2) on the tangents: rho' J_raw^T r
 };
 /// `params` the 5 or 10 blocks (one or two states). Throws std::runtime_error if the cost
 /// function fails, std::logic_error for more than kMaxResiduals residuals.
@@ -127,16 +130,22 @@ int& FlooredInversions();
 /// The robust loss of the options (null for none).
 std::unique_ptr<ceres::LossFunction> MakeLoss(const SmootherOptions& o);
 
-/// IMU-rate output from smoothed states (the mechanization with each state's biases up to the
-/// next state, which takes over), as `rts` makes its dense output.
-void DenseFromStates(const Dataset& d, const EarthModelOptions& earth,
-                     const std::vector<NominalState>& xs, Trajectory* t);
-
 /// A state estimate as estimator output with its tangent covariance mapped to the filter's.
 EstimateEpoch Output(const EarthModel& earth, const ImuState& s, TimeNs t,
                      const Matrix15d& P_tangent);
 
-/// Chi-square quantile (Boost.Math) of `dof` at probability p.
-double ChiSquareQuantile(double p, int dof);
+/// The Problem options both smoothers use: the caller owns cost functions, losses and manifolds.
+ceres::Problem::Options ProblemOptions(bool fast_removal);
+/// Levenberg-Marquardt for a start next to the solution (rts, or the prediction and the last
+/// solve): a trust region of 1e12, so the first steps are Gauss-Newton's instead of the cautious
+/// default (1e4); the options' function tolerance, the gradient and parameter tolerances far
+/// below it; one thread; silent.
+ceres::Solver::Options SolverOptions(const SmootherOptions& o, ceres::LinearSolverType solver,
+                                     int max_iterations);
+/// The re-integration policy (SmootherOptions): true when the bias estimate b has moved from the
+/// factor's linearization point by more than the thresholds (infinity norm).
+bool BiasMoved(const factors::ImuFactor& f, const ImuBias& b, const SmootherOptions& o);
+/// The parameter blocks of a factor on state a (and b), in the factors' order.
+std::vector<double*> BlockPointers(StateBlocks* a, StateBlocks* b = nullptr);
 
 }  // namespace seanav::smoothers

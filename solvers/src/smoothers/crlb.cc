@@ -52,10 +52,7 @@ Trajectory RunCrlb(const Dataset& d, const SmootherOptions& o) {
     x[k].Set(ToImuState(earth, xn));
   }
   const auto blocks = [&](std::size_t k, bool two) {
-    std::vector<double*> p;
-    for (std::size_t j = k; j <= k + (two ? 1 : 0); ++j)
-      for (int i = 0; i < 5; ++i) p.push_back(x[j].block(i));
-    return p;
+    return smoothers::BlockPointers(&x[k], two ? &x[k + 1] : nullptr);
   };
   smoothers::ChainInformation info(n);
   {

@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "../chi_square.h"
+#include "../dense_output.h"
 #include "chain.h"
 #include "seanav/factors/imu_factor.h"
 #include "seanav/factors/marginalization_factor.h"
@@ -118,34 +120,16 @@ struct Slot {
 
 class Window {
  public:
-  Window(const smoothers::Setup& s, const SmootherOptions& o) : s_(s), o_(o) {
-    ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    po.enable_fast_removal = true;
-    problem_ = std::make_unique<ceres::Problem>(po);
-    switch (o.window_linear_solver) {
-      case SmootherOptions::LinearSolver::kDenseNormalCholesky:
-        so_.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-        break;
-      case SmootherOptions::LinearSolver::kDenseQr:
-        so_.linear_solver_type = ceres::DENSE_QR;
-        break;
-      case SmootherOptions::LinearSolver::kSparseNormalCholesky:
-        so_.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-        break;
-    }
-    so_.max_num_iterations = o.window_iterations;
-    so_.num_threads = 1;
-    so_.function_tolerance = o.function_tolerance;
-    so_.gradient_tolerance = 1e-20;
-    so_.parameter_tolerance = 1e-20;
-    so_.logging_type = ceres::SILENT;
-    // Started next to the solution (the prediction, the last solve): a wide trust region makes
-    // the first steps Gauss-Newton's instead of Levenberg-Marquardt's cautious default (1e4).
-    so_.initial_trust_region_radius = 1e12;
-  }
+  Window(const Dataset& d, const smoothers::Setup& s, const SmootherOptions& o)
+      : s_(s),
+        o_(o),
+        d_(d),
+        problem_(std::make_unique<ceres::Problem>(smoothers::ProblemOptions(true))),
+        so_(smoothers::SolverOptions(o, LinearSolver(o.window_linear_solver),
+                                     o.window_iterations)) {}
+
+  /// The epoch being processed (for error messages).
+  TimeNs current_t() const { return current_t_; }
 
   Trajectory Run(WindowReport* report) {
     const EarthModel& earth = *s_.earth;
@@ -252,9 +236,7 @@ class Window {
       for (Slot& sl : win_) {
         if (!sl.imu_factor) continue;
         const ImuBias b = sl.x.Get().bias;
-        const ImuBias& lin = sl.imu_factor->preintegrator().deltas().bias;
-        if ((b.gyro - lin.gyro).lpNorm<Eigen::Infinity>() > o_.relinearize_gyro_bias ||
-            (b.accel - lin.accel).lpNorm<Eigen::Infinity>() > o_.relinearize_accel_bias) {
+        if (smoothers::BiasMoved(*sl.imu_factor, b, o_)) {
           sl.imu_factor->Relinearize(b);
           ++rep.relinearizations;
           relinearized_last_ = true;
@@ -315,15 +297,23 @@ class Window {
                       " s: " + std::to_string(smoothers::FlooredInversions()) +
                       " covariances of the window had directions without information "
                       "(eigenvalues floored at 1e-12)");
-    if (o_.dense_output) smoothers::DenseFromStates(d_ref(), s_.earth_options, lagged, &t);
+    if (o_.dense_output) internal::DenseFromStates(d_, s_.mechanization, lagged, &t);
     if (report) *report = rep;
     return t;
   }
 
-  void set_dataset(const Dataset* d) { d_ = d; }
-
  private:
-  const Dataset& d_ref() const { return *d_; }
+  static ceres::LinearSolverType LinearSolver(SmootherOptions::LinearSolver s) {
+    switch (s) {
+      case SmootherOptions::LinearSolver::kDenseNormalCholesky:
+        return ceres::DENSE_NORMAL_CHOLESKY;
+      case SmootherOptions::LinearSolver::kDenseQr:
+        return ceres::DENSE_QR;
+      case SmootherOptions::LinearSolver::kSparseNormalCholesky:
+        break;
+    }
+    return ceres::SPARSE_NORMAL_CHOLESKY;
+  }
 
   Slot* prev_of_newest() { return &win_[win_.size() - 2]; }
 
@@ -335,7 +325,7 @@ class Window {
   double Gate(int dof) {
     if (static_cast<int>(gates_.size()) <= dof) gates_.resize(static_cast<std::size_t>(dof) + 1);
     double& g = gates_[static_cast<std::size_t>(dof)];
-    if (g == 0.0) g = smoothers::ChiSquareQuantile(o_.gate_probability, dof);
+    if (g == 0.0) g = internal::ChiSquareQuantile(dof, o_.gate_probability);
     return g;
   }
 
@@ -353,10 +343,7 @@ class Window {
 
   // The parameter blocks of slot j (and j + 1).
   std::vector<double*> Blocks(std::size_t j, bool two) {
-    std::vector<double*> p;
-    for (std::size_t i = j; i <= j + (two ? 1 : 0); ++i)
-      for (int b = 0; b < 5; ++b) p.push_back(win_[i].x.block(b));
-    return p;
+    return smoothers::BlockPointers(&win_[j].x, two ? &win_[j + 1].x : nullptr);
   }
 
   void AddUnary(std::size_t j, std::unique_ptr<Factor> f) {
@@ -460,7 +447,7 @@ class Window {
 
   const smoothers::Setup& s_;
   const SmootherOptions& o_;
-  const Dataset* d_ = nullptr;
+  const Dataset& d_;
   factors::RightQuaternionManifold quaternion_;
   std::deque<Slot> win_;  // before the problem: destroyed after it
   std::unique_ptr<ceres::Problem> problem_;
@@ -470,9 +457,7 @@ class Window {
   bool relinearized_last_ = false;  ///< IMU factors re-integrated after the last solve
   static constexpr int kReacquireAfter = 3;
   std::map<std::string, int> rejected_run_;  ///< refused measurements in a row, per kind
-
- public:
-  TimeNs current_t_ = 0;  ///< the epoch being processed (for error messages)
+  TimeNs current_t_ = 0;
 };
 
 }  // namespace
@@ -480,12 +465,11 @@ class Window {
 Trajectory RunWindow(const Dataset& d, const SmootherOptions& o, WindowReport* report) {
   const smoothers::Setup s = smoothers::MakeSetup(d, o);
   smoothers::FlooredInversions() = 0;
-  Window w(s, o);
-  w.set_dataset(&d);
+  Window w(d, s, o);
   try {
     return w.Run(report);
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error("window, at the epoch t = " + FormatTime(w.current_t_) +
+    throw std::runtime_error("window, at the epoch t = " + FormatTime(w.current_t()) +
                              " s: " + e.what());
   }
 }
