@@ -9,7 +9,6 @@
 
 #include "../dense_output.h"
 #include "chain.h"
-#include "seanav/factors/imu_factor.h"
 #include "seanav/factors/measurement_factor.h"
 #include "seanav/factors/prior_factor.h"
 #include "seanav/factors/so3_manifold.h"
@@ -26,15 +25,15 @@ double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 }
 
 // The rts estimate at each of its epochs, by time.
-std::map<TimeNs, NominalState> RtsStart(const Dataset& d, const SmootherOptions& o,
-                                        const EarthModel& earth) {
+std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
+                                    const EarthModel& earth) {
   const auto text = [](bool b) { return std::string(b ? "true" : "false"); };
   const OptionValues values = {{"use_position", text(o.use_position)},
                                {"use_velocity", text(o.use_velocity)},
                                {"use_lever_arm", text(o.use_lever_arm)},
                                {"unmodelled_noise", text(o.unmodelled_noise)}};
   const Trajectory rts = MakeEstimator("rts", values)->Run(d);
-  std::map<TimeNs, NominalState> out;
+  std::map<TimeNs, ImuState> out;
   for (const EstimateEpoch& e : rts.epochs) {
     NominalState x;
     x.nav.t = e.t;
@@ -43,7 +42,7 @@ std::map<TimeNs, NominalState> RtsStart(const Dataset& d, const SmootherOptions&
     x.nav.q_nb = e.q_nb;
     x.b_g = e.b_g;
     x.b_a = e.b_a;
-    out[e.t] = x;
+    out[e.t] = ToImuState(earth, x);
   }
   return out;
 }
@@ -52,39 +51,50 @@ struct Factor {
   std::unique_ptr<ceres::CostFunction> cost;
   std::unique_ptr<ceres::LossFunction> loss;
   std::size_t node = 0;
-  bool two = false;  ///< on node and node + 1
-  factors::ImuFactor* imu = nullptr;
+  bool two = false;  ///< on node and node + 1: the motion's
 };
 
 }  // namespace
 
 Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* report) {
-  const auto t_start = std::chrono::steady_clock::now();
-  smoothers::Setup s = smoothers::MakeSetup(d, o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const smoothers::Setup s = smoothers::MakeSetup(d, o);
+  const auto t1 = std::chrono::steady_clock::now();
+  const std::map<TimeNs, ImuState> start = RtsStart(d, o, *s.earth);
+  const auto t2 = std::chrono::steady_clock::now();
+  BatchReport rep;
+  Trajectory t = smoothers::BatchOn(s, o, start, &d, &rep);
+  rep.start_seconds = Seconds(t1, t2);
+  rep.setup_seconds += Seconds(t0, t1);
+  if (report) *report = rep;
+  return t;
+}
+
+namespace smoothers {
+
+Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
+                   const std::map<TimeNs, ImuState>& start, const Dataset* dense,
+                   BatchReport* report) {
+  if (o.dense_output && !dense) throw std::logic_error("batch: dense output without its data set");
+  const auto t_rts = std::chrono::steady_clock::now();
   const EarthModel& earth = *s.earth;
   const std::size_t n = s.nodes.size();
-  const std::map<TimeNs, NominalState> start = RtsStart(d, o, earth);
-  const auto t_rts = std::chrono::steady_clock::now();
 
-  // Initial values: rts where it has an epoch, IMU propagation from the state before elsewhere.
+  // Initial values: the start where it has the state, the motion's prediction from the state
+  // before elsewhere.
   std::vector<StateBlocks> x(n);
   std::vector<Factor> factors;
   {
     const auto it = start.find(s.nodes[0].t);
-    x[0].Set(ToImuState(earth, it != start.end() ? it->second : s.x0));
+    x[0].Set(it != start.end() ? it->second : ToImuState(earth, s.x0));
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) {
-      const ImuBias initial_bias{s.x0.b_g, s.x0.b_a};
-      Preintegrator pim(s.preintegration,
-                        o.imu_bias_at_initial ? initial_bias : x[k - 1].Get().bias);
-      for (const ImuIncrement& inc : s.imu[k - 1]) pim.Integrate(inc);
-      const auto it = start.find(s.nodes[k].t);
-      x[k].Set(it != start.end() ? ToImuState(earth, it->second)
-                                 : PredictState(pim, x[k - 1].Get()));
+      ImuState predicted;
       Factor f;
-      f.imu = factors::ImuFactor::Create(pim);
-      f.cost.reset(f.imu);
+      f.cost = s.motion->Factor(k - 1, x[k - 1].Get(), &predicted);
+      const auto it = start.find(s.nodes[k].t);
+      x[k].Set(it != start.end() ? it->second : predicted);
       f.node = k - 1;
       f.two = true;
       factors.push_back(std::move(f));
@@ -153,14 +163,8 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
     }
     if (round + 1 == kRounds) break;  // the last action is a solve
     int moved = 0;
-    for (Factor& f : factors) {
-      if (!f.imu) continue;
-      const ImuBias b = x[f.node].Get().bias;
-      if (smoothers::BiasMoved(*f.imu, b, o)) {
-        f.imu->Relinearize(b);
-        ++moved;
-      }
-    }
+    for (Factor& f : factors)
+      if (f.two && s.motion->Relinearize(f.cost.get(), x[f.node].Get())) ++moved;
     rep.relinearizations += moved;
     if (moved == 0) break;
   }
@@ -180,11 +184,10 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
     xs[k] = ToNominalState(earth, x[k].Get(), s.nodes[k].t);
   }
   const auto t_cov = std::chrono::steady_clock::now();
-  rep.start_seconds = Seconds(t_start, t_rts);
   rep.setup_seconds = Seconds(t_rts, t_setup);
   rep.solve_seconds = Seconds(t_setup, t_solved);
   rep.covariance_seconds = Seconds(t_solved, t_cov);
-  if (o.dense_output) internal::DenseFromStates(d, s.mechanization, xs, &t);
+  if (o.dense_output) internal::DenseFromStates(*dense, s.mechanization, xs, &t);
   t.log.push_back("t = " + FormatTime(s.nodes.back().t) + " s: batch over " + std::to_string(n) +
                   " states, " + std::to_string(rep.iterations) + " iterations, cost " +
                   std::to_string(rep.initial_cost) + " -> " + std::to_string(rep.final_cost) +
@@ -195,4 +198,5 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
   return t;
 }
 
+}  // namespace smoothers
 }  // namespace seanav

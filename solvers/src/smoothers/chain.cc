@@ -6,10 +6,45 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "seanav/core/preintegration.h"
+#include "seanav/factors/imu_factor.h"
 #include "seanav/factors/so3_manifold.h"
 
 namespace seanav::smoothers {
+namespace {
+
+// The IMU between the states: ImuFactors over their increments (MakeSetup).
+class ImuMotion final : public Motion {
+ public:
+  ImuMotion(PreintegrationOptions p, std::vector<std::vector<ImuIncrement>> imu,
+            const SmootherOptions& o, const ImuBias& initial_bias)
+      : p_(std::move(p)), imu_(std::move(imu)), o_(o), initial_bias_(initial_bias) {}
+
+  std::unique_ptr<ceres::CostFunction> Factor(std::size_t k, const ImuState& x_k,
+                                              ImuState* predicted) const override {
+    Preintegrator pim(p_, o_.imu_bias_at_initial ? initial_bias_ : x_k.bias);
+    for (const ImuIncrement& inc : imu_.at(k)) pim.Integrate(inc);
+    if (predicted) *predicted = PredictState(pim, x_k);
+    return std::unique_ptr<ceres::CostFunction>(factors::ImuFactor::Create(pim));
+  }
+
+  bool Relinearize(ceres::CostFunction* f, const ImuState& x_k) const override {
+    auto* imu = static_cast<factors::ImuFactor*>(f);  // made by Factor
+    if (!BiasMoved(*imu, x_k.bias, o_)) return false;
+    imu->Relinearize(x_k.bias);
+    return true;
+  }
+
+ private:
+  PreintegrationOptions p_;
+  std::vector<std::vector<ImuIncrement>> imu_;  ///< [k]: from nodes[k].t to nodes[k + 1].t
+  SmootherOptions o_;
+  ImuBias initial_bias_;
+};
+
+}  // namespace
 
 Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   if (const std::string e = o.Validate(); !e.empty()) throw std::invalid_argument("options: " + e);
@@ -26,7 +61,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   fo.unmodelled_noise = o.unmodelled_noise;
   s.meas = ScheduleMeasurements(d, fo, *s.earth, &s.models);
 
-  PreintegrationOptions& p = s.preintegration;
+  PreintegrationOptions p;
   const ImuNoiseParams& n = d.info.imu_noise;
   p.gyro_noise_density = n.gyro_noise;
   p.accel_noise_density = n.accel_noise;
@@ -72,8 +107,8 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
     s.nodes[k].measurements.push_back(i);
   }
 
-  // The IMU rows split at the state times.
-  s.imu.resize(times.size() > 0 ? times.size() - 1 : 0);
+  // The IMU rows split at the state times: imu[k] from nodes[k].t to nodes[k + 1].t.
+  std::vector<std::vector<ImuIncrement>> imu(times.size() > 0 ? times.size() - 1 : 0);
   std::size_t next = 1;  // the next state to reach
   TimeNs t_prev = t0;
   s.nodes[0].w_ib_b = d.imu.front().w_b;
@@ -84,20 +119,22 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
     TimeNs cur = t_prev;
     while (next < times.size() && times[next] <= row.t) {
       if (times[next] > cur) {
-        s.imu[next - 1].push_back(inc.Part(times[next] - cur));
+        imu[next - 1].push_back(inc.Part(times[next] - cur));
         cur = times[next];
       }
       s.nodes[next].w_ib_b = row.w_b;
       s.nodes[next].f_b = row.f_b;
       ++next;
     }
-    if (row.t > cur && next < times.size()) s.imu[next - 1].push_back(inc.Part(row.t - cur));
+    if (row.t > cur && next < times.size()) imu[next - 1].push_back(inc.Part(row.t - cur));
     t_prev = row.t;
   }
-  for (std::size_t j = 0; j < s.imu.size(); ++j)
-    if (s.imu[j].empty())
+  for (std::size_t j = 0; j < imu.size(); ++j)
+    if (imu[j].empty())
       throw std::invalid_argument("no IMU rows between the states at t = " + FormatTime(times[j]) +
                                   " s and " + FormatTime(times[j + 1]) + " s");
+  s.motion =
+      std::make_unique<ImuMotion>(std::move(p), std::move(imu), o, ImuBias{s.x0.b_g, s.x0.b_a});
   return s;
 }
 
@@ -330,7 +367,7 @@ ceres::Solver::Options SolverOptions(const SmootherOptions& o, ceres::LinearSolv
   so.gradient_tolerance = 1e-20;
   so.parameter_tolerance = 1e-20;
   so.logging_type = ceres::SILENT;
-  so.initial_trust_region_radius = 1e12;
+  so.initial_trust_region_radius = 1e16;
   return so;
 }
 

@@ -9,13 +9,13 @@
 #include <ceres/solver.h>
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <vector>
 
 #include "seanav/core/dataset.h"
 #include "seanav/core/measurement.h"
 #include "seanav/core/mechanization.h"
-#include "seanav/core/preintegration.h"
 #include "seanav/core/state.h"
 #include "seanav/factors/imu_factor.h"
 #include "seanav/solvers/eskf.h"
@@ -36,6 +36,23 @@ struct Node {
   Eigen::Vector3d f_b = Eigen::Vector3d::Zero();
 };
 
+/// What links consecutive states: every smoother asks it for the factor between states k and
+/// k + 1 and for the prediction of k + 1. A voyage's is the IMU (MakeSetup's ImuMotion: an
+/// ImuFactor over the rows between the states); tests/solvers/smoother_test.cc gives a
+/// linear-Gaussian one, against which the smoothers' marginalization and recursions are checked
+/// with a hand-written Kalman filter.
+class Motion {
+ public:
+  virtual ~Motion() = default;
+  /// The factor on states k and k + 1 (ten blocks, the factors' order: BlockPointers), made with
+  /// state k at x_k; if `predicted`, the state k + 1 it predicts from x_k.
+  virtual std::unique_ptr<ceres::CostFunction> Factor(std::size_t k, const ImuState& x_k,
+                                                      ImuState* predicted) const = 0;
+  /// After a solve: re-linearizes `f` (made by Factor) at its first state's estimate x_k where
+  /// the motion's policy says so; true if it did.
+  virtual bool Relinearize(ceres::CostFunction* f, const ImuState& x_k) const = 0;
+};
+
 /// Everything a smoother derives from the data set before solving.
 struct Setup {
   EarthModelOptions earth_options;
@@ -45,14 +62,29 @@ struct Setup {
   ErrorCovariance P0;  ///< and its covariance (filter convention)
   std::vector<std::unique_ptr<MeasurementModel>> models;
   std::vector<ScheduledMeasurement> meas;
-  PreintegrationOptions preintegration;
+  /// The states. nodes[0] (the initial time) holds no measurement: ScheduleMeasurements leaves
+  /// out those at or before the initial time.
   std::vector<Node> nodes;
-  /// imu[k]: the increments from nodes[k].t to nodes[k + 1].t.
-  std::vector<std::vector<ImuIncrement>> imu;
+  std::unique_ptr<Motion> motion;  ///< between consecutive nodes
 };
 
-/// Throws std::invalid_argument for an unusable data set (no IMU rows, a gap in them).
+/// The chain of a data set, its motion the IMU: ImuFactors over the increments between the
+/// states, integrated at the first state's bias estimate (or the data set's initial bias, with
+/// imu_bias_at_initial) and re-integrated by the options' policy (BiasMoved). Throws
+/// std::invalid_argument for an unusable data set (no IMU rows, a gap in them).
 Setup MakeSetup(const Dataset& d, const SmootherOptions& o);
+
+/// The smoothers on a chain (RunWindow, RunBatch and RunCrlb make it from a data set; a test may
+/// make its own). `dense`: the data set of the dense output, needed when o.dense_output.
+Trajectory WindowOn(const Setup& s, const SmootherOptions& o, const Dataset* dense,
+                    WindowReport* report);
+/// `start`: initial values by state time; a state without one starts from the motion's
+/// prediction from the state before.
+Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
+                   const std::map<TimeNs, ImuState>& start, const Dataset* dense,
+                   BatchReport* report);
+/// The bounds from the information at `truth` (one state per node, at its time).
+Trajectory CrlbOn(const Setup& s, const SmootherOptions& o, const std::vector<NominalState>& truth);
 
 /// The measurements' covariance for a factor: R_gain where the schedule has one (honest noise),
 /// else R.
@@ -137,9 +169,11 @@ EstimateEpoch Output(const EarthModel& earth, const ImuState& s, TimeNs t,
 /// The Problem options both smoothers use: the caller owns cost functions, losses and manifolds.
 ceres::Problem::Options ProblemOptions(bool fast_removal);
 /// Levenberg-Marquardt for a start next to the solution (rts, or the prediction and the last
-/// solve): a trust region of 1e12, so the first steps are Gauss-Newton's instead of the cautious
-/// default (1e4); the options' function tolerance, the gradient and parameter tolerances far
-/// below it; one thread; silent.
+/// solve): a trust region of 1e16 (Ceres' largest), so the first steps are Gauss-Newton's
+/// instead of the cautious default (1e4). Ceres damps the Jacobi-scaled normal equations by
+/// 1/radius: at 1e12 that still moved a linear chain's one-step solution by 1.7e-7 of its units
+/// (tests/solvers/smoother_linear_chain_test.cc), at 1e16 by rounding. The options' function
+/// tolerance, the gradient and parameter tolerances far below it; one thread; silent.
 ceres::Solver::Options SolverOptions(const SmootherOptions& o, ceres::LinearSolverType solver,
                                      int max_iterations);
 /// The re-integration policy (SmootherOptions): true when the bias estimate b has moved from the

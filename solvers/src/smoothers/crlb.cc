@@ -16,7 +16,6 @@
 #include <vector>
 
 #include "chain.h"
-#include "seanav/factors/imu_factor.h"
 #include "seanav/factors/measurement_factor.h"
 #include "seanav/factors/prior_factor.h"
 
@@ -27,14 +26,14 @@ Trajectory RunCrlb(const Dataset& d, const SmootherOptions& o) {
     throw std::invalid_argument(
         "crlb needs the data set's truth (truth.csv): the bound is the information at the true "
         "states, and this data set has none");
-  smoothers::Setup s = smoothers::MakeSetup(d, o);
-  const EarthModel& earth = *s.earth;
-  const std::size_t n = s.nodes.size();
+  // The IMU factors integrated at the true biases, whatever imu_bias_at_initial says.
+  SmootherOptions at_truth = o;
+  at_truth.imu_bias_at_initial = false;
+  const smoothers::Setup s = smoothers::MakeSetup(d, at_truth);
   std::map<TimeNs, const TruthRecord*> truth;
   for (const TruthRecord& r : d.truth) truth[r.t] = &r;
-  std::vector<smoothers::StateBlocks> x(n);
-  std::vector<NominalState> nominal(n);
-  for (std::size_t k = 0; k < n; ++k) {
+  std::vector<NominalState> x(s.nodes.size());
+  for (std::size_t k = 0; k < s.nodes.size(); ++k) {
     const auto it = truth.find(s.nodes[k].t);
     if (it == truth.end())
       throw std::invalid_argument("crlb: no truth row at t = " + FormatTime(s.nodes[k].t) +
@@ -42,47 +41,59 @@ Trajectory RunCrlb(const Dataset& d, const SmootherOptions& o) {
                                   "epoch and key state; key_interval " +
                                   std::to_string(o.key_interval) + " s)");
     const TruthRecord& r = *it->second;
-    NominalState& xn = nominal[k];
+    NominalState& xn = x[k];
     xn.nav.t = r.t;
-    xn.nav.pos_llh_or_ned = earth.FromGeodetic(r.pos);
+    xn.nav.pos_llh_or_ned = s.earth->FromGeodetic(r.pos);
     xn.nav.v_n = r.v_n;
     xn.nav.q_nb = r.q_nb;
     xn.b_g = r.b_g;
     xn.b_a = r.b_a;
-    x[k].Set(ToImuState(earth, xn));
   }
+  return smoothers::CrlbOn(s, at_truth, x);
+}
+
+namespace smoothers {
+
+Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
+                  const std::vector<NominalState>& truth) {
+  const EarthModel& earth = *s.earth;
+  const std::size_t n = s.nodes.size();
+  if (truth.size() != n)
+    throw std::invalid_argument("crlb: " + std::to_string(truth.size()) + " true states for " +
+                                std::to_string(n) + " nodes");
+  std::vector<StateBlocks> x(n);
+  const std::vector<NominalState>& nominal = truth;
+  for (std::size_t k = 0; k < n; ++k) x[k].Set(ToImuState(earth, truth[k]));
   const auto blocks = [&](std::size_t k, bool two) {
-    return smoothers::BlockPointers(&x[k], two ? &x[k + 1] : nullptr);
+    return BlockPointers(&x[k], two ? &x[k + 1] : nullptr);
   };
-  smoothers::ChainInformation info(n);
+  ChainInformation info(n);
   {
     // The prior's information, P0^-1 mapped to the tangent, at the true initial state.
     std::unique_ptr<ceres::CostFunction> prior(factors::PriorFactor::Create(
         x[0].Get(), FilterCovarianceToTangent(earth, nominal[0], s.P0)));
     const std::vector<double*> p = blocks(0, false);
-    info.Add(0, smoothers::Linearize(*prior, nullptr, p.data()));
+    info.Add(0, Linearize(*prior, nullptr, p.data()));
   }
   for (std::size_t k = 0; k < n; ++k) {
     const ImuState sk = x[k].Get();
     for (std::size_t i : s.nodes[k].measurements) {
       const ScheduledMeasurement& sm = s.meas[i];
       Measurement m = sm.m;
-      m.R = smoothers::FactorCovariance(sm);
+      m.R = FactorCovariance(sm);
       std::unique_ptr<ceres::CostFunction> f(factors::MeasurementFactor::Create(
           sm.model, m, MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b)));
       const std::vector<double*> p = blocks(k, false);
-      info.Add(k, smoothers::Linearize(*f, nullptr, p.data()));
+      info.Add(k, Linearize(*f, nullptr, p.data()));
     }
     if (k + 1 < n) {
-      Preintegrator pim(s.preintegration, sk.bias);
-      for (const ImuIncrement& inc : s.imu[k]) pim.Integrate(inc);
-      std::unique_ptr<ceres::CostFunction> f(factors::ImuFactor::Create(pim));
+      const std::unique_ptr<ceres::CostFunction> f = s.motion->Factor(k, sk, nullptr);
       const std::vector<double*> p = blocks(k, true);
-      info.Add(k, smoothers::Linearize(*f, nullptr, p.data()));
+      info.Add(k, Linearize(*f, nullptr, p.data()));
     }
   }
-  const std::vector<Matrix15d> smoothing = smoothers::Marginals(info);
-  const std::vector<Matrix15d> filtering = smoothers::FilteringInformation(info);
+  const std::vector<Matrix15d> smoothing = Marginals(info);
+  const std::vector<Matrix15d> filtering = FilteringInformation(info);
   const TimeNs lag = SecondsToNs(o.window);
   Trajectory t;
   t.estimator = "crlb";
@@ -99,12 +110,12 @@ Trajectory RunCrlb(const Dataset& d, const SmootherOptions& o) {
     BoundEpoch b;
     b.t = s.nodes[k].t;
     b.smoothing = sigma(smoothing[k]);
-    b.filtering = sigma(smoothers::InverseSpd(filtering[k], "crlb filtering bound"));
-    b.lag = sigma(smoothers::InverseSpd(smoothers::LagInformation(info, filtering, k, last),
-                                        "crlb lag bound"));
+    b.filtering = sigma(InverseSpd(filtering[k], "crlb filtering bound"));
+    b.lag = sigma(InverseSpd(LagInformation(info, filtering, k, last), "crlb lag bound"));
     t.bounds.push_back(b);
   }
   return t;
 }
 
+}  // namespace smoothers
 }  // namespace seanav

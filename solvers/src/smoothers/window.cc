@@ -1,8 +1,8 @@
 // `window`: the fixed-lag smoother with marginalization (docs/smoothers.md).
 //
 // One persistent ceres::Problem with fast removal; the window owns its cost functions. Per epoch:
-//  1. preintegrate the IMU from the newest state, predict the new state (PredictState) and add it
-//     with its ImuFactor;
+//  1. the motion's factor from the newest state and its prediction of the new state, added
+//     (for a voyage the IMU's: preintegration, PredictState, ImuFactor);
 //  2. the prediction's covariance from the window's information (the newest state's filtering
 //     information, then the new factor): each new measurement's innovation, NIS and chi-square
 //     check against it; accepted ones become factors (with the robust loss, if any);
@@ -27,7 +27,6 @@
 #include "../chi_square.h"
 #include "../dense_output.h"
 #include "chain.h"
-#include "seanav/factors/imu_factor.h"
 #include "seanav/factors/marginalization_factor.h"
 #include "seanav/factors/measurement_factor.h"
 #include "seanav/factors/prior_factor.h"
@@ -109,18 +108,17 @@ class FirstEstimateCost final : public ceres::CostFunction {
 };
 
 // One state in the window, its unary factors (prior or marginalization factor, measurements)
-// and the IMU factor to the next state.
+// and the motion factor (the IMU's) to the next state.
 struct Slot {
   std::size_t node = 0;
   smoothers::StateBlocks x;
   std::vector<std::unique_ptr<Factor>> unary;
-  std::unique_ptr<Factor> imu;  ///< to the next state (null for the newest)
-  factors::ImuFactor* imu_factor = nullptr;
+  std::unique_ptr<Factor> motion;  ///< to the next state (null for the newest)
 };
 
 class Window {
  public:
-  Window(const Dataset& d, const smoothers::Setup& s, const SmootherOptions& o)
+  Window(const Dataset* d, const smoothers::Setup& s, const SmootherOptions& o)
       : s_(s),
         o_(o),
         d_(d),
@@ -133,6 +131,9 @@ class Window {
 
   Trajectory Run(WindowReport* report) {
     const EarthModel& earth = *s_.earth;
+    if (!s_.nodes.front().measurements.empty())
+      throw std::logic_error("window: the first state holds measurements (the setup's rule)");
+    if (o_.dense_output && !d_) throw std::logic_error("window: dense output without its data set");
     Trajectory t;
     t.estimator = "window";
     for (const auto& m : s_.models) t.innovation_kinds.push_back({m->kind(), m->components()});
@@ -161,23 +162,17 @@ class Window {
       current_t_ = s_.nodes[k].t;
       const auto t0 = Clock::now();
       Slot& prev = win_.back();
-      const ImuState x_prev = prev.x.Get();
-      const ImuBias initial_bias{s_.x0.b_g, s_.x0.b_a};
-      Preintegrator pim(s_.preintegration, o_.imu_bias_at_initial ? initial_bias : x_prev.bias);
-      for (const ImuIncrement& inc : s_.imu[k - 1]) pim.Integrate(inc);
-      const ImuState x_pred = PredictState(pim, x_prev);
+      ImuState x_pred;
+      auto f_motion = std::make_unique<Factor>();
+      f_motion->cost = s_.motion->Factor(k - 1, prev.x.Get(), &x_pred);
       const auto t1 = Clock::now();
       AddSlot(k, x_pred);
-      {
-        auto f = std::make_unique<Factor>();
-        prev_of_newest()->imu_factor = factors::ImuFactor::Create(pim);
-        f->cost.reset(prev_of_newest()->imu_factor);
-        f->id = problem_->AddResidualBlock(f->cost.get(), nullptr, Blocks(win_.size() - 2, true));
-        prev_of_newest()->imu = std::move(f);
-      }
+      f_motion->id =
+          problem_->AddResidualBlock(f_motion->cost.get(), nullptr, Blocks(win_.size() - 2, true));
+      prev_of_newest()->motion = std::move(f_motion);
       // The prediction's covariance: the newest state's filtering information, then the new
-      // IMU factor (J+ = e - c^T (J + a)^-1 c).
-      const smoothers::Linearized li = LinearizeImu(win_.size() - 2);
+      // motion factor (J+ = e - c^T (J + a)^-1 c).
+      const smoothers::Linearized li = LinearizeMotion(win_.size() - 2);
       const auto Ji = li.J.leftCols<kErrorStateDim>();
       const auto Jj = li.J.rightCols<kErrorStateDim>();
       const Matrix15d P_pred = smoothers::InverseSpd(
@@ -234,10 +229,7 @@ class Window {
       }
       relinearized_last_ = false;
       for (Slot& sl : win_) {
-        if (!sl.imu_factor) continue;
-        const ImuBias b = sl.x.Get().bias;
-        if (smoothers::BiasMoved(*sl.imu_factor, b, o_)) {
-          sl.imu_factor->Relinearize(b);
+        if (sl.motion && s_.motion->Relinearize(sl.motion->cost.get(), sl.x.Get())) {
           ++rep.relinearizations;
           relinearized_last_ = true;
         }
@@ -297,7 +289,7 @@ class Window {
                       " s: " + std::to_string(smoothers::FlooredInversions()) +
                       " covariances of the window had directions without information "
                       "(eigenvalues floored at 1e-12)");
-    if (o_.dense_output) internal::DenseFromStates(d_, s_.mechanization, lagged, &t);
+    if (o_.dense_output) internal::DenseFromStates(*d_, s_.mechanization, lagged, &t);
     if (report) *report = rep;
     return t;
   }
@@ -351,9 +343,9 @@ class Window {
     win_[j].unary.push_back(std::move(f));
   }
 
-  smoothers::Linearized LinearizeImu(std::size_t j) {
+  smoothers::Linearized LinearizeMotion(std::size_t j) {
     const std::vector<double*> p = Blocks(j, true);
-    return smoothers::Linearize(win_[j].imu->active(), nullptr, p.data());
+    return smoothers::Linearize(win_[j].motion->active(), nullptr, p.data());
   }
 
   smoothers::ChainInformation Information() {
@@ -362,7 +354,7 @@ class Window {
       const std::vector<double*> p = Blocks(j, false);
       for (const auto& f : win_[j].unary)
         info.Add(j, smoothers::Linearize(f->active(), f->loss.get(), p.data()));
-      if (win_[j].imu) info.Add(j, LinearizeImu(j));
+      if (win_[j].motion) info.Add(j, LinearizeMotion(j));
     }
     return info;
   }
@@ -382,7 +374,7 @@ class Window {
         H.topLeftCorner<N, N>() += l.J.transpose() * l.J;
         g.head<N>() += l.g;
       }
-      const smoothers::Linearized l = LinearizeImu(0);
+      const smoothers::Linearized l = LinearizeMotion(0);
       H += l.J.transpose() * l.J;
       g += l.g;
     }
@@ -413,7 +405,7 @@ class Window {
     }
     // Remove the oldest state's factors and blocks.
     for (auto& f : front.unary) problem_->RemoveResidualBlock(f->id);
-    problem_->RemoveResidualBlock(front.imu->id);
+    problem_->RemoveResidualBlock(front.motion->id);
     for (int b = 0; b < 5; ++b) problem_->RemoveParameterBlock(front.x.block(b));
     win_.pop_front();
     // The prior on the new oldest state, linearized at its current value.
@@ -434,10 +426,10 @@ class Window {
       std::vector<Factor*> others;
       for (std::size_t u = 0; u + 1 < front_now.unary.size(); ++u)
         others.push_back(front_now.unary[u].get());
-      if (front_now.imu) others.push_back(front_now.imu.get());
+      if (front_now.motion) others.push_back(front_now.motion.get());
       for (Factor* h : others) {
         if (h->first_estimate) continue;
-        const bool two = h == front_now.imu.get();
+        const bool two = h == front_now.motion.get();
         problem_->RemoveResidualBlock(h->id);
         h->first_estimate = std::make_unique<FirstEstimateCost>(h->cost.get(), front_now.x);
         h->id = problem_->AddResidualBlock(h->first_estimate.get(), h->loss.get(), Blocks(0, two));
@@ -447,7 +439,7 @@ class Window {
 
   const smoothers::Setup& s_;
   const SmootherOptions& o_;
-  const Dataset& d_;
+  const Dataset* d_;  ///< for the dense output
   factors::RightQuaternionManifold quaternion_;
   std::deque<Slot> win_;  // before the problem: destroyed after it
   std::unique_ptr<ceres::Problem> problem_;
@@ -462,16 +454,25 @@ class Window {
 
 }  // namespace
 
-Trajectory RunWindow(const Dataset& d, const SmootherOptions& o, WindowReport* report) {
-  const smoothers::Setup s = smoothers::MakeSetup(d, o);
-  smoothers::FlooredInversions() = 0;
-  Window w(d, s, o);
+namespace smoothers {
+
+Trajectory WindowOn(const Setup& s, const SmootherOptions& o, const Dataset* dense,
+                    WindowReport* report) {
+  FlooredInversions() = 0;
+  Window w(dense, s, o);
   try {
     return w.Run(report);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("window, at the epoch t = " + FormatTime(w.current_t()) +
                              " s: " + e.what());
   }
+}
+
+}  // namespace smoothers
+
+Trajectory RunWindow(const Dataset& d, const SmootherOptions& o, WindowReport* report) {
+  const smoothers::Setup s = smoothers::MakeSetup(d, o);
+  return smoothers::WindowOn(s, o, &d, report);
 }
 
 }  // namespace seanav

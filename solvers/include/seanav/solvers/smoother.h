@@ -103,7 +103,8 @@ struct BatchReport {
   int num_tangent_parameters = 0;  ///< n (15 per state)
   bool usable = true;              ///< Ceres' IsSolutionUsable
   double start_seconds = 0.0;      ///< wall time of the rts start
-  double setup_seconds = 0.0;      ///< the states, preintegration and the problem
+  /// The chain (the IMU rows split at the states), the states, preintegration and the problem.
+  double setup_seconds = 0.0;
   double solve_seconds = 0.0, covariance_seconds = 0.0;
 };
 
