@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
+#include <string>
 
 #include "seanav/eval/errors.h"
 #include "seanav/sim/simulate.h"
@@ -95,6 +97,42 @@ TEST(Reacquisition, ALockoutEndsAtTheThirdFixAndTheFilterFollowsTheFixesAgain) {
   const eval::ErrorSeries er = eval::ComputeErrors(r, d);
   EXPECT_NEAR(std::abs(er.epochs.at(jump + 60).dp_n(0)), 40.0, 3.0);
   for (const eval::EpochError& x : er.epochs) ASSERT_TRUE(x.dp_n.allFinite());
+}
+
+// The window's rule (solvers/src/smoothers/window.cc): after three refused measurements of a
+// kind in a row it takes the next without the check, and its re-solve follows the fixes.
+TEST(Reacquisition, TheWindowTakesTheFourthFixAfterThreeRefusedAndFollowsTheFixes) {
+  Dataset d = Harbour();
+  const std::size_t jump = 400;
+  for (std::size_t k = jump; k < d.gnss.size(); ++k)
+    Displace(&d.gnss[k], Eigen::Vector3d(40.0, 0.0, 0.0));
+  const Trajectory t = MakeEstimator("window")->Run(d);
+  const auto p = PositionInnovations(t);
+  ASSERT_EQ(p.size(), d.gnss.size());
+  for (std::size_t k = 0; k < jump; ++k) EXPECT_EQ(p[k]->reacquire_scale, 0.0);
+  for (std::size_t k = jump; k < jump + 3; ++k) EXPECT_TRUE(p[k]->rejected) << k;
+  EXPECT_FALSE(p[jump + 3]->rejected);
+  EXPECT_EQ(p[jump + 3]->reacquire_scale, 1.0);
+  bool logged = false;
+  for (const std::string& line : t.log)
+    logged |= line.find("window took a gnss_position measurement") != std::string::npos;
+  EXPECT_TRUE(logged);
+  const eval::ErrorSeries e = eval::ComputeErrors(t, d);
+  int taken = 0;
+  for (std::size_t k = jump; k < p.size(); ++k) taken += p[k]->reacquire_scale > 0.0;
+  for (std::size_t dt : {10, 30, 60, 120, 200})
+    if (jump + dt < e.epochs.size())
+      std::printf("[figure] window %zu s after a 40 m jump: %.2f m north; %d re-acquisitions\n", dt,
+                  e.epochs.at(jump + dt).dp_n(0), taken);
+  // Slower than the filter, which follows within 60 s: the window's marginalization prior keeps
+  // the old position's information (it is not deflated on re-acquisition), so the window
+  // follows by the fixes it takes, one in four at first. Measured: 6.5, 23.4, 34.6 and 39.9 m
+  // of the 40 at 10, 60, 120 and 200 s.
+  EXPECT_GT(std::abs(e.epochs.at(jump + 60).dp_n(0)), 15.0);
+  const eval::EpochError& end = e.epochs.at(jump + 200);
+  EXPECT_NEAR(std::abs(end.dp_n(0)), 40.0, 2.0);
+  EXPECT_LT(std::abs(end.dp_n(1)), 3.0);
+  for (const eval::EpochError& x : e.epochs) ASSERT_TRUE(x.dp_n.allFinite());
 }
 
 TEST(Reacquisition, NoOutlierGetsThroughAndWhenTheRuleDoesNotFireNothingChanges) {

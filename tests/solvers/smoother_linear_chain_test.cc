@@ -30,6 +30,8 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "../../solvers/src/smoothers/chain.h"
@@ -73,14 +75,37 @@ struct LinearMotionResidual {
   }
 };
 
+// A cost function that fails (returns false, as one meeting a NaN does) at its evaluation
+// number `fail_at` (1-based) and works at every other.
+class FailingOnce final : public ceres::CostFunction {
+ public:
+  FailingOnce(std::unique_ptr<ceres::CostFunction> inner, int fail_at)
+      : inner_(std::move(inner)), fail_at_(fail_at) {
+    set_num_residuals(inner_->num_residuals());
+    *mutable_parameter_block_sizes() = inner_->parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    if (++calls_ == fail_at_) return false;
+    return inner_->Evaluate(p, r, j);
+  }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> inner_;
+  int fail_at_;
+  mutable int calls_ = 0;
+};
+
 class LinearMotion final : public smoothers::Motion {
  public:
+  /// The factor into state `fail_state` (0: none) fails at its evaluation `fail_at`.
+  int fail_state = 0, fail_at = 0;
+
   LinearMotion(const Matrix12d& A, const Matrix12d& Q) : A_(A) {
     const Matrix12d L = Q.llt().matrixL();
     r_.Li = L.inverse();
     r_.W = r_.Li * A;
   }
-  std::unique_ptr<ceres::CostFunction> Factor(std::size_t, const ImuState& x,
+  std::unique_ptr<ceres::CostFunction> Factor(std::size_t k, const ImuState& x,
                                               ImuState* predicted) const override {
     if (predicted) {
       Vector12d y;
@@ -92,9 +117,12 @@ class LinearMotion final : public smoothers::Motion {
       predicted->bias.gyro = yp.segment<3>(6);
       predicted->bias.accel = yp.segment<3>(9);
     }
-    return std::make_unique<
+    auto f = std::make_unique<
         ceres::AutoDiffCostFunction<LinearMotionResidual, 15, 3, 4, 3, 3, 3, 3, 4, 3, 3, 3>>(
         new LinearMotionResidual(r_));
+    if (fail_state > 0 && k + 1 == static_cast<std::size_t>(fail_state))
+      return std::make_unique<FailingOnce>(std::move(f), fail_at);
+    return f;
   }
   bool Relinearize(ceres::CostFunction*, const ImuState&) const override { return false; }
 
@@ -397,6 +425,49 @@ TEST_P(LinearChain, WindowEqualsAKalmanFilterOnlineAndAFixedLagRtsLagged) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PlainAndFirstEstimateJacobians, LinearChain, ::testing::Bool());
+
+// An unusable solve (Ceres' evaluation failing, as at a NaN) at one epoch: reported, the
+// prediction kept there, every output finite, and the next epoch's solve back on the filter.
+TEST(LinearChainWindow, SurvivesAnUnusableSolve) {
+  Chain c = MakeChain(60, 20, 27, 11);
+  const Reference ref(c);
+  constexpr int kFailState = 12;
+  auto* motion = static_cast<LinearMotion*>(c.setup.motion.get());
+  motion->fail_state = kFailState;
+  // The window evaluates a new motion factor once for the prediction's covariance, then Ceres
+  // evaluates it: its second evaluation is the solve's first.
+  motion->fail_at = 2;
+  WindowReport rep;
+  const Trajectory t = smoothers::WindowOn(c.setup, ChainOptions(false), nullptr, &rep);
+  ASSERT_EQ(rep.unusable_solves, 1);
+  bool logged = false;
+  for (const std::string& line : t.log) logged |= line.find("solve unusable") != std::string::npos;
+  EXPECT_TRUE(logged);
+  const TimeNs t_fail = c.setup.nodes[kFailState].t;
+  ASSERT_EQ(t.online.size(), c.setup.meas.size() + 1);
+  StateDiff after;
+  for (const EstimateEpoch& e : t.online) {
+    Vector15d x;
+    Matrix15d P;
+    ToTangent(*c.setup.earth, e, &x, &P);
+    ASSERT_TRUE(x.allFinite() && P.allFinite()) << "at t = " << e.t;
+    const std::size_t k = NodeAt(c, e.t);
+    if (e.t == t_fail) {
+      // The prediction from the state before (the filter's), not the update.
+      EXPECT_LT((x - ref.xp[k]).cwiseAbs().maxCoeff(), 1e-6);
+      EXPECT_GT((x - ref.xf[k]).cwiseAbs().maxCoeff(), 1e-3);
+    } else if (e.t > t_fail) {
+      after.Add(x, ref.xf[k]);
+    }
+  }
+  EXPECT_LT(after.InTolerances(), 1.0) << "the epochs after the failed solve";
+  for (const EstimateEpoch& e : t.epochs) {
+    Vector15d x;
+    Matrix15d P;
+    ToTangent(*c.setup.earth, e, &x, &P);
+    ASSERT_TRUE(x.allFinite() && P.allFinite()) << "lagged, at t = " << e.t;
+  }
+}
 
 TEST(LinearChainBatch, EqualsRtsOverTheWholeChain) {
   const Chain c = MakeChain(60, 20, 27, 12);

@@ -311,7 +311,12 @@ TEST(Smoothers, WindowSurvivesAColdStart) {
   sim::SimulationOptions so;
   so.seed = 2;
   const Dataset d = sim::Simulate(sc, so);
-  const Trajectory t = MakeEstimator("window")->Run(d);
+  WindowReport rep;
+  const Trajectory t = RunWindow(d, SmootherOptions{}, &rep);
+  // The heading starts tens of degrees off: the first Gauss-Newton steps raise the cost and are
+  // retried with a cautious trust region (before that retry the window did not move for the
+  // first 30 s of this run, refusing the fixes).
+  EXPECT_GE(rep.cautious_solves, 1);
   bool finite = true;
   for (const std::vector<EstimateEpoch>* v : {&t.epochs, &t.online})
     for (const EstimateEpoch& e : *v)
@@ -320,7 +325,6 @@ TEST(Smoothers, WindowSurvivesAColdStart) {
   EXPECT_TRUE(finite);
   int reacquired = 0;
   for (const Innovation& in : t.innovations) reacquired += in.reacquire_scale > 0.0;
-  EXPECT_GE(reacquired, 1);
   // The heading 600 s in.
   for (const EstimateEpoch& e : t.epochs)
     if (e.t == d.info.initial.t + SecondsToNs(600.0)) {
@@ -329,9 +333,9 @@ TEST(Smoothers, WindowSurvivesAColdStart) {
       const Eigen::Vector3d phi =
           so3::Log(Eigen::Matrix3d((tr.q_nb * e.q_nb.conjugate()).toRotationMatrix()));
       std::printf(
-          "[figure] cold start seed 2: window re-acquired %d times; yaw error at 600 s "
-          "%.3f deg\n",
-          reacquired, phi(2) * 180.0 / M_PI);
+          "[figure] cold start seed 2: window retried %d solves cautiously, re-acquired %d "
+          "times; yaw error at 600 s %.3f deg\n",
+          rep.cautious_solves, reacquired, phi(2) * 180.0 / M_PI);
       EXPECT_LT(std::abs(phi(2)), 1.0 * M_PI / 180.0);
     }
 }

@@ -123,8 +123,11 @@ class Window {
         o_(o),
         d_(d),
         problem_(std::make_unique<ceres::Problem>(smoothers::ProblemOptions(true))),
-        so_(smoothers::SolverOptions(o, LinearSolver(o.window_linear_solver),
-                                     o.window_iterations)) {}
+        so_(smoothers::SolverOptions(o, LinearSolver(o.window_linear_solver), o.window_iterations)),
+        cautious_(so_) {
+    cautious_.initial_trust_region_radius = 1e4;  // Ceres' default
+    cautious_.max_num_iterations = std::max(o.window_iterations, kCautiousIterations);
+  }
 
   /// The epoch being processed (for error messages).
   TimeNs current_t() const { return current_t_; }
@@ -220,6 +223,15 @@ class Window {
       for (const Slot& sl : win_) saved.push_back(sl.x);
       ceres::Solver::Summary summary;
       ceres::Solve(so_, problem_.get(), &summary);
+      if (summary.termination_type == ceres::NO_CONVERGENCE &&
+          !(summary.final_cost < summary.initial_cost)) {
+        // The Gauss-Newton step raised the cost and was refused: the linearization is poor (a
+        // heading tens of degrees off). Without this the window would not move at all, epoch
+        // after epoch. Retried with Ceres' cautious trust region and more iterations.
+        ceres::Solve(cautious_, problem_.get(), &summary);
+        if (rep.cautious_solves++ == 0) first_cautious_ = node.t;
+        last_cautious_ = node.t;
+      }
       rep.final_cost = summary.final_cost;
       if (!summary.IsSolutionUsable()) {
         for (std::size_t j = 0; j < win_.size(); ++j) win_[j].x = saved[j];
@@ -284,6 +296,12 @@ class Window {
         t.epochs.push_back(smoothers::Output(earth, win_[j].x.Get(), tj, sigma[j]));
       lagged.push_back(ToNominalState(earth, win_[j].x.Get(), tj));
     }
+    if (rep.cautious_solves > 0)
+      t.log.push_back("t = " + FormatTime(s_.nodes.back().t) +
+                      " s: " + std::to_string(rep.cautious_solves) +
+                      " window solves had their Gauss-Newton step refused (the cost rose) and were "
+                      "retried with a cautious trust region, between t = " +
+                      FormatTime(first_cautious_) + " s and " + FormatTime(last_cautious_) + " s");
     if (smoothers::FlooredInversions() > 0)
       t.log.push_back("t = " + FormatTime(s_.nodes.back().t) +
                       " s: " + std::to_string(smoothers::FlooredInversions()) +
@@ -444,6 +462,9 @@ class Window {
   std::deque<Slot> win_;  // before the problem: destroyed after it
   std::unique_ptr<ceres::Problem> problem_;
   ceres::Solver::Options so_;
+  ceres::Solver::Options cautious_;  ///< after a refused Gauss-Newton step
+  static constexpr int kCautiousIterations = 10;
+  TimeNs first_cautious_ = 0, last_cautious_ = 0;
   Matrix15d newest_info_ = Matrix15d::Identity();
   std::vector<double> gates_;
   bool relinearized_last_ = false;  ///< IMU factors re-integrated after the last solve

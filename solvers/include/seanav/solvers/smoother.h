@@ -116,6 +116,9 @@ struct WindowReport {
   int max_states = 0;           ///< largest number of states in the window
   int max_residual_blocks = 0;  ///< and of residual blocks in its problem
   int unusable_solves = 0;
+  /// Solves whose Gauss-Newton step raised the cost (refused), retried with Ceres' cautious
+  /// trust region (1e4) and up to 10 iterations: a poor linearization, as at a cold start.
+  int cautious_solves = 0;
   int relinearizations = 0;
   int rejected = 0;         ///< measurements refused by the chi-square check
   double final_cost = 0.0;  ///< of the last solve (the window's problem, prior included)
