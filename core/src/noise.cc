@@ -47,4 +47,32 @@ std::string ImuUnmodelledErrors::Validate() const {
   return {};
 }
 
+void UnmodelledImuNoise(const ImuUnmodelledErrors& u, const Eigen::Vector3d& w_b,
+                        const Eigen::Vector3d& a_b, double correlation_time,
+                        Eigen::Vector3d* gyro_q, Eigen::Vector3d* accel_q) {
+  const Eigen::Vector3d w2 = w_b.cwiseAbs2(), a2 = a_b.cwiseAbs2();
+  Eigen::Vector3d vg, va;
+  for (int i = 0; i < 3; ++i) {
+    vg(i) = u.gyro_scale * u.gyro_scale * w2(i) +
+            u.gyro_misalignment * u.gyro_misalignment * (w2.sum() - w2(i)) +
+            u.gyro_g_sensitivity * u.gyro_g_sensitivity * a2.sum();
+    va(i) = u.accel_scale * u.accel_scale * a2(i) +
+            u.accel_misalignment * u.accel_misalignment * (a2.sum() - a2(i)) +
+            (i < 2 ? u.accel_vertical_coupling * u.accel_vertical_coupling * a2(2) : 0.0);
+  }
+  *gyro_q = correlation_time * vg;
+  *accel_q = correlation_time * va;
+}
+
+void UnmodelledBiasPrior(const ImuUnmodelledErrors& u, double g, Eigen::Vector3d* gyro_var,
+                         Eigen::Vector3d* accel_var) {
+  const double g2 = g * g;
+  gyro_var->setConstant(u.gyro_g_sensitivity * u.gyro_g_sensitivity * g2);
+  for (int i = 0; i < 2; ++i)
+    (*accel_var)(i) = (u.accel_misalignment * u.accel_misalignment +
+                       u.accel_vertical_coupling * u.accel_vertical_coupling) *
+                      g2;
+  (*accel_var)(2) = u.accel_scale * u.accel_scale * g2;
+}
+
 }  // namespace seanav

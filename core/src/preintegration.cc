@@ -160,6 +160,7 @@ void Preintegrator::Reset(const ImuBias& bias) {
   d_.bias = bias;
   cov_.setZero();
   incs_.clear();
+  extra_.clear();
 }
 
 void Preintegrator::Integrate(const ImuIncrement& inc) {
@@ -170,13 +171,37 @@ void Preintegrator::Integrate(const ImuIncrement& inc) {
   }
   Step(inc, &d_, &cov_);
   incs_.push_back(inc);
+  if (!extra_.empty()) extra_.push_back(Extra::Zero());
+}
+
+void Preintegrator::Integrate(const ImuIncrement& inc, const Eigen::Vector3d& gyro_q,
+                              const Eigen::Vector3d& accel_q) {
+  if (inc.dt <= 0) {
+    std::ostringstream os;
+    os << "Preintegrator::Integrate: interval " << inc.dt << " ns must be > 0";
+    throw std::invalid_argument(os.str());
+  }
+  if (!(gyro_q.allFinite() && accel_q.allFinite() && gyro_q.minCoeff() >= 0.0 &&
+        accel_q.minCoeff() >= 0.0))
+    throw std::invalid_argument("Preintegrator::Integrate: extra noise must be finite and >= 0");
+  Extra e;
+  e << gyro_q, accel_q;
+  Step(inc, &d_, &cov_, &e);
+  if (extra_.empty()) extra_.assign(incs_.size(), Extra::Zero());
+  incs_.push_back(inc);
+  extra_.push_back(e);
+}
+
+void Preintegrator::Restep(PreintegratedDeltas* d, Matrix9d* cov) const {
+  for (std::size_t i = 0; i < incs_.size(); ++i)
+    Step(incs_[i], d, cov, extra_.empty() ? nullptr : &extra_[i]);
 }
 
 void Preintegrator::Relinearize(const ImuBias& bias) {
   PreintegratedDeltas d;
   d.bias = bias;
   Matrix9d cov = Matrix9d::Zero();
-  for (const ImuIncrement& inc : incs_) Step(inc, &d, &cov);
+  Restep(&d, &cov);
   d_ = d;
   cov_ = cov;
 }
@@ -191,7 +216,7 @@ PreintegratedDeltas Preintegrator::Linearization(const ImuBias& b, bool* reinteg
   PreintegratedDeltas d;
   d.bias = b;
   Matrix9d cov = Matrix9d::Zero();
-  for (const ImuIncrement& inc : incs_) Step(inc, &d, &cov);
+  Restep(&d, &cov);
   return d;
 }
 
@@ -201,7 +226,8 @@ PreintegratedDeltas Preintegrator::Linearization(const ImuBias& b, bool* reinteg
 // exact for a constant rate and force; the error state [dphi, dv, dp] propagates with
 //   F = [Exp(a)^T 0 0; -dR [Jl u]x I 0; -dR [tau G2 u]x tau I I]
 // and the noise enters through B_a = d/da and B_u = d/du of the same update.
-void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix9d* cov) const {
+void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix9d* cov,
+                         const Extra* extra) const {
   const double tau = NsToSeconds(inc.dt);
   const Vector3d a = inc.dtheta - d->bias.gyro * tau;
   const Vector3d u = inc.dv - d->bias.accel * tau;
@@ -253,8 +279,15 @@ void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix
   const double qg = options_.gyro_noise_density * options_.gyro_noise_density * tau;
   const double qa = options_.accel_noise_density * options_.accel_noise_density * tau;
   Matrix9d Sn;
-  Sn.noalias() = qg * Ba * Ba.transpose();
-  Sn.noalias() += qa * Bu * Bu.transpose();
+  if (extra) {  // per-axis densities: B diag(N^2 + q) B^T tau
+    const Eigen::Vector3d vg = Eigen::Vector3d::Constant(qg) + tau * extra->head<3>();
+    const Eigen::Vector3d va = Eigen::Vector3d::Constant(qa) + tau * extra->tail<3>();
+    Sn.noalias() = Ba * vg.asDiagonal() * Ba.transpose();
+    Sn.noalias() += Bu * va.asDiagonal() * Bu.transpose();
+  } else {
+    Sn.noalias() = qg * Ba * Ba.transpose();
+    Sn.noalias() += qa * Bu * Bu.transpose();
+  }
   for (int i = 0; i < 3; ++i) {  // (F Sigma) F^T, upper block triangle, then mirrored
     const auto T0 = Tm.block<3, 3>(3 * i, 0), T1 = Tm.block<3, 3>(3 * i, 3),
                T2 = Tm.block<3, 3>(3 * i, 6);

@@ -196,25 +196,15 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
 
 Matrix15d ErrorStateFilter::UnmodelledNoise(const Eigen::Vector3d& w, const Eigen::Vector3d& f,
                                             const Eigen::Matrix3d& C_nb) const {
-  const ImuUnmodelledErrors& u = opt_.unmodelled;
   // The kinematic part of the specific force, a = f + C_bn g_n: gravity's own part is constant
   // while the vessel is level and goes into the bias prior (UnmodelledBiasPrior).
   const Eigen::Vector3d a = f + C_nb.transpose() * earth().Gravity(x_.nav.pos_llh_or_ned);
-  const Eigen::Vector3d w2 = w.cwiseAbs2(), a2 = a.cwiseAbs2();
-  Eigen::Vector3d vg, va;
-  for (int i = 0; i < 3; ++i) {
-    vg(i) = u.gyro_scale * u.gyro_scale * w2(i) +
-            u.gyro_misalignment * u.gyro_misalignment * (w2.sum() - w2(i)) +
-            u.gyro_g_sensitivity * u.gyro_g_sensitivity * a2.sum();
-    va(i) = u.accel_scale * u.accel_scale * a2(i) +
-            u.accel_misalignment * u.accel_misalignment * (a2.sum() - a2(i)) +
-            (i < 2 ? u.accel_vertical_coupling * u.accel_vertical_coupling * a2(2) : 0.0);
-  }
-  const double tc = opt_.unmodelled_correlation_time;
+  Eigen::Vector3d qg, qa;
+  UnmodelledImuNoise(opt_.unmodelled, w, a, opt_.unmodelled_correlation_time, &qg, &qa);
   Matrix15d Q = Matrix15d::Zero();
   // The errors are per body axis; they enter the n-frame error states through C_nb.
-  Q.block<3, 3>(kAtt, kAtt) = C_nb * (tc * vg).asDiagonal() * C_nb.transpose();
-  Q.block<3, 3>(kVel, kVel) = C_nb * (tc * va).asDiagonal() * C_nb.transpose();
+  Q.block<3, 3>(kAtt, kAtt) = C_nb * qg.asDiagonal() * C_nb.transpose();
+  Q.block<3, 3>(kVel, kVel) = C_nb * qa.asDiagonal() * C_nb.transpose();
   return Q;
 }
 
@@ -624,18 +614,15 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
   ErrorCovariance P0;
   InitialFromDataset(d, earth, &x0, &P0);
   if (opt.unmodelled_noise && !opt.unmodelled.IsZero()) {
-    // The unmodelled errors' part that is constant while the vessel is level is a bias: gyro
-    // g-sensitivity times gravity, accelerometer misalignment and vertical coupling times
-    // gravity on x and y, scale factor times gravity on z. It widens the bias prior.
-    const ImuUnmodelledErrors& u = opt.unmodelled;
+    // The unmodelled errors' part that is constant while the vessel is level is a bias: it
+    // widens the bias prior.
     const double g = std::abs(EarthModel(earth).Gravity(x0.nav.pos_llh_or_ned)(2));
-    const double g2 = g * g;
-    P0.block<3, 3>(kBg, kBg).diagonal().array() += u.gyro_g_sensitivity * u.gyro_g_sensitivity * g2;
-    for (int i = 0; i < 2; ++i)
-      P0(kBa + i, kBa + i) += (u.accel_misalignment * u.accel_misalignment +
-                               u.accel_vertical_coupling * u.accel_vertical_coupling) *
-                              g2;
-    P0(kBa + 2, kBa + 2) += u.accel_scale * u.accel_scale * g2;
+    Eigen::Vector3d vg, va;
+    UnmodelledBiasPrior(opt.unmodelled, g, &vg, &va);
+    for (int i = 0; i < 3; ++i) {
+      P0(kBg + i, kBg + i) += vg(i);
+      P0(kBa + i, kBa + i) += va(i);
+    }
   }
   ErrorStateFilter f(opt, earth, x0, P0);
 

@@ -206,6 +206,44 @@ TEST(Preintegration, SplittingIncrementsChangesNothingForConstantRate) {
   EXPECT_TRUE(MatricesNear(a.deltas().dp, b.deltas().dp, 1e-12));
 }
 
+// Extra white noise per interval (the unmodelled errors', core/noise.h): the same on every axis
+// it equals a larger density; on one axis, without rotation, the attitude variance grows by it
+// on that axis alone (closed form: (N^2 + q_i) T); re-integration keeps it.
+TEST(Preintegration, ExtraNoiseIsADensityPerAxis) {
+  PreintegrationOptions o = FlatOptions();
+  o.gyro_noise_density = 1e-3;
+  o.accel_noise_density = 2e-3;
+  const double qg = 3e-6, qa = 5e-6;  // (rad/s)^2/Hz, (m/s^2)^2/Hz
+  PreintegrationOptions wide = o;
+  wide.gyro_noise_density = std::sqrt(o.gyro_noise_density * o.gyro_noise_density + qg);
+  wide.accel_noise_density = std::sqrt(o.accel_noise_density * o.accel_noise_density + qa);
+  Preintegrator a(o), b(wide);
+  ImuIncrement inc;
+  inc.dt = 10'000'000;
+  inc.dtheta = Vector3d(0.4, 0.1, -0.3) * 0.01;
+  inc.dv = Vector3d(1.0, 0.2, -9.8) * 0.01;
+  for (int k = 0; k < 100; ++k) {
+    a.Integrate(inc, Vector3d::Constant(qg), Vector3d::Constant(qa));
+    b.Integrate(inc);
+  }
+  EXPECT_LT((a.covariance() - b.covariance()).norm() / b.covariance().norm(), 1e-12);
+  const Matrix9d before = a.covariance();
+  a.Relinearize(a.deltas().bias);
+  EXPECT_LT((a.covariance() - before).norm() / before.norm(), 1e-14);
+
+  Preintegrator c(o);
+  ImuIncrement still;
+  still.dt = 10'000'000;
+  still.dv = Vector3d(0.0, 0.0, -9.8) * 0.01;
+  for (int k = 0; k < 100; ++k) c.Integrate(still, Vector3d(qg, 0.0, 0.0), Vector3d::Zero());
+  const double N2 = o.gyro_noise_density * o.gyro_noise_density, T = 1.0;
+  EXPECT_NEAR(c.covariance()(0, 0), (N2 + qg) * T, 1e-15);
+  EXPECT_NEAR(c.covariance()(1, 1), N2 * T, 1e-15);
+  EXPECT_NEAR(c.covariance()(2, 2), N2 * T, 1e-15);
+  EXPECT_THROW(c.Integrate(still, Vector3d(-1.0, 0.0, 0.0), Vector3d::Zero()),
+               std::invalid_argument);
+}
+
 // --- Rotating Earth -----------------------------------------------------------------------
 
 TEST(Preintegration, StationaryOnRotatingEarthHasZeroResidual) {

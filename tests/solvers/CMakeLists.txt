@@ -6,5 +6,5 @@ seanav_add_test(solvers_measurement_kind_test SOURCES measurement_kind_test.cc D
 seanav_add_test(solvers_options_test SOURCES options_test.cc DEPS seanav::solvers seanav::sim)
 seanav_add_test(solvers_reacquisition_test SOURCES reacquisition_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_honest_noise_test SOURCES honest_noise_test.cc DEPS seanav::solvers seanav::sim)
-seanav_add_test(solvers_smoother_test SOURCES smoother_test.cc DEPS seanav::solvers seanav::sim)
+seanav_add_test(solvers_smoother_test SOURCES smoother_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_smoother_linear_chain_test SOURCES smoother_linear_chain_test.cc DEPS seanav::solvers)

@@ -16,6 +16,7 @@
 
 #include "../../solvers/src/smoothers/chain.h"
 #include "seanav/core/earth.h"
+#include "seanav/eval/errors.h"
 #include "seanav/sim/simulate.h"
 #include "seanav/solvers/estimator.h"
 
@@ -356,6 +357,30 @@ TEST(Smoothers, FirstEstimateJacobiansChangeLittleWhereLinearizationIsGood) {
   EXPECT_LT(c.pos, 0.1);
   EXPECT_LT(c.vel, 0.1);
   EXPECT_LT(c.yaw, 0.1);
+}
+
+// Realistic sensors (scale factors, misalignment, g-sensitivity, bias instability outside the
+// model): the data set's imu.unmodelled errors as extra noise in the preintegration, bias random
+// walk and bias prior (unmodelled_noise, the filter's honest noise) make batch's attitude
+// covariance honest. Without them batch's attitude NEES was 14.6 on coastal realistic seed 1.
+TEST(Smoothers, HonestImuNoiseMakesTheRealisticAttitudeCovarianceHonest) {
+  sim::SimulationOptions so;
+  so.seed = 1;
+  so.model = "realistic";
+  const Dataset d = sim::Simulate(Load("coastal"), so);
+  ASSERT_FALSE(d.info.imu_unmodelled.IsZero());
+  SmootherOptions with, without;
+  without.unmodelled_noise = false;
+  const double nees_with = eval::Summarize(eval::ComputeErrors(RunBatch(d, with), d)).mean_nees_att;
+  const double nees_without =
+      eval::Summarize(eval::ComputeErrors(RunBatch(d, without), d)).mean_nees_att;
+  std::printf(
+      "[figure] batch attitude NEES, coastal realistic seed 1: %.2f with honest noise, "
+      "%.2f without\n",
+      nees_with, nees_without);
+  EXPECT_GT(nees_without, 6.0);
+  EXPECT_LT(nees_with, 3.0);
+  EXPECT_GT(nees_with, 0.5);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "seanav/core/noise.h"
 #include "seanav/core/preintegration.h"
 #include "seanav/factors/imu_factor.h"
 #include "seanav/factors/so3_manifold.h"
@@ -18,14 +19,40 @@ namespace {
 // The IMU between the states: ImuFactors over their increments (MakeSetup).
 class ImuMotion final : public Motion {
  public:
+  /// `unmodelled`: the data set's, or zero for none.
   ImuMotion(PreintegrationOptions p, std::vector<std::vector<ImuIncrement>> imu,
-            const SmootherOptions& o, const ImuBias& initial_bias)
-      : p_(std::move(p)), imu_(std::move(imu)), o_(o), initial_bias_(initial_bias) {}
+            const SmootherOptions& o, const ImuBias& initial_bias,
+            const ImuUnmodelledErrors& unmodelled)
+      : p_(std::move(p)),
+        imu_(std::move(imu)),
+        o_(o),
+        initial_bias_(initial_bias),
+        unmodelled_(unmodelled),
+        earth_(p_.earth) {}
 
   std::unique_ptr<ceres::CostFunction> Factor(std::size_t k, const ImuState& x_k,
                                               ImuState* predicted) const override {
-    Preintegrator pim(p_, o_.imu_bias_at_initial ? initial_bias_ : x_k.bias);
-    for (const ImuIncrement& inc : imu_.at(k)) pim.Integrate(inc);
+    const ImuBias bias = o_.imu_bias_at_initial ? initial_bias_ : x_k.bias;
+    Preintegrator pim(p_, bias);
+    if (unmodelled_.IsZero()) {
+      for (const ImuIncrement& inc : imu_.at(k)) pim.Integrate(inc);
+    } else {
+      // Each increment's extra noise at its rate and kinematic force (the filter's formula,
+      // with the attitude of the state k integrated forward and gravity at its position).
+      const NominalState n = ToNominalState(earth_, x_k, 0);
+      const Eigen::Vector3d g_w =
+          ToWorld(earth_, n.nav).C_wn * earth_.Gravity(n.nav.pos_llh_or_ned);
+      const Eigen::Matrix3d R_wi = x_k.q_wb.toRotationMatrix();
+      Eigen::Vector3d qg, qa;
+      for (const ImuIncrement& inc : imu_.at(k)) {
+        const double tau = NsToSeconds(inc.dt);
+        const Eigen::Vector3d w = inc.dtheta / tau - bias.gyro;
+        const Eigen::Vector3d a =
+            inc.dv / tau - bias.accel + (R_wi * pim.deltas().dR).transpose() * g_w;
+        UnmodelledImuNoise(unmodelled_, w, a, o_.unmodelled_correlation_time, &qg, &qa);
+        pim.Integrate(inc, qg, qa);
+      }
+    }
     if (predicted) *predicted = PredictState(pim, x_k);
     return std::unique_ptr<ceres::CostFunction>(factors::ImuFactor::Create(pim));
   }
@@ -42,6 +69,8 @@ class ImuMotion final : public Motion {
   std::vector<std::vector<ImuIncrement>> imu_;  ///< [k]: from nodes[k].t to nodes[k + 1].t
   SmootherOptions o_;
   ImuBias initial_bias_;
+  ImuUnmodelledErrors unmodelled_;
+  EarthModel earth_;
 };
 
 }  // namespace
@@ -67,6 +96,27 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   p.accel_noise_density = n.accel_noise;
   p.gyro_bias_rw_density = n.gyro_bias_rw;
   p.accel_bias_rw_density = n.accel_bias_rw;
+  // Honest noise for the unmodelled IMU errors, as the filter's (RunFilter, ErrorStateFilter):
+  // the instabilities as bias random walks, the bias-like part widening the bias prior, the rest
+  // per increment in the preintegration (ImuMotion).
+  const ImuUnmodelledErrors unmodelled =
+      o.unmodelled_noise ? d.info.imu_unmodelled : ImuUnmodelledErrors{};
+  if (!unmodelled.IsZero()) {
+    const double T = o.bias_instability_time;
+    p.gyro_bias_rw_density =
+        std::sqrt(n.gyro_bias_rw * n.gyro_bias_rw +
+                  unmodelled.gyro_bias_instability * unmodelled.gyro_bias_instability / T);
+    p.accel_bias_rw_density =
+        std::sqrt(n.accel_bias_rw * n.accel_bias_rw +
+                  unmodelled.accel_bias_instability * unmodelled.accel_bias_instability / T);
+    const double g = std::abs(s.earth->Gravity(s.x0.nav.pos_llh_or_ned)(2));
+    Eigen::Vector3d vg, va;
+    UnmodelledBiasPrior(unmodelled, g, &vg, &va);
+    for (int i = 0; i < 3; ++i) {
+      s.P0(kBg + i, kBg + i) += vg(i);
+      s.P0(kBa + i, kBa + i) += va(i);
+    }
+  }
   p.earth = s.earth_options;
   if (const std::string e = p.Validate(); !e.empty())
     throw std::invalid_argument("the data set's IMU noise: " + e);
@@ -133,8 +183,8 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
     if (imu[j].empty())
       throw std::invalid_argument("no IMU rows between the states at t = " + FormatTime(times[j]) +
                                   " s and " + FormatTime(times[j + 1]) + " s");
-  s.motion =
-      std::make_unique<ImuMotion>(std::move(p), std::move(imu), o, ImuBias{s.x0.b_g, s.x0.b_a});
+  s.motion = std::make_unique<ImuMotion>(std::move(p), std::move(imu), o,
+                                         ImuBias{s.x0.b_g, s.x0.b_a}, unmodelled);
   return s;
 }
 

@@ -20,6 +20,8 @@ std::string SmootherOptions::Validate() const {
     return "function_tolerance must be in (0, 1)";
   if (!(relinearize_gyro_bias > 0.0) || !(relinearize_accel_bias > 0.0))
     return "relinearize thresholds must be > 0";
+  if (!positive(unmodelled_correlation_time)) return "unmodelled_correlation_time must be > 0 s";
+  if (!positive(bias_instability_time)) return "bias_instability_time must be > 0 s";
   return {};
 }
 
@@ -29,7 +31,14 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
   t->Bool("use_velocity", &o->use_velocity, "GNSS velocity factors (when the data set has them)");
   t->Bool("use_lever_arm", &o->use_lever_arm, "false: the antenna taken at the IMU");
   t->Bool("unmodelled_noise", &o->unmodelled_noise,
-          "weight GNSS errors correlated in time by the information they carry (gnss.correlated)");
+          "preintegration noise, bias random walk and bias prior for the data set's "
+          "imu.unmodelled errors, and GNSS weights for its gnss.correlated errors");
+  t->Number("unmodelled_correlation_time", &o->unmodelled_correlation_time, "s",
+            "scale, misalignment and g-sensitivity errors as white noise of their variance times "
+            "this",
+            0.0, inf, true);
+  t->Number("bias_instability_time", &o->bias_instability_time, "s",
+            "bias instability B as a bias random walk of density B^2 / this", 0.0, inf, true);
   t->Number("key_interval", &o->key_interval, "s",
             "longest step between states inside a gap of the measurements", 0.0, 60.0, true);
   t->Number("window", &o->window, "s",

@@ -45,6 +45,22 @@ struct ImuUnmodelledErrors {
   std::string Validate() const;  ///< empty if valid (all finite and >= 0)
 };
 
+/// The unmodelled errors as white noise on top of the IMU's own (docs/estimators.md, "Honest
+/// noise"), the one formula of the filter and the smoothers' preintegration. At the body rate
+/// w_b (rad/s) and the kinematic specific force a_b = f_b + C_bn g_n (m/s^2: gravity's part,
+/// constant while level, goes into the bias prior, UnmodelledBiasPrior), each error's variance
+/// at that motion times `correlation_time` (s): per body axis, variance densities of the gyro,
+/// (rad/s)^2/Hz, and the accelerometer, (m/s^2)^2/Hz.
+void UnmodelledImuNoise(const ImuUnmodelledErrors& u, const Eigen::Vector3d& w_b,
+                        const Eigen::Vector3d& a_b, double correlation_time,
+                        Eigen::Vector3d* gyro_q, Eigen::Vector3d* accel_q);
+/// The part of the unmodelled errors that is a bias while the vessel is level, at gravity g
+/// (m/s^2, its magnitude): gyro g-sensitivity times g on every axis, accelerometer misalignment
+/// and vertical coupling times g on x and y, scale factor times g on z. The variances to add to
+/// the bias prior, (rad/s)^2 and (m/s^2)^2 per axis.
+void UnmodelledBiasPrior(const ImuUnmodelledErrors& u, double g, Eigen::Vector3d* gyro_var,
+                         Eigen::Vector3d* accel_var);
+
 /// 1-sigma of the initial estimate's errors (position, velocity, attitude), in the filter's
 /// error-state convention (docs/conventions.md, "Error states").
 struct InitialSigmas {

@@ -101,6 +101,11 @@ class Preintegrator {
   /// Adds one interval of raw (not bias-corrected) increments. Throws std::invalid_argument
   /// for dt <= 0.
   void Integrate(const ImuIncrement& inc);
+  /// The same, with white noise on top of the options' densities for this interval: variance
+  /// densities per body axis, gyro_q in (rad/s)^2/Hz and accel_q in (m/s^2)^2/Hz (the
+  /// unmodelled errors', core/noise.h UnmodelledImuNoise). Kept for re-integration.
+  void Integrate(const ImuIncrement& inc, const Eigen::Vector3d& gyro_q,
+                 const Eigen::Vector3d& accel_q);
   /// Re-integrates the stored increments at a new bias linearization point (covariance too).
   void Relinearize(const ImuBias& bias);
 
@@ -128,11 +133,15 @@ class Preintegrator {
   const Eigen::Vector3d& flat_gravity() const { return flat_g_; }
 
  private:
-  void Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix9d* cov) const;
+  using Extra = Eigen::Matrix<double, 6, 1>;  ///< [gyro_q; accel_q]
+  void Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix9d* cov,
+            const Extra* extra = nullptr) const;
+  void Restep(PreintegratedDeltas* d, Matrix9d* cov) const;  ///< every stored increment
   PreintegrationOptions options_;
   PreintegratedDeltas d_;
   Matrix9d cov_ = Matrix9d::Zero();
   std::vector<ImuIncrement> incs_;
+  std::vector<Extra> extra_;  ///< per increment once any has extra noise, else empty
   Eigen::Vector3d flat_g_ = Eigen::Vector3d::Zero();
 };
 

@@ -38,10 +38,17 @@ struct SmootherOptions {
   bool use_position = true;   ///< GNSS position factors
   bool use_velocity = true;   ///< GNSS velocity factors (when the data set has them)
   bool use_lever_arm = true;  ///< false: the antenna taken at the IMU
-  /// GNSS errors correlated in time (the data set's gnss.correlated) weighted by the information
-  /// they carry, as the filter's honest noise does (docs/estimators.md). No effect on a data set
-  /// that states none.
+  /// Honest noise, as the filter's (docs/estimators.md): the data set's imu.unmodelled errors as
+  /// extra white noise in the preintegration (core's UnmodelledImuNoise at each increment's rate
+  /// and force), bias random walk and bias prior, and GNSS errors correlated in time
+  /// (gnss.correlated) weighted by the information they carry. No effect on a data set that
+  /// states none (model-matched).
   bool unmodelled_noise = true;
+  /// s: as the filter's (FilterOptions): scale, misalignment and g-sensitivity errors as white
+  /// noise of their variance times this; a bias instability B as a bias random walk of density
+  /// B^2 / bias_instability_time.
+  double unmodelled_correlation_time = 10.0;
+  double bias_instability_time = 100.0;
   /// s: longest step between states inside a gap of the measurements (no IMU factor spans more).
   double key_interval = 1.0;
   /// s: the fixed-lag window (`window`, and the lag bound of `crlb`): a state leaves when the
