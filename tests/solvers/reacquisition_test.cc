@@ -112,7 +112,10 @@ TEST(Reacquisition, TheWindowTakesTheFourthFixAfterThreeRefusedAndFollowsTheFixe
   for (std::size_t k = 0; k < jump; ++k) EXPECT_EQ(p[k]->reacquire_scale, 0.0);
   for (std::size_t k = jump; k < jump + 3; ++k) EXPECT_TRUE(p[k]->rejected) << k;
   EXPECT_FALSE(p[jump + 3]->rejected);
-  EXPECT_EQ(p[jump + 3]->reacquire_scale, 1.0);
+  // The motion into that state inflated so that the fix is typical against the prediction (NIS
+  // = dof, the bisection's target), as the filter scales its navigation covariance.
+  EXPECT_GT(p[jump + 3]->reacquire_scale, 1.0);
+  EXPECT_NEAR(p[jump + 3]->nis, 3.0, 1e-6);
   bool logged = false;
   for (const std::string& line : t.log)
     logged |= line.find("window took a gnss_position measurement") != std::string::npos;
@@ -124,11 +127,13 @@ TEST(Reacquisition, TheWindowTakesTheFourthFixAfterThreeRefusedAndFollowsTheFixe
     if (jump + dt < e.epochs.size())
       std::printf("[figure] window %zu s after a 40 m jump: %.2f m north; %d re-acquisitions\n", dt,
                   e.epochs.at(jump + dt).dp_n(0), taken);
-  // Slower than the filter, which follows within 60 s: the window's marginalization prior keeps
-  // the old position's information (it is not deflated on re-acquisition), so the window
-  // follows by the fixes it takes, one in four at first. Measured: 6.5, 23.4, 34.6 and 39.9 m
-  // of the 40 at 10, 60, 120 and 200 s.
-  EXPECT_GT(std::abs(e.epochs.at(jump + 60).dp_n(0)), 15.0);
+  // The window follows at once: the inflated motion lets the state jump there, and the fixes
+  // before the jump leave the window within its 10 s. Measured: 41.15, 40.53 and 40.28 m north
+  // at 10, 30 and 60 s, with one re-acquisition. (Before the inflation the window followed by
+  // the fixes it forced, one in four: 6.5, 23.4 and 39.9 m at 10, 60 and 200 s.)
+  EXPECT_EQ(taken, 1);
+  EXPECT_NEAR(std::abs(e.epochs.at(jump + 10).dp_n(0)), 40.0, 2.0);
+  EXPECT_NEAR(std::abs(e.epochs.at(jump + 60).dp_n(0)), 40.0, 2.0);
   const eval::EpochError& end = e.epochs.at(jump + 200);
   EXPECT_NEAR(std::abs(end.dp_n(0)), 40.0, 2.0);
   EXPECT_LT(std::abs(end.dp_n(1)), 3.0);

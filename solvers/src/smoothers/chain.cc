@@ -16,6 +16,32 @@
 namespace seanav::smoothers {
 namespace {
 
+// A cost function whose first `rows` residuals (and their Jacobian rows) are `inner`'s times w.
+class RowScaledCost final : public ceres::CostFunction {
+ public:
+  RowScaledCost(const ceres::CostFunction* inner, int rows, double w)
+      : inner_(inner), rows_(rows), w_(w) {
+    set_num_residuals(inner->num_residuals());
+    *mutable_parameter_block_sizes() = inner->parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* p, double* r, double** jac) const override {
+    if (!inner_->Evaluate(p, r, jac)) return false;
+    for (int i = 0; i < rows_; ++i) r[i] *= w_;
+    if (jac)
+      for (std::size_t b = 0; b < parameter_block_sizes().size(); ++b) {
+        if (!jac[b]) continue;
+        const int size = parameter_block_sizes()[b];
+        for (int i = 0; i < rows_ * size; ++i) jac[b][i] *= w_;  // row-major: rows first
+      }
+    return true;
+  }
+
+ private:
+  const ceres::CostFunction* inner_;
+  int rows_;
+  double w_;
+};
+
 // The IMU between the states: ImuFactors over their increments (MakeSetup).
 class ImuMotion final : public Motion {
  public:
@@ -55,6 +81,14 @@ class ImuMotion final : public Motion {
     }
     if (predicted) *predicted = PredictState(pim, x_k);
     return std::unique_ptr<ceres::CostFunction>(factors::ImuFactor::Create(pim));
+  }
+
+  // The IMU residual's rotation, velocity and position rows (imu_residual) are whitened apart
+  // from its bias rows (ResidualCovariance is block-diagonal, so is its Cholesky factor):
+  // scaling them by 1/sqrt(s) multiplies the preintegrated covariance by s.
+  std::unique_ptr<ceres::CostFunction> Inflated(const ceres::CostFunction* f,
+                                                double s) const override {
+    return std::make_unique<RowScaledCost>(f, imu_residual::kBg, 1.0 / std::sqrt(s));
   }
 
   bool Relinearize(ceres::CostFunction* f, const ImuState& x_k) const override {

@@ -51,6 +51,14 @@ class Motion {
   /// After a solve: re-linearizes `f` (made by Factor) at its first state's estimate x_k where
   /// the motion's policy says so; true if it did.
   virtual bool Relinearize(ceres::CostFunction* f, const ImuState& x_k) const = 0;
+  /// `f` (made by Factor, not owned; it must outlive the result) with its information on the
+  /// navigation change divided by s >= 1, the biases' kept: the window's re-acquisition lets the
+  /// state jump there, as the filter's rule scales its navigation covariance. Null if the motion
+  /// has no such part (then the window re-acquires without it).
+  virtual std::unique_ptr<ceres::CostFunction> Inflated(const ceres::CostFunction* /*f*/,
+                                                        double /*s*/) const {
+    return nullptr;
+  }
 };
 
 /// Everything a smoother derives from the data set before solving.

@@ -44,10 +44,13 @@ struct Factor {
   std::unique_ptr<ceres::CostFunction> cost;
   std::unique_ptr<ceres::LossFunction> loss;
   ceres::ResidualBlockId id = nullptr;
-  /// First-estimate Jacobians: `cost` with the Jacobians of its first state's blocks held at
+  /// A re-acquisition's inflated motion factor (Motion::Inflated of `cost`; null: none).
+  std::unique_ptr<ceres::CostFunction> inflated;
+  /// First-estimate Jacobians: `base()` with the Jacobians of its first state's blocks held at
   /// that state's linearization point (null: plain).
   std::unique_ptr<ceres::CostFunction> first_estimate;
-  const ceres::CostFunction& active() const { return first_estimate ? *first_estimate : *cost; }
+  ceres::CostFunction* base() const { return inflated ? inflated.get() : cost.get(); }
+  const ceres::CostFunction& active() const { return first_estimate ? *first_estimate : *base(); }
 };
 
 // A cost function whose Jacobians with respect to its first five blocks (one state) are those at
@@ -176,14 +179,7 @@ class Window {
       // The prediction's covariance: the newest state's filtering information, then the new
       // motion factor (J+ = e - c^T (J + a)^-1 c).
       const smoothers::Linearized li = LinearizeMotion(win_.size() - 2);
-      const auto Ji = li.J.leftCols<kErrorStateDim>();
-      const auto Jj = li.J.rightCols<kErrorStateDim>();
-      const Matrix15d P_pred = smoothers::InverseSpd(
-          Jj.transpose() * Jj -
-              (Ji.transpose() * Jj).transpose() *
-                  smoothers::InverseSpd(newest_info_ + Ji.transpose() * Ji, "window prediction") *
-                  (Ji.transpose() * Jj),
-          "window prediction");
+      Matrix15d P_pred = PredictionCovariance(li);
       const smoothers::Node& node = s_.nodes[k];
       const MeasurementContext ctx = MakeContext(earth, x_pred, node.w_ib_b, node.f_b);
       for (std::size_t i : node.measurements) {
@@ -202,10 +198,13 @@ class Window {
         int& run = rejected_run_[in.kind];
         if (in.rejected && run >= kReacquireAfter) {
           in.rejected = false;
-          in.reacquire_scale = 1.0;
+          const double nis_before = in.nis;
+          const double scale = Reacquire(sm, H, &in, &P_pred);
           t.log.push_back("t = " + FormatTime(in.t) + " s: window took a " + in.kind +
-                          " measurement (NIS " + std::to_string(in.nis) + ") after " +
-                          std::to_string(run) + " refused in a row");
+                          " measurement (NIS " + std::to_string(nis_before) + ") after " +
+                          std::to_string(run) + " refused in a row" +
+                          (scale > 1.0 ? ", the motion into it inflated by " + std::to_string(scale)
+                                       : std::string(", without inflating the motion")));
         }
         run = in.rejected ? run + 1 : 0;
         rep.rejected += in.rejected;
@@ -366,6 +365,62 @@ class Window {
     return smoothers::Linearize(win_[j].motion->active(), nullptr, p.data());
   }
 
+  // The newest state's covariance given the window's factors before its measurements: its
+  // predecessor's filtering information, then the motion factor li between them
+  // (J+ = e - c^T (J + a)^-1 c).
+  Matrix15d PredictionCovariance(const smoothers::Linearized& li) const {
+    const auto Ji = li.J.leftCols<kErrorStateDim>();
+    const auto Jj = li.J.rightCols<kErrorStateDim>();
+    return smoothers::InverseSpd(
+        Jj.transpose() * Jj -
+            (Ji.transpose() * Jj).transpose() *
+                smoothers::InverseSpd(newest_info_ + Ji.transpose() * Ji, "window prediction") *
+                (Ji.transpose() * Jj),
+        "window prediction");
+  }
+
+  // Re-acquisition of the refused measurement `in` (Jacobian H): the motion factor into the
+  // newest state is inflated (Motion::Inflated) by the scale s at which the measurement is
+  // typical against the prediction, NIS = dof (the filter's rule, bisection on log s up to
+  // 1e12); the factor is replaced and *P_pred, in's S and NIS are those made with it. Returns s,
+  // or 1 where the motion cannot be inflated or no s up to 1e12 explains the measurement (then
+  // it is taken as it is).
+  double Reacquire(const ScheduledMeasurement& sm, const Eigen::MatrixXd& H, Innovation* in,
+                   Matrix15d* P_pred) {
+    Factor& f = *prev_of_newest()->motion;
+    const std::vector<double*> p = Blocks(win_.size() - 2, true);
+    const auto P_at = [&](double scale, std::unique_ptr<ceres::CostFunction>* made) {
+      std::unique_ptr<ceres::CostFunction> c = s_.motion->Inflated(f.cost.get(), scale);
+      if (!c) return Matrix15d(Matrix15d::Zero());
+      const Matrix15d P = PredictionCovariance(smoothers::Linearize(*c, nullptr, p.data()));
+      if (made) *made = std::move(c);
+      return P;
+    };
+    const auto nis_at = [&](const Matrix15d& P) {
+      const Eigen::MatrixXd S = H * P * H.transpose() + sm.m.R;
+      return in->y.dot(S.ldlt().solve(in->y));
+    };
+    const double dof = static_cast<double>(in->y.size());
+    constexpr double kMaxScale = 1e12;
+    in->reacquire_scale = 1.0;
+    if (f.first_estimate || !s_.motion->Inflated(f.cost.get(), 2.0) ||
+        !(nis_at(P_at(kMaxScale, nullptr)) <= dof))
+      return 1.0;
+    double lo = 0.0, hi = std::log(kMaxScale);
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (nis_at(P_at(std::exp(mid), nullptr)) > dof ? lo : hi) = mid;
+    }
+    const double scale = std::exp(hi);
+    *P_pred = P_at(scale, &f.inflated);
+    problem_->RemoveResidualBlock(f.id);
+    f.id = problem_->AddResidualBlock(f.base(), nullptr, Blocks(win_.size() - 2, true));
+    in->reacquire_scale = scale;
+    in->S = H * *P_pred * H.transpose() + sm.m.R;
+    in->nis = in->y.dot(in->S.ldlt().solve(in->y));
+    return scale;
+  }
+
   smoothers::ChainInformation Information() {
     smoothers::ChainInformation info(win_.size());
     for (std::size_t j = 0; j < win_.size(); ++j) {
@@ -449,7 +504,7 @@ class Window {
         if (h->first_estimate) continue;
         const bool two = h == front_now.motion.get();
         problem_->RemoveResidualBlock(h->id);
-        h->first_estimate = std::make_unique<FirstEstimateCost>(h->cost.get(), front_now.x);
+        h->first_estimate = std::make_unique<FirstEstimateCost>(h->base(), front_now.x);
         h->id = problem_->AddResidualBlock(h->first_estimate.get(), h->loss.get(), Blocks(0, two));
       }
     }
