@@ -192,4 +192,15 @@ EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const E
   return e;
 }
 
+NominalState FromEstimate(const EarthModel& earth, const StateEstimate& e) {
+  NominalState x;
+  x.nav.t = e.t;
+  x.nav.pos_llh_or_ned = earth.FromGeodetic(e.pos);
+  x.nav.v_n = e.v_n;
+  x.nav.q_nb = e.q_nb;
+  x.b_g = e.b_g;
+  x.b_a = e.b_a;
+  return x;
+}
+
 }  // namespace seanav

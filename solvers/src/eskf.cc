@@ -129,12 +129,7 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
   t->Bool("unmodelled_noise", &o->unmodelled_noise,
           "process noise and bias prior for the data set's imu.unmodelled errors, and GNSS "
           "weights for its gnss.correlated errors");
-  t->Number("unmodelled_correlation_time", &o->unmodelled_correlation_time, "s",
-            "scale, misalignment and g-sensitivity errors as white noise of their variance times "
-            "this",
-            0.0, inf, true);
-  t->Number("bias_instability_time", &o->bias_instability_time, "s",
-            "bias instability B as a bias random walk of density B^2 / this", 0.0, inf, true);
+  BindUnmodelledTimes(&o->unmodelled_correlation_time, &o->bias_instability_time, t);
   t->Bool("updates", &o->updates, "measurement updates (false: dead reckoning)");
   t->Bool("dense_output", &o->dense_output,
           "also output the nominal state at every IMU row (estimate_dense.csv)");

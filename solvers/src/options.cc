@@ -160,4 +160,14 @@ std::pair<std::string, std::string> ParseOptionAssignment(const std::string& tex
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
+void BindUnmodelledTimes(double* correlation_time, double* bias_instability_time, OptionTable* t) {
+  const double inf = std::numeric_limits<double>::infinity();
+  t->Number("unmodelled_correlation_time", correlation_time, "s",
+            "scale, misalignment and g-sensitivity errors as white noise of their variance times "
+            "this",
+            0.0, inf, true);
+  t->Number("bias_instability_time", bias_instability_time, "s",
+            "bias instability B as a bias random walk of density B^2 / this", 0.0, inf, true);
+}
+
 }  // namespace seanav

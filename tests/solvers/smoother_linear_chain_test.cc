@@ -317,13 +317,7 @@ double CovarianceDifference(const Matrix15d& a, const Matrix15d& b) {
 
 // An estimate in the tangent, its covariance mapped back from the filter's convention.
 void ToTangent(const EarthModel& earth, const EstimateEpoch& e, Vector15d* x, Matrix15d* P) {
-  NominalState n;
-  n.nav.t = e.t;
-  n.nav.pos_llh_or_ned = earth.FromGeodetic(e.pos);
-  n.nav.v_n = e.v_n;
-  n.nav.q_nb = e.q_nb;
-  n.b_g = e.b_g;
-  n.b_a = e.b_a;
+  const NominalState n = FromEstimate(earth, e);
   *x = TangentOf(ToImuState(earth, n));
   *P = FilterCovarianceToTangent(earth, n, e.P);
 }

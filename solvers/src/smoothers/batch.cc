@@ -34,16 +34,7 @@ std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
                                {"unmodelled_noise", text(o.unmodelled_noise)}};
   const Trajectory rts = MakeEstimator("rts", values)->Run(d);
   std::map<TimeNs, ImuState> out;
-  for (const EstimateEpoch& e : rts.epochs) {
-    NominalState x;
-    x.nav.t = e.t;
-    x.nav.pos_llh_or_ned = earth.FromGeodetic(e.pos);
-    x.nav.v_n = e.v_n;
-    x.nav.q_nb = e.q_nb;
-    x.b_g = e.b_g;
-    x.b_a = e.b_a;
-    out[e.t] = ToImuState(earth, x);
-  }
+  for (const EstimateEpoch& e : rts.epochs) out[e.t] = ToImuState(earth, FromEstimate(earth, e));
   return out;
 }
 

@@ -33,12 +33,7 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
   t->Bool("unmodelled_noise", &o->unmodelled_noise,
           "preintegration noise, bias random walk and bias prior for the data set's "
           "imu.unmodelled errors, and GNSS weights for its gnss.correlated errors");
-  t->Number("unmodelled_correlation_time", &o->unmodelled_correlation_time, "s",
-            "scale, misalignment and g-sensitivity errors as white noise of their variance times "
-            "this",
-            0.0, inf, true);
-  t->Number("bias_instability_time", &o->bias_instability_time, "s",
-            "bias instability B as a bias random walk of density B^2 / this", 0.0, inf, true);
+  BindUnmodelledTimes(&o->unmodelled_correlation_time, &o->bias_instability_time, t);
   t->Number("key_interval", &o->key_interval, "s",
             "longest step between states inside a gap of the measurements", 0.0, 60.0, true);
   t->Number("window", &o->window, "s",

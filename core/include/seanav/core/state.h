@@ -121,5 +121,7 @@ Matrix15d TangentCovarianceToFilter(const EarthModel& earth, const NominalState&
 StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x);
 /// The same with its error-state covariance (filter convention).
 EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const ErrorCovariance& P);
+/// The inverse: an estimator's output as a nominal state (position in the model's coordinates).
+NominalState FromEstimate(const EarthModel& earth, const StateEstimate& e);
 
 }  // namespace seanav

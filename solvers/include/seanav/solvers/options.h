@@ -74,4 +74,8 @@ std::pair<std::string, std::string> ParseOptionAssignment(const std::string& tex
 /// A number as the shortest text that reads back to the same double.
 std::string OptionNumberText(double x);
 
+/// The honest noise's two time constants (docs/estimators.md, "Honest noise"), which the filters
+/// and the smoothers share: unmodelled_correlation_time and bias_instability_time (s).
+void BindUnmodelledTimes(double* correlation_time, double* bias_instability_time, OptionTable* t);
+
 }  // namespace seanav
