@@ -14,6 +14,7 @@ seanav_add_library(core
     src/preintegration.cc
     src/state.cc
     src/trajectory_io.cc
+    src/tum.cc
     src/version.cc
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp $<BUILD_INTERFACE:seanav_yaml_reader>)

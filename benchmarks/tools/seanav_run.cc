@@ -13,6 +13,7 @@
 #include "app_common.h"
 #include "seanav/core/dataset.h"
 #include "seanav/core/trajectory_io.h"
+#include "seanav/core/tum.h"
 #include "seanav/eval/consistency.h"
 #include "seanav/eval/errors.h"
 #include "seanav/eval/outages.h"
@@ -58,7 +59,8 @@ int main(int argc, char** argv) {
       "set has a truth), options.yaml (every option used) and, with --dense, estimate_dense.csv;\n"
       "`window` also writes estimate_online.csv (its newest state at each epoch) and `crlb`\n"
       "writes bound.csv (the smoothing, filtering and lag bounds' sigmas) instead of estimates;\n"
-      "prints the metrics.\n\nOptions");
+      "estimate.tum and truth.tum: the epochs and the truth as TUM files for evo (local level\n"
+      "NED at the initial position; docs/estimators.md). Prints the metrics.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
       "list", "list the estimators and their options (defaults, units, ranges)")(
       "estimator,e", po::value(&name), "estimator name (see --list)")(
@@ -127,6 +129,16 @@ int main(int argc, char** argv) {
       if (!t.dense.empty()) WriteDenseCsv(out + "/estimate_dense.csv", t);
       if (!t.online.empty()) WriteEstimateCsv(out + "/estimate_online.csv", t, t.online);
       if (!t.bounds.empty()) WriteBoundCsv(out + "/bound.csv", t);
+      if (!t.epochs.empty()) {
+        // TUM files for evo, in the local level frame at the data set's initial position.
+        const earth::Geodetic& origin = d.info.initial.pos;
+        std::string note = name + " estimate";
+        if (!t.has_attitude) note += "; no attitude estimated: the orientation is the local level";
+        WriteTumFile(out + "/estimate.tum", TumPoses(t.epochs), origin,
+                     t.antenna_positions ? "GNSS antenna" : "IMU", note);
+        if (!d.truth.empty())
+          WriteTumFile(out + "/truth.tum", TumPoses(d.truth), origin, "IMU", "truth");
+      }
       if (!t.log.empty()) {
         std::ofstream log(out + "/log.txt");
         for (const std::string& line : t.log) log << line << '\n';

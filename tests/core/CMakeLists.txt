@@ -12,3 +12,4 @@ seanav_add_test(core_preintegration_test SOURCES preintegration_test.cc DEPS sea
 seanav_add_test(core_preintegration_waves_test SOURCES preintegration_waves_test.cc DEPS seanav::core seanav::sim)
 seanav_add_test(core_state_test SOURCES state_test.cc DEPS seanav::core)
 seanav_add_test(core_dual_test SOURCES dual_test.cc DEPS seanav::core Ceres::ceres)
+seanav_add_test(core_tum_test SOURCES tum_test.cc DEPS seanav::core seanav_geographiclib)
