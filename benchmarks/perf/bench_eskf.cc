@@ -1,9 +1,12 @@
 // Speed of the filters on one hour of 100 Hz IMU data with 1 Hz GNSS (coastal, twice over),
-// compute only; reading and writing the data set are timed separately. Target (issue 6): eskf
+// compute only; reading and writing the data set are timed separately; the filter's propagation
+// and update alone. Target (issue 6): eskf
 // at least 10,000 x real time on one core, i.e. 1 h in under 0.36 s (~1 us per IMU sample).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <memory>
+#include <vector>
 
 #include "seanav/core/dataset.h"
 #include "seanav/sim/simulate.h"
@@ -53,6 +56,73 @@ BENCHMARK_CAPTURE(BM_Estimator, paper_ekf, "paper_ekf")
     ->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_Estimator, rts, "rts")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_Estimator, ins, "ins")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The filter's hot paths alone (issue 13's micro-benchmarks): one IMU increment propagated
+// (the state at every increment, the covariance every covariance_interval, as configured), and
+// one GNSS position update (3 dof: innovation, gate, gain, Joseph covariance update, injection).
+ErrorStateFilter MakeFilter(const Dataset& d) {
+  FilterOptions o = EskfOptions();
+  o.noise = d.info.imu_noise;
+  o.noise_from_dataset = false;
+  NominalState x0;
+  ErrorCovariance P0;
+  InitialFromDataset(d, d.info.earth, &x0, &P0);
+  return ErrorStateFilter(o, d.info.earth, x0, P0);
+}
+
+void BM_EskfPropagate(benchmark::State& state) {
+  const Dataset& d = OneHour();
+  std::vector<ImuIncrement> incs;
+  for (std::size_t k = 1; k < 10001; ++k)
+    incs.push_back(ImuIncrement::FromSample(d.imu[k], d.imu[k - 1].t));
+  ErrorStateFilter f = MakeFilter(d);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    f.Propagate(incs[k]);
+    k = (k + 1) % incs.size();
+  }
+  benchmark::DoNotOptimize(f.P().data());
+}
+BENCHMARK(BM_EskfPropagate);
+
+void BM_EskfGnssPositionUpdate(benchmark::State& state) {
+  const Dataset& d = OneHour();
+  ErrorStateFilter f = MakeFilter(d);
+  std::vector<std::unique_ptr<MeasurementModel>> models;
+  const std::vector<ScheduledMeasurement> meas =
+      ScheduleMeasurements(d, EskfOptions(), f.earth(), &models);
+  const ScheduledMeasurement* first = nullptr;
+  for (const ScheduledMeasurement& m : meas)
+    if (m.model->kind() == "gnss_position") {
+      first = &m;
+      break;
+    }
+  if (!first) {
+    state.SkipWithError("no GNSS position fix");
+    return;
+  }
+  // Propagate to the fix's time of validity, splitting the IMU row there (as RunFilter does).
+  TimeNs t_prev = f.state().nav.t;
+  for (const ImuSample& row : d.imu) {
+    if (row.t <= t_prev) continue;
+    const ImuIncrement inc = ImuIncrement::FromSample(row, t_prev);
+    if (row.t >= first->m.t) {
+      if (first->m.t > t_prev) f.Propagate(inc.Part(first->m.t - t_prev));
+      break;
+    }
+    f.Propagate(inc);
+    t_prev = row.t;
+  }
+  if (f.state().nav.t != first->m.t) {
+    state.SkipWithError("could not propagate to the first fix");
+    return;
+  }
+  for (auto _ : state) {
+    Innovation in = f.Update(*first->model, first->m);
+    benchmark::DoNotOptimize(in.nis);
+  }
+}
+BENCHMARK(BM_EskfGnssPositionUpdate);
 
 void BM_WriteDataset(benchmark::State& state) {
   const Dataset& d = OneHour();
