@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "seanav/core/error_state.h"
+
 namespace seanav {
 
 std::string ImuNoiseParams::Validate() const {
@@ -64,15 +66,16 @@ void UnmodelledImuNoise(const ImuUnmodelledErrors& u, const Eigen::Vector3d& w_b
   *accel_q = correlation_time * va;
 }
 
-void UnmodelledBiasPrior(const ImuUnmodelledErrors& u, double g, Eigen::Vector3d* gyro_var,
-                         Eigen::Vector3d* accel_var) {
+void UnmodelledBiasPrior(const ImuUnmodelledErrors& u, double g,
+                         Eigen::Matrix<double, 15, 15>* P0) {
   const double g2 = g * g;
-  gyro_var->setConstant(u.gyro_g_sensitivity * u.gyro_g_sensitivity * g2);
+  for (int i = 0; i < 3; ++i)
+    (*P0)(kBg + i, kBg + i) += u.gyro_g_sensitivity * u.gyro_g_sensitivity * g2;
   for (int i = 0; i < 2; ++i)
-    (*accel_var)(i) = (u.accel_misalignment * u.accel_misalignment +
-                       u.accel_vertical_coupling * u.accel_vertical_coupling) *
-                      g2;
-  (*accel_var)(2) = u.accel_scale * u.accel_scale * g2;
+    (*P0)(kBa + i, kBa + i) += (u.accel_misalignment * u.accel_misalignment +
+                                u.accel_vertical_coupling * u.accel_vertical_coupling) *
+                               g2;
+  (*P0)(kBa + 2, kBa + 2) += u.accel_scale * u.accel_scale * g2;
 }
 
 }  // namespace seanav

@@ -163,12 +163,18 @@ void Preintegrator::Reset(const ImuBias& bias) {
   extra_.clear();
 }
 
-void Preintegrator::Integrate(const ImuIncrement& inc) {
+namespace {
+void CheckInterval(const ImuIncrement& inc) {
   if (inc.dt <= 0) {
     std::ostringstream os;
     os << "Preintegrator::Integrate: interval " << inc.dt << " ns must be > 0";
     throw std::invalid_argument(os.str());
   }
+}
+}  // namespace
+
+void Preintegrator::Integrate(const ImuIncrement& inc) {
+  CheckInterval(inc);
   Step(inc, &d_, &cov_);
   incs_.push_back(inc);
   if (!extra_.empty()) extra_.push_back(Extra::Zero());
@@ -176,11 +182,7 @@ void Preintegrator::Integrate(const ImuIncrement& inc) {
 
 void Preintegrator::Integrate(const ImuIncrement& inc, const Eigen::Vector3d& gyro_q,
                               const Eigen::Vector3d& accel_q) {
-  if (inc.dt <= 0) {
-    std::ostringstream os;
-    os << "Preintegrator::Integrate: interval " << inc.dt << " ns must be > 0";
-    throw std::invalid_argument(os.str());
-  }
+  CheckInterval(inc);
   if (!(gyro_q.allFinite() && accel_q.allFinite() && gyro_q.minCoeff() >= 0.0 &&
         accel_q.minCoeff() >= 0.0))
     throw std::invalid_argument("Preintegrator::Integrate: extra noise must be finite and >= 0");

@@ -36,11 +36,10 @@ void WriteTumFile(const std::string& path, const std::vector<TumPose>& poses,
                   const std::string& note) {
   std::ofstream out(path);
   if (!out) throw DataError(path + ": cannot write");
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
   out << "# TUM trajectory (t x y z qx qy qz qw), seanav (docs/estimators.md, \"TUM files\")\n";
   if (!note.empty()) out << "# " << note << "\n";
   out << "# frame: local level NED at the origin (x north, y east, z down, m), exact from ECEF\n"
-      << OriginLine(origin.lat * kDeg, origin.lon * kDeg, origin.h)
+      << OriginLine(origin.lat / earth::kDegToRad, origin.lon / earth::kDegToRad, origin.h)
       << "# orientation: body (x forward, y starboard, z down) to that frame, scalar last\n"
       << "# point: " << point << "\n"
       << "# time: s of the data set's time base (t_s of its CSVs)\n";

@@ -612,12 +612,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
     // The unmodelled errors' part that is constant while the vessel is level is a bias: it
     // widens the bias prior.
     const double g = std::abs(EarthModel(earth).Gravity(x0.nav.pos_llh_or_ned)(2));
-    Eigen::Vector3d vg, va;
-    UnmodelledBiasPrior(opt.unmodelled, g, &vg, &va);
-    for (int i = 0; i < 3; ++i) {
-      P0(kBg + i, kBg + i) += vg(i);
-      P0(kBa + i, kBa + i) += va(i);
-    }
+    UnmodelledBiasPrior(opt.unmodelled, g, &P0);
   }
   ErrorStateFilter f(opt, earth, x0, P0);
 

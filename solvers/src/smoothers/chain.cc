@@ -144,12 +144,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
         std::sqrt(n.accel_bias_rw * n.accel_bias_rw +
                   unmodelled.accel_bias_instability * unmodelled.accel_bias_instability / T);
     const double g = std::abs(s.earth->Gravity(s.x0.nav.pos_llh_or_ned)(2));
-    Eigen::Vector3d vg, va;
-    UnmodelledBiasPrior(unmodelled, g, &vg, &va);
-    for (int i = 0; i < 3; ++i) {
-      s.P0(kBg + i, kBg + i) += vg(i);
-      s.P0(kBa + i, kBa + i) += va(i);
-    }
+    UnmodelledBiasPrior(unmodelled, g, &s.P0);
   }
   p.earth = s.earth_options;
   if (const std::string e = p.Validate(); !e.empty())

@@ -62,7 +62,6 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
     throw std::invalid_argument("crlb: " + std::to_string(truth.size()) + " true states for " +
                                 std::to_string(n) + " nodes");
   std::vector<StateBlocks> x(n);
-  const std::vector<NominalState>& nominal = truth;
   for (std::size_t k = 0; k < n; ++k) x[k].Set(ToImuState(earth, truth[k]));
   const auto blocks = [&](std::size_t k, bool two) {
     return BlockPointers(&x[k], two ? &x[k + 1] : nullptr);
@@ -70,8 +69,8 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
   ChainInformation info(n);
   {
     // The prior's information, P0^-1 mapped to the tangent, at the true initial state.
-    std::unique_ptr<ceres::CostFunction> prior(factors::PriorFactor::Create(
-        x[0].Get(), FilterCovarianceToTangent(earth, nominal[0], s.P0)));
+    std::unique_ptr<ceres::CostFunction> prior(
+        factors::PriorFactor::Create(x[0].Get(), FilterCovarianceToTangent(earth, truth[0], s.P0)));
     const std::vector<double*> p = blocks(0, false);
     info.Add(0, Linearize(*prior, nullptr, p.data()));
   }
@@ -102,7 +101,7 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
     while (last + 1 < n && s.nodes[last].t - s.nodes[k].t <= lag) ++last;
     if (s.nodes[k].key) continue;  // the estimators output measurement epochs only
     const auto sigma = [&](const Matrix15d& P_tangent) -> Vector15d {
-      return TangentCovarianceToFilter(earth, nominal[k], P_tangent)
+      return TangentCovarianceToFilter(earth, truth[k], P_tangent)
           .diagonal()
           .cwiseMax(0.0)
           .cwiseSqrt();

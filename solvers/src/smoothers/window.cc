@@ -389,12 +389,8 @@ class Window {
                    Matrix15d* P_pred) {
     Factor& f = *prev_of_newest()->motion;
     const std::vector<double*> p = Blocks(win_.size() - 2, true);
-    const auto P_at = [&](double scale, std::unique_ptr<ceres::CostFunction>* made) {
-      std::unique_ptr<ceres::CostFunction> c = s_.motion->Inflated(f.cost.get(), scale);
-      if (!c) return Matrix15d(Matrix15d::Zero());
-      const Matrix15d P = PredictionCovariance(smoothers::Linearize(*c, nullptr, p.data()));
-      if (made) *made = std::move(c);
-      return P;
+    const auto P_of = [&](const ceres::CostFunction& c) {
+      return PredictionCovariance(smoothers::Linearize(c, nullptr, p.data()));
     };
     const auto nis_at = [&](const Matrix15d& P) {
       const Eigen::MatrixXd S = H * P * H.transpose() + sm.m.R;
@@ -403,16 +399,18 @@ class Window {
     const double dof = static_cast<double>(in->y.size());
     constexpr double kMaxScale = 1e12;
     in->reacquire_scale = 1.0;
-    if (f.first_estimate || !s_.motion->Inflated(f.cost.get(), 2.0) ||
-        !(nis_at(P_at(kMaxScale, nullptr)) <= dof))
-      return 1.0;
+    if (f.first_estimate) return 1.0;
+    const std::unique_ptr<ceres::CostFunction> widest =
+        s_.motion->Inflated(f.cost.get(), kMaxScale);
+    if (!widest || !(nis_at(P_of(*widest)) <= dof)) return 1.0;
     double lo = 0.0, hi = std::log(kMaxScale);
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (lo + hi);
-      (nis_at(P_at(std::exp(mid), nullptr)) > dof ? lo : hi) = mid;
+      (nis_at(P_of(*s_.motion->Inflated(f.cost.get(), std::exp(mid)))) > dof ? lo : hi) = mid;
     }
     const double scale = std::exp(hi);
-    *P_pred = P_at(scale, &f.inflated);
+    f.inflated = s_.motion->Inflated(f.cost.get(), scale);
+    *P_pred = P_of(*f.inflated);
     problem_->RemoveResidualBlock(f.id);
     f.id = problem_->AddResidualBlock(f.base(), nullptr, Blocks(win_.size() - 2, true));
     in->reacquire_scale = scale;

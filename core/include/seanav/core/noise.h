@@ -56,10 +56,10 @@ void UnmodelledImuNoise(const ImuUnmodelledErrors& u, const Eigen::Vector3d& w_b
                         Eigen::Vector3d* gyro_q, Eigen::Vector3d* accel_q);
 /// The part of the unmodelled errors that is a bias while the vessel is level, at gravity g
 /// (m/s^2, its magnitude): gyro g-sensitivity times g on every axis, accelerometer misalignment
-/// and vertical coupling times g on x and y, scale factor times g on z. The variances to add to
-/// the bias prior, (rad/s)^2 and (m/s^2)^2 per axis.
-void UnmodelledBiasPrior(const ImuUnmodelledErrors& u, double g, Eigen::Vector3d* gyro_var,
-                         Eigen::Vector3d* accel_var);
+/// and vertical coupling times g on x and y, scale factor times g on z. Adds those variances,
+/// (rad/s)^2 and (m/s^2)^2 per axis, to the bias blocks of an initial covariance in the filter's
+/// error-state order (core/error_state.h).
+void UnmodelledBiasPrior(const ImuUnmodelledErrors& u, double g, Eigen::Matrix<double, 15, 15>* P0);
 
 /// 1-sigma of the initial estimate's errors (position, velocity, attitude), in the filter's
 /// error-state convention (docs/conventions.md, "Error states").
