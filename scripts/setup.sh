@@ -9,6 +9,8 @@ PACKAGES=(
   libeigen3-dev libceres-dev                           # Eigen 3.4, Ceres 2.1
   libboost-dev libboost-program-options-dev            # Boost 1.74 (command lines)
   libyaml-cpp-dev                                      # scenario and data set files
+  nlohmann-json3-dev                                   # seanav-bench's results.json
+  parallel                                             # sharded benchmark runs (and their test)
   libgtest-dev libgmock-dev libbenchmark-dev           # tests and speed benchmarks
   libgeographiclib-dev                                 # independent oracle for the Earth model (tests)
   python3 python3-numpy python3-matplotlib             # plots (always /usr/bin/python3)

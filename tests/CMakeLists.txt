@@ -1,5 +1,5 @@
 # Tests mirror the parts: tests/core, factors, solvers, sim (benchmarks/sim), eval
-# (benchmarks/eval), tools (the programs), install.
+# (benchmarks/eval), bench (benchmarks/bench), tools (the programs), install.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # GeographicLib is an independent oracle for the Earth model; Debian ships only a Find module.
@@ -33,6 +33,7 @@ add_subdirectory(factors)
 add_subdirectory(solvers)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(bench)
 add_subdirectory(architecture)
 
 # find_package(seanav) from an installed tree, in a separate project.
@@ -51,4 +52,9 @@ if(SEANAV_BUILD_BENCHMARKS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh ${CMAKE_BINARY_DIR}/bin
                    ${PROJECT_BINARY_DIR}/cli_test)
   set_tests_properties(tools.CommandLine PROPERTIES TIMEOUT 300)
+  # seanav-bench sharded by GNU parallel and merged equals one run (docs/benchmarks.md).
+  add_test(NAME tools.BenchShardsMergeEqualOneRun
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_shards_test.sh ${CMAKE_BINARY_DIR}/bin
+                   ${PROJECT_BINARY_DIR}/bench_shards_test ${CMAKE_CURRENT_SOURCE_DIR}/bench/shards_suite.yaml)
+  set_tests_properties(tools.BenchShardsMergeEqualOneRun PROPERTIES TIMEOUT 600)
 endif()

@@ -1,5 +1,5 @@
 # The seanav-* programs users run (each has --help).
-set(_tools seanav-earth seanav-simulate seanav-run seanav-paper seanav-allan seanav-mc)
+set(_tools seanav-earth seanav-simulate seanav-run seanav-paper seanav-allan seanav-mc seanav-bench)
 foreach(_tool ${_tools})
   string(REPLACE "-" "_" _src ${_tool})
   seanav_add_executable(${_tool} SOURCES ${_src}.cc
@@ -15,8 +15,11 @@ if(NOT SEANAV_PLOT_PYTHON)
 endif()
 target_compile_definitions(seanav-paper PRIVATE SEANAV_PLOT_PYTHON="${SEANAV_PLOT_PYTHON}")
 target_compile_definitions(seanav-allan PRIVATE SEANAV_PLOT_PYTHON="${SEANAV_PLOT_PYTHON}")
-install(PROGRAMS ../scripts/plot_paper.py ../scripts/plot_allan.py
+target_compile_definitions(seanav-bench PRIVATE SEANAV_PLOT_PYTHON="${SEANAV_PLOT_PYTHON}")
+target_link_libraries(seanav-bench PRIVATE seanav::bench)
+install(PROGRAMS ../scripts/plot_paper.py ../scripts/plot_allan.py ../scripts/plot_bench.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/seanav/scripts)
 # seanav-mc runs seeds on threads.
 find_package(Threads REQUIRED)
 target_link_libraries(seanav-mc PRIVATE Threads::Threads)
+target_link_libraries(seanav-bench PRIVATE Threads::Threads)

@@ -25,8 +25,11 @@ PARTS = {
                 {"Eigen", "boost"}),
     "sim": ("benchmarks/sim", {"core", "internal", "sim"}, {"Eigen"}, {"Eigen", "yaml-cpp"}),
     "eval": ("benchmarks/eval", {"core", "eval"}, {"Eigen"}, {"Eigen", "boost"}),
-    "tools": ("benchmarks/tools", {"core", "factors", "solvers", "sim", "eval"}, None,
-              {"Eigen", "ceres", "boost", "yaml-cpp"}),
+    # Suites, results and reports: beside the solvers, on sim and eval (internal, not installed).
+    "bench": ("benchmarks/bench", {"core", "internal", "solvers", "sim", "eval", "bench"},
+              {"Eigen", "nlohmann"}, {"Eigen", "nlohmann", "yaml-cpp", "boost"}),
+    "tools": ("benchmarks/tools", {"core", "factors", "solvers", "sim", "eval", "bench"}, None,
+              {"Eigen", "ceres", "boost", "yaml-cpp", "nlohmann"}),
     "perf": ("benchmarks/perf", {"core", "factors", "solvers", "sim", "eval"}, None,
              {"Eigen", "ceres", "benchmark"}),
 }
@@ -47,7 +50,7 @@ def exceptions_for(rel):
     return extra
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
-C_HEADERS = {"unistd.h", "math.h", "stdlib.h", "stdio.h", "string.h"}
+C_HEADERS = {"unistd.h", "math.h", "stdlib.h", "stdio.h", "string.h", "time.h"}
 
 
 def outside_library(path):

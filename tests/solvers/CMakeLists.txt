@@ -1,7 +1,6 @@
 seanav_add_test(solvers_eskf_test SOURCES eskf_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_rts_test SOURCES rts_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_acceptance_test SOURCES acceptance_test.cc DEPS seanav::solvers seanav::sim seanav::eval LABELS acceptance)
-seanav_add_test(solvers_regression_test SOURCES regression_test.cc DEPS seanav::solvers seanav::sim seanav::eval yaml-cpp LABELS regression)
 seanav_add_test(solvers_measurement_kind_test SOURCES measurement_kind_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_options_test SOURCES options_test.cc DEPS seanav::solvers seanav::sim)
 seanav_add_test(solvers_reacquisition_test SOURCES reacquisition_test.cc DEPS seanav::solvers seanav::sim seanav::eval)

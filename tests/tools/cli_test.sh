@@ -8,7 +8,7 @@ work=$2
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-for p in seanav-earth seanav-simulate seanav-run seanav-paper seanav-mc; do
+for p in seanav-earth seanav-simulate seanav-run seanav-paper seanav-mc seanav-bench; do
   # Output to a file, not a pipe: grep -q exits at its first match, and the writer's SIGPIPE
   # would fail the pipeline under pipefail now and then.
   "$bin/$p" --help > help.txt || fail "$p --help failed"
@@ -22,6 +22,12 @@ if "$bin/seanav-run" --estimator eskf --dataset no_such_dir 2> err.txt; then fai
 grep -q "not a directory" err.txt || fail "missing data set: $(cat err.txt)"
 if "$bin/seanav-run" --estimator nope --dataset . 2> err.txt; then fail "unknown estimator accepted"; fi
 grep -q "unknown estimator 'nope'" err.txt || fail "unknown estimator: $(cat err.txt)"
+if "$bin/seanav-bench" --suite no_such_suite -q 2> err.txt; then fail "unknown suite accepted"; fi
+grep -q "suite 'no_such_suite' not found (suites: ablations, consistency, default" err.txt \
+  || fail "unknown suite: $(cat err.txt)"
+if "$bin/seanav-bench" --shard 5/4 -q 2> err.txt; then fail "shard 5/4 accepted"; fi
+grep -q "expected 1 <= I <= N" err.txt || fail "bad shard: $(cat err.txt)"
+if "$bin/seanav-bench" compare a 2> err.txt; then fail "compare with one input accepted"; fi
 
 "$bin/seanav-simulate" --scenario paper_turn --seed 2 --out ds -q > sim.txt
 grep -q "GNSS           180 fixes" sim.txt || fail "simulate summary: $(cat sim.txt)"
