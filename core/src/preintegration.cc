@@ -85,7 +85,8 @@ double InvFactorial(int n) {
   return table.v[n];
 }
 
-// The Earth-rotation quantities of one interval T (s): theta = w_ie T (zero in flat mode),
+// The Earth-rotation quantities of one interval T (s): theta = w_ie T (zero in flat mode and
+// without Earth rotation, PreintegrationOptions::earth_rotation = false),
 //   E = Exp(theta), EmI = E - I (without cancellation), Jl = int_0^1 Exp(s theta) ds,
 //   G2 = int_0^1 (1 - s) Exp(s theta) ds, G3 = int_0^1 (1 - s)^2 Exp(s theta) ds,
 // the last three from int_0^1 (1 - s)^k s^n ds = k! n! / (n + k + 1)!.
@@ -94,9 +95,9 @@ struct EarthRotation {
   Matrix3d E, EmI, Jl, G2, G3;
 };
 
-EarthRotation EarthRotationOver(bool flat, double T) {
+EarthRotation EarthRotationOver(bool rotating, double T) {
   EarthRotation er;
-  if (flat) {  // no rotation: the kernels are I, I, I/2, I/3
+  if (!rotating) {  // no rotation: the kernels are I, I, I/2, I/3
     const Matrix3d I = Matrix3d::Identity();
     er.EmI.setZero();
     er.E = I;
@@ -372,12 +373,28 @@ Vector3d GravitationEcef(const Vector3d& r, Matrix3d* dG_dr, GravityGradient met
 
 namespace {
 
-// Gravitation at a state position and its gradient: the flat model's constant gravity (no
-// rotation, so gravity is gravitation) or GravitationEcef.
+// Whether the interval's frame turns: e rotates at w_ie in the full model, unless the options
+// take it as inertial (earth_rotation = false); never in flat mode.
+bool Rotating(const Preintegrator& pim) { return !pim.flat() && pim.options().earth_rotation; }
+
+// The field the equations of motion of the interval's frame take as "gravity", at a state
+// position, and its gradient: in the inertial frame I = e(t_i) the gravitation G
+// (GravitationEcef); with ECEF taken as inertial (earth_rotation = false) gravitation plus
+// centrifugal, the normal gravity g = G - w x (w x r) with gradient dG/dr - W W, W = [w_ie]x
+// (so that the sensed specific force of a vessel at rest balances it); the flat model's
+// constant gravity (no rotation, so gravity is gravitation).
 Vector3d GravitationAt(const Preintegrator& pim, const Vector3d& r, Matrix3d* grad) {
   if (pim.flat()) {
     if (grad) grad->setZero();
     return pim.flat_gravity();
+  }
+  if (!pim.options().earth_rotation) {
+    if (grad) {
+      GravitationEcef(r, grad, pim.options().gravity_gradient);
+      const Matrix3d W = so3::Hat(Vector3d(0.0, 0.0, earth::wgs84::kOmegaIe));
+      *grad -= W * W;
+    }
+    return earth::NormalGravityEcef(r);
   }
   return GravitationEcef(r, grad, pim.options().gravity_gradient);
 }
@@ -387,7 +404,7 @@ Vector3d GravitationAt(const Preintegrator& pim, const Vector3d& r, Matrix3d* gr
 Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& deltas,
                       const ImuState& s_i, const ImuState& s_j, ImuResidualJacobians* jacobians) {
   const double T = NsToSeconds(deltas.dt);
-  const EarthRotation er = EarthRotationOver(pim.flat(), T);
+  const EarthRotation er = EarthRotationOver(Rotating(pim), T);
   const Vector3d& w = er.w;
   const Matrix3d Ri = s_i.q_wb.toRotationMatrix(), Rj = s_j.q_wb.toRotationMatrix();
   const Matrix3d Rit = Ri.transpose();
@@ -465,7 +482,7 @@ ImuState PredictState(const Preintegrator& pim, const ImuState& s_i) {
   const PreintegratedDeltas lin = pim.Linearization(s_i.bias);
   const DeltaRvp d = lin.Corrected(s_i.bias);
   const double T = NsToSeconds(lin.dt);
-  const EarthRotation er = EarthRotationOver(pim.flat(), T);
+  const EarthRotation er = EarthRotationOver(Rotating(pim), T);
   const Matrix3d Ri = s_i.q_wb.toRotationMatrix();
   const Matrix3d Et = er.E.transpose();
   const Vector3d vI = s_i.v_w + er.w.cross(s_i.p_w);  // inertial velocity at t_i, in I = e(t_i)

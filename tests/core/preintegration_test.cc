@@ -2,8 +2,8 @@
 // RK4 integration of the flat-Earth equations, the stationary rotating Earth, an analytic wave
 // motion in ECEF (convergence order of the residual at the true states), re-integration with a
 // perturbed bias (first-order Jacobians), a Monte Carlo of noisy increments (covariance), central
-// differences (residual Jacobians), and the prediction. "[figure]" lines are quoted in
-// docs/preintegration.md.
+// differences (residual Jacobians), the prediction, and the ablation without Earth rotation (a
+// vessel at rest against closed forms). "[figure]" lines are quoted in docs/preintegration.md.
 #include "seanav/core/preintegration.h"
 
 #include <gtest/gtest.h>
@@ -273,6 +273,66 @@ TEST(Preintegration, StationaryOnRotatingEarthHasZeroResidual) {
   EXPECT_LT(res.segment<3>(0).norm(), 1e-12);
   EXPECT_LT(res.segment<3>(3).norm(), 1e-10);
   EXPECT_LT(res.segment<3>(6).norm(), 1e-10);
+}
+
+// Without Earth rotation (earth_rotation = false: ECEF taken as inertial, gravity the normal
+// gravity) the same vessel at rest is predicted moving, by what that model leaves out. The gyros
+// sense w_b = R^T w and the accelerometers f_b = -R^T g, both constant, so the deltas are exact:
+// dR = R^T Exp(w T) R, R dv = -T Jl(w T) g, R dp = -T^2 Gamma2(w T) g; PredictState with E = I,
+// Jl = I, Gamma2 = I/2 and g at both ends (g(r_j) differs by 3e-10 m/s^2) then gives
+//   attitude  R^T R_j = Exp(R^T w T): an error of w_ie T (7.29e-5 rad for 1 s),
+//   velocity  v_j = -T (Jl(w T) - I) g ~= -(T^2 / 2) w x g (2.5e-4 m/s at 45 deg),
+//   position  r_j - r = -T^2 (Gamma2(w T) - I/2) g ~= -(T^3 / 6) w x g (8.4e-5 m),
+// the last two to first order in w T (the next terms are w T / 3 ~ 2e-5 of them), and the
+// residual of the state at rest with itself has the rotation row Log(dR^T) = -R^T w T. Checked
+// to 1% of the closed forms; the full model keeps the vessel at rest.
+TEST(Preintegration, WithoutEarthRotationAVesselAtRestTurnsWithTheEarth) {
+  const earth::Geodetic where{45.0 * kDeg, 10.0 * kDeg, 20.0};
+  ImuState s;
+  s.p_w = earth::GeodeticToEcef(where);
+  const Matrix3d R = earth::RotationEcefFromNed(where.lat, where.lon) *
+                     so3::MatrixFromEuler(30.0 * kDeg, 2.0 * kDeg, -3.0 * kDeg);
+  s.q_wb = so3::QuatFromMatrix(R);
+  const Vector3d w(0, 0, earth::wgs84::kOmegaIe);  // rad/s
+  const Vector3d g = earth::NormalGravityEcef(s.p_w);
+  PreintegrationOptions ablation;
+  ablation.earth_rotation = false;
+  Preintegrator pim(ablation), full(PreintegrationOptions{});
+  const double T = 1.0;  // s, 100 rows of 10 ms
+  for (int k = 0; k < 100; ++k) {
+    ImuIncrement inc;
+    inc.dt = 10'000'000;
+    inc.dtheta = R.transpose() * w * 0.01;
+    inc.dv = -R.transpose() * g * 0.01;
+    pim.Integrate(inc);
+    full.Integrate(inc);
+  }
+  const ImuState p = PredictState(pim, s);
+  const Vector3d att = so3::Log(Matrix3d(R.transpose() * p.q_wb.toRotationMatrix()));
+  const Vector3d att_expected = R.transpose() * w * T;
+  const Vector3d vel_expected = -0.5 * T * T * w.cross(g);
+  const Vector3d pos_expected = -T * T * T / 6.0 * w.cross(g);
+  const Vector15d res = ImuResidual(pim, s, s);
+  std::printf(
+      "[figure] at rest 45 deg, 1 s, no Earth rotation: predicted attitude error %.4e rad "
+      "(w_ie T %.4e), velocity %.3e m/s (closed form %.3e), position %.3e m (%.3e); relative "
+      "differences from the closed forms %.1e, %.1e, %.1e; residual rotation row %.4e rad\n",
+      att.norm(), earth::wgs84::kOmegaIe * T, p.v_w.norm(), vel_expected.norm(),
+      (p.p_w - s.p_w).norm(), pos_expected.norm(),
+      (att - att_expected).norm() / att_expected.norm(),
+      (p.v_w - vel_expected).norm() / vel_expected.norm(),
+      (p.p_w - s.p_w - pos_expected).norm() / pos_expected.norm(), res.head<3>().norm());
+  EXPECT_NEAR(att.norm(), earth::wgs84::kOmegaIe * T, 0.01 * earth::wgs84::kOmegaIe * T);
+  EXPECT_LT((att - att_expected).norm(), 0.01 * att_expected.norm());
+  EXPECT_LT((p.v_w - vel_expected).norm(), 0.01 * vel_expected.norm());
+  EXPECT_LT((p.p_w - s.p_w - pos_expected).norm(), 0.01 * pos_expected.norm());
+  EXPECT_NEAR(res.head<3>().norm(), earth::wgs84::kOmegaIe * T, 0.01 * earth::wgs84::kOmegaIe * T);
+  EXPECT_LT((res.head<3>() + att_expected).norm(), 0.01 * att_expected.norm());
+  // The full model: at rest to rounding.
+  const ImuState q = PredictState(full, s);
+  EXPECT_LT(so3::Log(Matrix3d(R.transpose() * q.q_wb.toRotationMatrix())).norm(), 1e-12);
+  EXPECT_LT(q.v_w.norm(), 1e-10);
+  EXPECT_LT((q.p_w - s.p_w).norm(), 1e-8);
 }
 
 // Residual of the true states over 1 s of wave motion at 50..400 Hz: second order in the sample
@@ -584,6 +644,62 @@ void CheckResidualJacobians(const PreintegrationOptions& o) {
 TEST(Preintegration, ResidualJacobiansMatchCentralDifferencesEcef) { CheckResidualJacobians({}); }
 TEST(Preintegration, ResidualJacobiansMatchCentralDifferencesFlat) {
   CheckResidualJacobians(FlatOptions());
+}
+
+// Without Earth rotation: E = I, W = 0 and the gradient of the normal gravity, dG/dr - W W. The
+// shared check's 2e-8 cannot see that centrifugal part (W^2 = 5.3e-9 1/s^2, T Gamma2 W W =
+// 2.7e-9 in the velocity-by-position blocks), so with the exact (numerical) gradient those blocks
+// are checked again to 1e-12 (the differences' rounding is ~1e-15 at a 1 m step).
+TEST(Preintegration, ResidualJacobiansMatchCentralDifferencesWithoutEarthRotation) {
+  PreintegrationOptions o;
+  o.earth_rotation = false;
+  CheckResidualJacobians(o);
+  o.gravity_gradient = GravityGradient::kNumerical;
+  WaveMotion m;
+  Preintegrator pim(o);
+  IntegrateMotion(m, 0.5, 1.0, 10'000'000, &pim);
+  const ImuState si = m.State(0.5), sj = m.State(1.5);
+  ImuResidualJacobians J;
+  const Vector15d r0 = ImuResidual(pim, pim.deltas(), si, sj, &J);
+  const auto moved = [](ImuState s, const Eigen::VectorXd& d) {
+    s.p_w += Vector3d(d);
+    return s;
+  };
+  const Eigen::MatrixXd Ni = test::NumericalJacobian(
+      [&](const Eigen::VectorXd& d) {
+        return Eigen::VectorXd(
+            (ImuResidual(pim, pim.deltas(), moved(si, d), sj) - r0).segment<3>(3));
+      },
+      3, 1.0);
+  const Eigen::MatrixXd Nj = test::NumericalJacobian(
+      [&](const Eigen::VectorXd& d) {
+        return Eigen::VectorXd(
+            (ImuResidual(pim, pim.deltas(), si, moved(sj, d)) - r0).segment<3>(3));
+      },
+      3, 1.0);
+  EXPECT_TRUE(MatricesNear(J.J_i.block<3, 3>(3, 0), Ni, 1e-12));
+  EXPECT_TRUE(MatricesNear(J.J_j.block<3, 3>(3, 0), Nj, 1e-12));
+}
+
+// Flat Earth does not rotate: the option changes nothing there, bit for bit.
+TEST(Preintegration, EarthRotationOptionHasNoEffectFlat) {
+  PreintegrationOptions off = FlatOptions();
+  off.earth_rotation = false;
+  WaveMotion m;
+  m.flat = true;
+  Preintegrator p_on(FlatOptions()), p_off(off);
+  IntegrateMotion(m, 0.5, 1.0, 10'000'000, &p_on);
+  IntegrateMotion(m, 0.5, 1.0, 10'000'000, &p_off);
+  ImuState si = m.State(0.5), sj = m.State(1.5);
+  sj.p_w += Vector3d(0.3, -0.2, 0.1);
+  ImuResidualJacobians J_on, J_off;
+  EXPECT_EQ(ImuResidual(p_on, si, sj, &J_on), ImuResidual(p_off, si, sj, &J_off));
+  EXPECT_EQ(J_on.J_i, J_off.J_i);
+  EXPECT_EQ(J_on.J_j, J_off.J_j);
+  const ImuState a = PredictState(p_on, si), b = PredictState(p_off, si);
+  EXPECT_EQ(a.p_w, b.p_w);
+  EXPECT_EQ(a.v_w, b.v_w);
+  EXPECT_EQ(a.q_wb.coeffs(), b.q_wb.coeffs());
 }
 
 TEST(Preintegration, GravitationGradientMatchesCentralDifferences) {

@@ -359,6 +359,62 @@ TEST(Smoothers, FirstEstimateJacobiansChangeLittleWhereLinearizationIsGood) {
   EXPECT_LT(c.yaw, 0.1);
 }
 
+// Bit-for-bit equality of two trajectories' lagged estimates (positions, velocities, attitudes,
+// biases, covariances).
+bool Identical(const Trajectory& a, const Trajectory& b) {
+  if (a.epochs.size() != b.epochs.size()) return false;
+  for (std::size_t k = 0; k < a.epochs.size(); ++k) {
+    const EstimateEpoch &x = a.epochs[k], &y = b.epochs[k];
+    if (x.t != y.t || x.pos.lat != y.pos.lat || x.pos.lon != y.pos.lon || x.pos.h != y.pos.h ||
+        x.v_n != y.v_n || x.q_nb.coeffs() != y.q_nb.coeffs() || x.b_g != y.b_g || x.b_a != y.b_a ||
+        x.P != y.P)
+      return false;
+  }
+  return true;
+}
+
+// The ablation earth_rotation=false (the preintegration takes ECEF as inertial, gravity with its
+// centrifugal part; docs/preintegration.md) on coastal's first 365 s (a leg, a 45 deg turn, a
+// leg): batch and window give finite estimates that differ from the default's; the default is
+// earth_rotation=true bit for bit. On a flat-Earth voyage (paper_turn) the option changes nothing.
+TEST(Smoothers, EarthRotationAblationChangesTheEstimatesOnlyWhenAsked) {
+  sim::Scenario sc = Load("coastal");
+  sc.segments.resize(3);
+  sim::SimulationOptions so;
+  so.seed = 3;
+  const Dataset d = sim::Simulate(sc, so);
+  for (const char* name : {"batch", "window"}) {
+    const Trajectory def = MakeEstimator(name)->Run(d);
+    const Trajectory on = MakeEstimator(name, {{"earth_rotation", "true"}})->Run(d);
+    const Trajectory off = MakeEstimator(name, {{"earth_rotation", "false"}})->Run(d);
+    EXPECT_TRUE(Identical(def, on)) << name;
+    ASSERT_EQ(off.epochs.size(), def.epochs.size()) << name;
+    bool finite = true;
+    double dp = 0.0;  // m, largest position difference
+    for (std::size_t k = 0; k < off.epochs.size(); ++k) {
+      const EstimateEpoch &x = off.epochs[k], &y = def.epochs[k];
+      finite = finite && x.v_n.allFinite() && x.q_nb.coeffs().allFinite() && x.P.allFinite() &&
+               std::isfinite(x.pos.lat) && std::isfinite(x.pos.lon) && std::isfinite(x.pos.h);
+      dp = std::max(dp, earth::NedDifference(x.pos, y.pos).norm());
+    }
+    EXPECT_TRUE(finite) << name;
+    const eval::Summary s_def = eval::Summarize(eval::ComputeErrors(def, d));
+    const eval::Summary s_off = eval::Summarize(eval::ComputeErrors(off, d));
+    std::printf(
+        "[figure] coastal first 365 s seed 3, %s: largest position change %.3f m; h_rms %.3f -> "
+        "%.3f m, yaw_rms %.3f -> %.3f deg, attitude NEES %.2f -> %.2f without Earth rotation\n",
+        name, dp, s_def.horizontal.rms, s_off.horizontal.rms, s_def.yaw.rms * 180.0 / M_PI,
+        s_off.yaw.rms * 180.0 / M_PI, s_def.mean_nees_att, s_off.mean_nees_att);
+    EXPECT_GT(dp, 1e-2) << name;
+  }
+  sim::SimulationOptions flat_so;
+  flat_so.seed = 2;
+  const Dataset flat = sim::Simulate(Load("paper_turn"), flat_so);
+  ASSERT_TRUE(flat.info.earth.flat_earth);
+  EXPECT_TRUE(Identical(MakeEstimator("batch")->Run(flat),
+                        MakeEstimator("batch", {{"earth_rotation", "false"}})->Run(flat)));
+}
+
 // Realistic sensors (scale factors, misalignment, g-sensitivity, bias instability outside the
 // model): the data set's imu.unmodelled errors as extra noise in the preintegration, bias random
 // walk and bias prior (unmodelled_noise, the filter's honest noise) make batch's attitude

@@ -147,6 +147,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
     UnmodelledBiasPrior(unmodelled, g, &s.P0);
   }
   p.earth = s.earth_options;
+  p.earth_rotation = o.earth_rotation;
   if (const std::string e = p.Validate(); !e.empty())
     throw std::invalid_argument("the data set's IMU noise: " + e);
 

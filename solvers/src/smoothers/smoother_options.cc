@@ -113,6 +113,9 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
             0.0, inf, true);
   t->Bool("imu_bias_at_initial", &o->imu_bias_at_initial,
           "integrate every IMU factor at the initial bias estimate (else at its state's estimate)");
+  t->Bool("earth_rotation", &o->earth_rotation,
+          "Earth rotation in the IMU preintegration (false: ECEF taken as inertial, gravity with "
+          "its centrifugal part)");
   t->Bool("first_estimate_jacobians", &o->first_estimate_jacobians,
           "window: the oldest state's factors keep their Jacobians at the prior's linearization "
           "point");

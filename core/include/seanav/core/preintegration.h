@@ -61,6 +61,17 @@ struct PreintegrationOptions {
   GravityGradient gravity_gradient = GravityGradient::kJ2;
   /// Full WGS-84 (default: ECEF states, Earth rotation, normal gravity) or flat Earth.
   EarthModelOptions earth;
+  /// Earth rotation in the preintegration (full model; no effect in flat-Earth mode). false is
+  /// an ablation, the model of preintegration papers that ignore it (Forster et al. 2017): the
+  /// ECEF frame is taken as inertial over each interval (no Earth-rotation kernels: E = I,
+  /// Jl = I, Gamma2 = I/2, Gamma3 = I/3, w_ie = 0, so no Coriolis or centrifugal terms from the
+  /// frame's rotation), and gravity is gravitation plus centrifugal, the normal gravity
+  /// g = G - w_ie x (w_ie x r) with gradient dG/dr - W W (W = [w_ie]x), so that a vessel at rest
+  /// is still consistent to first order (its sensed specific force balances g). What it costs:
+  /// the gyros still sense the Earth rate, taken for the vessel's own turn (w_ie T, 7.3e-5 rad
+  /// per second of interval), and the Earth's turn of g is lost (|w_ie x g| T^2 / 2, 2.5e-4 m/s
+  /// for 1 s at 45 deg); docs/preintegration.md, "Ablation: no Earth rotation".
+  bool earth_rotation = true;
 
   /// Empty if valid, else what is wrong.
   std::string Validate() const;

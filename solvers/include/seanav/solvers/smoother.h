@@ -87,6 +87,13 @@ struct SmootherOptions {
   /// window's estimate for window), or at the data set's initial bias estimate for every factor
   /// (then, without re-integration, window and batch pose the same problem).
   bool imu_bias_at_initial = false;
+  /// Earth rotation in the IMU preintegration (PreintegrationOptions::earth_rotation): false is
+  /// the ablation that takes ECEF as inertial over each IMU factor, with gravity including its
+  /// centrifugal part, as preintegration papers that ignore the Earth's rotation do. Reaches the
+  /// IMU factors and their predictions (PredictState); batch's rts start, the measurement models
+  /// (the GNSS velocity's lever-arm rate) and the dense output's mechanization keep the Earth's
+  /// rotation. No effect in flat-Earth mode.
+  bool earth_rotation = true;
   /// `window`: the factors of the oldest state other than its marginalization prior take their
   /// Jacobians of that state's blocks at the prior's linearization point (first-estimate
   /// Jacobians), so that the prior and they agree on what is observable; false re-linearizes them
