@@ -49,6 +49,21 @@ def column(rows, key):
     return np.array(out)
 
 
+def break_gaps(t, *ys):
+    """NaN-separated copies, so lines do not bridge gaps in time (a filter has no epochs in a
+    GNSS outage): a gap is a step over 1.5 times the median step."""
+    if len(t) < 3:
+        return (t,) + ys
+    dt = np.diff(t)
+    cut = np.where(dt > 1.5 * np.median(dt))[0]
+    if len(cut) == 0:
+        return (t,) + ys
+    out = [np.insert(t.astype(float), cut + 1, np.nan)]
+    for y in ys:
+        out.append(np.insert(y.astype(float), cut + 1, np.nan))
+    return tuple(out)
+
+
 def slug(group):
     return group.replace("/", "_")
 
@@ -105,13 +120,13 @@ def errors_figure(out, group, run_dir, figs):
         for k in "SFL":
             bound[k] = column(b, f"{k}_n_m")
     kinds = {e["label"]: e.get("bound", "") for e in group["estimators"]}
-    fig, axes = plt.subplots(len(labels), 1, figsize=(8, 1.9 * len(labels) + 0.8), sharex=True,
+    fig, axes = plt.subplots(len(labels), 1, figsize=(10, 1.9 * len(labels) + 0.8), sharex=True,
                              squeeze=False)
     for ax, label in zip(axes[:, 0], labels):
         rows = read_csv(os.path.join(run_dir, f"{label}.csv"))
-        t, e, s = column(rows, "t_s"), column(rows, "dn_m"), column(rows, "sn_m")
+        t, e, s = break_gaps(column(rows, "t_s"), column(rows, "dn_m"), column(rows, "sn_m"))
         c = color(labels_of(group), label)
-        ax.plot(t, e, "-", lw=0.8, color=c, label=f"{label}: north error")
+        ax.plot(t, e, "-", lw=0.8, color=c, label=f"{label}:\nnorth error")
         if np.isfinite(s).any():
             ax.fill_between(t, -3 * s, 3 * s, color=c, alpha=0.18, lw=0, label="+-3 sigma (own)")
         k = kinds.get(label, "")
@@ -123,7 +138,7 @@ def errors_figure(out, group, run_dir, figs):
             ax.set_ylim(-1.3 * lim, 1.3 * lim)
         ax.set_ylabel("m")
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper right", fontsize=7, ncol=3, framealpha=0.7)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.8)
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].set_title(f"{group['group']}: north position error (true - estimate), seed "
                          f"{group['seeds'][0]}")
@@ -159,8 +174,7 @@ def nees_figure(out, group, runs_root, figs):
         ts = sorted((float(k), np.mean(v)) for k, v in series.items() if len(v) == n)
         if not ts:
             continue
-        t = np.array([x[0] for x in ts])
-        m = np.array([x[1] for x in ts])
+        t, m = break_gaps(np.array([x[0] for x in ts]), np.array([x[1] for x in ts]))
         ax.plot(t, m, "-", lw=0.7, color=color(labels_of(group), label), label=label)
         drawn = True
     if not drawn:

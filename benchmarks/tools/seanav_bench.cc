@@ -135,16 +135,21 @@ int Merge(int argc, char** argv) {
 }
 
 int Compare(int argc, char** argv) {
-  std::vector<std::string> inputs;
+  std::vector<std::string> inputs, pair_args;
   po::options_description opts(
       "seanav-bench compare: paired comparison of two results (same suite, same seeds)\n\n"
-      "Usage: seanav-bench compare A B   (results.json files or the folders holding them)\n\n"
+      "Usage: seanav-bench compare A B [--pair LA=LB ...] [--significant]\n"
+      "       (A, B: results.json files or the folders holding them; the same one for an\n"
+      "       ablation against its base, e.g. --pair batch=batch-huber)\n\n"
       "For every group, estimator and metric both have: the per-seed difference B - A, its mean,\n"
       "95% interval (Student's t over the paired seeds) and relative change; '*' marks an\n"
       "interval that excludes 0.\n\nOptions");
   opts.add_options()("help,h", "print this help")("inputs", po::value(&inputs)->composing(),
                                                   "A and B")(
-      "significant", "print only the metrics whose interval excludes 0");
+      "significant", "print only the metrics whose interval excludes 0")(
+      "pair", po::value(&pair_args)->composing(),
+      "LA=LB: compare label LA of A with label LB of B (repeatable; default: each label with "
+      "itself)");
   po::positional_options_description pos;
   pos.add("inputs", -1);
   po::variables_map vm;
@@ -165,8 +170,15 @@ int Compare(int argc, char** argv) {
     if (r[0]["suite"]["text"] != r[1]["suite"]["text"])
       std::cerr << "seanav-bench compare: note: the two suites' texts differ; only what both ran "
                    "is compared\n";
+    std::vector<std::pair<std::string, std::string>> pairs;
+    for (const std::string& p : pair_args) {
+      const auto eq = p.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+        throw std::invalid_argument("--pair: expected LA=LB, got '" + p + "'");
+      pairs.emplace_back(p.substr(0, eq), p.substr(eq + 1));
+    }
     std::cout << "A: " << inputs[0] << "\nB: " << inputs[1] << "\n"
-              << bench::Compare(r[0], r[1], vm.count("significant") > 0);
+              << bench::Compare(r[0], r[1], vm.count("significant") > 0, pairs);
   } catch (const std::exception& e) {
     std::cerr << "seanav-bench compare: " << e.what() << "\n";
     return 1;
@@ -337,12 +349,18 @@ int main(int argc, char** argv) {
     for (std::thread& t : pool) t.join();
     if (!quiet && tty) std::fprintf(stderr, "\n");
     if (!first_error.empty()) throw std::runtime_error(first_error);
+    // What the estimators logged: the first lines here, all of them in results.json.
+    std::size_t n_log = 0;
+    constexpr std::size_t kLogLines = 8;
     for (const json& r : records)
       for (const json& e : r["estimators"])
         for (const auto& l : e["log"])
-          if (!quiet)
+          if (!quiet && n_log++ < kLogLines)
             std::fprintf(stderr, "%s %s: %s\n", r["key"].get<std::string>().c_str(),
                          e["label"].get<std::string>().c_str(), l.get<std::string>().c_str());
+    if (!quiet && n_log > kLogLines)
+      std::fprintf(stderr, "... and %zu more estimator log lines (runs[].estimators[].log in %s)\n",
+                   n_log - kLogLines, (fs::path(out) / "results.json").c_str());
 
     json results;
     results["format"] = "seanav-bench results 1";

@@ -1,6 +1,7 @@
 // seanav-mc: Monte-Carlo runs of estimators on simulated voyages, seeds in parallel; per-run
 // figures and their mean with its standard error over seeds (docs/estimators.md,
-// "Monte-Carlo runs"). The seed of the benchmark suite to come.
+// "Monte-Carlo runs"). The quick tool for one scenario; seanav-bench (docs/benchmarks.md) runs
+// whole suites with their reports.
 #include <algorithm>
 #include <array>
 #include <atomic>

@@ -3,11 +3,12 @@
 #  - first-order (the paper's) against second-order covariance propagation in the filter;
 #  - window length of the fixed-lag smoother;
 #  - robust loss on or off in the smoothers (on a voyage with GNSS outliers);
+#  - Earth rotation in the preintegration on or off;
 #  - matched or realistic sensors: the `models` axis.
 name: ablations
 description: >-
   eskf with first- and second-order propagation, window with 5/10/30 s lags, batch with and
-  without a Huber loss; coastal and trawler_big_outliers, matched and realistic sensors.
+  without a Huber loss and without Earth rotation in the preintegration; coastal and trawler_big_outliers, matched and realistic sensors.
 scenarios: [coastal, trawler_big_outliers]
 grades: [industrial]
 models: [matched, realistic]
@@ -21,3 +22,4 @@ estimators:
   - window-30s: {estimator: window, options: {window: 30}}
   - batch
   - batch-huber: {estimator: batch, options: {loss: huber}}
+  - batch-no-earth-rotation: {estimator: batch, options: {earth_rotation: false}}

@@ -180,6 +180,17 @@ TEST(Compare, PairedDifferencesFindAShiftThatTheSpreadOverSeedsHides) {
   EXPECT_NE(out.find("h_rms_m"), std::string::npos) << out;
   EXPECT_NE(out.find("*"), std::string::npos) << out;
   EXPECT_NE(out.find("1 with an interval that excludes 0"), std::string::npos) << out;
+  // An ablation against its base inside one results: label pairs.
+  json both = Results(a);
+  for (std::size_t i = 0; i < both["runs"].size(); ++i) {
+    json e = both["runs"][i]["estimators"][0];
+    e["label"] = "eskf-variant";
+    e["metrics"]["h_rms_m"] = b[i];
+    both["runs"][i]["estimators"].push_back(e);
+  }
+  const std::string paired = Compare(both, both, false, {{"eskf", "eskf-variant"}});
+  EXPECT_NE(paired.find("A eskf vs B eskf-variant"), std::string::npos) << paired;
+  EXPECT_NE(paired.find("1 with an interval that excludes 0"), std::string::npos) << paired;
   // No change: nothing significant.
   const std::string same = Compare(Results(a), Results(a), true);
   EXPECT_NE(same.find("0 with an interval that excludes 0"), std::string::npos) << same;

@@ -207,15 +207,18 @@ std::string FormatTables(const json& R) {
   std::ostringstream o;
   for (const json& G : R["aggregate"]) {
     const json& seeds = G["seeds"];
+    std::size_t lw = 16;  // the label column: as wide as the longest label
+    for (const json& E : G["estimators"])
+      lw = std::max(lw, E["label"].get<std::string>().size() + 1);
     o << "== " << G["group"].get<std::string>() << ": " << seeds.size() << " seed"
       << (seeds.size() == 1 ? "" : "s") << " (" << seeds.front() << ".." << seeds.back()
       << "), mean over seeds\n";
     // Accuracy.
-    o << Pad("estimator", 16, true);
+    o << Pad("estimator", lw, true);
     for (const Column& c : kAccuracy) o << " " << Pad(c.heading, 11);
     o << "\n";
     for (const json& E : G["estimators"]) {
-      o << Pad(E["label"].get<std::string>(), 16, true);
+      o << Pad(E["label"].get<std::string>(), lw, true);
       for (const Column& c : kAccuracy) {
         const json& m = E["metrics"];
         o << " " << Pad(m.contains(c.metric) ? Fmt(c.format, Get(m[c.metric]["mean"])) : "-", 11);
@@ -224,8 +227,9 @@ std::string FormatTables(const json& R) {
     }
     // Consistency and the bound.
     o << "\n"
-      << Pad("estimator", 16, true) << " " << Pad("nees_pos", 8) << " " << Pad("nees_vel", 8) << " "
-      << Pad("nees_att", 8) << " " << Pad("nis_gnss_pos", 12) << " " << Pad("rejected", 8) << "  "
+      << Pad("estimator", lw, true) << " " << Pad("nees_pos [95%]", 19) << " "
+      << Pad("nees_vel [95%]", 19) << " " << Pad("nees_att [95%]", 19) << " "
+      << Pad("nis_gnss_pos", 12) << " " << Pad("rejected", 8) << "  "
       << Pad("rms/bound pos [95% interval]", 30) << "  " << Pad("rms/bound yaw", 13) << "\n";
     for (const json& E : G["estimators"]) {
       const json& m = E["metrics"];
@@ -237,8 +241,11 @@ std::string FormatTables(const json& R) {
         ratio = E["bound"].get<std::string>() + " " + WithInterval(m["rms_over_bound_pos"], "%.3f");
         yaw = Fmt("%.3f", Get(m["rms_over_bound_yaw"]["mean"]));
       }
-      o << Pad(E["label"].get<std::string>(), 16, true) << " " << Pad(mean("nees_pos", "%.2f"), 8)
-        << " " << Pad(mean("nees_vel", "%.2f"), 8) << " " << Pad(mean("nees_att", "%.2f"), 8) << " "
+      auto iv = [&](const char* k) {
+        return m.contains(k) ? WithInterval(m[k], "%.2f") : std::string("-");
+      };
+      o << Pad(E["label"].get<std::string>(), lw, true) << " " << Pad(iv("nees_pos"), 19) << " "
+        << Pad(iv("nees_vel"), 19) << " " << Pad(iv("nees_att"), 19) << " "
         << Pad(mean("nis_gnss_position", "%.2f"), 12) << " " << Pad(mean("rejected", "%.1f"), 8)
         << "  " << Pad(ratio, 30) << "  " << Pad(yaw, 13) << "\n";
     }
@@ -248,13 +255,13 @@ std::string FormatTables(const json& R) {
     if (any_outage) {
       const json& first = G["estimators"][0]["outages"];
       o << "\n" << Pad("max horizontal error in outage (m)", 36, true);
-      o << "\n" << Pad("estimator", 16, true);
+      o << "\n" << Pad("estimator", lw, true);
       for (const json& x : first)
         o << " "
           << Pad(Fmt("%.0f s", Get(x["duration_s"])) + " @" + Fmt("%.0f", Get(x["start_s"])), 14);
       o << "\n";
       for (const json& E : G["estimators"]) {
-        o << Pad(E["label"].get<std::string>(), 16, true);
+        o << Pad(E["label"].get<std::string>(), lw, true);
         for (const json& x : E["outages"])
           o << " " << Pad(Fmt("%.2f", Get(x["max_h_m"]["mean"])), 14);
         o << "\n";
@@ -265,13 +272,13 @@ std::string FormatTables(const json& R) {
   // Time, last.
   o << "time per run, mean over seeds (each run single-threaded; x real time = voyage span / "
        "wall)\n"
-    << Pad("group", 36, true) << " " << Pad("estimator", 16, true) << " " << Pad("wall_s", 9) << " "
+    << Pad("group", 36, true) << " " << Pad("estimator", 24, true) << " " << Pad("wall_s", 9) << " "
     << Pad("cpu_s", 9) << " " << Pad("x_real_time", 12) << "\n";
   for (const json& G : R["aggregate"])
     for (const json& E : G["estimators"]) {
       if (E["label"].get<std::string>().find("/online") != std::string::npos) continue;
       o << Pad(G["group"].get<std::string>(), 36, true) << " "
-        << Pad(E["label"].get<std::string>(), 16, true) << " "
+        << Pad(E["label"].get<std::string>(), 24, true) << " "
         << Pad(Fmt("%.3f", Get(E["timing"]["wall_s"]["mean"])), 9) << " "
         << Pad(Fmt("%.3f", Get(E["timing"]["cpu_s"]["mean"])), 9) << " "
         << Pad(Fmt("%.0f", Get(E["timing"]["realtime_factor"]["mean"])), 12) << "\n";
@@ -446,7 +453,8 @@ json Merge(const std::vector<json>& shards) {
   return m;
 }
 
-std::string Compare(const json& a, const json& b, bool significant_only) {
+std::string Compare(const json& a, const json& b, bool significant_only,
+                    const std::vector<std::pair<std::string, std::string>>& pairs) {
   // Per run key and label: metrics of A and B.
   auto index = [](const json& r) {
     std::map<std::string, std::map<std::string, std::map<std::uint64_t, const json*>>> m;
@@ -465,9 +473,17 @@ std::string Compare(const json& a, const json& b, bool significant_only) {
   std::size_t shown = 0, significant = 0, compared = 0;
   for (const auto& [g, labels] : A) {
     if (!B.count(g)) continue;
-    for (const auto& [l, seeds] : labels) {
-      if (!B.at(g).count(l)) continue;
-      const auto& bs = B.at(g).at(l);
+    // Each label with itself, or the pairs given (a label of A may have several partners).
+    std::vector<std::pair<std::string, std::string>> todo;
+    if (pairs.empty()) {
+      for (const auto& [l, seeds] : labels) todo.emplace_back(l, l);
+    } else {
+      todo = pairs;
+    }
+    for (const auto& [l, lb] : todo) {
+      if (!labels.count(l) || !B.at(g).count(lb)) continue;
+      const auto& seeds = labels.at(l);
+      const auto& bs = B.at(g).at(lb);
       std::vector<std::string> names;
       for (const auto& [seed, m] : seeds)
         for (const auto& [k, v] : m->items())
@@ -491,7 +507,9 @@ std::string Compare(const json& a, const json& b, bool significant_only) {
         significant += sig;
         if (significant_only && !sig) continue;
         if (!header) {
-          o << "\n" << g << " " << l << " (" << s.n << " paired seeds)\n";
+          o << "\n"
+            << g << " " << (l == lb ? l : "A " + l + " vs B " + lb) << " (" << s.n
+            << " paired seeds)\n";
           header = true;
         }
         char buf[256];

@@ -358,11 +358,31 @@ json RunOne(const Suite& suite, const Run& run, const DatasetCache& cache,
   } else {
     r["bound"] = nullptr;
   }
+  // A window of another length is compared with the lag bound of its own lag: crlb is run
+  // again, once per other `window` value (the rest of the bound is the true model's, whatever
+  // an ablation assumes).
+  std::map<std::string, BoundMap> lag_bounds;
+  auto bound_for = [&](const EstimatorEntry& e, const OptionValues& o) -> const BoundMap* {
+    if (!with_bound) return nullptr;
+    if (e.name != "window") return &bound;
+    std::string lag;
+    for (const auto& kv : o)
+      if (kv.first == "window") lag = kv.second;
+    if (lag.empty()) return &bound;
+    auto it = lag_bounds.find(lag);
+    if (it == lag_bounds.end()) {
+      EstimatorEntry crlb{"crlb", "crlb", {{"window", lag}}};
+      const Trajectory t = MakeEstimator("crlb", OptionsFor(suite, crlb))->Run(d);
+      it = lag_bounds.emplace(lag, BoundOf(t, "")).first;
+    }
+    return &it->second;
+  };
   json ests = json::array();
   std::vector<std::pair<std::string, Trajectory>> tracks;
   const bool track = !dir.empty() && run.seed == block.first_seed;
   for (const EstimatorEntry& e : block.estimators) {
     OptionValues o = OptionsFor(suite, e);
+    const BoundMap* own_bound = bound_for(e, o);
     if (has_outages && HasOption(e.name, "dense_output")) o.emplace_back("dense_output", "true");
     const auto est = MakeEstimator(e.name, o);
     const double c0 = ThreadCpuSeconds();
@@ -372,7 +392,7 @@ json RunOne(const Suite& suite, const Run& run, const DatasetCache& cache,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     const double cpu = ThreadCpuSeconds() - c0;
     const std::string kind = BoundFor(e.name, false);
-    json x = Score(d, t, e.label, e.name, with_bound ? &bound : nullptr, kind,
+    json x = Score(d, t, e.label, e.name, own_bound, kind,
                    dir.empty() ? "" : dir + "/" + e.label + ".csv");
     x["timing"] = {
         {"wall_s", wall}, {"cpu_s", cpu}, {"realtime_factor", wall > 0 ? span / wall : 0.0}};
@@ -382,7 +402,7 @@ json RunOne(const Suite& suite, const Run& run, const DatasetCache& cache,
       online.epochs = t.online;
       online.dense.clear();
       json y =
-          Score(d, online, e.label + "/online", e.name, with_bound ? &bound : nullptr,
+          Score(d, online, e.label + "/online", e.name, with_bound ? &bound : nullptr,  // F: no lag
                 BoundFor(e.name, true), dir.empty() ? "" : dir + "/" + e.label + ".online.csv");
       y["timing"] = x["timing"];
       ests.push_back(y);

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace seanav::bench {
@@ -43,8 +44,10 @@ nlohmann::json WithoutTiming(const nlohmann::json& j);
 /// Paired comparison of B against A: for each group, estimator label and metric present in
 /// both, the per-seed differences B - A over the seeds both ran, with mean, standard error and
 /// 95% interval (Student's t), the relative change, and '*' where the interval excludes 0.
-/// `significant_only` prints only those.
-std::string Compare(const nlohmann::json& a, const nlohmann::json& b, bool significant_only);
+/// `significant_only` prints only those. With `pairs` {LA, LB}, only label LA of A against label
+/// LB of B (A and B may be the same results: an ablation against its base, seed by seed).
+std::string Compare(const nlohmann::json& a, const nlohmann::json& b, bool significant_only,
+                    const std::vector<std::pair<std::string, std::string>>& pairs = {});
 
 /// Reads and checks a results.json. Throws std::runtime_error naming the file.
 nlohmann::json ReadResults(const std::string& path);
