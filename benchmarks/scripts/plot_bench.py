@@ -95,9 +95,29 @@ def track_figure(out, group, run_dir, figs):
     f = by[fused]
     ax.plot(column(f, "east_m"), column(f, "north_m"), "-", lw=1.2, color=color(labels, fused),
             label=f"INS+GPS ({fused})")
+    if fused != "eskf" and "eskf" in by:
+        e = by["eskf"]
+        ax.plot(column(e, "east_m"), column(e, "north_m"), "--", lw=1.0,
+                color=color(labels, "eskf"), label="INS+GPS (eskf)")
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")
+    # The frame is the true track's with a margin: INS alone may drift kilometres away.
+    # INS alone stays in it if it keeps within twice the track's size (the paper's manoeuvres).
+    tn, te = column(t, "north_m"), column(t, "east_m")
+    ins_n, ins_e = column(ins, "north_m"), column(ins, "east_m")
+    size = max(np.ptp(tn), np.ptp(te), 1.0)
+    pad = max(50.0, 0.15 * size)
+    if (ins_n.min() > tn.min() - 2 * size and ins_n.max() < tn.max() + 2 * size and
+            ins_e.min() > te.min() - 2 * size and ins_e.max() < te.max() + 2 * size):
+        tn, te = np.concatenate([tn, ins_n]), np.concatenate([te, ins_e])
+    ax.set_xlim(te.min() - pad, te.max() + pad)
+    ax.set_ylim(tn.min() - pad, tn.max() + pad)
     ax.set_aspect("equal", adjustable="datalim")
+    if (ins_n.min() < tn.min() - pad or ins_n.max() > tn.max() + pad or
+            ins_e.min() < te.min() - pad or ins_e.max() > te.max() + pad):
+        end = math.hypot(ins_n[-1] - tn[-1], ins_e[-1] - te[-1])
+        ax.text(0.02, 0.02, f"INS alone leaves the frame: {end / 1000:.1f} km off at the end",
+                transform=ax.transAxes, fontsize=8, color=color(labels, "ins"))
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=9, framealpha=0.8)
     ax.set_title(f"{group['group']}: tracks, seed {group['seeds'][0]} (local level at the start)")

@@ -21,5 +21,5 @@ install(PROGRAMS ../scripts/plot_paper.py ../scripts/plot_allan.py ../scripts/pl
         DESTINATION ${CMAKE_INSTALL_DATADIR}/seanav/scripts)
 # seanav-mc runs seeds on threads.
 find_package(Threads REQUIRED)
-target_link_libraries(seanav-mc PRIVATE Threads::Threads)
+target_link_libraries(seanav-mc PRIVATE Threads::Threads seanav::bench)
 target_link_libraries(seanav-bench PRIVATE Threads::Threads)

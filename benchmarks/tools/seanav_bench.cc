@@ -321,10 +321,17 @@ int main(int argc, char** argv) {
                    tty ? "\r" : "", kProgram, done, runs.size(), running, Duration(el).c_str(),
                    eta.c_str(), tty ? "   " : "\n");
     };
+    // The longest voyages start first, so the last runs do not leave cores idle; the results
+    // keep the suite's order whatever the order of execution.
+    std::vector<std::size_t> order(runs.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return weight[a] > weight[b]; });
     auto worker = [&] {
       for (;;) {
-        const std::size_t k = next++;
-        if (k >= runs.size()) return;
+        const std::size_t next_k = next++;
+        if (next_k >= runs.size()) return;
+        const std::size_t k = order[next_k];
         {
           std::lock_guard<std::mutex> lock(mu);
           if (!first_error.empty()) return;

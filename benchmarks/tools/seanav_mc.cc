@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "seanav/bench/suite.h"
 #include "seanav/core/earth.h"
 #include "seanav/eval/errors.h"
 #include "seanav/eval/outages.h"
@@ -191,13 +192,7 @@ EstimatorSpec ParseSpec(const std::string& text) {
   return e;
 }
 
-bool HasOption(const std::string& estimator, const std::string& option) {
-  for (const EstimatorInfo& info : Estimators())
-    if (info.name == estimator)
-      for (const OptionInfo& o : info.options())
-        if (o.name == option) return true;
-  return false;
-}
+using bench::HasOption;  // the one of seanav-bench's suites
 
 // The common options the estimator has, then its own.
 OptionValues OptionsFor(const EstimatorSpec& e, const OptionValues& common) {
