@@ -402,6 +402,22 @@ int main(int argc, char** argv) {
       WriteBaselines(path, suite, b);
       std::printf("\nwrote %s (%zu cases); say why in the commit\n", path.c_str(), b.cases.size());
     }
+    if (!quiet && !cache.dir.empty()) {
+      // The cache is never pruned: say what it holds (an hour of voyage is about 60 MB).
+      std::uintmax_t bytes = 0;
+      std::size_t entries = 0;
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(cache.dir, ec)) {
+        if (!e.is_directory()) continue;
+        ++entries;
+        for (const auto& f : fs::recursive_directory_iterator(e.path(), ec))
+          if (f.is_regular_file()) bytes += f.file_size();
+      }
+      std::fprintf(stderr,
+                   "%s: data set cache %s holds %zu data sets, %.0f MB (--no-cache to keep none; "
+                   "remove the folder to reclaim it)\n",
+                   kProgram, cache.dir.c_str(), entries, static_cast<double>(bytes) / 1e6);
+    }
     return WriteReport(results, out, !vm.count("no-plots") && shard.empty(), quiet);
   } catch (const std::exception& e) {
     std::cerr << "\nseanav-bench: " << e.what() << "\n";
