@@ -3,6 +3,7 @@
 # beside the solvers; the seanav-* tools that drive them; the speed benchmarks.
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(logs)   # readers of real logs (RTKLIB .pos, ...)
 add_subdirectory(bench)  # suites, results, reports, baselines (seanav-bench and the tests)
 if(SEANAV_BUILD_BENCHMARKS)
   add_subdirectory(tools)

@@ -34,6 +34,7 @@ add_subdirectory(solvers)
 add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(bench)
+add_subdirectory(logs)
 add_subdirectory(architecture)
 
 # find_package(seanav) from an installed tree, in a separate project.

@@ -13,7 +13,8 @@ add_test(NAME architecture.IncludeCheckFindsForbiddenIncludes
 # Every public header compiles on its own: one generated source per header that includes only
 # that header, built with the header's target and the project's warnings (errors in CI).
 set(_seanav_header_parts core:core factors:factors solvers:solvers sim:benchmarks/sim
-                         eval:benchmarks/eval bench:benchmarks/bench)
+                         eval:benchmarks/eval bench:benchmarks/bench
+                         logs:benchmarks/logs)
 set(_seanav_header_targets)
 foreach(_part ${_seanav_header_parts})
   string(REPLACE ":" ";" _pair ${_part})

@@ -25,10 +25,13 @@ PARTS = {
                 {"Eigen", "boost"}),
     "sim": ("benchmarks/sim", {"core", "internal", "sim"}, {"Eigen"}, {"Eigen", "yaml-cpp"}),
     "eval": ("benchmarks/eval", {"core", "eval"}, {"Eigen"}, {"Eigen", "boost"}),
+    # Readers of real logs into core's data set, beside the simulator.
+    "logs": ("benchmarks/logs", {"core", "logs"}, {"Eigen"}, {"Eigen"}),
     # Suites, results and reports: beside the solvers, on sim and eval (internal, not installed).
     "bench": ("benchmarks/bench", {"core", "internal", "solvers", "sim", "eval", "bench"},
               {"Eigen", "nlohmann"}, {"Eigen", "nlohmann", "yaml-cpp", "boost"}),
-    "tools": ("benchmarks/tools", {"core", "factors", "solvers", "sim", "eval", "bench"}, None,
+    "tools": ("benchmarks/tools", {"core", "factors", "solvers", "sim", "eval", "bench", "logs"},
+              None,
               {"Eigen", "ceres", "boost", "yaml-cpp", "nlohmann"}),
     "perf": ("benchmarks/perf", {"core", "factors", "solvers", "sim", "eval"}, None,
              {"Eigen", "ceres", "benchmark"}),
