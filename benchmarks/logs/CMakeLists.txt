@@ -3,4 +3,5 @@
 seanav_add_library(logs
   SOURCES
     src/rtklib_pos.cc
+    src/rtklib_tag.cc
   PUBLIC_DEPS seanav::core)
