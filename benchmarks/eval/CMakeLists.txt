@@ -4,6 +4,7 @@ seanav_add_library(eval
   SOURCES
     src/allan.cc
     src/consistency.cc
+    src/dropped.cc
     src/errors.cc
     src/outages.cc
     src/report.cc

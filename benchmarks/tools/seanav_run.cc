@@ -15,6 +15,7 @@
 #include "seanav/core/trajectory_io.h"
 #include "seanav/core/tum.h"
 #include "seanav/eval/consistency.h"
+#include "seanav/eval/dropped.h"
 #include "seanav/eval/errors.h"
 #include "seanav/eval/outages.h"
 #include "seanav/eval/report.h"
@@ -48,12 +49,12 @@ void PrintEstimators() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string name, dataset, out, options_file;
+  std::string name, dataset, out, options_file, drop_arg;
   std::vector<std::string> sets;
   po::options_description opts(
       "seanav-run: run one estimator on a data set (docs/estimators.md)\n\n"
       "Usage: seanav-run --estimator NAME --dataset DIR [--out DIR] [--dense]\n"
-      "                  [--set KEY=VALUE ...] [--options FILE.yaml]\n"
+      "                  [--set KEY=VALUE ...] [--options FILE.yaml] [--drop-gnss START:LEN,...]\n"
       "       seanav-run --list\n\n"
       "Writes DIR/estimate.csv (epochs with 1-sigma), innovations.csv, errors.csv (if the data\n"
       "set has a truth), options.yaml (every option used) and, with --dense, estimate_dense.csv;\n"
@@ -70,7 +71,11 @@ int main(int argc, char** argv) {
       "set", po::value(&sets)->composing(),
       "an estimator option, KEY=VALUE (repeatable; later ones win; see --list)")(
       "options", po::value(&options_file),
-      "a YAML file of estimator options (a mapping KEY: VALUE); --set overrides it");
+      "a YAML file of estimator options (a mapping KEY: VALUE); --set overrides it")(
+      "drop-gnss", po::value(&drop_arg),
+      "START:LEN[,START:LEN...] (s on the data set's time base): withhold the GNSS fixes in "
+      "these windows from the estimator and score its estimate against them (the dense output "
+      "where it has one; dropped.csv with --out)");
   po::variables_map vm;
   if (const int rc = app::ParseCommandLine("seanav-run", argc, argv, opts, &vm); rc >= 0) return rc;
   if (vm.count("list")) {
@@ -84,11 +89,26 @@ int main(int argc, char** argv) {
   try {
     OptionValues values;
     if (!options_file.empty()) values = app::ReadOptionsFile(options_file, name);
-    if (vm.count("dense")) values.emplace_back("dense_output", "true");
+    std::vector<eval::DropWindow> drops;
+    if (!drop_arg.empty()) drops = eval::ParseDropWindows(drop_arg);
+    bool has_dense = false;
+    for (const EstimatorInfo& info : Estimators())
+      if (info.name == name)
+        for (const OptionInfo& o : info.options())
+          has_dense = has_dense || o.name == "dense_output";
+    if (vm.count("dense") || (!drops.empty() && has_dense))
+      values.emplace_back("dense_output", "true");
     for (const std::string& s : sets) values.push_back(ParseOptionAssignment(s));
     const auto est = MakeEstimator(name, values);
     const auto t0 = std::chrono::steady_clock::now();
-    const Dataset d = ReadDataset(dataset);
+    Dataset d = ReadDataset(dataset);
+    eval::DroppedFixes dropped;
+    if (!drops.empty()) {
+      dropped = eval::DropGnss(d.gnss, drops);
+      d.gnss = dropped.kept;
+      std::fprintf(stderr, "seanav-run: %zu GNSS fixes withheld in %zu windows, %zu kept\n",
+                   dropped.dropped.size(), drops.size(), dropped.kept.size());
+    }
     // The simulator's record is not the estimators' business, but a broken one is an error.
     (void)sim::ReadProvenance(d.info);
     const auto t1 = std::chrono::steady_clock::now();
@@ -188,6 +208,33 @@ int main(int argc, char** argv) {
     }
     if (!t.innovations.empty())
       std::printf("%s", eval::FormatNisReport(eval::ComputeNis(t.innovations)).c_str());
+    if (!drops.empty() && t.epochs.empty()) {
+      std::printf("(no estimates to score against the withheld fixes)\n");
+    } else if (!drops.empty()) {
+      // Scored against the withheld fixes: no truth needed (their own noise is included).
+      const std::vector<eval::DropScore> sc = eval::ScoreDroppedFixes(t, d, dropped, drops);
+      std::FILE* csv = nullptr;
+      if (!out.empty()) {
+        csv = std::fopen((out + "/dropped.csv").c_str(), "w");
+        if (!csv) throw std::runtime_error(out + "/dropped.csv: cannot write");
+        std::fprintf(csv, "start_s,length_s,fixes,missing,max_h_m,rms_h_m,max_3d_m,t_max_s\n");
+      }
+      for (const eval::DropScore& x : sc) {
+        std::printf(
+            "withheld GNSS %8.1f s + %5.1f s: %zu fixes, horizontal error max %.3f m (at %.1f "
+            "s), RMS %.3f m; 3D max %.3f m%s\n",
+            NsToSeconds(x.window.start), NsToSeconds(x.window.length), x.fixes, x.max_horizontal,
+            NsToSeconds(x.t_max), x.rms_horizontal, x.max_3d,
+            x.missing ? (" (" + std::to_string(x.missing) + " fixes without an estimate)").c_str()
+                      : "");
+        if (csv)
+          std::fprintf(csv, "%.9f,%.9f,%zu,%zu,%.6f,%.6f,%.6f,%.9f\n", NsToSeconds(x.window.start),
+                       NsToSeconds(x.window.length), x.fixes, x.missing, x.max_horizontal,
+                       x.rms_horizontal, x.max_3d, NsToSeconds(x.t_max));
+      }
+      if (csv && std::fclose(csv) != 0)
+        throw std::runtime_error(out + "/dropped.csv: cannot write");
+    }
     if (!out.empty()) std::printf("wrote       %s/\n", out.c_str());
   } catch (const std::exception& e) {
     std::cerr << "seanav-run: " << e.what() << "\n";

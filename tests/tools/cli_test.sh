@@ -42,6 +42,13 @@ grep -q "^estimator: eskf" est/options.yaml && grep -q "dense_output: true" est/
   || fail "options.yaml: $(cat est/options.yaml)"
 grep -q "^    gate_probability       = 0.999" list.txt || fail "--list lacks the options"
 
+# Withheld fixes: scored against the estimate, dropped.csv written; a bad window refused.
+"$bin/seanav-run" --estimator eskf --dataset ds --out estd --drop-gnss 60:20,120:10 > drop.txt 2> drop_err.txt
+grep -q "withheld GNSS     60.0 s +  20.0 s: 20 fixes" drop.txt || fail "--drop-gnss: $(cat drop.txt)"
+test "$(wc -l < estd/dropped.csv)" -eq 3 || fail "dropped.csv: expected header + 2 windows"
+if "$bin/seanav-run" --estimator eskf --dataset ds --drop-gnss 60 2> err.txt; then fail "bad --drop-gnss accepted"; fi
+grep -q "expected START:LEN" err.txt || fail "bad --drop-gnss: $(cat err.txt)"
+
 # Estimator options: --set, refusals naming the key, and options.yaml given back with --options.
 "$bin/seanav-run" --estimator eskf --dataset ds --out est2 --set gate_probability=0 \
   --set use_lever_arm=false > run2.txt || fail "--set: $(cat run2.txt)"
