@@ -17,6 +17,7 @@ target_compile_definitions(seanav-paper PRIVATE SEANAV_PLOT_PYTHON="${SEANAV_PLO
 target_compile_definitions(seanav-allan PRIVATE SEANAV_PLOT_PYTHON="${SEANAV_PLOT_PYTHON}")
 target_compile_definitions(seanav-bench PRIVATE SEANAV_PLOT_PYTHON="${SEANAV_PLOT_PYTHON}")
 target_link_libraries(seanav-bench PRIVATE seanav::bench)
+target_link_libraries(seanav-run PRIVATE seanav::bench)  # HasOption
 install(PROGRAMS ../scripts/plot_paper.py ../scripts/plot_allan.py ../scripts/plot_bench.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/seanav/scripts)
 # seanav-mc runs seeds on threads.

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app_common.h"
+#include "seanav/bench/runner.h"
 #include "seanav/bench/suite.h"
 #include "seanav/core/earth.h"
 #include "seanav/eval/errors.h"
@@ -167,15 +168,12 @@ RunBound BoundOf(const Trajectory& t) {
   return b;
 }
 
-// The bound an estimator is compared with: batch and rts use every measurement (S), window's
-// lagged estimates the measurements up to the lag (L), filters and window's online estimates
-// those up to the epoch (F).
+// The bound an estimator label is compared with (seanav::bench's rule; the unaided ins and gnss,
+// which it gives none, count as filters here): 0 S, 1 F, 2 L.
 int BoundFor(const std::string& label) {
   const std::string name = label.substr(0, label.find(':'));
-  if (label.find("/online") != std::string::npos) return 1;
-  if (name == "batch" || name == "rts") return 0;
-  if (name == "window") return 2;
-  return 1;
+  const std::string b = bench::BoundFor(name, label.find("/online") != std::string::npos);
+  return b == "S" ? 0 : b == "L" ? 2 : 1;
 }
 
 // An estimator entry: NAME[:KEY=VALUE[:KEY=VALUE...]], its own options after the common ones.

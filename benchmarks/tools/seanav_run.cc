@@ -11,6 +11,7 @@
 #include <string>
 
 #include "app_common.h"
+#include "seanav/bench/suite.h"
 #include "seanav/core/dataset.h"
 #include "seanav/core/trajectory_io.h"
 #include "seanav/core/tum.h"
@@ -91,12 +92,7 @@ int main(int argc, char** argv) {
     if (!options_file.empty()) values = app::ReadOptionsFile(options_file, name);
     std::vector<eval::DropWindow> drops;
     if (!drop_arg.empty()) drops = eval::ParseDropWindows(drop_arg);
-    bool has_dense = false;
-    for (const EstimatorInfo& info : Estimators())
-      if (info.name == name)
-        for (const OptionInfo& o : info.options())
-          has_dense = has_dense || o.name == "dense_output";
-    if (vm.count("dense") || (!drops.empty() && has_dense))
+    if (vm.count("dense") || (!drops.empty() && bench::HasOption(name, "dense_output")))
       values.emplace_back("dense_output", "true");
     for (const std::string& s : sets) values.push_back(ParseOptionAssignment(s));
     const auto est = MakeEstimator(name, values);

@@ -470,7 +470,7 @@ std::string Compare(const json& a, const json& b, bool significant_only,
   std::ostringstream o;
   o << "paired comparison, B - A per seed: mean [95% interval] (relative to A's mean); '*' where "
        "the interval excludes 0\n";
-  std::size_t shown = 0, significant = 0, compared = 0;
+  std::size_t significant = 0, compared = 0;
   for (const auto& [g, labels] : A) {
     if (!B.count(g)) continue;
     // Each label with itself, or the pairs given (a label of A may have several partners).
@@ -518,7 +518,6 @@ std::string Compare(const json& a, const json& b, bool significant_only,
                       sa.mean, s.mean, s.lo, s.hi,
                       sa.mean != 0.0 ? 100.0 * s.mean / std::abs(sa.mean) : NAN, sig ? "*" : "");
         o << buf;
-        ++shown;
       }
     }
   }

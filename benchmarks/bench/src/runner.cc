@@ -397,18 +397,17 @@ json RunOne(const Suite& suite, const Run& run, const DatasetCache& cache,
     x["timing"] = {
         {"wall_s", wall}, {"cpu_s", cpu}, {"realtime_factor", wall > 0 ? span / wall : 0.0}};
     ests.push_back(x);
+    t.dense.clear();  // scored; the online copy below and the track need only the epochs
+    t.dense.shrink_to_fit();
     if (!t.online.empty()) {
       Trajectory online = t;
       online.epochs = t.online;
-      online.dense.clear();
       json y =
           Score(d, online, e.label + "/online", e.name, with_bound ? &bound : nullptr,  // F: no lag
                 BoundFor(e.name, true), dir.empty() ? "" : dir + "/" + e.label + ".online.csv");
       y["timing"] = x["timing"];
       ests.push_back(y);
     }
-    t.dense.clear();
-    t.dense.shrink_to_fit();
     if (track) tracks.emplace_back(e.label, std::move(t));
   }
   r["estimators"] = ests;

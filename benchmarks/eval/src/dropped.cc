@@ -52,12 +52,10 @@ std::vector<DropScore> ScoreDroppedFixes(const Trajectory& t, const Dataset& dat
                                          const std::vector<DropWindow>& windows) {
   const EarthModel earth(dataset.info.earth);
   // The states to score: the dense output, else the epochs.
-  std::vector<StateEstimate> states;
-  if (!t.dense.empty()) {
-    states = t.dense;
-  } else {
-    for (const EstimateEpoch& e : t.epochs) states.push_back(e);
-  }
+  std::vector<StateEstimate> from_epochs;
+  if (t.dense.empty())
+    for (const EstimateEpoch& e : t.epochs) from_epochs.push_back(e);
+  const std::vector<StateEstimate>& states = t.dense.empty() ? from_epochs : t.dense;
   // One IMU step: how far from a fix's time an estimate may be.
   TimeNs step = 0;
   if (dataset.imu.size() > 1)
