@@ -3,6 +3,7 @@
 # Ceres, the simulator or the evaluation (docs/architecture.md).
 seanav_add_library(core
   SOURCES
+    src/atomic_file.cc
     src/csv.cc
     src/dataset.cc
     src/earth.cc

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "seanav/core/atomic_file.h"
 #include "seanav/core/csv.h"
 #include "seanav/core/estimate.h"
 #include "seanav/core/version.h"
@@ -134,10 +135,7 @@ inline void WriteOptionsRecord(const std::string& path, const std::string& estim
   em << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   for (const auto& kv : options) em << YAML::Key << kv.first << YAML::Value << kv.second;
   em << YAML::EndMap << YAML::EndMap;
-  std::ofstream f(path, std::ios::trunc);
-  f << em.c_str() << "\n";
-  f.close();
-  if (!f) throw DataError(path + ": cannot be written");
+  WriteFileAtomically(path, std::string(em.c_str()) + "\n");
 }
 
 #ifdef SEANAV_PLOT_PYTHON

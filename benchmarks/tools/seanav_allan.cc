@@ -155,7 +155,8 @@ int main(int argc, char** argv) {
     {
       // One row per axis: the read-off values in SI (N rate/sqrt(Hz), K rate/sqrt(s), B rate) and
       // the tau ranges of the fits; *_identified 0 marks an upper bound.
-      std::ofstream f(out + "/allan_params.csv");
+      AtomicFile file(out + "/allan_params.csv");
+      std::ofstream& f = file.stream();
       f << "axis,N,N_identified,N_tau_min_s,N_tau_max_s,K,K_identified,K_tau_min_s,K_tau_max_s,B,B_"
            "identified,"
            "adev_min,tau_min_s\n";
@@ -168,8 +169,7 @@ int main(int argc, char** argv) {
           << FormatDouble(p.bias_instability) << ',' << p.bias_identified << ','
           << FormatDouble(p.adev_min) << ',' << FormatDouble(p.tau_min) << '\n';
       }
-      f.close();
-      if (!f) throw DataError(out + "/allan_params.csv: cannot be written");
+      file.Commit();
     }
 
     const double span = NsToSeconds(s.t.back() - s.t.front()) + dt;

@@ -150,10 +150,8 @@ std::string FormatTime(TimeNs t) {
 }
 
 CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& columns)
-    : path_(std::move(path)) {
-  out_.open(path_, std::ios::out | std::ios::trunc);
-  if (!out_) throw DataError(path_ + ": cannot create");
-  out_ << Join(columns) << '\n';
+    : path_(std::move(path)), file_(path_) {
+  file_.stream() << Join(columns) << '\n';
 }
 
 CsvWriter& CsvWriter::Time(TimeNs t) {
@@ -174,15 +172,11 @@ CsvWriter& CsvWriter::Number(double x) {
 
 void CsvWriter::EndRow() {
   row_ += '\n';
-  out_ << row_;
+  file_.stream() << row_;
   row_.clear();
   first_ = true;
 }
 
-void CsvWriter::Close() {
-  out_.flush();
-  if (!out_) throw DataError(path_ + ": write failed (disk full?)");
-  out_.close();
-}
+void CsvWriter::Close() { file_.Commit(); }
 
 }  // namespace seanav

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "seanav/core/atomic_file.h"
 #include "seanav/core/csv.h"
 
 namespace seanav {
@@ -34,8 +35,8 @@ TumRow ToTum(const TumPose& pose, const earth::Geodetic& origin) {
 void WriteTumFile(const std::string& path, const std::vector<TumPose>& poses,
                   const earth::Geodetic& origin, const std::string& point,
                   const std::string& note) {
-  std::ofstream out(path);
-  if (!out) throw DataError(path + ": cannot write");
+  AtomicFile file(path);  // appears whole or not at all
+  std::ofstream& out = file.stream();
   out << "# TUM trajectory (t x y z qx qy qz qw), seanav (docs/estimators.md, \"TUM files\")\n";
   if (!note.empty()) out << "# " << note << "\n";
   out << "# frame: local level NED at the origin (x north, y east, z down, m), exact from ECEF\n"
@@ -49,7 +50,7 @@ void WriteTumFile(const std::string& path, const std::vector<TumPose>& poses,
         << FormatDouble(r.p.z()) << ' ' << FormatDouble(r.q.x()) << ' ' << FormatDouble(r.q.y())
         << ' ' << FormatDouble(r.q.z()) << ' ' << FormatDouble(r.q.w()) << '\n';
   }
-  if (!out) throw DataError(path + ": cannot write");
+  file.Commit();
 }
 
 std::vector<TumRow> ReadTumFile(const std::string& path) {

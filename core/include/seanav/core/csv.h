@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "seanav/core/atomic_file.h"
 #include "seanav/core/time.h"
 
 namespace seanav {
@@ -55,18 +56,20 @@ std::string FormatTime(TimeNs t);
 /// Parses "[-]S[.F]" (F at most 9 digits) exactly into ns; false if malformed.
 bool ParseTime(std::string_view s, TimeNs* t);
 
-/// Writes a CSV file with a header; throws DataError if it cannot be written.
+/// Writes a CSV file with a header; throws DataError if it cannot be written. The file appears
+/// whole at Close() (or when the writer goes out of scope normally), never partial: it is
+/// written under a temporary name and renamed (core/atomic_file.h).
 class CsvWriter {
  public:
   CsvWriter(std::string path, const std::vector<std::string>& columns);
   CsvWriter& Time(TimeNs t);
   CsvWriter& Number(double x);
   void EndRow();
-  void Close();  ///< flushes and checks; throws DataError on failure
+  void Close();  ///< flushes, checks and renames into place; throws DataError on failure
 
  private:
   std::string path_;
-  std::ofstream out_;
+  AtomicFile file_;
   std::string row_;
   bool first_ = true;
 };
