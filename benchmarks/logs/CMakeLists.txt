@@ -2,6 +2,9 @@
 # simulator: the simulator makes data sets, these read them. Depends on core only.
 seanav_add_library(logs
   SOURCES
+    src/imu_csv.cc
+    src/import.cc
     src/rtklib_pos.cc
     src/rtklib_tag.cc
-  PUBLIC_DEPS seanav::core)
+  PUBLIC_DEPS seanav::core
+  PRIVATE_DEPS yaml-cpp $<BUILD_INTERFACE:seanav_yaml_reader>)

@@ -1,5 +1,6 @@
 # The seanav-* programs users run (each has --help).
-set(_tools seanav-earth seanav-simulate seanav-run seanav-paper seanav-allan seanav-mc seanav-bench)
+set(_tools seanav-earth seanav-simulate seanav-run seanav-paper seanav-allan seanav-mc seanav-bench
+  seanav-import)
 foreach(_tool ${_tools})
   string(REPLACE "-" "_" _src ${_tool})
   seanav_add_executable(${_tool} SOURCES ${_src}.cc
@@ -24,3 +25,4 @@ install(PROGRAMS ../scripts/plot_paper.py ../scripts/plot_allan.py ../scripts/pl
 find_package(Threads REQUIRED)
 target_link_libraries(seanav-mc PRIVATE Threads::Threads seanav::bench)
 target_link_libraries(seanav-bench PRIVATE Threads::Threads)
+target_link_libraries(seanav-import PRIVATE seanav::logs)

@@ -50,12 +50,13 @@ void PrintEstimators() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string name, dataset, out, options_file, drop_arg;
+  std::string name, dataset, out, options_file, drop_arg, point_arg;
   std::vector<std::string> sets;
   po::options_description opts(
       "seanav-run: run one estimator on a data set (docs/estimators.md)\n\n"
       "Usage: seanav-run --estimator NAME --dataset DIR [--out DIR] [--dense]\n"
       "                  [--set KEY=VALUE ...] [--options FILE.yaml] [--drop-gnss START:LEN,...]\n"
+      "                  [--point FWD,RIGHT,DOWN]\n"
       "       seanav-run --list\n\n"
       "Writes DIR/estimate.csv (epochs with 1-sigma), innovations.csv, errors.csv (if the data\n"
       "set has a truth), options.yaml (every option used) and, with --dense, estimate_dense.csv;\n"
@@ -76,7 +77,11 @@ int main(int argc, char** argv) {
       "drop-gnss", po::value(&drop_arg),
       "START:LEN[,START:LEN...] (s on the data set's time base): withhold the GNSS fixes in "
       "these windows from the estimator and score its estimate against them (the dense output "
-      "where it has one; dropped.csv with --out)");
+      "where it has one; dropped.csv with --out)")(
+      "point", po::value(&point_arg),
+      "FWD,RIGHT,DOWN (m, body axes, from the IMU): write the estimate's positions (and their "
+      "covariance) at this point of the vessel instead of the IMU; the metrics printed stay at "
+      "the IMU");
   po::variables_map vm;
   if (const int rc = app::ParseCommandLine("seanav-run", argc, argv, opts, &vm); rc >= 0) return rc;
   if (vm.count("list")) {
@@ -96,6 +101,15 @@ int main(int argc, char** argv) {
       values.emplace_back("dense_output", "true");
     for (const std::string& s : sets) values.push_back(ParseOptionAssignment(s));
     const auto est = MakeEstimator(name, values);
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    if (!point_arg.empty()) {
+      char tail = 0;
+      if (std::sscanf(point_arg.c_str(), "%lf,%lf,%lf%c", &point.x(), &point.y(), &point.z(),
+                      &tail) != 3 ||
+          !point.allFinite())
+        throw std::invalid_argument("--point: expected FWD,RIGHT,DOWN in metres, got '" +
+                                    point_arg + "'");
+    }
     const auto t0 = std::chrono::steady_clock::now();
     Dataset d = ReadDataset(dataset);
     eval::DroppedFixes dropped;
@@ -108,7 +122,8 @@ int main(int argc, char** argv) {
     // The simulator's record is not the estimators' business, but a broken one is an error.
     (void)sim::ReadProvenance(d.info);
     const auto t1 = std::chrono::steady_clock::now();
-    const Trajectory t = est->Run(d);
+    const Trajectory t_est = est->Run(d);
+    const Trajectory& t = t_est;
     const auto t2 = std::chrono::steady_clock::now();
     const double read_s = std::chrono::duration<double>(t1 - t0).count();
     const double run_s = std::chrono::duration<double>(t2 - t1).count();
@@ -139,26 +154,35 @@ int main(int argc, char** argv) {
     }
     if (!out.empty()) {
       std::filesystem::create_directories(out);
-      app::WriteOptionsRecord(out + "/options.yaml", name, dataset, t.options);
-      WriteEstimateCsv(out + "/estimate.csv", t);
-      if (!t.innovations.empty()) WriteInnovationsCsv(out + "/innovations.csv", t);
-      if (!t.dense.empty()) WriteDenseCsv(out + "/estimate_dense.csv", t);
-      if (!t.online.empty()) WriteEstimateCsv(out + "/estimate_online.csv", t, t.online);
-      if (!t.bounds.empty()) WriteBoundCsv(out + "/bound.csv", t);
-      if (!t.epochs.empty()) {
+      // What is written may be at another point of the body than the IMU (--point).
+      const Trajectory t_out = point.isZero() ? Trajectory() : AtBodyPoint(t, point);
+      const Trajectory& w = point.isZero() ? t_est : t_out;
+      if (!point.isZero())
+        std::printf("point       positions written at (%g, %g, %g) m from the IMU (body FRD)\n",
+                    point.x(), point.y(), point.z());
+      app::WriteOptionsRecord(out + "/options.yaml", name, dataset, w.options);
+      WriteEstimateCsv(out + "/estimate.csv", w);
+      if (!w.innovations.empty()) WriteInnovationsCsv(out + "/innovations.csv", w);
+      if (!w.dense.empty()) WriteDenseCsv(out + "/estimate_dense.csv", w);
+      if (!w.online.empty()) WriteEstimateCsv(out + "/estimate_online.csv", w, w.online);
+      if (!w.bounds.empty()) WriteBoundCsv(out + "/bound.csv", w);
+      if (!w.epochs.empty()) {
         // TUM files for evo, in the local level frame at the data set's initial position.
         const earth::Geodetic& origin = d.info.initial.pos;
         std::string note = name + " estimate";
-        if (!t.has_attitude) note += "; no attitude estimated: the orientation is the local level";
-        WriteTumFile(out + "/estimate.tum", TumPoses(t.epochs), origin,
-                     t.antenna_positions ? "GNSS antenna" : "IMU", note);
+        if (!w.has_attitude) note += "; no attitude estimated: the orientation is the local level";
+        char at[96];
+        std::snprintf(at, sizeof at, "body point (%g, %g, %g) m FRD from the IMU", point.x(),
+                      point.y(), point.z());
+        WriteTumFile(out + "/estimate.tum", TumPoses(w.epochs), origin,
+                     w.antenna_positions ? "GNSS antenna" : (point.isZero() ? "IMU" : at), note);
         if (!d.truth.empty())
           WriteTumFile(out + "/truth.tum", TumPoses(d.truth), origin, "IMU", "truth");
       }
-      if (!t.log.empty()) {
-        std::ofstream log(out + "/log.txt");
-        for (const std::string& line : t.log) log << line << '\n';
-        if (!log) throw std::runtime_error(out + "/log.txt: cannot write");
+      if (!w.log.empty()) {
+        std::string text;
+        for (const std::string& line : w.log) text += line + '\n';
+        WriteFileAtomically(out + "/log.txt", text);
       }
     }
     if (!t.bounds.empty()) {
@@ -209,12 +233,7 @@ int main(int argc, char** argv) {
     } else if (!drops.empty()) {
       // Scored against the withheld fixes: no truth needed (their own noise is included).
       const std::vector<eval::DropScore> sc = eval::ScoreDroppedFixes(t, d, dropped, drops);
-      std::FILE* csv = nullptr;
-      if (!out.empty()) {
-        csv = std::fopen((out + "/dropped.csv").c_str(), "w");
-        if (!csv) throw std::runtime_error(out + "/dropped.csv: cannot write");
-        std::fprintf(csv, "start_s,length_s,fixes,missing,max_h_m,rms_h_m,max_3d_m,t_max_s\n");
-      }
+      std::string csv = "start_s,length_s,fixes,missing,max_h_m,rms_h_m,max_3d_m,t_max_s\n";
       for (const eval::DropScore& x : sc) {
         std::printf(
             "withheld GNSS %8.1f s + %5.1f s: %zu fixes, horizontal error max %.3f m (at %.1f "
@@ -223,13 +242,13 @@ int main(int argc, char** argv) {
             NsToSeconds(x.t_max), x.rms_horizontal, x.max_3d,
             x.missing ? (" (" + std::to_string(x.missing) + " fixes without an estimate)").c_str()
                       : "");
-        if (csv)
-          std::fprintf(csv, "%.9f,%.9f,%zu,%zu,%.6f,%.6f,%.6f,%.9f\n", NsToSeconds(x.window.start),
-                       NsToSeconds(x.window.length), x.fixes, x.missing, x.max_horizontal,
-                       x.rms_horizontal, x.max_3d, NsToSeconds(x.t_max));
+        char row[256];
+        std::snprintf(row, sizeof row, "%.9f,%.9f,%zu,%zu,%.6f,%.6f,%.6f,%.9f\n",
+                      NsToSeconds(x.window.start), NsToSeconds(x.window.length), x.fixes, x.missing,
+                      x.max_horizontal, x.rms_horizontal, x.max_3d, NsToSeconds(x.t_max));
+        csv += row;
       }
-      if (csv && std::fclose(csv) != 0)
-        throw std::runtime_error(out + "/dropped.csv: cannot write");
+      if (!out.empty()) WriteFileAtomically(out + "/dropped.csv", csv);
     }
     if (!out.empty()) std::printf("wrote       %s/\n", out.c_str());
   } catch (const std::exception& e) {

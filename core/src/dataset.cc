@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "seanav/core/atomic_file.h"
 #include "seanav/internal/yaml_reader.h"
 
 namespace seanav {
@@ -160,7 +161,7 @@ std::vector<std::string> SeriesColumns(const MeasurementKindInfo& kind) {
 }
 
 const std::vector<std::string>& DatasetRecordPaths() {
-  static const std::vector<std::string> p = {"imu_realistic", "gnss.errors"};
+  static const std::vector<std::string> p = {"imu_realistic", "gnss.errors", "import"};
   return p;
 }
 
@@ -284,6 +285,7 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   y["gnss"] = g;
   if (const DatasetRecord* r = FindRecord(i, "imu_realistic"))
     y["imu_realistic"] = RecordNode(*r, i);
+  if (const DatasetRecord* r = FindRecord(i, "import")) y["import"] = RecordNode(*r, i);
   if (!d.truth.empty()) {
     y["truth"]["file"] = "truth.csv";
     y["truth"]["rows"] = d.truth.size();
@@ -329,10 +331,7 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
       "frames: docs/conventions.md.");
   em << y;
   const std::string yaml_path = (fs::path(dir) / "dataset.yaml").string();
-  std::ofstream out(yaml_path, std::ios::trunc);
-  out << em.c_str() << '\n';
-  out.flush();
-  if (!out) throw DataError(yaml_path + ": write failed");
+  WriteFileAtomically(yaml_path, std::string(em.c_str()) + "\n");
 
   {
     CsvWriter w((fs::path(dir) / "imu.csv").string(), ImuColumns());
@@ -416,7 +415,7 @@ Dataset ReadDataset(const std::string& dir) {
   if (!y.IsMap()) throw DataError(yaml_path + ": expected a mapping");
   in.Keys(y, "dataset",
           {"format", "name", "scenario", "description", "model", "imu_grade", "seed", "earth",
-           "origin", "imu", "gnss", "initial", "truth", "measurements", "imu_realistic"});
+           "origin", "imu", "gnss", "initial", "truth", "measurements", "imu_realistic", "import"});
   if (in.String(y, "format", "dataset") != "seanav-dataset 1")
     in.Fail(y["format"], "format: expected 'seanav-dataset 1'");
   Dataset d;
@@ -508,6 +507,7 @@ Dataset ReadDataset(const std::string& dir) {
   if (const YAML::Node e = g["errors"]) i.records.push_back(MakeRecord("gnss.errors", e, in));
   if (const YAML::Node re = y["imu_realistic"])
     i.records.push_back(MakeRecord("imu_realistic", re, in));
+  if (const YAML::Node im = y["import"]) i.records.push_back(MakeRecord("import", im, in));
 
   const YAML::Node ini = in.Get(y, "initial", "dataset");
   in.Keys(ini, "initial",

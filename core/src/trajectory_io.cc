@@ -6,7 +6,10 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "seanav/core/atomic_file.h"
 #include "seanav/core/csv.h"
+#include "seanav/core/earth.h"
+#include "seanav/core/error_state.h"
 #include "seanav/core/measurement.h"
 
 namespace seanav {
@@ -23,8 +26,7 @@ std::vector<std::string> StateColumns() {
 class Writer {
  public:
   Writer(const std::string& path, const std::vector<std::string>& cols)
-      : path_(path), out_(path, std::ios::trunc) {
-    if (!out_) throw DataError(path + ": cannot create");
+      : path_(path), file_(path), out_(file_.stream()) {
     for (std::size_t i = 0; i < cols.size(); ++i) out_ << (i ? "," : "") << cols[i];
     out_ << '\n';
   }
@@ -40,14 +42,12 @@ class Writer {
     out_ << '\n';
     first_ = true;
   }
-  void Close() {
-    out_.flush();
-    if (!out_) throw DataError(path_ + ": write failed");
-  }
+  void Close() { file_.Commit(); }  // renamed into place whole (core/atomic_file.h)
 
  private:
   std::string path_;
-  std::ofstream out_;
+  AtomicFile file_;
+  std::ofstream& out_;
   bool first_ = true;
 };
 
@@ -72,6 +72,34 @@ const std::vector<std::string>& SigmaColumns() {
 }
 
 }  // namespace
+
+Trajectory AtBodyPoint(Trajectory t, const Eigen::Vector3d& l_b) {
+  if (l_b.isZero()) return t;
+  if (t.antenna_positions || !t.has_attitude)
+    throw std::invalid_argument("a point of the body needs the attitude: this trajectory (" +
+                                t.estimator + ") has antenna positions or no attitude");
+  auto move = [&](StateEstimate* e) {
+    const Eigen::Vector3d d_n = e->q_nb * l_b;
+    e->pos = earth::LocalNed(e->pos).FromNed(d_n);
+    return d_n;
+  };
+  for (EstimateEpoch& e : t.epochs) {
+    const Eigen::Vector3d d_n = move(&e);
+    if (!e.has_covariance) continue;
+    Eigen::Matrix<double, 15, 15> T = Eigen::Matrix<double, 15, 15>::Identity();
+    T.block<3, 3>(kPos, kAtt) << 0, d_n.z(), -d_n.y(), -d_n.z(), 0, d_n.x(), d_n.y(), -d_n.x(), 0;
+    e.P = T * e.P * T.transpose();
+  }
+  for (EstimateEpoch& e : t.online) {
+    const Eigen::Vector3d d_n = move(&e);
+    if (!e.has_covariance) continue;
+    Eigen::Matrix<double, 15, 15> T = Eigen::Matrix<double, 15, 15>::Identity();
+    T.block<3, 3>(kPos, kAtt) << 0, d_n.z(), -d_n.y(), -d_n.z(), 0, d_n.x(), d_n.y(), -d_n.x(), 0;
+    e.P = T * e.P * T.transpose();
+  }
+  for (StateEstimate& e : t.dense) move(&e);
+  return t;
+}
 
 void WriteEstimateCsv(const std::string& path, const Trajectory& t) {
   WriteEstimateCsv(path, t, t.epochs);

@@ -82,6 +82,8 @@ Provenance ReadProvenance(const DatasetInfo& info) {
   Provenance p;
   const std::string file = info.source.empty() ? std::string("dataset.yaml") : info.source;
   for (const DatasetRecord& rec : info.records) {
+    // The importer's record of a real log (logs/import.h) is not the simulator's to read.
+    if (rec.path == "import") continue;
     // yaml-cpp counts the record's lines from 0; the record's first line is rec.line.
     const In in(file, rec.line > 0 ? rec.line - 1 : 0);
     YAML::Node n;

@@ -92,13 +92,13 @@ struct InitialEstimate {
 
 /// A section of dataset.yaml kept verbatim (DatasetInfo::records).
 struct DatasetRecord {
-  std::string
-      path;  ///< where it sits: one of DatasetRecordPaths() ("imu_realistic", "gnss.errors")
+  std::string path;  ///< where it sits: one of DatasetRecordPaths() ("imu_realistic", "import")
   std::string yaml;  ///< its YAML text (a mapping)
   int line = 0;      ///< 1-based line where it starts in DatasetInfo::source (0: made in memory)
 };
 
-/// The places in dataset.yaml that hold records: top-level `imu_realistic` and `gnss.errors`.
+/// The places in dataset.yaml that hold records: top-level `imu_realistic` and `gnss.errors` (the
+/// simulator's), and top-level `import` (seanav-import's record of a real log: logs/import.h).
 const std::vector<std::string>& DatasetRecordPaths();
 
 struct DatasetInfo {
@@ -117,7 +117,9 @@ struct DatasetInfo {
   InitialEstimate initial;
   /// Sections of dataset.yaml that core keeps verbatim and never reads: the simulator's record
   /// of how the data were made (realistic error model, the errors drawn, GNSS errors and
-  /// outages; sim/provenance.h reads and writes them). The estimators do not see them.
+  /// outages; sim/provenance.h reads and writes them), or the importer's record of a real log
+  /// (its files, GPST epoch, offsets and mounting; logs/import.h). The estimators do not see
+  /// them.
   std::vector<DatasetRecord> records;
   /// The dataset.yaml this was read from ("" if made in memory), for error messages.
   std::string source;

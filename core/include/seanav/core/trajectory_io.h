@@ -2,12 +2,23 @@
 // frames as in docs/conventions.md; q_nb scalar first.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
 #include "seanav/core/estimate.h"
 
 namespace seanav {
+
+/// The trajectory as seen at a point fixed in the body: l_b (m, FRD) from the IMU, e.g. the
+/// vessel's reference point or a crane tip. Positions of the epochs, the dense and the online
+/// output become p + C_nb l_b (exact on the ellipsoid: through the local NED frame at p), and
+/// each epoch's covariance follows the first-order map dp' = dp - [(C_nb l_b) x] phi_n
+/// (docs/conventions.md: C_nb = Exp(phi_n) C_nb,est). Velocity, attitude and biases are left
+/// as they are: the velocity stays the IMU's (the point's differs by C_nb (w_nb x l_b)).
+/// A trajectory of antenna positions (GNSS only) or without attitude is an
+/// std::invalid_argument: the point cannot be reached without the attitude.
+Trajectory AtBodyPoint(Trajectory t, const Eigen::Vector3d& l_b);
 
 /// estimate.csv: the epochs with their 1-sigma (square roots of the covariance diagonal):
 /// t_s, lat_deg, lon_deg, h_m, vn/ve/vd_m_s, qw..qz, bg_x..z_rad_s, ba_x..z_m_s2,

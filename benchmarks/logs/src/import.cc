@@ -1,0 +1,456 @@
+#include "seanav/logs/import.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "seanav/core/csv.h"
+#include "seanav/core/earth.h"
+#include "seanav/core/so3.h"
+#include "seanav/internal/yaml_reader.h"
+#include "seanav/logs/rtklib_tag.h"
+
+namespace seanav::logs {
+
+namespace {
+
+using Reader = internal::YamlReader<DataError>;
+namespace fs = std::filesystem;
+
+constexpr double kDeg = earth::kDegToRad;
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+std::string Resolve(const std::string& base_dir, const std::string& p) {
+  if (p.empty()) return base_dir;
+  if (fs::path(p).is_absolute()) return p;
+  return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+// "YYYY-MM-DD hh:mm:ss.sss" (GPST) into ns since the GPS epoch.
+bool ParseGpstText(const std::string& s, GpstNs* t) {
+  int y, mo, d, h, mi;
+  double sec;
+  char tail = 0;
+  if (std::sscanf(s.c_str(), "%d-%d-%d %d:%d:%lf%c", &y, &mo, &d, &h, &mi, &sec, &tail) != 6)
+    return false;
+  try {
+    *t = GpstFromCalendar(y, mo, d, h, mi, sec);
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  return true;
+}
+
+// Linear interpolation of an antenna fix at time `t` (GPST) between the epochs around it;
+// the nearest epoch when t lies outside them.
+GnssFix FixAt(const std::vector<PosEpoch>& e, GpstNs t) {
+  if (t <= e.front().gpst) return e.front().fix;
+  if (t >= e.back().gpst) return e.back().fix;
+  const auto it = std::lower_bound(e.begin(), e.end(), t,
+                                   [](const PosEpoch& p, GpstNs x) { return p.gpst < x; });
+  const PosEpoch& b = *it;
+  const PosEpoch& a = *(it - 1);
+  const double s = static_cast<double>(t - a.gpst) / static_cast<double>(b.gpst - a.gpst);
+  GnssFix f = a.fix;
+  f.pos.lat = a.fix.pos.lat + s * (b.fix.pos.lat - a.fix.pos.lat);
+  f.pos.lon = a.fix.pos.lon + s * (b.fix.pos.lon - a.fix.pos.lon);
+  f.pos.h = a.fix.pos.h + s * (b.fix.pos.h - a.fix.pos.h);
+  f.v_n = a.fix.v_n + s * (b.fix.v_n - a.fix.v_n);
+  return f;
+}
+
+}  // namespace
+
+std::string ImportConfig::Validate() const {
+  if (name.empty()) return "name: required";
+  if (imu_file.empty() || imu_mapping.empty()) return "imu.file and imu.mapping: required";
+  if (imu_tag.empty() && !imu_start_given)
+    return "imu: a tag file (imu.tag) or imu.start_gpst is required to put the IMU on GPST";
+  if (gnss_file.empty()) return "gnss.file: required";
+  if (!std::isfinite(imu_time_offset_s) || std::abs(imu_time_offset_s) > 10.0)
+    return "imu.time_offset_s: expected a few seconds at most";
+  if (const std::string e = imu_noise.Validate(); !e.empty()) return "imu.noise: " + e;
+  if (imu_noise.gyro_noise <= 0.0 || imu_noise.accel_noise <= 0.0)
+    return "imu.noise: the gyro and accelerometer white noise must be > 0";
+  if (const std::string e = imu_unmodelled.Validate(); !e.empty()) return "imu.unmodelled: " + e;
+  if (!(level_s > 0.0) || level_s > 600.0) return "initial.level_s: expected (0, 600] s";
+  if (!(gnss_latency_s >= 0.0) || gnss_latency_s > 1.0) return "gnss.latency_s: expected [0, 1] s";
+  if ((initial_sigma.pos.array() <= 0.0).any() || (initial_sigma.vel.array() <= 0.0).any() ||
+      (initial_sigma.att.array() <= 0.0).any())
+    return "initial sigmas must be > 0";
+  return {};
+}
+
+std::string ImportConfig::ImuPath() const {
+  return Resolve(Resolve(fs::path(source).parent_path().string(), log_dir), imu_file);
+}
+std::string ImportConfig::MappingPath() const {
+  return Resolve(fs::path(source).parent_path().string(), imu_mapping);
+}
+std::string ImportConfig::TagPath() const {
+  return imu_tag.empty()
+             ? std::string()
+             : Resolve(Resolve(fs::path(source).parent_path().string(), log_dir), imu_tag);
+}
+std::string ImportConfig::GnssPath() const {
+  return Resolve(Resolve(fs::path(source).parent_path().string(), log_dir), gnss_file);
+}
+
+ImportConfig ReadImportConfig(const std::string& path) {
+  YAML::Node y;
+  try {
+    y = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw DataError(path + ": cannot open the import config");
+  } catch (const YAML::Exception& e) {
+    throw DataError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  const Reader r(path);
+  r.Keys(y, "import", {"name", "description", "log_dir", "imu", "mounting", "gnss", "initial"});
+  ImportConfig c;
+  c.source = path;
+  c.name = r.String(y, "name", "import");
+  c.description = r.String(y, "description", "import", false);
+  c.log_dir = r.String(y, "log_dir", "import", false);
+
+  const YAML::Node im = r.Get(y, "imu", "import");
+  r.Keys(im, "imu",
+         {"file", "mapping", "tag", "start_gpst", "time_offset_s", "noise", "unmodelled"});
+  c.imu_file = r.String(im, "file", "imu");
+  c.imu_mapping = r.String(im, "mapping", "imu");
+  c.imu_tag = r.String(im, "tag", "imu", false);
+  if (im["start_gpst"]) {
+    if (!ParseGpstText(r.String(im, "start_gpst", "imu"), &c.imu_start_gpst))
+      r.Fail(im["start_gpst"], "imu.start_gpst: expected \"YYYY-MM-DD hh:mm:ss.sss\" (GPST)");
+    c.imu_start_given = true;
+    if (!c.imu_tag.empty())
+      r.Fail(im["start_gpst"], "imu: give either a tag file or start_gpst, not both");
+  }
+  c.imu_time_offset_s = r.Number(im, "time_offset_s", "imu", 0.0);
+  const YAML::Node n = r.Get(im, "noise", "imu");
+  r.Keys(n, "imu.noise",
+         {"gyro_noise_rad_s_sqrt_hz", "accel_noise_m_s2_sqrt_hz", "gyro_bias_rw_rad_s2_sqrt_hz",
+          "accel_bias_rw_m_s3_sqrt_hz", "gyro_bias_sigma_rad_s", "accel_bias_sigma_m_s2"});
+  c.imu_noise.gyro_noise = r.Number(n, "gyro_noise_rad_s_sqrt_hz", "imu.noise");
+  c.imu_noise.accel_noise = r.Number(n, "accel_noise_m_s2_sqrt_hz", "imu.noise");
+  c.imu_noise.gyro_bias_rw = r.Number(n, "gyro_bias_rw_rad_s2_sqrt_hz", "imu.noise");
+  c.imu_noise.accel_bias_rw = r.Number(n, "accel_bias_rw_m_s3_sqrt_hz", "imu.noise");
+  c.imu_noise.gyro_bias_sigma = r.Number(n, "gyro_bias_sigma_rad_s", "imu.noise");
+  c.imu_noise.accel_bias_sigma = r.Number(n, "accel_bias_sigma_m_s2", "imu.noise");
+  if (const YAML::Node u = im["unmodelled"]) {
+    r.Keys(u, "imu.unmodelled",
+           {"gyro_scale", "accel_scale", "gyro_misalignment_rad", "accel_misalignment_rad",
+            "accel_vertical_coupling", "gyro_g_sensitivity_rad_s_per_m_s2",
+            "gyro_bias_instability_rad_s", "accel_bias_instability_m_s2"});
+    const std::string w = "imu.unmodelled";
+    c.imu_unmodelled.gyro_scale = r.Number(u, "gyro_scale", w, 0.0);
+    c.imu_unmodelled.accel_scale = r.Number(u, "accel_scale", w, 0.0);
+    c.imu_unmodelled.gyro_misalignment = r.Number(u, "gyro_misalignment_rad", w, 0.0);
+    c.imu_unmodelled.accel_misalignment = r.Number(u, "accel_misalignment_rad", w, 0.0);
+    c.imu_unmodelled.accel_vertical_coupling = r.Number(u, "accel_vertical_coupling", w, 0.0);
+    c.imu_unmodelled.gyro_g_sensitivity = r.Number(u, "gyro_g_sensitivity_rad_s_per_m_s2", w, 0.0);
+    c.imu_unmodelled.gyro_bias_instability = r.Number(u, "gyro_bias_instability_rad_s", w, 0.0);
+    c.imu_unmodelled.accel_bias_instability = r.Number(u, "accel_bias_instability_m_s2", w, 0.0);
+  }
+
+  if (const YAML::Node m = y["mounting"]) {
+    r.Keys(m, "mounting", {"sensor_to_body_deg", "imu_m", "antenna_m"});
+    if (const YAML::Node rot = m["sensor_to_body_deg"]) {
+      if (!rot.IsSequence() || rot.size() == 0)
+        r.Fail(rot, "mounting.sensor_to_body_deg: expected a list of [roll, pitch, yaw] (deg)");
+      for (std::size_t i = 0; i < rot.size(); ++i) {
+        const YAML::Node e = rot[i];
+        if (!e.IsSequence() || e.size() != 3)
+          r.Fail(e, "mounting.sensor_to_body_deg: expected [roll, pitch, yaw] (deg)");
+        Eigen::Vector3d rpy;
+        for (std::size_t k = 0; k < 3; ++k)
+          rpy(static_cast<int>(k)) = r.ToNumber(e[k], "mounting.sensor_to_body_deg");
+        c.rotations_deg.push_back(rpy);
+        c.C_bs = so3::MatrixFromEuler(rpy.z() * kDeg, rpy.y() * kDeg, rpy.x() * kDeg) * c.C_bs;
+      }
+    }
+    c.imu_position_m = r.Vec3(m, "imu_m", "mounting", Eigen::Vector3d::Zero());
+    c.antenna_position_m = r.Vec3(m, "antenna_m", "mounting", Eigen::Vector3d::Zero());
+  }
+
+  const YAML::Node g = r.Get(y, "gnss", "import");
+  r.Keys(g, "gnss",
+         {"file", "quality", "sigma_floor_pos_m", "sigma_floor_vel_m_s", "velocity", "latency_s",
+          "nominal_sigma_pos_m", "nominal_sigma_vel_m_s"});
+  c.gnss_file = r.String(g, "file", "gnss");
+  if (const YAML::Node q = g["quality"]) {
+    if (!q.IsSequence()) r.Fail(q, "gnss.quality: expected a list of RTKLIB Q flags (1..6)");
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const double v = r.ToNumber(q[i], "gnss.quality");
+      if (v != std::floor(v) || v < 1 || v > 6)
+        r.Fail(q[i], "gnss.quality: expected RTKLIB Q flags 1 (fix) .. 6 (PPP)");
+      c.pos.quality.insert(static_cast<int>(v));
+    }
+  }
+  c.pos.sigma_floor_pos_m = r.Number(g, "sigma_floor_pos_m", "gnss", 0.0);
+  c.pos.sigma_floor_vel_m_s = r.Number(g, "sigma_floor_vel_m_s", "gnss", 0.0);
+  c.gnss_velocity = r.Bool(g, "velocity", "gnss", true);
+  c.gnss_latency_s = r.Number(g, "latency_s", "gnss", 0.0);
+  c.nominal_sigma_pos_m = r.Vec3(g, "nominal_sigma_pos_m", "gnss", Eigen::Vector3d::Zero());
+  c.nominal_sigma_vel_m_s = r.Vec3(g, "nominal_sigma_vel_m_s", "gnss", Eigen::Vector3d::Zero());
+
+  if (const YAML::Node in = y["initial"]) {
+    r.Keys(in, "initial",
+           {"yaw_deg", "level_s", "sigma_pos_m", "sigma_vel_m_s", "sigma_att_deg",
+            "sigma_gyro_bias_rad_s", "sigma_accel_bias_m_s2"});
+    c.initial_yaw_deg = r.Number(in, "yaw_deg", "initial", 0.0);
+    c.level_s = r.Number(in, "level_s", "initial", 1.0);
+    c.initial_sigma.pos = r.Vec3(in, "sigma_pos_m", "initial", c.initial_sigma.pos);
+    c.initial_sigma.vel = r.Vec3(in, "sigma_vel_m_s", "initial", c.initial_sigma.vel);
+    c.initial_sigma.att = r.Vec3(in, "sigma_att_deg", "initial", c.initial_sigma.att / kDeg) * kDeg;
+    c.initial_sigma_b_g = r.Vec3(in, "sigma_gyro_bias_rad_s", "initial", Eigen::Vector3d::Zero());
+    c.initial_sigma_b_a = r.Vec3(in, "sigma_accel_bias_m_s2", "initial", Eigen::Vector3d::Zero());
+  }
+  if (const std::string e = c.Validate(); !e.empty()) r.Fail(y, e);
+  return c;
+}
+
+std::string FormatGpst(GpstNs t) {
+  const GpstNs day = 86400LL * kNsPerSecond;
+  const GpstNs week = 7 * day;
+  const std::int64_t w = t / week;
+  const double sow = static_cast<double>(t - w * week) * 1e-9;
+  // Calendar date: days from 1980-01-06 (a Sunday), civil-from-days (H. Hinnant, 2013).
+  std::int64_t z = t / day + 3657 + 719468;  // days since 0000-03-01
+  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+  const std::int64_t doe = z - era * 146097;
+  const std::int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const std::int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const std::int64_t mp = (5 * doy + 2) / 153;
+  const int dd = static_cast<int>(doy - (153 * mp + 2) / 5 + 1);
+  const int mm = static_cast<int>(mp < 10 ? mp + 3 : mp - 9);
+  const int yy = static_cast<int>(yoe + era * 400 + (mm <= 2));
+  const double sod = static_cast<double>(t % day) * 1e-9;
+  const int hh = static_cast<int>(sod / 3600);
+  const int mi = static_cast<int>((sod - hh * 3600) / 60);
+  const double ss = sod - hh * 3600 - mi * 60;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02d %02d:%02d:%06.3f GPST (week %lld, SOW %.3f s)", yy,
+                mm, dd, hh, mi, ss, static_cast<long long>(w), sow);
+  return buf;
+}
+
+std::vector<std::string> ImportReport::Lines() const {
+  std::vector<std::string> out = ImuCsvReportLines(imu);
+  out.push_back("data set t = 0 at " + FormatGpst(epoch_gpst));
+  std::ostringstream o;
+  o << "GNSS epochs: " << gnss_read << " read, " << gnss_kept << " kept; by quality flag:";
+  for (const auto& [q, k] : gnss_quality_counts) o << " Q" << q << ":" << k;
+  out.push_back(o.str());
+  o.str("");
+  o << "  dropped: " << gnss_quality_dropped << " by the quality filter, " << gnss_before_imu
+    << " before the first IMU row, " << gnss_after_imu << " after the last";
+  out.push_back(o.str());
+  o.str("");
+  o << "  raised to the sigma floor: " << gnss_floored_pos << " positions, " << gnss_floored_vel
+    << " velocities; median step " << gnss_median_step_s << " s";
+  out.push_back(o.str());
+  o.str("");
+  o.precision(4);
+  o << "levelling: mean specific force in b (" << level_f_b.x() << ", " << level_f_b.y() << ", "
+    << level_f_b.z() << ") m/s^2, |f| - g = " << level_f_b.norm() - level_gravity_m_s2
+    << " m/s^2 (upright and level at rest: about (0, 0, -g))";
+  out.push_back(o.str());
+  return out;
+}
+
+Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
+  if (const std::string e = c.Validate(); !e.empty()) throw DataError(c.source + ": " + e);
+  ImportReport rep;
+  const ImuCsvMapping mapping = ReadImuMapping(c.MappingPath());
+  ImuCsv imu = ReadImuCsv(c.ImuPath(), mapping);
+  rep.imu = imu.report;
+  if (imu.rows.size() < 2) throw DataError(c.ImuPath() + ": fewer than 2 IMU rows");
+
+  // GPST of every row (ns), the offset applied.
+  const GpstNs offset = SecondsToNs(c.imu_time_offset_s);
+  std::vector<GpstNs> gpst(imu.rows.size());
+  switch (mapping.time_base) {
+    case ImuCsvMapping::TimeBase::kTick: {
+      const GpstNs start = c.imu_tag.empty() ? c.imu_start_gpst : ReadRtklibTag(c.TagPath()).start;
+      for (std::size_t i = 0; i < imu.rows.size(); ++i)
+        gpst[i] = start + SecondsToNs(imu.rows[i].time_s - imu.rows[0].time_s) + offset;
+      break;
+    }
+    case ImuCsvMapping::TimeBase::kGpstSeconds:
+      for (std::size_t i = 0; i < imu.rows.size(); ++i)
+        gpst[i] = SecondsToNs(imu.rows[i].time_s) + offset;
+      break;
+    case ImuCsvMapping::TimeBase::kGpsSecondsOfWeek:
+      if (mapping.gps_week < 0)
+        throw DataError(mapping.source + ": time.base gps_sow needs time.week");
+      for (std::size_t i = 0; i < imu.rows.size(); ++i)
+        gpst[i] = GpstFromWeekSeconds(mapping.gps_week, imu.rows[i].time_s) + offset;
+      break;
+  }
+  const GpstNs epoch = gpst.front();
+  rep.epoch_gpst = epoch;
+
+  Dataset d;
+  DatasetInfo& info = d.info;
+  info.name = c.name;
+  info.description = c.description;
+  info.model = "real";
+  info.imu_noise = c.imu_noise;
+  info.imu_unmodelled = c.imu_unmodelled;
+  info.imu_rate_hz = 1.0 / rep.imu.median_step_s;
+  d.imu.reserve(imu.rows.size() - 1);
+  for (std::size_t i = 1; i < imu.rows.size(); ++i) {
+    ImuSample s;
+    s.t = gpst[i] - epoch;
+    s.w_b = c.C_bs * imu.rows[i].w_s;
+    s.f_b = c.C_bs * imu.rows[i].f_s;
+    d.imu.push_back(s);
+  }
+
+  const PosFile pos = ReadRtklibPos(c.GnssPath(), c.pos);
+  rep.gnss_read = 0;
+  for (const auto& [q, k] : pos.quality_counts) {
+    rep.gnss_quality_counts.emplace_back(q, k);
+    rep.gnss_read += k;
+  }
+  rep.gnss_quality_dropped = pos.dropped_quality;
+  rep.gnss_floored_pos = pos.floored_pos;
+  rep.gnss_floored_vel = pos.floored_vel;
+  if (pos.epochs.empty()) throw DataError(c.GnssPath() + ": no GNSS epoch kept");
+  const bool velocity = pos.has_velocity && c.gnss_velocity;
+  const TimeNs t_last = d.imu.back().t;
+  std::vector<double> steps, sn, se, sd, svn, sve, svd;
+  for (const PosEpoch& e : pos.epochs) {
+    const TimeNs t = e.gpst - epoch;
+    if (t <= 0) {
+      ++rep.gnss_before_imu;
+      continue;
+    }
+    if (t > t_last) {
+      ++rep.gnss_after_imu;
+      continue;
+    }
+    GnssFix f = e.fix;
+    f.t = t;
+    if (!velocity) {
+      f.has_velocity = false;
+      f.v_n.setZero();
+      f.sigma_vel.setZero();
+      f.corr_vel.setZero();
+    }
+    if (!d.gnss.empty()) steps.push_back(NsToSeconds(t - d.gnss.back().t));
+    sn.push_back(f.sigma_pos.x());
+    se.push_back(f.sigma_pos.y());
+    sd.push_back(f.sigma_pos.z());
+    svn.push_back(f.sigma_vel.x());
+    sve.push_back(f.sigma_vel.y());
+    svd.push_back(f.sigma_vel.z());
+    d.gnss.push_back(f);
+  }
+  rep.gnss_kept = d.gnss.size();
+  if (d.gnss.size() < 2)
+    throw DataError(c.GnssPath() + ": fewer than 2 GNSS epochs within the IMU log's span");
+  rep.gnss_median_step_s = Median(steps);
+
+  GnssSetup& gs = info.gnss;
+  gs.rate_hz = 1.0 / rep.gnss_median_step_s;
+  const double period = rep.gnss_median_step_s;
+  gs.time_offset = std::fmod(NsToSeconds(d.gnss.front().t), period);
+  if (!(gs.time_offset < period)) gs.time_offset = 0.0;
+  gs.lever_arm_b = c.antenna_position_m - c.imu_position_m;
+  gs.velocity = velocity;
+  gs.correlations = true;
+  gs.latency = c.gnss_latency_s;
+  gs.sigma_pos = c.nominal_sigma_pos_m.isZero()
+                     ? Eigen::Vector3d(Median(sn), Median(se), Median(sd))
+                     : c.nominal_sigma_pos_m;
+  if (velocity)
+    gs.sigma_vel = c.nominal_sigma_vel_m_s.isZero()
+                       ? Eigen::Vector3d(Median(svn), Median(sve), Median(svd))
+                       : c.nominal_sigma_vel_m_s;
+  if (const std::string e = gs.Validate(); !e.empty()) throw DataError(c.source + ": gnss: " + e);
+
+  // The initial estimate at t = 0.
+  InitialEstimate& ini = info.initial;
+  ini.t = 0;
+  Eigen::Vector3d f_mean = Eigen::Vector3d::Zero();
+  int nf = 0;
+  for (const ImuSample& s : d.imu) {
+    if (NsToSeconds(s.t) > c.level_s) break;
+    f_mean += s.f_b;
+    ++nf;
+  }
+  if (nf == 0) f_mean = d.imu.front().f_b, nf = 1;
+  f_mean /= nf;
+  const GnssFix f0 = FixAt(pos.epochs, epoch);
+  rep.level_f_b = f_mean;
+  rep.level_gravity_m_s2 = earth::NormalGravityNed(f0.pos.lat, f0.pos.h).z();
+  // f_b = -g (-sin(pitch), sin(roll) cos(pitch), cos(roll) cos(pitch)) for gravity down
+  // (Groves 2013, Eq. 5.101-5.102: levelling).
+  const double roll = std::atan2(-f_mean.y(), -f_mean.z());
+  const double pitch = std::atan2(f_mean.x(), std::hypot(f_mean.y(), f_mean.z()));
+  ini.q_nb = so3::QuatFromEuler(c.initial_yaw_deg * kDeg, pitch, roll);
+  // The IMU's position: the antenna's less the lever arm, turned into n.
+  const Eigen::Vector3d d_n = ini.q_nb * gs.lever_arm_b;
+  const earth::RadiiT<double> rad = earth::Radii(f0.pos.lat);
+  ini.pos = f0.pos;
+  ini.pos.lat -= d_n.x() / (rad.meridian + f0.pos.h);
+  ini.pos.lon -= d_n.y() / ((rad.prime_vertical + f0.pos.h) * std::cos(f0.pos.lat));
+  ini.pos.h += d_n.z();
+  ini.v_n = f0.has_velocity ? f0.v_n : Eigen::Vector3d::Zero();
+  ini.sigma = c.initial_sigma;
+  ini.sigma_b_g = c.initial_sigma_b_g.isZero()
+                      ? Eigen::Vector3d::Constant(c.imu_noise.gyro_bias_sigma)
+                      : c.initial_sigma_b_g;
+  ini.sigma_b_a = c.initial_sigma_b_a.isZero()
+                      ? Eigen::Vector3d::Constant(c.imu_noise.accel_bias_sigma)
+                      : c.initial_sigma_b_a;
+
+  // The record.
+  YAML::Emitter em;
+  em << YAML::BeginMap;
+  em << YAML::Key << "config" << YAML::Value << c.source;
+  em << YAML::Key << "imu_file" << YAML::Value << c.ImuPath();
+  em << YAML::Key << "imu_mapping" << YAML::Value << c.MappingPath();
+  if (!c.imu_tag.empty()) em << YAML::Key << "imu_tag" << YAML::Value << c.TagPath();
+  em << YAML::Key << "gnss_file" << YAML::Value << c.GnssPath();
+  em << YAML::Key << "epoch_gpst" << YAML::Value << FormatGpst(epoch);
+  em << YAML::Key << "epoch_gpst_ns" << YAML::Value << std::to_string(epoch);
+  em << YAML::Key << "imu_time_offset_s" << YAML::Value << FormatDouble(c.imu_time_offset_s);
+  em << YAML::Key << "sensor_to_body_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const Eigen::Vector3d& r : c.rotations_deg)
+    em << YAML::Flow << YAML::BeginSeq << FormatDouble(r.x()) << FormatDouble(r.y())
+       << FormatDouble(r.z()) << YAML::EndSeq;
+  em << YAML::EndSeq;
+  em << YAML::Key << "imu_m" << YAML::Value << YAML::Flow << YAML::BeginSeq
+     << FormatDouble(c.imu_position_m.x()) << FormatDouble(c.imu_position_m.y())
+     << FormatDouble(c.imu_position_m.z()) << YAML::EndSeq;
+  em << YAML::Key << "antenna_m" << YAML::Value << YAML::Flow << YAML::BeginSeq
+     << FormatDouble(c.antenna_position_m.x()) << FormatDouble(c.antenna_position_m.y())
+     << FormatDouble(c.antenna_position_m.z()) << YAML::EndSeq;
+  em << YAML::Key << "imu_rows_read" << YAML::Value << rep.imu.lines;
+  em << YAML::Key << "imu_repeated_dropped" << YAML::Value << rep.imu.repeated;
+  em << YAML::Key << "imu_incomplete_line" << YAML::Value << rep.imu.incomplete_line;
+  em << YAML::Key << "imu_gaps" << YAML::Value << rep.imu.gaps.size();
+  em << YAML::Key << "gnss_read" << YAML::Value << rep.gnss_read;
+  em << YAML::Key << "gnss_kept" << YAML::Value << rep.gnss_kept;
+  em << YAML::Key << "gnss_quality_dropped" << YAML::Value << rep.gnss_quality_dropped;
+  em << YAML::Key << "gnss_outside_imu" << YAML::Value << rep.gnss_before_imu + rep.gnss_after_imu;
+  em << YAML::EndMap;
+  DatasetRecord rec;
+  rec.path = "import";
+  rec.yaml = em.c_str();
+  info.records.push_back(rec);
+  if (report) *report = rep;
+  return d;
+}
+
+}  // namespace seanav::logs

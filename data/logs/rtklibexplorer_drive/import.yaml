@@ -1,0 +1,39 @@
+# The rtklibexplorer drive log (a car, consumer MEMS IMU, RTK GNSS, 549 s; BSD 3-Clause, not
+# ours: it is read where it lives, ../shared/data/rtklibexplorer_drive/ beside the repository,
+# and never committed). Mounting, offset and noise from the log's README ("What the log's
+# author used"), which calls them a starting point.
+name: rtklibexplorer_drive
+description: >-
+  Car drive with a consumer MEMS IMU (100 Hz) and u-blox-class RTK GNSS (4 Hz, almost all
+  fixed): residential hill streets, then tight manoeuvres in a flat parking lot. Stationary for
+  the first ~37 s.
+log_dir: ../../../../shared/data/rtklibexplorer_drive   # relative to this file; --log-dir
+imu:
+  file: imu_1934.csv
+  mapping: imu_mapping.yaml
+  tag: imu_1934.csv.tag
+  time_offset_s: -0.125        # the logging delay the README gives
+  noise:
+    gyro_noise_rad_s_sqrt_hz: 6.632251157578452e-05     # 0.0038 deg/s/sqrt(Hz)
+    accel_noise_m_s2_sqrt_hz: 6.864655e-04              # 70 ug/sqrt(Hz)
+    gyro_bias_rw_rad_s2_sqrt_hz: 6.632251157578452e-07  # 3.8e-5 deg/s^2/sqrt(Hz)
+    accel_bias_rw_m_s3_sqrt_hz: 6.864655e-05            # 7 ug/sqrt(s)
+    gyro_bias_sigma_rad_s: 0.008726646259971648         # 0.5 deg/s turn-on (consumer MEMS)
+    accel_bias_sigma_m_s2: 0.294                        # 30 mg turn-on
+mounting:
+  # IMU to body: roll 180, yaw 180, then the residual (0, -6.79, 5.35) deg (roll, pitch, yaw).
+  sensor_to_body_deg: [[180, 0, 180], [0, -6.79, 5.35]]
+  imu_m: [0, 0, -0.65]          # forward, right, down from the car's reference point
+  antenna_m: [0, -0.05, -0.65]
+gnss:
+  file: gnss_1934_sf.pos
+  quality: [1, 2]              # RTK fixed and float
+  sigma_floor_pos_m: 0.02      # RTKLIB's fixed sigmas (~1 cm) leave out multipath
+  sigma_floor_vel_m_s: 0.02
+  velocity: true
+initial:
+  level_s: 10                  # the car is at rest for the first ~37 s
+  yaw_deg: -6                  # the course of the first metres driven (19:34:58 GPST)
+  sigma_pos_m: [0.05, 0.05, 0.1]
+  sigma_vel_m_s: [0.05, 0.05, 0.05]
+  sigma_att_deg: [2, 2, 10]

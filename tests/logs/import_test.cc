@@ -1,0 +1,198 @@
+// Importing a log (logs/import.h) on a small log written here: an upside-down, reversed chip
+// whose rows must come out level in the body frame, a GPST start with a -0.125 s offset, GNSS
+// epochs before, inside and after the IMU's span and of two quality flags, the lever arms, the
+// levelled initial attitude and the IMU position moved from the antenna. Then the shared drive
+// log, if it is there.
+#include "seanav/logs/import.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "seanav/core/csv.h"
+#include "seanav/core/earth.h"
+#include "seanav/core/so3.h"
+
+namespace seanav::logs {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+fs::path Dir() {
+  const fs::path d = fs::temp_directory_path() / "seanav_import_test";
+  fs::create_directories(d);
+  return d;
+}
+
+void Write(const std::string& name, const std::string& text) {
+  std::ofstream(Dir() / name, std::ios::binary) << text;
+}
+
+// The body rates and specific force of the synthetic log, and the chip's mounting: turned by
+// roll 180 and yaw 180 deg, so sensor = diag(-1, 1, -1) body.
+// Row i's body rate (rad/s): it varies, since a row equal to the one before is a repeat.
+Eigen::Vector3d W_b(int i) { return Eigen::Vector3d(0.01, 0.02, 0.03 + 1e-3 * (i % 7)); }
+const double kG = 9.80665;
+
+void WriteLog() {
+  Write("map.yaml",
+        "fields: 7\ntime: {column: 7, unit: ms}\naccel: {columns: [1, 2, 3], unit: g}\n"
+        "gyro: {columns: [4, 5, 6], unit: deg/s}\n");
+  std::string csv;
+  char line[200];
+  for (int i = 0; i < 500; ++i) {
+    // f_b = (0, 0, -g) (level) is (0, 0, +1 g) in the sensor; w_s = (-wx, wy, -wz).
+    const Eigen::Vector3d w = W_b(i);
+    std::snprintf(line, sizeof line, "0,0,1,%.17g,%.17g,%.17g,%d\n", -w.x() / kDeg, w.y() / kDeg,
+                  -w.z() / kDeg, 5000 + 10 * i);
+    csv += line;
+    if (i == 10) {  // a repeated row, 8 ms later
+      std::snprintf(line, sizeof line, "0,0,1,%.17g,%.17g,%.17g,%d\n", -w.x() / kDeg, w.y() / kDeg,
+                    -w.z() / kDeg, 5000 + 10 * i + 8);
+      csv += line;
+    }
+  }
+  Write("imu.csv", csv);
+  std::string pos =
+      "% program   : RTKLIB ver.demo5\n"
+      "%  GPST                  latitude(deg) longitude(deg)  height(m)   Q  ns   sdn(m)   "
+      "sde(m)   sdu(m)  sdne(m)  sdeu(m)  sdun(m) age(s)  ratio\n";
+  // 4 Hz from 19:34:21.499 to 19:34:26.999; the IMU spans 21.729 .. 26.719 after the offset.
+  for (int k = 0; k < 23; ++k) {
+    const double s = 21.499 + 0.25 * k;
+    const int q = (k == 5) ? 5 : 1;  // one single-point epoch among the fixed ones
+    std::snprintf(line, sizeof line,
+                  "2025/07/08 19:34:%06.3f   40.0966268 -105.1474483  1601.4740   %d  21   "
+                  "0.0200   0.0300   0.0500   0.0000   0.0000   0.0000   0.00    0.0\n",
+                  s, q);
+    pos += line;
+  }
+  Write("sol.pos", pos);
+}
+
+std::string Config(const std::string& extra_imu = "") {
+  return "name: synthetic\n"
+         "imu:\n"
+         "  file: imu.csv\n"
+         "  mapping: map.yaml\n"
+         "  start_gpst: \"2025-07-08 19:34:21.854\"\n"
+         "  time_offset_s: -0.125\n" +
+         extra_imu +
+         "  noise: {gyro_noise_rad_s_sqrt_hz: 1e-4, accel_noise_m_s2_sqrt_hz: 1e-3,\n"
+         "          gyro_bias_rw_rad_s2_sqrt_hz: 1e-6, accel_bias_rw_m_s3_sqrt_hz: 1e-4,\n"
+         "          gyro_bias_sigma_rad_s: 1e-3, accel_bias_sigma_m_s2: 0.05}\n"
+         "mounting:\n"
+         "  sensor_to_body_deg: [[180, 0, 180]]\n"
+         "  imu_m: [0, 0, -0.5]\n"
+         "  antenna_m: [1, 0, -0.5]\n"
+         "gnss: {file: sol.pos, quality: [1]}\n"
+         "initial: {yaw_deg: 90, level_s: 1}\n";
+}
+
+TEST(Import, SyntheticLogBecomesALevelBodyFrameDataSet) {
+  WriteLog();
+  Write("import.yaml", Config());
+  const ImportConfig c = ReadImportConfig((Dir() / "import.yaml").string());
+  ImportReport rep;
+  const Dataset d = ImportLog(c, &rep);
+
+  // Time: t = 0 is the first row's GPST after the offset.
+  EXPECT_EQ(rep.epoch_gpst,
+            GpstFromCalendar(2025, 7, 8, 19, 34, 21.854) - 125 * kNsPerSecond / 1000);
+  EXPECT_EQ(FormatGpst(rep.epoch_gpst).substr(0, 23), "2025-07-08 19:34:21.729");
+  EXPECT_EQ(rep.imu.repeated, 1u);
+  ASSERT_EQ(d.imu.size(), 499u);  // 500 kept, the first is t = 0
+  EXPECT_EQ(d.imu.front().t, 10'000'000);
+  EXPECT_EQ(d.imu.back().t, 4'990'000'000);
+  for (std::size_t k = 0; k < d.imu.size(); ++k) {
+    const ImuSample& s = d.imu[k];  // the CSV's row k + 1 (the repeat is gone)
+    EXPECT_NEAR((s.w_b - W_b(static_cast<int>(k) + 1)).norm(), 0.0, 1e-15);
+    EXPECT_NEAR((s.f_b - Eigen::Vector3d(0, 0, -kG)).norm(), 0.0, 1e-12);
+  }
+  // GNSS: 23 read, one Q5 dropped; 21.499 before the IMU; 26.749, 26.999 after it.
+  EXPECT_EQ(rep.gnss_read, 23u);
+  EXPECT_EQ(rep.gnss_quality_dropped, 1u);
+  EXPECT_EQ(rep.gnss_before_imu, 1u);
+  EXPECT_EQ(rep.gnss_after_imu, 2u);
+  ASSERT_EQ(d.gnss.size(), 19u);
+  EXPECT_EQ(d.gnss.front().t, 20'000'000);  // 21.749 - 21.729
+  EXPECT_NEAR(d.info.gnss.rate_hz, 4.0, 1e-9);
+  EXPECT_EQ(d.info.gnss.lever_arm_b, Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(d.info.model, "real");
+  EXPECT_TRUE(d.truth.empty());
+
+  // Initial attitude: level (roll, pitch 0) with the configured yaw.
+  const so3::EulerZYX<double> e = so3::EulerFromMatrix(d.info.initial.q_nb.toRotationMatrix());
+  EXPECT_NEAR(e.roll, 0.0, 1e-12);
+  EXPECT_NEAR(e.pitch, 0.0, 1e-12);
+  EXPECT_NEAR(e.yaw, 90 * kDeg, 1e-12);
+  // Heading east, the antenna 1 m ahead of the IMU: the IMU lies 1 m west of the antenna.
+  const earth::Geodetic ant{40.0966268 * kDeg, -105.1474483 * kDeg, 1601.4740};
+  const Eigen::Vector3d ned = earth::LocalNed(ant).ToNed(d.info.initial.pos);
+  EXPECT_NEAR((ned - Eigen::Vector3d(0, -1, 0)).norm(), 0.0, 1e-6) << ned.transpose();
+
+  // The data set's files round-trip with the import's record.
+  const fs::path out = Dir() / "dataset";
+  fs::remove_all(out);
+  WriteDataset(d, out.string());
+  const Dataset back = ReadDataset(out.string());
+  EXPECT_EQ(back.imu.size(), d.imu.size());
+  EXPECT_EQ(back.gnss.size(), d.gnss.size());
+  ASSERT_EQ(back.info.records.size(), 1u);
+  EXPECT_EQ(back.info.records[0].path, "import");
+  EXPECT_NE(back.info.records[0].yaml.find("imu_repeated_dropped: 1"), std::string::npos)
+      << back.info.records[0].yaml;
+}
+
+TEST(Import, ConfigErrorsNameTheLine) {
+  WriteLog();
+  auto error = [](const std::string& text) {
+    Write("bad.yaml", text);
+    try {
+      (void)ReadImportConfig((Dir() / "bad.yaml").string());
+    } catch (const DataError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string e = error(Config("  colour: red\n"));
+  EXPECT_NE(e.find("bad.yaml:7: imu: unknown key 'colour'"), std::string::npos) << e;
+  std::string no_start = Config();
+  const std::size_t at = no_start.find("  start_gpst");
+  no_start.erase(at, no_start.find('\n', at) + 1 - at);
+  e = error(no_start);
+  EXPECT_NE(e.find("a tag file (imu.tag) or imu.start_gpst is required"), std::string::npos) << e;
+  std::string bad_time = Config();
+  bad_time.replace(bad_time.find("19:34:21.854"), 12, "19:34");
+  e = error(bad_time);
+  EXPECT_NE(e.find("bad.yaml:5: imu.start_gpst: expected"), std::string::npos) << e;
+}
+
+// The shared drive log (not ours; ../shared/data/rtklibexplorer_drive/), with the config we ship.
+TEST(Import, SharedDriveLogIfPresent) {
+  const fs::path dir =
+      fs::path(SEANAV_SOURCE_DIR) / ".." / "shared" / "data" / "rtklibexplorer_drive";
+  if (!fs::exists(dir / "imu_1934.csv"))
+    GTEST_SKIP() << "the shared drive log is not at " << dir << " (it is not part of seanav)";
+  const ImportConfig c = ReadImportConfig(
+      (fs::path(SEANAV_SOURCE_DIR) / "data/logs/rtklibexplorer_drive/import.yaml").string());
+  ImportReport rep;
+  const Dataset d = ImportLog(c, &rep);
+  // The tag file's start (README: 19:34:21.854 GPST) less the README's 0.125 s.
+  EXPECT_EQ(FormatGpst(rep.epoch_gpst).substr(0, 23), "2025-07-08 19:34:21.729");
+  EXPECT_EQ(rep.imu.repeated, 1138u);
+  EXPECT_EQ(rep.gnss_read, 2197u);
+  // The README's mounting makes the car level at rest (a parked car: within 3 deg) and the
+  // specific force's norm near gravity (a consumer accelerometer: within 2%).
+  const so3::EulerZYX<double> e = so3::EulerFromMatrix(d.info.initial.q_nb.toRotationMatrix());
+  EXPECT_LT(std::abs(e.roll), 3 * kDeg);
+  EXPECT_LT(std::abs(e.pitch), 3 * kDeg);
+  EXPECT_NEAR(rep.level_f_b.norm(), rep.level_gravity_m_s2, 0.02 * rep.level_gravity_m_s2);
+  EXPECT_NEAR(NsToSeconds(d.imu.back().t), 548.6, 0.2);
+}
+
+}  // namespace
+}  // namespace seanav::logs
