@@ -4,6 +4,7 @@ seanav_add_library(logs
   SOURCES
     src/imu_csv.cc
     src/import.cc
+    src/kfgins.cc
     src/rtklib_pos.cc
     src/rtklib_tag.cc
   PUBLIC_DEPS seanav::core

@@ -1,15 +1,14 @@
 #include "seanav/logs/rtklib_pos.h"
 
 #include <Eigen/Cholesky>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "seanav/core/csv.h"
 #include "seanav/core/earth.h"
+#include "text_fields.h"
 
 namespace seanav::logs {
 
@@ -41,56 +40,9 @@ constexpr int kLeapSecondDates[][2] = {{1981, 7}, {1982, 7}, {1983, 7}, {1985, 7
                                        {1996, 1}, {1997, 7}, {1999, 1}, {2006, 1}, {2009, 1},
                                        {2012, 7}, {2015, 7}, {2017, 1}};
 
-// One whitespace-separated field with its 1-based column.
-struct Field {
-  std::string text;
-  std::size_t column = 0;
-};
-
-std::vector<Field> Split(const std::string& line) {
-  std::vector<Field> f;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    if (i >= line.size()) break;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    f.push_back({line.substr(start, i - start), start + 1});
-  }
-  return f;
-}
-
-class LineReader {
- public:
-  LineReader(const std::string& path, std::size_t line) : path_(path), line_(line) {}
-  [[noreturn]] void Fail(const Field& f, const std::string& msg) const {
-    throw DataError(path_ + ":" + std::to_string(line_) + ":" + std::to_string(f.column) + ": " +
-                    msg);
-  }
-  [[noreturn]] void Fail(const std::string& msg) const {
-    throw DataError(path_ + ":" + std::to_string(line_) + ": " + msg);
-  }
-  double Number(const Field& f, const char* what) const {
-    const char* s = f.text.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-      Fail(f, std::string(what) + ": expected a number, got '" + f.text + "'");
-    return v;
-  }
-  // An integer, also written as a float with a zero fraction ("1.0000000").
-  int Integer(const Field& f, const char* what) const {
-    const double v = Number(f, what);
-    if (v != std::floor(v) || std::abs(v) > 1e9)
-      Fail(f, std::string(what) + ": expected a whole number, got '" + f.text + "'");
-    return static_cast<int>(v);
-  }
-
- private:
-  const std::string& path_;
-  std::size_t line_;
-};
+using internal::Field;
+using internal::LineReader;
+using internal::Split;
 
 // cov = sign(x) x^2: RTKLIB's signed square roots of the off-diagonal covariances.
 double SignedSquare(double x) { return x < 0 ? -x * x : x * x; }
