@@ -1,6 +1,6 @@
 # The seanav-* programs users run (each has --help).
 set(_tools seanav-earth seanav-simulate seanav-run seanav-paper seanav-allan seanav-mc seanav-bench
-  seanav-import)
+  seanav-import seanav-align)
 foreach(_tool ${_tools})
   string(REPLACE "-" "_" _src ${_tool})
   seanav_add_executable(${_tool} SOURCES ${_src}.cc

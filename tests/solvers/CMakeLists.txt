@@ -7,3 +7,4 @@ seanav_add_test(solvers_reacquisition_test SOURCES reacquisition_test.cc DEPS se
 seanav_add_test(solvers_honest_noise_test SOURCES honest_noise_test.cc DEPS seanav::solvers seanav::sim)
 seanav_add_test(solvers_smoother_test SOURCES smoother_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_smoother_linear_chain_test SOURCES smoother_linear_chain_test.cc DEPS seanav::solvers)
+seanav_add_test(solvers_alignment_test SOURCES alignment_test.cc DEPS seanav::solvers seanav::sim)
