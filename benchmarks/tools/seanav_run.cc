@@ -21,6 +21,7 @@
 #include "seanav/eval/outages.h"
 #include "seanav/eval/report.h"
 #include "seanav/sim/provenance.h"
+#include "seanav/solvers/alignment.h"
 #include "seanav/solvers/estimator.h"
 
 namespace po = boost::program_options;
@@ -50,7 +51,7 @@ void PrintEstimators() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string name, dataset, out, options_file, drop_arg, point_arg;
+  std::string name, dataset, out, options_file, drop_arg, point_arg, align_arg;
   std::vector<std::string> sets;
   po::options_description opts(
       "seanav-run: run one estimator on a data set (docs/estimators.md)\n\n"
@@ -81,7 +82,10 @@ int main(int argc, char** argv) {
       "point", po::value(&point_arg),
       "FWD,RIGHT,DOWN (m, body axes, from the IMU): write the estimate's positions (and their "
       "covariance) at this point of the vessel instead of the IMU; the metrics printed stay at "
-      "the IMU");
+      "the IMU")(
+      "align", po::value(&align_arg)->default_value("given"),
+      "given (the data set's initial estimate), wahba or level_cog: align over the first 60 s "
+      "and start there, dropping the data before (docs/alignment.md)");
   po::variables_map vm;
   if (const int rc = app::ParseCommandLine("seanav-run", argc, argv, opts, &vm); rc >= 0) return rc;
   if (vm.count("list")) {
@@ -118,6 +122,16 @@ int main(int argc, char** argv) {
       d.gnss = dropped.kept;
       std::fprintf(stderr, "seanav-run: %zu GNSS fixes withheld in %zu windows, %zu kept\n",
                    dropped.dropped.size(), drops.size(), dropped.kept.size());
+    }
+    AlignmentOptions align;
+    if (!ParseAlignmentMethod(align_arg, &align.method))
+      throw std::invalid_argument("--align: expected given, wahba or level_cog, got " + align_arg);
+    if (align.method != AlignmentMethod::kGiven) {
+      const AlignmentResult a = Align(d, align);
+      const AlignmentDropped n = ApplyAlignment(a, &d);
+      std::fprintf(
+          stderr, "seanav-run: aligned at %.3f s (%s); dropped %zu IMU, %zu GNSS, %zu other rows\n",
+          NsToSeconds(a.t_end), a.note.c_str(), n.imu, n.gnss, n.series);
     }
     // The simulator's record is not the estimators' business, but a broken one is an error.
     (void)sim::ReadProvenance(d.info);
