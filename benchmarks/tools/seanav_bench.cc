@@ -135,21 +135,27 @@ int Merge(int argc, char** argv) {
 }
 
 int Compare(int argc, char** argv) {
-  std::vector<std::string> inputs, pair_args;
+  std::vector<std::string> inputs, pair_args, scenario_args;
   po::options_description opts(
       "seanav-bench compare: paired comparison of two results (same suite, same seeds)\n\n"
-      "Usage: seanav-bench compare A B [--pair LA=LB ...] [--significant]\n"
+      "Usage: seanav-bench compare A B [--pair LA=LB ...] [--scenario SA=SB ...] [--ratio]\n"
+      "                            [--significant]\n"
       "       (A, B: results.json files or the folders holding them; the same one for an\n"
-      "       ablation against its base, e.g. --pair batch=batch-huber)\n\n"
+      "       ablation against its base, e.g. --pair batch=batch-huber, or for two scenarios\n"
+      "       of one seed_name, e.g. --scenario coastal=coastal_outliers_30_100 --ratio)\n\n"
       "For every group, estimator and metric both have: the per-seed difference B - A, its mean,\n"
       "95% interval (Student's t over the paired seeds) and relative change; '*' marks an\n"
-      "interval that excludes 0.\n\nOptions");
+      "interval that excludes 0. With --ratio: the per-seed ratio B / A, its mean, 95% interval\n"
+      "and standard error; '*' marks an interval that excludes 1.\n\nOptions");
   opts.add_options()("help,h", "print this help")("inputs", po::value(&inputs)->composing(),
                                                   "A and B")(
       "significant", "print only the metrics whose interval excludes 0")(
       "pair", po::value(&pair_args)->composing(),
       "LA=LB: compare label LA of A with label LB of B (repeatable; default: each label with "
-      "itself)");
+      "itself)")("scenario", po::value(&scenario_args)->composing(),
+                 "SA=SB: compare scenario SA of A with scenario SB of B, grade and model alike "
+                 "(repeatable; default: each scenario with itself)")(
+      "ratio", "the per-seed ratio B / A instead of the difference");
   po::positional_options_description pos;
   pos.add("inputs", -1);
   po::variables_map vm;
@@ -170,15 +176,20 @@ int Compare(int argc, char** argv) {
     if (r[0]["suite"]["text"] != r[1]["suite"]["text"])
       std::cerr << "seanav-bench compare: note: the two suites' texts differ; only what both ran "
                    "is compared\n";
-    std::vector<std::pair<std::string, std::string>> pairs;
-    for (const std::string& p : pair_args) {
+    auto split = [](const std::string& p, const char* flag, const char* form) {
       const auto eq = p.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
-        throw std::invalid_argument("--pair: expected LA=LB, got '" + p + "'");
-      pairs.emplace_back(p.substr(0, eq), p.substr(eq + 1));
-    }
+        throw std::invalid_argument(std::string(flag) + ": expected " + form + ", got '" + p + "'");
+      return std::make_pair(p.substr(0, eq), p.substr(eq + 1));
+    };
+    bench::CompareOptions co;
+    co.significant_only = vm.count("significant") > 0;
+    co.ratio = vm.count("ratio") > 0;
+    for (const std::string& p : pair_args) co.pairs.push_back(split(p, "--pair", "LA=LB"));
+    for (const std::string& p : scenario_args)
+      co.scenarios.push_back(split(p, "--scenario", "SA=SB"));
     std::cout << "A: " << inputs[0] << "\nB: " << inputs[1] << "\n"
-              << bench::Compare(r[0], r[1], vm.count("significant") > 0, pairs);
+              << bench::Compare(r[0], r[1], co);
   } catch (const std::exception& e) {
     std::cerr << "seanav-bench compare: " << e.what() << "\n";
     return 1;

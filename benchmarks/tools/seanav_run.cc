@@ -13,6 +13,7 @@
 #include "app_common.h"
 #include "seanav/bench/suite.h"
 #include "seanav/core/dataset.h"
+#include "seanav/core/imu_faults.h"
 #include "seanav/core/trajectory_io.h"
 #include "seanav/core/tum.h"
 #include "seanav/eval/consistency.h"
@@ -146,6 +147,10 @@ int main(int argc, char** argv) {
                 d.imu.size(), d.gnss.size(), span);
     std::printf("estimator   %s: %zu epochs; read %.3f s, estimate %.3f s (%.0f x real time)\n",
                 name.c_str(), t.epochs.size(), read_s, run_s, run_s > 0 ? span / run_s : 0.0);
+    // IMU faults found in the rows (core/imu_faults.h): gaps are propagated across, saturated
+    // and stuck axes are only reported.
+    for (const ImuFault& f : DetectImuFaults(d.imu, d.info.initial.t).faults)
+      std::printf("imu fault   %s\n", FormatImuFault(f, d.info.initial.t).c_str());
     for (const std::string& line : t.log)
       std::fprintf(stderr, "%s: %s\n", name.c_str(), line.c_str());
     std::size_t rejected = 0;

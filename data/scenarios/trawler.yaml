@@ -23,14 +23,14 @@ gnss:
   sigma_vel_m_s: [0.05, 0.05, 0.1]
   errors:
     # Realistic mode only: a differential receiver's small correlated error, outliers of
-    # 5-15 m (3D; 5 m per axis), 50 ms latency. Outages: both modes. trawler_big_outliers.yaml
-    # is the same voyage with outliers of 30-100 m.
+    # 5-15 m (3D length, uniform, random direction), 50 ms latency. Outages: both modes.
+    # trawler_big_outliers.yaml is the same voyage with outliers of 30-100 m.
     gm_sigma_pos_m: [0.2, 0.2, 0.4]
     gm_tau_pos_s: 60
     gm_sigma_vel_m_s: [0.01, 0.01, 0.02]
     gm_tau_vel_s: 10
     outlier_probability: 0.02
-    outlier_size_m: 5
+    outlier_range_m: [5, 15]
     latency_s: 0.05
     outages_s: [[600, 690], [1300, 1390], [2000, 2090]]
 initial_sigma: {pos_m: [1.5, 1.5, 3.0], vel_m_s: [0.1, 0.1, 0.1], att_deg: [0.5, 0.5, 3.0]}

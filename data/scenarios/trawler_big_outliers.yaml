@@ -1,5 +1,7 @@
-# trawler.yaml with GNSS outliers of 30-100 m: 3% of the fixes, 37 m per axis.
+# trawler.yaml with GNSS outliers of 30-100 m: 3% of the fixes. seed_name: trawler draws every
+# other error as trawler does for the same seed (the outliers have their own stream).
 name: trawler_big_outliers
+seed_name: trawler
 description: >-
   45 min survey at 4 m/s: five parallel lines of about 2 km joined by 180 deg turns of 100 m
   radius, in sea state 5, with three 90 s GNSS outages on the lines and a differential GNSS
@@ -22,13 +24,13 @@ gnss:
   velocity: true
   sigma_vel_m_s: [0.05, 0.05, 0.1]
   errors:
-    # Realistic mode only: as trawler.yaml, with outliers of 30-100 m (3D; 37 m per axis).
+    # Realistic mode only: as trawler.yaml, with outliers of 30-100 m (3D length, uniform).
     gm_sigma_pos_m: [0.2, 0.2, 0.4]
     gm_tau_pos_s: 60
     gm_sigma_vel_m_s: [0.01, 0.01, 0.02]
     gm_tau_vel_s: 10
     outlier_probability: 0.03
-    outlier_size_m: 37
+    outlier_range_m: [30, 100]
     latency_s: 0.05
     outages_s: [[600, 690], [1300, 1390], [2000, 2090]]
 initial_sigma: {pos_m: [1.5, 1.5, 3.0], vel_m_s: [0.1, 0.1, 0.1], att_deg: [0.5, 0.5, 3.0]}

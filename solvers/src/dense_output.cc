@@ -1,5 +1,9 @@
 #include "dense_output.h"
 
+#include <cmath>
+
+#include "seanav/core/imu_faults.h"
+
 namespace seanav::internal {
 
 void DenseFromStates(const Dataset& d, const MechanizationOptions& mo,
@@ -14,11 +18,15 @@ void DenseFromStates(const Dataset& d, const MechanizationOptions& mo,
     x.nav = s;
     t->dense.push_back(ToEstimate(earth, x));
   };
-  auto step = [&](const ImuIncrement& p) {
-    ImuIncrement c = p;
-    c.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
-    c.dv -= xs[k].b_a * NsToSeconds(p.dt);
-    ins.Step(c);
+  // An IMU gap's row in steps of the data set's interval, as the estimators propagate it.
+  const TimeNs nominal = static_cast<TimeNs>(std::llround(1e9 / d.info.imu_rate_hz));
+  auto step = [&](const ImuIncrement& part) {
+    for (const ImuIncrement& p : SplitImuGap(part, nominal, ImuGapOptions{})) {
+      ImuIncrement c = p;
+      c.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
+      c.dv -= xs[k].b_a * NsToSeconds(p.dt);
+      ins.Step(c);
+    }
   };
   emit(xs[0].nav, xs[0]);
   for (const ImuSample& s : d.imu) {

@@ -38,6 +38,7 @@ std::string FilterOptions::Validate() const {
     if (const std::string e = noise.Validate(); !e.empty()) return e;
   if (!(covariance_interval >= 0.0) || covariance_interval > 1.0)
     return "covariance_interval must be in [0, 1] s";
+  if (const std::string e = imu_gap.Validate(); !e.empty()) return e;
   if (!(gate_probability >= 0.0) || !(gate_probability < 1.0))
     return "gate_probability must be in [0, 1)";
   if (reacquire_after != 0 && (reacquire_after < 3 || reacquire_after > 100))
@@ -91,6 +92,12 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
         o->mechanization.max_interval = SecondsToNs(x);
       },
       [o] { return OptionNumberText(NsToSeconds(o->mechanization.max_interval)); });
+  t->Number("imu_gap_factor", &o->imu_gap.factor, "",
+            "an IMU row longer than this x the data set's interval is a gap", 1.0, inf, true);
+  t->Number("imu_gap_rate_sigma", &o->imu_gap.rate_sigma, "rad/s",
+            "the rate an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
+  t->Number("imu_gap_force_sigma", &o->imu_gap.specific_force_sigma, "m/s^2",
+            "the specific force an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
   t->Bool("force_flat_earth", &o->force_flat_earth,
           "process in flat-Earth NED at the data set's origin whatever the data set says");
   t->Bool("noise_from_dataset", &o->noise_from_dataset,
@@ -288,7 +295,13 @@ void ErrorStateFilter::FlushCovariance() {
     acc_dtheta_b_.setZero();
     acc_dv_b_.setZero();
   }
-  const Mat15& Qc = unmodelled_ ? Qc_unmodelled : Qc_;
+  Mat15 Qc_sum;
+  const Mat15* Qc_ptr = unmodelled_ ? &Qc_unmodelled : &Qc_;
+  if (!Qc_gap_.isZero()) {
+    Qc_sum = *Qc_ptr + Qc_gap_;
+    Qc_ptr = &Qc_sum;
+  }
+  const Mat15& Qc = *Qc_ptr;
   Mat15 Qd;
   if (opt_.second_order) {
     Phi.noalias() += 0.5 * FT * FT;
@@ -302,6 +315,14 @@ void ErrorStateFilter::FlushCovariance() {
   if (opt_.record_for_smoother) Phi_acc_ = Phi * Phi_acc_;
   acc_T_ = 0.0;
   acc_dv_n_.setZero();
+}
+
+void ErrorStateFilter::SetGapNoise(double gyro_q, double accel_q) {
+  FlushCovariance();
+  Qc_gap_.setZero();
+  Qc_gap_.block<3, 3>(kAtt, kAtt).diagonal().setConstant(gyro_q);
+  Qc_gap_.block<3, 3>(kVel, kVel).diagonal().setConstant(accel_q);
+  ins_.ResetHistory();
 }
 
 MeasurementContext ErrorStateFilter::Context() const {
@@ -641,13 +662,24 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
   }
   std::size_t ei = 0, mi = 0;
   TimeNs t_prev = x0.nav.t;
+  // IMU gaps: the row's rates held over the gap in steps of the data set's interval, with the
+  // gap's extra noise (core/imu_faults.h).
+  const TimeNs nominal = static_cast<TimeNs>(std::llround(1e9 / d.info.imu_rate_hz));
+  const auto propagate = [&](const ImuIncrement& part) {
+    for (const ImuIncrement& p : SplitImuGap(part, nominal, opt.imu_gap)) f.Propagate(p);
+  };
   for (const ImuSample& s : d.imu) {
     const ImuIncrement inc = ImuIncrement::FromSample(s, t_prev);
+    const bool gap = SplitImuGap(inc, nominal, opt.imu_gap).size() > 1;
+    if (gap) {
+      const auto q = ImuGapNoise(NsToSeconds(inc.dt), opt.imu_gap);
+      f.SetGapNoise(q.first, q.second);
+    }
     TimeNs cur = t_prev;
     while (ei < epochs.size() && epochs[ei] <= s.t) {
       const TimeNs te = epochs[ei++];
       if (te > cur) {
-        f.Propagate(inc.Part(te - cur));
+        propagate(inc.Part(te - cur));
         cur = te;
       }
       f.FlushCovariance();
@@ -675,7 +707,8 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
       }
       out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P()));
     }
-    if (s.t > cur) f.Propagate(inc.Part(s.t - cur));
+    if (s.t > cur) propagate(inc.Part(s.t - cur));
+    if (gap) f.SetGapNoise(0.0, 0.0);
     if (opt.dense_output) out.dense.push_back(ToEstimate(f.earth(), f.state()));
     t_prev = s.t;
   }

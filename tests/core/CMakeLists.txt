@@ -13,3 +13,5 @@ seanav_add_test(core_preintegration_waves_test SOURCES preintegration_waves_test
 seanav_add_test(core_state_test SOURCES state_test.cc DEPS seanav::core)
 seanav_add_test(core_dual_test SOURCES dual_test.cc DEPS seanav::core Ceres::ceres)
 seanav_add_test(core_tum_test SOURCES tum_test.cc DEPS seanav::core seanav_geographiclib)
+# IMU fault detection on hand-made rows and on the simulator's injected faults.
+seanav_add_test(core_imu_faults_test SOURCES imu_faults_test.cc DEPS seanav::core seanav::sim)

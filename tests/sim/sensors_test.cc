@@ -14,6 +14,7 @@
 #include "seanav/eval/errors.h"
 #include "seanav/eval/outages.h"
 #include "seanav/eval/report.h"
+#include "seanav/sim/provenance.h"
 #include "seanav/sim/simulate.h"
 #include "seanav_test/numerical.h"
 
@@ -284,6 +285,69 @@ TEST(RealisticGnss, CorrelatedErrorOutagesOutliersAndLatency) {
       earth::NedDifference(f.pos, eval::TruthAt(d3.truth, f.t, d3.info.earth).antenna).norm();
   EXPECT_LT(lag_err, 1e-4);
   EXPECT_GT(no_lag_err, 1.0);  // 8 m/s x 0.2 s
+}
+
+// Outliers of uniform length in a range: the fixes they hit are exactly those that differ from
+// the same seed's clean run, by a length inside the range, with a uniform length and an
+// isotropic direction; every other draw (IMU rows, the other fixes) is the clean run's.
+TEST(RealisticGnss, RangeOutliersArePairedWithTheCleanRun) {
+  Scenario clean = LoadScenario(ScenarioPath("coastal"));
+  clean.has_waves = false;
+  Segment cruise;
+  cruise.duration = 1800.0;
+  clean.segments = {cruise};
+  clean.gnss_errors.gm_sigma_pos = Eigen::Vector3d(0.5, 0.5, 1.0);  // other GNSS draws on
+  Scenario dirty = clean;
+  dirty.name = "coastal_outliers";
+  dirty.seed_name = clean.name;  // the same streams under another name
+  dirty.gnss_errors.outlier_probability = 0.1;
+  dirty.gnss_errors.outlier_range_min = 30.0;
+  dirty.gnss_errors.outlier_range_max = 100.0;
+  SimulationOptions so;
+  so.model = "realistic";
+  so.truth_rate_hz = 1.0;
+  so.seed = 3;
+  const Dataset a = Simulate(clean, so), b = Simulate(dirty, so);
+  ASSERT_EQ(a.imu.size(), b.imu.size());
+  for (std::size_t k = 0; k < a.imu.size(); ++k) {
+    ASSERT_EQ(a.imu[k].w_b, b.imu[k].w_b) << k;
+    ASSERT_EQ(a.imu[k].f_b, b.imu[k].f_b) << k;
+  }
+  ASSERT_EQ(a.gnss.size(), b.gnss.size());
+  std::size_t hit = 0;
+  double sum_len = 0.0;
+  Eigen::Vector3d sum_dir = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < a.gnss.size(); ++k) {
+    EXPECT_EQ(a.gnss[k].v_n, b.gnss[k].v_n) << k;
+    if (a.gnss[k].pos.lat == b.gnss[k].pos.lat && a.gnss[k].pos.lon == b.gnss[k].pos.lon &&
+        a.gnss[k].pos.h == b.gnss[k].pos.h)
+      continue;
+    const Eigen::Vector3d d = earth::NedDifference(b.gnss[k].pos, a.gnss[k].pos);
+    EXPECT_GE(d.norm(), 30.0 - 1e-3) << k;
+    EXPECT_LE(d.norm(), 100.0 + 1e-3) << k;
+    ++hit;
+    sum_len += d.norm();
+    sum_dir += d.normalized();
+  }
+  const double n = static_cast<double>(hit);
+  // Binomial: p 0.1 over 1800 fixes, sd 0.7%.
+  EXPECT_NEAR(n / static_cast<double>(a.gnss.size()), 0.1, 0.025);
+  // Uniform on [30, 100]: mean 65, sd 70 / sqrt(12) = 20.2, so the mean of ~180 has sd 1.5.
+  EXPECT_NEAR(sum_len / n, 65.0, 5.0);
+  // Isotropic: each component of the mean direction has sd 1 / sqrt(3 n) = 0.043.
+  EXPECT_LT((sum_dir / n).norm(), 0.2);
+  // The record says what was drawn.
+  const Provenance p = ReadProvenance(b.info);
+  EXPECT_EQ(p.gnss.outlier_range_min, 30.0);
+  EXPECT_EQ(p.gnss.outlier_range_max, 100.0);
+  EXPECT_EQ(p.gnss.outlier_size, 0.0);
+  // Without the shared seed_name the other name draws other errors.
+  dirty.seed_name.clear();
+  dirty.gnss_errors.outlier_probability = 0.0;
+  EXPECT_NE(Simulate(dirty, so).imu[10].w_b, a.imu[10].w_b);
+  // One shape at a time.
+  dirty.gnss_errors.outlier_size = 5.0;
+  EXPECT_NE(dirty.gnss_errors.Validate(), "");
 }
 
 }  // namespace

@@ -8,3 +8,4 @@ seanav_add_test(solvers_honest_noise_test SOURCES honest_noise_test.cc DEPS sean
 seanav_add_test(solvers_smoother_test SOURCES smoother_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_smoother_linear_chain_test SOURCES smoother_linear_chain_test.cc DEPS seanav::solvers)
 seanav_add_test(solvers_alignment_test SOURCES alignment_test.cc DEPS seanav::solvers seanav::sim)
+seanav_add_test(solvers_imu_gap_test SOURCES imu_gap_test.cc DEPS seanav::solvers seanav::sim seanav::eval)

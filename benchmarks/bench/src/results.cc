@@ -455,75 +455,105 @@ json Merge(const std::vector<json>& shards) {
 
 std::string Compare(const json& a, const json& b, bool significant_only,
                     const std::vector<std::pair<std::string, std::string>>& pairs) {
-  // Per run key and label: metrics of A and B.
+  CompareOptions o;
+  o.significant_only = significant_only;
+  o.pairs = pairs;
+  return Compare(a, b, o);
+}
+
+std::string Compare(const json& a, const json& b, const CompareOptions& opt) {
+  // Per scenario, grade/model and label: each seed's metrics.
+  using Index =
+      std::map<std::string,
+               std::map<std::string, std::map<std::string, std::map<std::uint64_t, const json*>>>>;
   auto index = [](const json& r) {
-    std::map<std::string, std::map<std::string, std::map<std::uint64_t, const json*>>> m;
+    Index m;
     for (const json& run : r["runs"]) {
-      const std::string g = run["scenario"].get<std::string>() + "/" +
-                            run["grade"].get<std::string>() + "/" + run["model"].get<std::string>();
+      const std::string gm =
+          run["grade"].get<std::string>() + "/" + run["model"].get<std::string>();
       for (const json& e : run["estimators"])
-        m[g][e["label"].get<std::string>()][run["seed"].get<std::uint64_t>()] = &e["metrics"];
+        m[run["scenario"].get<std::string>()][gm][e["label"].get<std::string>()]
+         [run["seed"].get<std::uint64_t>()] = &e["metrics"];
     }
     return m;
   };
-  const auto A = index(a), B = index(b);
+  const Index A = index(a), B = index(b);
+  std::vector<std::pair<std::string, std::string>> scenarios = opt.scenarios;
+  if (scenarios.empty())
+    for (const auto& [sc, rest] : A) scenarios.emplace_back(sc, sc);
   std::ostringstream o;
-  o << "paired comparison, B - A per seed: mean [95% interval] (relative to A's mean); '*' where "
-       "the interval excludes 0\n";
+  if (opt.ratio)
+    o << "paired comparison, B / A per seed: mean [95% interval] (standard error); '*' where the "
+         "interval excludes 1\n";
+  else
+    o << "paired comparison, B - A per seed: mean [95% interval] (relative to A's mean); '*' where "
+         "the interval excludes 0\n";
   std::size_t significant = 0, compared = 0;
-  for (const auto& [g, labels] : A) {
-    if (!B.count(g)) continue;
-    // Each label with itself, or the pairs given (a label of A may have several partners).
-    std::vector<std::pair<std::string, std::string>> todo;
-    if (pairs.empty()) {
-      for (const auto& [l, seeds] : labels) todo.emplace_back(l, l);
-    } else {
-      todo = pairs;
-    }
-    for (const auto& [l, lb] : todo) {
-      if (!labels.count(l) || !B.at(g).count(lb)) continue;
-      const auto& seeds = labels.at(l);
-      const auto& bs = B.at(g).at(lb);
-      std::vector<std::string> names;
-      for (const auto& [seed, m] : seeds)
-        for (const auto& [k, v] : m->items())
-          if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
-      bool header = false;
-      for (const std::string& k : names) {
-        std::vector<double> d, av;
-        for (const auto& [seed, m] : seeds) {
-          if (!bs.count(seed)) continue;
-          const double x = m->contains(k) ? Get((*m)[k]) : NAN;
-          const double y = bs.at(seed)->contains(k) ? Get((*bs.at(seed))[k]) : NAN;
-          if (std::isfinite(x) && std::isfinite(y)) {
-            d.push_back(y - x);
+  for (const auto& [sa, sb] : scenarios) {
+    if (!A.count(sa) || !B.count(sb)) continue;
+    for (const auto& [gm, labels] : A.at(sa)) {
+      if (!B.at(sb).count(gm)) continue;
+      const auto& Bg = B.at(sb).at(gm);
+      const std::string g = sa == sb ? sa + "/" + gm : "A " + sa + " vs B " + sb + " (" + gm + ")";
+      // Each label with itself, or the pairs given (a label of A may have several partners).
+      std::vector<std::pair<std::string, std::string>> todo;
+      if (opt.pairs.empty()) {
+        for (const auto& [l, seeds] : labels) todo.emplace_back(l, l);
+      } else {
+        todo = opt.pairs;
+      }
+      for (const auto& [l, lb] : todo) {
+        if (!labels.count(l) || !Bg.count(lb)) continue;
+        const auto& seeds = labels.at(l);
+        const auto& bs = Bg.at(lb);
+        std::vector<std::string> names;
+        for (const auto& [seed, m] : seeds)
+          for (const auto& [k, v] : m->items())
+            if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
+        bool header = false;
+        for (const std::string& k : names) {
+          std::vector<double> d, av;
+          for (const auto& [seed, m] : seeds) {
+            if (!bs.count(seed)) continue;
+            const double x = m->contains(k) ? Get((*m)[k]) : NAN;
+            const double y = bs.at(seed)->contains(k) ? Get((*bs.at(seed))[k]) : NAN;
+            if (!std::isfinite(x) || !std::isfinite(y)) continue;
+            if (opt.ratio && x == 0.0) continue;
+            d.push_back(opt.ratio ? y / x : y - x);
             av.push_back(x);
           }
+          if (d.empty()) continue;
+          ++compared;
+          const Stat s = ComputeStat(d), sa_stat = ComputeStat(av);
+          const double null = opt.ratio ? 1.0 : 0.0;
+          const bool sig = s.n >= 2 && std::isfinite(s.lo) && (s.lo > null || s.hi < null);
+          significant += sig;
+          if (opt.significant_only && !sig) continue;
+          if (!header) {
+            o << "\n"
+              << g << " " << (l == lb ? l : "A " + l + " vs B " + lb) << " (" << s.n
+              << " paired seeds)\n";
+            header = true;
+          }
+          char buf[256];
+          if (opt.ratio)
+            std::snprintf(buf, sizeof buf,
+                          "  %-22s A %11.5g  B/A %9.4f [%.4f, %.4f] (se %.4f)  %s\n", k.c_str(),
+                          sa_stat.mean, s.mean, s.lo, s.hi, s.se, sig ? "*" : "");
+          else
+            std::snprintf(buf, sizeof buf,
+                          "  %-22s A %11.5g  B-A %+11.4g [%+.4g, %+.4g]  %+7.2f%%  %s\n", k.c_str(),
+                          sa_stat.mean, s.mean, s.lo, s.hi,
+                          sa_stat.mean != 0.0 ? 100.0 * s.mean / std::abs(sa_stat.mean) : NAN,
+                          sig ? "*" : "");
+          o << buf;
         }
-        if (d.empty()) continue;
-        ++compared;
-        const Stat s = ComputeStat(d), sa = ComputeStat(av);
-        const bool sig = s.n >= 2 && std::isfinite(s.lo) && (s.lo > 0.0 || s.hi < 0.0);
-        significant += sig;
-        if (significant_only && !sig) continue;
-        if (!header) {
-          o << "\n"
-            << g << " " << (l == lb ? l : "A " + l + " vs B " + lb) << " (" << s.n
-            << " paired seeds)\n";
-          header = true;
-        }
-        char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      "  %-22s A %11.5g  B-A %+11.4g [%+.4g, %+.4g]  %+7.2f%%  %s\n", k.c_str(),
-                      sa.mean, s.mean, s.lo, s.hi,
-                      sa.mean != 0.0 ? 100.0 * s.mean / std::abs(sa.mean) : NAN, sig ? "*" : "");
-        o << buf;
       }
     }
   }
   o << "\n"
-    << compared << " metrics compared, " << significant
-    << " with an interval that excludes 0 (at 95% about 1 in 20 does so by chance).\n";
+    << compared << " metrics compared, " << significant << " with an interval that excludes "
+    << (opt.ratio ? "1" : "0") << " (at 95% about 1 in 20 does so by chance).\n";
   return o.str();
 }
 

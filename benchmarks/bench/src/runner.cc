@@ -14,6 +14,7 @@
 
 #include "seanav/bench/sim_version.h"  // generated: SEANAV_SIM_SOURCE_HASH
 #include "seanav/core/csv.h"
+#include "seanav/core/imu_faults.h"
 #include "seanav/core/tum.h"
 #include "seanav/core/version.h"
 #include "seanav/eval/consistency.h"
@@ -336,6 +337,11 @@ json RunOne(const Suite& suite, const Run& run, const DatasetCache& cache,
                   {"span_s", span},
                   {"imu_rows", d.imu.size()},
                   {"gnss_fixes", d.gnss.size()}};
+  // The IMU faults found in the rows (core/imu_faults.h), counted by kind.
+  const ImuFaultReport faults = DetectImuFaults(d.imu, d.info.initial.t);
+  r["dataset"]["imu_faults"] = {{"gaps", faults.Count(ImuFaultType::kGap)},
+                                {"saturated", faults.Count(ImuFaultType::kSaturated)},
+                                {"stuck", faults.Count(ImuFaultType::kStuck)}};
   const std::string dir = out_dir.empty() ? "" : (fs::path(out_dir) / "runs" / run.Key()).string();
   if (!dir.empty()) fs::create_directories(dir);
   const bool has_outages =

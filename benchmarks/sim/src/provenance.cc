@@ -5,6 +5,7 @@
 #include <string>
 
 #include "seanav/core/csv.h"
+#include "seanav/core/imu_faults.h"
 #include "seanav/internal/yaml_reader.h"
 
 namespace seanav::sim {
@@ -36,6 +37,13 @@ void RecordProvenance(const Provenance& p, DatasetInfo* info) {
     e["gm_tau_vel_s"] = YamlNumber(ge.gm_tau_vel);
     e["outlier_probability"] = YamlNumber(ge.outlier_probability);
     e["outlier_size_m"] = YamlNumber(ge.outlier_size);
+    if (ge.outlier_range_max > 0.0) {
+      YAML::Node range(YAML::NodeType::Sequence);
+      range.push_back(FormatDouble(ge.outlier_range_min));
+      range.push_back(FormatDouble(ge.outlier_range_max));
+      range.SetStyle(YAML::EmitterStyle::Flow);
+      e["outlier_range_m"] = range;
+    }
     e["latency_s"] = YamlNumber(ge.latency);
     YAML::Node o(YAML::NodeType::Sequence);
     for (const auto& w : ge.outages) {
@@ -47,6 +55,20 @@ void RecordProvenance(const Provenance& p, DatasetInfo* info) {
     }
     e["outages_s"] = o;
     info->records.push_back({"gnss.errors", Text(e), 0});
+  }
+  if (!p.imu_faults.empty()) {
+    YAML::Node list(YAML::NodeType::Sequence);
+    for (const ImuFaultSpec& f : p.imu_faults) {
+      YAML::Node e;
+      e["type"] = ImuFaultSpec::TypeName(f.type);
+      if (f.axis >= 0) e["axis"] = ImuAxisName(f.axis);
+      e["start_s"] = YamlNumber(f.start);
+      e["duration_s"] = YamlNumber(f.duration);
+      if (f.type == ImuFaultSpec::Type::kSaturation) e["range"] = YamlNumber(f.range);
+      e.SetStyle(YAML::EmitterStyle::Flow);
+      list.push_back(e);
+    }
+    info->records.push_back({"imu_faults", Text(list), 0});
   }
   if (p.has_realistic_imu) {
     const RealisticImuParams& r = p.imu;
@@ -102,6 +124,14 @@ Provenance ReadProvenance(const DatasetInfo& info) {
       ge.gm_tau_vel = in.Number(n, "gm_tau_vel_s", w);
       ge.outlier_probability = in.Number(n, "outlier_probability", w);
       ge.outlier_size = in.Number(n, "outlier_size_m", w);
+      // Written only when the outliers' length is uniform in a range (data sets before it have
+      // none).
+      if (const YAML::Node range = n["outlier_range_m"]) {
+        if (!range.IsSequence() || range.size() != 2)
+          in.Fail(range, w + ".outlier_range_m: expected [min, max] (m)");
+        ge.outlier_range_min = in.ToNumber(range[0], w + ".outlier_range_m");
+        ge.outlier_range_max = in.ToNumber(range[1], w + ".outlier_range_m");
+      }
       ge.latency = in.Number(n, "latency_s", w);
       const YAML::Node outages = in.Get(n, "outages_s", w);
       if (!outages.IsSequence()) in.Fail(outages, w + ".outages_s: expected a list");
@@ -152,6 +182,23 @@ Provenance ReadProvenance(const DatasetInfo& info) {
       d.accel_misalignment = mat("accel_misalignment_rad");
       d.accel_vertical_coupling = in.Vec3(dr, "accel_vertical_coupling", wd);
       d.gyro_g_sensitivity = mat("gyro_g_sensitivity_rad_s_per_m_s2");
+    } else if (rec.path == "imu_faults") {
+      if (!n.IsSequence()) in.Fail(n, "imu_faults: expected a list");
+      for (std::size_t k = 0; k < n.size(); ++k) {
+        const std::string w = "imu_faults[" + std::to_string(k + 1) + "]";
+        ImuFaultSpec f;
+        try {
+          f.type = ParseImuFaultType(in.String(n[k], "type", w, true));
+          if (n[k]["axis"]) f.axis = ParseImuAxis(in.String(n[k], "axis", w, true));
+        } catch (const std::invalid_argument& e) {
+          in.Fail(n[k], w + ": " + e.what());
+        }
+        f.start = in.Number(n[k], "start_s", w);
+        f.duration = in.Number(n[k], "duration_s", w);
+        f.range = in.Number(n[k], "range", w, 0.0);
+        if (const std::string err = f.Validate(); !err.empty()) in.Fail(n[k], w + ": " + err);
+        p.imu_faults.push_back(f);
+      }
     } else {
       in.Fail("unknown record '" + rec.path + "'");
     }

@@ -29,6 +29,8 @@ std::string Scenario::Validate() const {
     return "imu rate must give a whole number of ns per row";
   if (const std::string e = gnss.Validate(); !e.empty()) return e;
   if (const std::string e = gnss_errors.Validate(); !e.empty()) return e;
+  for (const ImuFaultSpec& f : imu_faults)
+    if (const std::string e = f.Validate(); !e.empty()) return e;
   if (!(initial_speed >= 0.0)) return "initial speed must be >= 0";
   if (segments.empty()) return "no segments";
   for (const SimulatedSeries& m : measurements) {
@@ -61,11 +63,13 @@ Scenario LoadScenario(const std::string& path) {
   }
   if (!root.IsMap()) r.Fail("expected a YAML mapping at the top level");
   r.Keys(root, "scenario",
-         {"name", "description", "excites", "earth", "origin", "start_time_s", "initial", "imu",
-          "gnss", "initial_sigma", "segments", "sea_state", "imu_offset_m", "measurements"});
+         {"name", "seed_name", "description", "excites", "earth", "origin", "start_time_s",
+          "initial", "imu", "gnss", "initial_sigma", "segments", "sea_state", "imu_offset_m",
+          "measurements", "imu_faults"});
   Scenario s;
   s.source = path;
   s.name = r.String(root, "name", "scenario", true);
+  s.seed_name = r.String(root, "seed_name", "scenario", false);
   s.description = r.String(root, "description", "scenario", false);
   s.excites = r.String(root, "excites", "scenario", false);
   const std::string earth = r.String(root, "earth", "scenario", true);
@@ -108,9 +112,10 @@ Scenario LoadScenario(const std::string& path) {
            {"rate_hz", "time_offset_s", "lever_arm_m", "sigma_pos_m", "velocity", "sigma_vel_m_s",
             "errors"});
     if (const YAML::Node e = g["errors"]) {
-      r.Keys(e, "gnss.errors",
-             {"gm_sigma_pos_m", "gm_tau_pos_s", "gm_sigma_vel_m_s", "gm_tau_vel_s",
-              "outlier_probability", "outlier_size_m", "latency_s", "outages_s"});
+      r.Keys(
+          e, "gnss.errors",
+          {"gm_sigma_pos_m", "gm_tau_pos_s", "gm_sigma_vel_m_s", "gm_tau_vel_s",
+           "outlier_probability", "outlier_size_m", "outlier_range_m", "latency_s", "outages_s"});
       GnssErrorParams& x = s.gnss_errors;
       x.gm_sigma_pos = r.Vec3(e, "gm_sigma_pos_m", "gnss.errors", x.gm_sigma_pos);
       x.gm_tau_pos = r.Number(e, "gm_tau_pos_s", "gnss.errors", x.gm_tau_pos);
@@ -118,6 +123,18 @@ Scenario LoadScenario(const std::string& path) {
       x.gm_tau_vel = r.Number(e, "gm_tau_vel_s", "gnss.errors", x.gm_tau_vel);
       x.outlier_probability = r.Number(e, "outlier_probability", "gnss.errors", 0.0);
       x.outlier_size = r.Number(e, "outlier_size_m", "gnss.errors", 0.0);
+      if (const YAML::Node o = e["outlier_range_m"]) {
+        if (!o.IsSequence() || o.size() != 2)
+          r.Fail(o, "gnss.errors.outlier_range_m: expected [min, max] (m)");
+        x.outlier_range_min = r.ToNumber(o[0], "gnss.errors.outlier_range_m");
+        x.outlier_range_max = r.ToNumber(o[1], "gnss.errors.outlier_range_m");
+        if (!(x.outlier_range_min >= 0.0) || !(x.outlier_range_max > x.outlier_range_min))
+          r.Fail(o, "gnss.errors.outlier_range_m: expected 0 <= min < max (m)");
+        if (e["outlier_size_m"])
+          r.Fail(o,
+                 "gnss.errors.outlier_range_m: give outlier_size_m (Gaussian per axis) or "
+                 "outlier_range_m (uniform length), not both");
+      }
       x.latency = r.Number(e, "latency_s", "gnss.errors", 0.0);
       if (const YAML::Node o = e["outages_s"]) {
         if (!o.IsSequence())
@@ -183,6 +200,26 @@ Scenario LoadScenario(const std::string& path) {
   }
   s.imu_offset_b = r.Vec3(root, "imu_offset_m", "scenario", s.imu_offset_b);
 
+  if (const YAML::Node fs_node = root["imu_faults"]) {
+    if (!fs_node.IsSequence()) r.Fail(fs_node, "imu_faults: expected a list of faults");
+    for (std::size_t i = 0; i < fs_node.size(); ++i) {
+      const YAML::Node n = fs_node[i];
+      const std::string where = "imu_faults[" + std::to_string(i + 1) + "]";
+      r.Keys(n, where, {"type", "axis", "start_s", "duration_s", "range"});
+      ImuFaultSpec f;
+      try {
+        f.type = ParseImuFaultType(r.String(n, "type", where, true));
+        if (n["axis"]) f.axis = ParseImuAxis(r.String(n, "axis", where, true));
+      } catch (const std::invalid_argument& e) {
+        r.Fail(n, where + ": " + e.what());
+      }
+      f.start = r.Number(n, "start_s", where);
+      f.duration = r.Number(n, "duration_s", where);
+      f.range = r.Number(n, "range", where, 0.0);
+      if (const std::string e = f.Validate(); !e.empty()) r.Fail(n, where + ": " + e);
+      s.imu_faults.push_back(f);
+    }
+  }
   if (const YAML::Node ms = root["measurements"]) {
     if (!ms.IsSequence()) r.Fail(ms, "measurements: expected a list of sensors");
     for (std::size_t i = 0; i < ms.size(); ++i) {

@@ -260,6 +260,48 @@ ImuSample RealisticImuErrors::Apply(const ImuSample& perfect) {
   return m;
 }
 
+std::string ImuFaultSpec::Validate() const {
+  if (!std::isfinite(start) || !(duration > 0.0) || !std::isfinite(duration))
+    return std::string("imu fault ") + TypeName(type) + ": needs start_s and duration_s > 0";
+  if (type != Type::kGap && (axis < 0 || axis > 5))
+    return std::string("imu fault ") + TypeName(type) + ": needs an axis (gyro_x .. accel_z)";
+  if (type == Type::kGap && axis != -1) return "imu fault gap: takes no axis";
+  if (type == Type::kSaturation && (!(range > 0.0) || !std::isfinite(range)))
+    return "imu fault saturation: needs range > 0 (rad/s or m/s^2)";
+  if (type != Type::kSaturation && range != 0.0)
+    return std::string("imu fault ") + TypeName(type) + ": takes no range";
+  return {};
+}
+
+const char* ImuFaultSpec::TypeName(Type t) {
+  switch (t) {
+    case Type::kGap:
+      return "gap";
+    case Type::kSaturation:
+      return "saturation";
+    case Type::kStuck:
+      return "stuck";
+  }
+  return "?";
+}
+
+ImuFaultSpec::Type ParseImuFaultType(const std::string& name) {
+  for (const auto t :
+       {ImuFaultSpec::Type::kGap, ImuFaultSpec::Type::kSaturation, ImuFaultSpec::Type::kStuck})
+    if (name == ImuFaultSpec::TypeName(t)) return t;
+  throw std::invalid_argument("expected gap, saturation or stuck, got '" + name + "'");
+}
+
+int ParseImuAxis(const std::string& name) {
+  const char* const names[] = {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"};
+  for (int a = 0; a < 6; ++a)
+    if (name == names[a]) return a;
+  throw std::invalid_argument(
+      "expected an axis gyro_x, gyro_y, gyro_z, accel_x, accel_y or "
+      "accel_z, got '" +
+      name + "'");
+}
+
 std::string GnssErrorParams::Validate() const {
   for (int i = 0; i < 3; ++i)
     if (!FiniteNonNegative(gm_sigma_pos(i)) || !FiniteNonNegative(gm_sigma_vel(i)))
@@ -268,6 +310,12 @@ std::string GnssErrorParams::Validate() const {
   if (!(outlier_probability >= 0.0 && outlier_probability <= 1.0))
     return "gnss outlier probability must be in [0, 1]";
   if (!FiniteNonNegative(outlier_size)) return "gnss outlier size must be >= 0";
+  if (!FiniteNonNegative(outlier_range_min) || !FiniteNonNegative(outlier_range_max) ||
+      outlier_range_min > outlier_range_max)
+    return "gnss outlier range must be [min, max] with 0 <= min <= max (m)";
+  if (outlier_size > 0.0 && outlier_range_max > 0.0)
+    return "gnss outliers: give outlier_size_m (Gaussian) or outlier_range_m (uniform length), "
+           "not both";
   if (!FiniteNonNegative(latency) || latency > 1.0) return "gnss latency must be in [0, 1] s";
   for (const auto& o : outages)
     if (!(o.second > o.first) || !std::isfinite(o.first) || !std::isfinite(o.second))

@@ -1,5 +1,6 @@
 #include "seanav/sim/simulate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -22,7 +23,7 @@ Truth MakeTruth(const Scenario& sc) {
   const EarthModel earth(sc.earth);
   std::shared_ptr<const WaveMotion> waves;
   if (sc.has_waves && sc.sea.significant_height > 0.0)
-    waves = std::make_shared<WaveMotion>(sc.sea, StreamSeed(sc.name, sc.wave_seed, "waves"));
+    waves = std::make_shared<WaveMotion>(sc.sea, StreamSeed(sc.StreamKey(), sc.wave_seed, "waves"));
   return Truth(sc.MakeVoyage(), sc.earth, earth.FromGeodetic(sc.earth.origin),
                SecondsToNs(sc.start_time), waves, sc.imu_offset_b);
 }
@@ -103,7 +104,7 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
   ini.sigma_b_g.setConstant(grade.matched.gyro_bias_sigma);
   ini.sigma_b_a.setConstant(grade.matched.accel_bias_sigma);
   {
-    Rng rng(StreamSeed(sc.name, opt.seed, kStreamInitial));
+    Rng rng(StreamSeed(sc.StreamKey(), opt.seed, kStreamInitial));
     Eigen::Vector3d dp = rng.Normal3().cwiseProduct(ini.sigma.pos);
     Eigen::Vector3d dv = rng.Normal3().cwiseProduct(ini.sigma.vel);
     Eigen::Vector3d phi = rng.Normal3().cwiseProduct(ini.sigma.att);
@@ -136,7 +137,7 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     info.gnss.correlated_sigma_vel = ge.gm_sigma_vel;
     info.gnss.correlated_tau_vel = ge.gm_sigma_vel.isZero() ? 0.0 : ge.gm_tau_vel;
   }
-  const std::uint64_t imu_seed = StreamSeed(sc.name, opt.seed, kStreamImu);
+  const std::uint64_t imu_seed = StreamSeed(sc.StreamKey(), opt.seed, kStreamImu);
   std::unique_ptr<MatchedImuErrors> matched;
   std::unique_ptr<RealisticImuErrors> real;
   if (realistic) {
@@ -159,6 +160,7 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     prov.drawn.accel_vertical_coupling = real->accel_vertical_coupling;
     prov.drawn.gyro_g_sensitivity = real->gyro_g_sensitivity;
   }
+  if (realistic) prov.imu_faults = sc.imu_faults;
   RecordProvenance(prov, &info);
   auto apply = [&](const ImuSample& perfect) {
     return real ? real->Apply(perfect) : matched->Apply(perfect);
@@ -169,7 +171,8 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
   auto accel_bias = [&]() -> Eigen::Vector3d {
     return real ? real->accel_bias() : matched->accel_bias();
   };
-  Rng gnss_rng(StreamSeed(sc.name, opt.seed, kStreamGnss));
+  Rng gnss_rng(StreamSeed(sc.StreamKey(), opt.seed, kStreamGnss));
+  Rng outlier_rng(StreamSeed(sc.StreamKey(), opt.seed, kStreamGnssOutliers));
   const Eigen::Vector3d& lever = sc.gnss.lever_arm_b;
   const GnssErrorParams& ge = sc.gnss_errors;
 
@@ -213,7 +216,7 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     if (!kind) throw std::invalid_argument("measurement kind '" + m.kind + "' is not registered");
     const TimeNs mdt = static_cast<TimeNs>(std::llround(1e9 / m.rate_hz));
     series.push_back({&m, kind->make(m.params),
-                      Rng(StreamSeed(sc.name, opt.seed, "measurements:" + m.kind)), mdt,
+                      Rng(StreamSeed(sc.StreamKey(), opt.seed, "measurements:" + m.kind)), mdt,
                       t0 + SecondsToNs(m.time_offset) + mdt});
     MeasurementSeries out;
     out.kind = m.kind;
@@ -221,11 +224,35 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     out.latency = m.latency;
     d.series.push_back(std::move(out));
   }
+  std::vector<double> stuck_value(sc.imu_faults.size(), 0.0);  // the repeated value of each
+  std::vector<bool> stuck_started(sc.imu_faults.size(), false);
   const long progress_every = std::max(1L, n_imu / 100);
   for (long k = 1; k <= n_imu; ++k) {
     const TimeNs t = t0 + k * dt;
     const ImuSample& perfect = cache.perfect_imu()[static_cast<std::size_t>(k - 1)];
-    d.imu.push_back(apply(perfect));
+    ImuSample row = apply(perfect);  // drawn for every row, so a fault changes no other row
+    bool dropped = false;
+    if (realistic) {
+      const double t_rel = NsToSeconds(t - t0);
+      for (std::size_t fi = 0; fi < sc.imu_faults.size(); ++fi) {
+        const ImuFaultSpec& f = sc.imu_faults[fi];
+        if (!(t_rel > f.start && t_rel <= f.start + f.duration)) continue;
+        double* v = f.axis < 0 ? nullptr : (f.axis < 3 ? &row.w_b(f.axis) : &row.f_b(f.axis - 3));
+        switch (f.type) {
+          case ImuFaultSpec::Type::kGap:
+            dropped = true;
+            break;
+          case ImuFaultSpec::Type::kSaturation:
+            *v = std::clamp(*v, -f.range, f.range);
+            break;
+          case ImuFaultSpec::Type::kStuck:
+            if (!stuck_started[fi]) stuck_value[fi] = *v, stuck_started[fi] = true;
+            *v = stuck_value[fi];
+            break;
+        }
+      }
+    }
+    if (!dropped) d.imu.push_back(row);
     for (std::size_t si = 0; si < series.size(); ++si) {
       SeriesSim& ss = series[si];
       for (; ss.next <= t; ss.next += ss.dt) {
@@ -262,8 +289,18 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
                std::sqrt(1.0 - a_p * a_p) * ge.gm_sigma_pos.cwiseProduct(gnss_rng.Normal3());
         gm_v = a_v * gm_v +
                std::sqrt(1.0 - a_v * a_v) * ge.gm_sigma_vel.cwiseProduct(gnss_rng.Normal3());
-        outlier = gnss_rng.Uniform() < ge.outlier_probability;
-        n_o = ge.outlier_size * gnss_rng.Normal3();
+        // The same number of draws at every epoch, whichever shape is chosen.
+        outlier = outlier_rng.Uniform() < ge.outlier_probability;
+        const double u = outlier_rng.Uniform();
+        const Eigen::Vector3d g = outlier_rng.Normal3();
+        if (ge.outlier_range_max > 0.0) {
+          // Length uniform in [min, max], direction uniform on the sphere (g / |g|, g ~ N(0, I)).
+          const double len =
+              ge.outlier_range_min + u * (ge.outlier_range_max - ge.outlier_range_min);
+          n_o = len * g.normalized();
+        } else {
+          n_o = ge.outlier_size * g;
+        }
       }
       const double t_rel = NsToSeconds(t_gnss - t0);
       bool in_outage = false;

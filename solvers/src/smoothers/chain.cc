@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "seanav/core/imu_faults.h"
 #include "seanav/core/noise.h"
 #include "seanav/core/preintegration.h"
 #include "seanav/factors/imu_factor.h"
@@ -46,11 +47,13 @@ class RowScaledCost final : public ceres::CostFunction {
 class ImuMotion final : public Motion {
  public:
   /// `unmodelled`: the data set's, or zero for none.
+  /// `gap_q`: per increment of `imu`, an IMU gap's extra noise (ImuGapNoise; 0, 0 outside).
   ImuMotion(PreintegrationOptions p, std::vector<std::vector<ImuIncrement>> imu,
-            const SmootherOptions& o, const ImuBias& initial_bias,
-            const ImuUnmodelledErrors& unmodelled)
+            std::vector<std::vector<Eigen::Vector2d>> gap_q, const SmootherOptions& o,
+            const ImuBias& initial_bias, const ImuUnmodelledErrors& unmodelled)
       : p_(std::move(p)),
         imu_(std::move(imu)),
+        gap_q_(std::move(gap_q)),
         o_(o),
         initial_bias_(initial_bias),
         unmodelled_(unmodelled),
@@ -60,8 +63,20 @@ class ImuMotion final : public Motion {
                                               ImuState* predicted) const override {
     const ImuBias bias = o_.imu_bias_at_initial ? initial_bias_ : x_k.bias;
     Preintegrator pim(p_, bias);
+    const std::vector<Eigen::Vector2d>& gq = gap_q_.at(k);
+    const auto gap = [&](std::size_t j) {
+      return std::make_pair(Eigen::Vector3d::Constant(gq[j](0)).eval(),
+                            Eigen::Vector3d::Constant(gq[j](1)).eval());
+    };
     if (unmodelled_.IsZero()) {
-      for (const ImuIncrement& inc : imu_.at(k)) pim.Integrate(inc);
+      for (std::size_t j = 0; j < imu_.at(k).size(); ++j) {
+        if (gq[j].isZero()) {
+          pim.Integrate(imu_[k][j]);
+        } else {
+          const auto [qg, qa] = gap(j);
+          pim.Integrate(imu_[k][j], qg, qa);
+        }
+      }
     } else {
       // Each increment's extra noise at its rate and kinematic force (the filter's formula,
       // with the attitude of the state k integrated forward and gravity at its position).
@@ -70,13 +85,15 @@ class ImuMotion final : public Motion {
           ToWorld(earth_, n.nav).C_wn * earth_.Gravity(n.nav.pos_llh_or_ned);
       const Eigen::Matrix3d R_wi = x_k.q_wb.toRotationMatrix();
       Eigen::Vector3d qg, qa;
-      for (const ImuIncrement& inc : imu_.at(k)) {
+      for (std::size_t j = 0; j < imu_.at(k).size(); ++j) {
+        const ImuIncrement& inc = imu_[k][j];
         const double tau = NsToSeconds(inc.dt);
         const Eigen::Vector3d w = inc.dtheta / tau - bias.gyro;
         const Eigen::Vector3d a =
             inc.dv / tau - bias.accel + (R_wi * pim.deltas().dR).transpose() * g_w;
         UnmodelledImuNoise(unmodelled_, w, a, o_.unmodelled_correlation_time, &qg, &qa);
-        pim.Integrate(inc, qg, qa);
+        const auto [gg, ga] = gap(j);
+        pim.Integrate(inc, qg + gg, qa + ga);
       }
     }
     if (predicted) *predicted = PredictState(pim, x_k);
@@ -100,7 +117,8 @@ class ImuMotion final : public Motion {
 
  private:
   PreintegrationOptions p_;
-  std::vector<std::vector<ImuIncrement>> imu_;  ///< [k]: from nodes[k].t to nodes[k + 1].t
+  std::vector<std::vector<ImuIncrement>> imu_;       ///< [k]: from nodes[k].t to nodes[k + 1].t
+  std::vector<std::vector<Eigen::Vector2d>> gap_q_;  ///< [k][j]: increment j's gap noise
   SmootherOptions o_;
   ImuBias initial_bias_;
   ImuUnmodelledErrors unmodelled_;
@@ -189,6 +207,17 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
 
   // The IMU rows split at the state times: imu[k] from nodes[k].t to nodes[k + 1].t.
   std::vector<std::vector<ImuIncrement>> imu(times.size() > 0 ? times.size() - 1 : 0);
+  std::vector<std::vector<Eigen::Vector2d>> gap_q(imu.size());
+  // IMU gaps: the row's rates held over the gap in steps of the data set's interval, with the
+  // gap's extra noise (core/imu_faults.h), as the filter propagates them.
+  const TimeNs nominal = static_cast<TimeNs>(std::llround(1e9 / d.info.imu_rate_hz));
+  Eigen::Vector2d row_q = Eigen::Vector2d::Zero();
+  const auto add = [&](std::size_t j, const ImuIncrement& part) {
+    for (const ImuIncrement& piece : SplitImuGap(part, nominal, o.imu_gap)) {
+      imu[j].push_back(piece);
+      gap_q[j].push_back(row_q);
+    }
+  };
   std::size_t next = 1;  // the next state to reach
   TimeNs t_prev = t0;
   s.nodes[0].w_ib_b = d.imu.front().w_b;
@@ -196,24 +225,29 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   for (const ImuSample& row : d.imu) {
     if (row.t <= t_prev) continue;  // rows before the start
     const ImuIncrement inc = ImuIncrement::FromSample(row, t_prev);
+    row_q.setZero();
+    if (SplitImuGap(inc, nominal, o.imu_gap).size() > 1) {
+      const auto q = ImuGapNoise(NsToSeconds(inc.dt), o.imu_gap);
+      row_q << q.first, q.second;
+    }
     TimeNs cur = t_prev;
     while (next < times.size() && times[next] <= row.t) {
       if (times[next] > cur) {
-        imu[next - 1].push_back(inc.Part(times[next] - cur));
+        add(next - 1, inc.Part(times[next] - cur));
         cur = times[next];
       }
       s.nodes[next].w_ib_b = row.w_b;
       s.nodes[next].f_b = row.f_b;
       ++next;
     }
-    if (row.t > cur && next < times.size()) imu[next - 1].push_back(inc.Part(row.t - cur));
+    if (row.t > cur && next < times.size()) add(next - 1, inc.Part(row.t - cur));
     t_prev = row.t;
   }
   for (std::size_t j = 0; j < imu.size(); ++j)
     if (imu[j].empty())
       throw std::invalid_argument("no IMU rows between the states at t = " + FormatTime(times[j]) +
                                   " s and " + FormatTime(times[j + 1]) + " s");
-  s.motion = std::make_unique<ImuMotion>(std::move(p), std::move(imu), o,
+  s.motion = std::make_unique<ImuMotion>(std::move(p), std::move(imu), std::move(gap_q), o,
                                          ImuBias{s.x0.b_g, s.x0.b_a}, unmodelled);
   return s;
 }

@@ -13,6 +13,7 @@ std::string SmootherOptions::Validate() const {
   if (!positive(key_interval) || key_interval > 60.0) return "key_interval must be in (0, 60] s";
   if (!positive(window)) return "window must be finite and > 0 s";
   if (!positive(loss_scale)) return "loss_scale must be finite and > 0";
+  if (const std::string e = imu_gap.Validate(); !e.empty()) return e;
   if (!(gate_probability >= 0.0 && gate_probability < 1.0))
     return "gate_probability must be in [0, 1)";
   if (window_iterations < 1 || batch_iterations < 1) return "iterations must be >= 1";
@@ -64,6 +65,12 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
         }
         return std::string("none");
       });
+  t->Number("imu_gap_factor", &o->imu_gap.factor, "",
+            "an IMU row longer than this x the data set's interval is a gap", 1.0, inf, true);
+  t->Number("imu_gap_rate_sigma", &o->imu_gap.rate_sigma, "rad/s",
+            "the rate an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
+  t->Number("imu_gap_force_sigma", &o->imu_gap.specific_force_sigma, "m/s^2",
+            "the specific force an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
   t->Number("loss_scale", &o->loss_scale, "sigma",
             "the loss's scale, in whitened residual units (Huber: quadratic up to this norm)", 0.0,
             inf, true);

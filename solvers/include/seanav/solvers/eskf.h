@@ -32,6 +32,7 @@
 #include "seanav/core/dataset.h"
 #include "seanav/core/estimate.h"
 #include "seanav/core/gnss_measurement.h"
+#include "seanav/core/imu_faults.h"
 #include "seanav/core/measurement.h"
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
@@ -54,6 +55,10 @@ struct FilterOptions {
   /// Second-order Phi and Van Loan Q (true); false: Phi = I + F dt, Q = Qc dt (the textbook
   /// first-order form the paper uses).
   bool second_order = true;
+  /// IMU gaps (core/imu_faults.h, docs/estimators.md "IMU gaps"): a row longer than
+  /// imu_gap.factor x the data set's interval is propagated in steps of that interval with the
+  /// row's rates held, the coning/sculling history reset, and the gap's extra noise.
+  ImuGapOptions imu_gap;
   bool use_position = true;   ///< GNSS position updates
   bool use_velocity = true;   ///< GNSS velocity updates (when the data set has them)
   bool use_lever_arm = true;  ///< false: treat the antenna as at the IMU (the paper has none)
@@ -115,6 +120,10 @@ class ErrorStateFilter {
   void Propagate(const ImuIncrement& inc);
   /// Brings the covariance to the current time (done before every update).
   void FlushCovariance();
+  /// Extra white noise on the gyros and accelerometers from now on (variance densities per
+  /// axis, (rad/s)^2/Hz and (m/s^2)^2/Hz; 0, 0 ends it), and a new start of the mechanization's
+  /// coning and sculling history: an IMU gap's (ImuGapNoise). Flushes the covariance first.
+  void SetGapNoise(double gyro_q, double accel_q);
 
   /// The generic measurement update, for a model of any kind (core/measurement.h):
   ///   y = z (-) h(x), H = dh/ddx (the model's FilterInnovation), S = H P H^T + R,
@@ -169,6 +178,7 @@ class ErrorStateFilter {
   NominalState x_;
   ErrorCovariance P_, Phi_acc_ = ErrorCovariance::Identity();
   Matrix15d Qc_ = Matrix15d::Zero();
+  Matrix15d Qc_gap_ = Matrix15d::Zero();  ///< an IMU gap's extra noise (SetGapNoise)
   // The last propagated increment's rates, bias-corrected with last_bias_ (rad/s, m/s^2).
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();

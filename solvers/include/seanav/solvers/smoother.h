@@ -30,6 +30,7 @@
 
 #include "seanav/core/dataset.h"
 #include "seanav/core/estimate.h"
+#include "seanav/core/imu_faults.h"
 #include "seanav/solvers/options.h"
 
 namespace seanav {
@@ -49,6 +50,10 @@ struct SmootherOptions {
   /// B^2 / bias_instability_time.
   double unmodelled_correlation_time = 10.0;
   double bias_instability_time = 100.0;
+  /// IMU gaps (core/imu_faults.h, docs/estimators.md "IMU gaps"): a row longer than
+  /// imu_gap.factor x the data set's interval is preintegrated in steps of that interval with
+  /// the row's rates held and the gap's extra noise, as the filter propagates it.
+  ImuGapOptions imu_gap;
   /// s: longest step between states inside a gap of the measurements (no IMU factor spans more).
   double key_interval = 1.0;
   /// s: the fixed-lag window (`window`, and the lag bound of `crlb`): a state leaves when the

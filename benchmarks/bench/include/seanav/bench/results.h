@@ -49,6 +49,21 @@ nlohmann::json WithoutTiming(const nlohmann::json& j);
 std::string Compare(const nlohmann::json& a, const nlohmann::json& b, bool significant_only,
                     const std::vector<std::pair<std::string, std::string>>& pairs = {});
 
+/// What else a paired comparison can do (seanav-bench compare --scenario, --ratio).
+struct CompareOptions {
+  bool significant_only = false;  ///< print only the starred metrics
+  /// {LA, LB}: label LA of A against label LB of B (default: each label with itself).
+  std::vector<std::pair<std::string, std::string>> pairs;
+  /// {SA, SB}: scenario SA of A against scenario SB of B, grade and model alike (default: each
+  /// scenario with itself). For two scenarios drawn from one seed_name (docs/voyages.md), e.g.
+  /// a voyage with GNSS outliers against the same voyage without.
+  std::vector<std::pair<std::string, std::string>> scenarios;
+  /// Per-seed ratio B / A instead of the difference: mean, standard error, 95% interval (Student's
+  /// t), '*' where the interval excludes 1. Seeds where A is 0 are left out.
+  bool ratio = false;
+};
+std::string Compare(const nlohmann::json& a, const nlohmann::json& b, const CompareOptions& o);
+
 /// Reads and checks a results.json. Throws std::runtime_error naming the file.
 nlohmann::json ReadResults(const std::string& path);
 /// Writes JSON to `path` through a temporary file and a rename (no partial file on failure).

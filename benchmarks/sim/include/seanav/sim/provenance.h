@@ -3,11 +3,13 @@
 // (DatasetInfo::records) and never reads them, so no estimator depends on this type.
 //  - `imu_realistic`: the realistic IMU error model's sigmas and, under `drawn`, the constant
 //    errors drawn for this run (realistic mode only);
+//  - `imu_faults`: the IMU faults injected (realistic mode, when the scenario has any);
 //  - `gnss.errors`: GNSS errors beyond white noise (Gauss-Markov, outliers, latency) and the
 //    outage windows (outages apply in both modes).
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "seanav/core/dataset.h"
 #include "seanav/sim/sensors.h"
@@ -25,11 +27,12 @@ struct DrawnImuErrors {
 };
 
 struct Provenance {
-  bool has_realistic_imu = false;  ///< an `imu_realistic` section
-  RealisticImuParams imu;          ///< the error model's sigmas
-  DrawnImuErrors drawn;            ///< the constant errors drawn for the run
-  bool has_gnss_errors = false;    ///< a `gnss.errors` section
-  GnssErrorParams gnss;            ///< GNSS errors and outages
+  bool has_realistic_imu = false;        ///< an `imu_realistic` section
+  RealisticImuParams imu;                ///< the error model's sigmas
+  DrawnImuErrors drawn;                  ///< the constant errors drawn for the run
+  bool has_gnss_errors = false;          ///< a `gnss.errors` section
+  GnssErrorParams gnss;                  ///< GNSS errors and outages
+  std::vector<ImuFaultSpec> imu_faults;  ///< injected IMU faults (`imu_faults`; empty: none)
 };
 
 /// Puts the provenance into info->records (replacing earlier records). `gnss.errors` is written

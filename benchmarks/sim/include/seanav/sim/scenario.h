@@ -30,7 +30,11 @@ struct SimulatedSeries {
 };
 
 struct Scenario {
-  std::string name;         ///< from the file (should match the file's stem; not checked)
+  std::string name;  ///< from the file (should match the file's stem; not checked)
+  /// The key every random stream is derived from (StreamSeed), "" = name. Two scenarios with
+  /// the same seed_name, voyage and sensors draw the same errors for one seed, so their runs
+  /// pair seed by seed: e.g. a voyage with GNSS outliers against the same voyage without.
+  std::string seed_name;
   std::string description;  ///< one or two sentences
   std::string excites;      ///< what the manoeuvres make observable (heading needs turns etc.)
   std::string source;       ///< the file it came from ("" if built in code)
@@ -43,6 +47,7 @@ struct Scenario {
   GnssSetup gnss;  ///< receiver: rate, lever arm, nominal sigmas (as in the data set)
   GnssErrorParams
       gnss_errors;  ///< realistic-mode GNSS errors and outages (scenario key gnss.errors)
+  std::vector<ImuFaultSpec> imu_faults;  ///< realistic mode only (scenario key imu_faults)
   InitialSigmas initial_sigma;
   std::vector<Segment> segments;
   bool has_waves = false;       ///< a sea_state block was given
@@ -54,6 +59,8 @@ struct Scenario {
   std::vector<SimulatedSeries> measurements;  ///< further sensors (docs/measurements.md)
 
   std::string Validate() const;  ///< empty if valid
+  /// The key of the random streams: seed_name, or name when it is empty.
+  const std::string& StreamKey() const { return seed_name.empty() ? name : seed_name; }
   /// The voyage (throws std::invalid_argument for an invalid segment).
   Voyage MakeVoyage() const { return Voyage(initial_speed, initial_heading, segments); }
 };

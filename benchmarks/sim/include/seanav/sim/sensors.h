@@ -146,6 +146,28 @@ class MatchedImuErrors {
   Eigen::Vector3d b_g_, b_a_;
 };
 
+/// An IMU fault injected into the measured rows (realistic mode only; scenario key imu_faults,
+/// docs/sensors.md). Its window is the rows with start < t - t0 <= start + duration.
+struct ImuFaultSpec {
+  enum class Type {
+    kGap,         ///< the rows are dropped (a data set with a hole in its IMU)
+    kSaturation,  ///< the axis is clipped at +-range
+    kStuck,       ///< the axis repeats the value of the window's first row
+  };
+  Type type = Type::kGap;
+  int axis = -1;          ///< 0-2 gyro x, y, z; 3-5 accel x, y, z (-1 for a gap)
+  double start = 0.0;     ///< s from the voyage's start
+  double duration = 0.0;  ///< s, > 0
+  double range = 0.0;     ///< saturation: rad/s (gyro) or m/s^2 (accel), > 0
+
+  std::string Validate() const;
+  /// "gap" / "saturation" / "stuck"; ParseImuFaultType throws std::invalid_argument otherwise.
+  static const char* TypeName(Type t);
+};
+ImuFaultSpec::Type ParseImuFaultType(const std::string& name);
+/// gyro_x .. accel_z -> 0..5; throws std::invalid_argument otherwise.
+int ParseImuAxis(const std::string& name);
+
 /// GNSS errors beyond white noise (realistic mode; outages apply in both modes).
 struct GnssErrorParams {
   Eigen::Vector3d gm_sigma_pos =
@@ -154,8 +176,17 @@ struct GnssErrorParams {
   Eigen::Vector3d gm_sigma_vel = Eigen::Vector3d::Zero();  ///< Gauss-Markov velocity error (m/s)
   double gm_tau_vel = 10.0;                                ///< s
   double outlier_probability = 0.0;                        ///< per fix
-  double outlier_size = 0.0;  ///< 1-sigma per axis of an outlier's extra position error (m)
-  double latency = 0.0;       ///< s: a fix stamped t measures the antenna at t - latency
+  /// An outlier's extra position error, one of two shapes (not both):
+  ///  - outlier_size > 0: N(0, outlier_size^2) per axis N, E, D (m; key outlier_size_m);
+  ///  - outlier_range_max > 0: a 3D offset (N, E, D) of length uniform in
+  ///    [outlier_range_min, outlier_range_max] (m) in a direction uniform on the sphere (key
+  ///    outlier_range_m: [min, max]), so "off by 30-100 m" means exactly that.
+  /// Drawn from their own random stream (kStreamGnssOutliers), so a scenario with outliers and
+  /// one without give otherwise identical fixes for one seed.
+  double outlier_size = 0.0;
+  double outlier_range_min = 0.0;  ///< m
+  double outlier_range_max = 0.0;  ///< m, 0 = the range is not used
+  double latency = 0.0;            ///< s: a fix stamped t measures the antenna at t - latency
   /// Windows [start, end) in s from the voyage start without fixes (both modes).
   std::vector<std::pair<double, double>> outages;
 

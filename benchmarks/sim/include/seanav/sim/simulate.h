@@ -32,6 +32,9 @@ struct SimulationOptions {
 /// The random stream names (one generator per sensor and run).
 inline constexpr const char* kStreamImu = "imu";
 inline constexpr const char* kStreamGnss = "gnss";
+/// GNSS outliers (realistic mode): which fixes, and their offsets. Apart from the other GNSS
+/// errors so that outliers on or off leave every other draw as it was.
+inline constexpr const char* kStreamGnssOutliers = "gnss_outliers";
 inline constexpr const char* kStreamInitial = "initial";
 
 /// What a simulation computes that does not depend on the seed: the voyage's truth and the
