@@ -75,7 +75,9 @@ def main():
             cells = []
             for x in sc:
                 n, miss = int(x["fixes"]), int(x["missing"])
-                cells.append("-" if miss == n else f"{float(x['max_h_m']):.2f}")
+                v = float(x["max_h_m"])
+                # No estimate inside the window (gnss alone has none while GNSS is withheld).
+                cells.append("-" if miss == n or v != v else f"{v:.2f}")
         lines.append(f"| {est} | " + " | ".join(cells) + " |")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(a.out, "table.md"), "w") as f:

@@ -1,4 +1,5 @@
 // seanav-run: one estimator on one data set; writes its estimate and prints its metrics.
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
@@ -49,10 +50,54 @@ void PrintEstimators() {
       "NAME: VALUE); units as listed. The options used are written to OUT/options.yaml.\n");
 }
 
+// IMU stamps later by dt (s), said the other way round: every fix dt earlier. Fixes that leave
+// the IMU's span are dropped; their number is returned.
+std::size_t ShiftGnss(double dt, TimeNs t0, TimeNs t_last, std::vector<GnssFix>* fixes) {
+  std::vector<GnssFix> kept;
+  for (GnssFix f : *fixes) {
+    f.t -= SecondsToNs(dt);
+    if (f.t > t0 && f.t <= t_last) kept.push_back(f);
+  }
+  const std::size_t lost = fixes->size() - kept.size();
+  *fixes = std::move(kept);
+  return lost;
+}
+
+// The IMU-GNSS time offset that best explains the data to eskf: the innovations' negative
+// log-likelihood (eval::InnovationNegLogLikelihood, NIS capped at 50) over a grid of 25 offsets
+// in [-range, range], refined by a parabola through the best and its neighbours.
+double EstimateTimeOffset(const Dataset& d, double range) {
+  const auto eskf = MakeEstimator("eskf", {});
+  const TimeNs t_last = d.imu.empty() ? 0 : d.imu.back().t;
+  const int n = 25;
+  std::vector<double> dt(n), nll(n);
+  std::printf("time offset (IMU stamps + dt)  innovation -log L   fixes used\n");
+  for (int i = 0; i < n; ++i) {
+    dt[i] = -range + 2.0 * range * i / (n - 1);
+    Dataset s = d;
+    ShiftGnss(dt[i], d.info.initial.t, t_last, &s.gnss);
+    nll[i] = eval::InnovationNegLogLikelihood(eskf->Run(s).innovations, 50.0);
+    std::printf("  %+9.4f s                     %14.1f   %zu\n", dt[i], nll[i], s.gnss.size());
+  }
+  const int b = static_cast<int>(std::min_element(nll.begin(), nll.end()) - nll.begin());
+  double best = dt[b];
+  if (b > 0 && b < n - 1) {
+    const double den = nll[b - 1] - 2.0 * nll[b] + nll[b + 1];
+    if (den > 0.0) best += 0.5 * (dt[1] - dt[0]) * (nll[b - 1] - nll[b + 1]) / den;
+  } else {
+    std::fprintf(stderr,
+                 "seanav-run: the best time offset lies at the edge of [-%g, %g] s: widen "
+                 "--estimate-time-offset\n",
+                 range, range);
+  }
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string name, dataset, out, options_file, drop_arg, point_arg, align_arg;
+  double offset_range = 0.0;
   std::vector<std::string> sets;
   po::options_description opts(
       "seanav-run: run one estimator on a data set (docs/estimators.md)\n\n"
@@ -86,7 +131,10 @@ int main(int argc, char** argv) {
       "the IMU")(
       "align", po::value(&align_arg)->default_value("given"),
       "given (the data set's initial estimate), wahba or level_cog: align over the first 60 s "
-      "and start there, dropping the data before (docs/alignment.md)");
+      "and start there, dropping the data before (docs/alignment.md)")(
+      "estimate-time-offset", po::value(&offset_range),
+      "R (s): estimate a constant IMU-GNSS time offset in [-R, R] before the run, by the "
+      "innovations' likelihood of eskf runs over a grid, and run with it (docs/logs.md)");
   po::variables_map vm;
   if (const int rc = app::ParseCommandLine("seanav-run", argc, argv, opts, &vm); rc >= 0) return rc;
   if (vm.count("list")) {
@@ -123,6 +171,18 @@ int main(int argc, char** argv) {
       d.gnss = dropped.kept;
       std::fprintf(stderr, "seanav-run: %zu GNSS fixes withheld in %zu windows, %zu kept\n",
                    dropped.dropped.size(), drops.size(), dropped.kept.size());
+    }
+    if (offset_range != 0.0) {
+      if (!(offset_range > 0.0 && offset_range <= 5.0))
+        throw std::invalid_argument("--estimate-time-offset: expected a range in (0, 5] s");
+      const double off = EstimateTimeOffset(d, offset_range);
+      const TimeNs t_last = d.imu.empty() ? 0 : d.imu.back().t;
+      const std::size_t lost = ShiftGnss(off, d.info.initial.t, t_last, &d.gnss);
+      for (GnssFix& f : dropped.dropped) f.t -= SecondsToNs(off);  // scored on the same clock
+      std::printf(
+          "time offset estimated: %+.4f s added to the IMU stamps (on top of the data set's); "
+          "%zu fixes left the IMU's span\n",
+          off, lost);
     }
     AlignmentOptions align;
     if (!ParseAlignmentMethod(align_arg, &align.method))

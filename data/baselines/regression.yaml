@@ -2,13 +2,13 @@
 relative_tolerance: 0.05
 cases:
   coastal/industrial/realistic/seed0/eskf:
-    att_rms_deg: 1.1549404396303102
-    h_p95_m: 0.700177388370336
-    h_rms_m: 0.40285168838108
-    nees_pos: 3.0500298885504593
-    pos3d_rms_m: 0.6757193845874364
-    vel_rms_m_s: 0.03657200700212602
-    yaw_rms_deg: 1.1531872866554382
+    att_rms_deg: 0.712237173896319
+    h_p95_m: 0.678401696336667
+    h_rms_m: 0.4017207935082282
+    nees_pos: 2.9772059133255007
+    pos3d_rms_m: 0.6501030653327379
+    vel_rms_m_s: 0.03475794508106265
+    yaw_rms_deg: 0.7098658419394379
   harbour/industrial/matched/seed0/eskf:
     att_rms_deg: 0.712582681618006
     h_p95_m: 0.6250341934422882
@@ -26,18 +26,18 @@ cases:
     vel_rms_m_s: 0.013216323229045122
     yaw_rms_deg: 0.1285226425306253
   trawler/industrial/realistic/seed0/eskf:
-    att_rms_deg: 1.043256380249693
-    h_p95_m: 0.9349913014921666
-    h_rms_m: 0.5522501729111857
-    nees_pos: 2.458838200822936
-    pos3d_rms_m: 0.9915485019844821
-    vel_rms_m_s: 0.04136199284722784
-    yaw_rms_deg: 1.0425093259159228
+    att_rms_deg: 1.0385336670932388
+    h_p95_m: 0.9315448918469121
+    h_rms_m: 0.5898189740292005
+    nees_pos: 2.4689799165706128
+    pos3d_rms_m: 0.9508166684974537
+    vel_rms_m_s: 0.041220013376654055
+    yaw_rms_deg: 1.0378570516608951
   trawler/industrial/realistic/seed0/rts:
-    att_rms_deg: 0.6573306223240994
-    h_p95_m: 0.6007444991811136
-    h_rms_m: 0.37079573024193624
-    nees_pos: 3.0646329271666097
-    pos3d_rms_m: 0.6776795083477789
-    vel_rms_m_s: 0.01874008459305115
-    yaw_rms_deg: 0.6572318086853438
+    att_rms_deg: 0.6515754846448539
+    h_p95_m: 0.6751065618035713
+    h_rms_m: 0.40214606953262116
+    nees_pos: 2.818655603687537
+    pos3d_rms_m: 0.5928012808532922
+    vel_rms_m_s: 0.018902702588771587
+    yaw_rms_deg: 0.651399249799745

@@ -25,8 +25,9 @@ PARTS = {
                 {"Eigen", "boost"}),
     "sim": ("benchmarks/sim", {"core", "internal", "sim"}, {"Eigen"}, {"Eigen", "yaml-cpp"}),
     "eval": ("benchmarks/eval", {"core", "eval"}, {"Eigen"}, {"Eigen", "boost"}),
-    # Readers of real logs into core's data set, beside the simulator.
-    "logs": ("benchmarks/logs", {"core", "logs"}, {"Eigen"}, {"Eigen"}),
+    # Readers of real logs into core's data set, beside the simulator; their YAML files (the IMU
+    # mapping, the import config) through core's strict reader.
+    "logs": ("benchmarks/logs", {"core", "internal", "logs"}, {"Eigen"}, {"Eigen", "yaml-cpp"}),
     # Suites, results and reports: beside the solvers, on sim and eval (internal, not installed).
     "bench": ("benchmarks/bench", {"core", "internal", "solvers", "sim", "eval", "bench"},
               {"Eigen", "nlohmann"}, {"Eigen", "nlohmann", "yaml-cpp", "boost"}),

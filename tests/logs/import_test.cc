@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -147,6 +148,49 @@ TEST(Import, SyntheticLogBecomesALevelBodyFrameDataSet) {
       << back.info.records[0].yaml;
 }
 
+void Put32(std::string* s, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) s->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+
+TEST(Import, ArrivalTimingUsesTheTagsByteOffsetsWithCrLfStripped) {
+  WriteLog();
+  // The stream as logged had "\r\n" line ends; the CSV has "\n". Every row arrives 150 ms
+  // after its tick time from the tag's start: a tag at each row's end, in stream bytes.
+  std::ifstream in(Dir() / "imu.csv");
+  std::string tag = "TIMETAG RTKLIB demo5";
+  tag.resize(60, '\0');
+  Put32(&tag, 7u);
+  Put32(&tag, 1752003261u);  // 2025-07-08 19:34:21 without leap seconds (Python calendar.timegm)
+  std::uint64_t f = 0;
+  const double frac = 0.854;
+  std::memcpy(&f, &frac, 8);
+  for (int i = 0; i < 8; ++i) tag.push_back(static_cast<char>((f >> (8 * i)) & 0xff));
+  std::string line;
+  std::uint64_t bytes = 0;
+  long first_tick = -1;
+  while (std::getline(in, line)) {
+    bytes += line.size() + 2;
+    const long tick = std::stol(line.substr(line.rfind(',') + 1));
+    if (first_tick < 0) first_tick = tick;
+    Put32(&tag, static_cast<std::uint32_t>(tick - first_tick + 150));
+    Put32(&tag, static_cast<std::uint32_t>(bytes));
+  }
+  Write("imu.csv.tag", tag);
+  std::string cfg = Config("  timing: arrival\n");
+  const std::size_t at = cfg.find("  start_gpst");
+  cfg.replace(at, cfg.find('\n', at) + 1 - at, "  tag: imu.csv.tag\n");
+  Write("import_arrival.yaml", cfg);
+  ImportReport rep;
+  (void)ImportLog(ReadImportConfig((Dir() / "import_arrival.yaml").string()), &rep);
+  EXPECT_TRUE(rep.arrival_used);
+  EXPECT_TRUE(rep.arrival_crlf_added);
+  EXPECT_NEAR(rep.arrival_median_s, 0.150, 1e-9);
+  EXPECT_NEAR(rep.arrival_max_s, 0.150, 1e-9);
+  // The repeated row's tag comes 8 ms after its predecessor's: the kept rows all read 150 ms.
+  EXPECT_EQ(rep.epoch_gpst,
+            GpstFromCalendar(2025, 7, 8, 19, 34, 21.854) + 150'000'000 - 125'000'000);
+}
+
 TEST(Import, ConfigErrorsNameTheLine) {
   WriteLog();
   auto error = [](const std::string& text) {
@@ -181,8 +225,14 @@ TEST(Import, SharedDriveLogIfPresent) {
       (fs::path(SEANAV_SOURCE_DIR) / "data/logs/rtklibexplorer_drive/import.yaml").string());
   ImportReport rep;
   const Dataset d = ImportLog(c, &rep);
-  // The tag file's start (README: 19:34:21.854 GPST) less the README's 0.125 s.
-  EXPECT_EQ(FormatGpst(rep.epoch_gpst).substr(0, 23), "2025-07-08 19:34:21.729");
+  // Rows stamped as received: the tag's offsets count "\r\n" line ends (the stream's 2530622
+  // bytes are the file's 2475762 plus one per line), and the rows arrive 130-155 ms after
+  // their tick time from the tag's start (19:34:21.854; an independent Python count on every
+  // 500th row); less the README's 0.125 s.
+  EXPECT_TRUE(rep.arrival_crlf_added);
+  EXPECT_GT(rep.arrival_median_s, 0.130);
+  EXPECT_LT(rep.arrival_median_s, 0.155);
+  EXPECT_EQ(FormatGpst(rep.epoch_gpst).substr(0, 23), "2025-07-08 19:34:21.871");
   EXPECT_EQ(rep.imu.repeated, 1138u);
   EXPECT_EQ(rep.gnss_read, 2197u);
   // The README's mounting makes the car level at rest (a parked car: within 3 deg) and the

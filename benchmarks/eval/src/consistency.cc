@@ -250,6 +250,19 @@ const MonteCarloNisKind* MonteCarloNis::Find(const std::string& kind) const {
   return nullptr;
 }
 
+double InnovationNegLogLikelihood(const std::vector<Innovation>& innovations, double nis_cap) {
+  double nll = 0.0;
+  for (const Innovation& in : innovations) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(in.S);
+    if (llt.info() != Eigen::Success)
+      throw std::invalid_argument("innovation of " + in.kind + ": S is not positive definite");
+    const double nis = llt.solve(in.y).dot(in.y);
+    const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+    nll += 0.5 * (std::min(nis, nis_cap) + log_det);
+  }
+  return nll;
+}
+
 NisResult ComputeNis(const std::vector<Innovation>& innovations, const NisOptions& options) {
   NisResult r;
   for (const std::string& kind : KindsOf(innovations))

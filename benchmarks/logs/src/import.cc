@@ -121,8 +121,9 @@ ImportConfig ReadImportConfig(const std::string& path) {
   c.log_dir = r.String(y, "log_dir", "import", false);
 
   const YAML::Node im = r.Get(y, "imu", "import");
-  r.Keys(im, "imu",
-         {"file", "mapping", "tag", "start_gpst", "time_offset_s", "noise", "unmodelled"});
+  r.Keys(
+      im, "imu",
+      {"file", "mapping", "tag", "timing", "start_gpst", "time_offset_s", "noise", "unmodelled"});
   c.imu_file = r.String(im, "file", "imu");
   c.imu_mapping = r.String(im, "mapping", "imu");
   c.imu_tag = r.String(im, "tag", "imu", false);
@@ -134,6 +135,15 @@ ImportConfig ReadImportConfig(const std::string& path) {
       r.Fail(im["start_gpst"], "imu: give either a tag file or start_gpst, not both");
   }
   c.imu_time_offset_s = r.Number(im, "time_offset_s", "imu", 0.0);
+  if (im["timing"]) {
+    const std::string t = r.String(im, "timing", "imu");
+    if (t == "arrival")
+      c.arrival_timing = true;
+    else if (t != "tick")
+      r.Fail(im["timing"], "imu.timing: expected tick or arrival, got '" + t + "'");
+    if (c.arrival_timing && c.imu_tag.empty())
+      r.Fail(im["timing"], "imu.timing: arrival needs a tag file (imu.tag)");
+  }
   const YAML::Node n = r.Get(im, "noise", "imu");
   r.Keys(n, "imu.noise",
          {"gyro_noise_rad_s_sqrt_hz", "accel_noise_m_s2_sqrt_hz", "gyro_bias_rw_rad_s2_sqrt_hz",
@@ -244,6 +254,16 @@ std::string FormatGpst(GpstNs t) {
 
 std::vector<std::string> ImportReport::Lines() const {
   std::vector<std::string> out = ImuCsvReportLines(imu);
+  if (arrival_used) {
+    std::ostringstream a;
+    a.precision(4);
+    a << "arrival timing: rows received " << arrival_median_s * 1e3
+      << " ms (median) after their tick time from the tag's start, " << arrival_min_s * 1e3
+      << " .. " << arrival_max_s * 1e3 << " ms; tag offsets "
+      << (arrival_crlf_added ? "count \\r\\n line ends (one byte per line more than the file)"
+                             : "match the file's bytes");
+    out.push_back(a.str());
+  }
   out.push_back("data set t = 0 at " + FormatGpst(epoch_gpst));
   std::ostringstream o;
   o << "GNSS epochs: " << gnss_read << " read, " << gnss_kept << " kept; by quality flag:";
@@ -279,9 +299,44 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   std::vector<GpstNs> gpst(imu.rows.size());
   switch (mapping.time_base) {
     case ImuCsvMapping::TimeBase::kTick: {
-      const GpstNs start = c.imu_tag.empty() ? c.imu_start_gpst : ReadRtklibTag(c.TagPath()).start;
+      if (c.imu_tag.empty()) {
+        for (std::size_t i = 0; i < imu.rows.size(); ++i)
+          gpst[i] =
+              c.imu_start_gpst + SecondsToNs(imu.rows[i].time_s - imu.rows[0].time_s) + offset;
+        break;
+      }
+      const TimeTagFile tag = ReadRtklibTag(c.TagPath());
+      GpstNs shift = 0;
+      if (c.arrival_timing) {
+        // The tag's byte offsets count the stream as logged; a file whose "\r\n" line ends
+        // were turned into "\n" is one byte per line shorter. Which it is: the rule under which
+        // the last row's end is the tag file's last offset (nothing else fits a whole log).
+        const ImuCsvRow& last = imu.rows.back();
+        const std::uint64_t last_tag = tag.tags.empty() ? 0 : tag.tags.back().offset;
+        bool add_line = false;
+        if (last.end_byte + (last.crlf ? 0 : last.line) == last_tag)
+          add_line = !last.crlf;
+        else if (last.end_byte != last_tag)
+          throw DataError(c.TagPath() + ": its last byte offset (" + std::to_string(last_tag) +
+                          ") is neither the IMU log's end (" + std::to_string(last.end_byte) +
+                          " bytes) nor that with \\r\\n line ends; arrival timing cannot "
+                          "place the rows (use timing: tick)");
+        std::vector<double> d;
+        d.reserve(imu.rows.size());
+        for (const ImuCsvRow& row : imu.rows) {
+          const std::uint64_t o = row.end_byte + (add_line ? row.line : 0);
+          const GpstNs tick_time = tag.start + SecondsToNs(row.time_s - imu.rows[0].time_s);
+          d.push_back(NsToSeconds(tag.GpstAtOffset(o) - tick_time));
+        }
+        rep.arrival_used = true;
+        rep.arrival_crlf_added = add_line;
+        rep.arrival_min_s = *std::min_element(d.begin(), d.end());
+        rep.arrival_max_s = *std::max_element(d.begin(), d.end());
+        rep.arrival_median_s = Median(d);
+        shift = SecondsToNs(rep.arrival_median_s);
+      }
       for (std::size_t i = 0; i < imu.rows.size(); ++i)
-        gpst[i] = start + SecondsToNs(imu.rows[i].time_s - imu.rows[0].time_s) + offset;
+        gpst[i] = tag.start + shift + SecondsToNs(imu.rows[i].time_s - imu.rows[0].time_s) + offset;
       break;
     }
     case ImuCsvMapping::TimeBase::kGpstSeconds:

@@ -225,7 +225,9 @@ ImuCsv ReadImuCsv(const std::string& path, const ImuCsvMapping& m) {
     if (last_without_newline) eol = text.size();
     ++line;
     std::size_t end = eol;
-    if (end > pos && text[end - 1] == '\r') --end;
+    const bool crlf = end > pos && text[end - 1] == '\r';
+    if (crlf) --end;
+    const std::size_t end_byte = last_without_newline ? eol : eol + 1;
     const char* b = text.data() + pos;
     const char* e = text.data() + end;
     pos = eol + 1;
@@ -278,6 +280,8 @@ ImuCsv ReadImuCsv(const std::string& path, const ImuCsvMapping& m) {
     }
     ImuCsvRow row;
     row.line = line;
+    row.end_byte = end_byte;
+    row.crlf = crlf;
     double t = 0.0;
     bool ok = number(m.time_column, "time", &t);
     Eigen::Vector3d w, f;

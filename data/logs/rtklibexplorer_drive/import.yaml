@@ -12,7 +12,8 @@ imu:
   file: imu_1934.csv
   mapping: imu_mapping.yaml
   tag: imu_1934.csv.tag
-  time_offset_s: -0.125        # the logging delay the README gives
+  timing: arrival              # rows stamped as the logger received them (the tag's offsets)
+  time_offset_s: -0.125        # the logging delay the README gives, on those arrival times
   noise:
     gyro_noise_rad_s_sqrt_hz: 6.632251157578452e-05     # 0.0038 deg/s/sqrt(Hz)
     accel_noise_m_s2_sqrt_hz: 6.864655e-04              # 70 ug/sqrt(Hz)
@@ -20,6 +21,17 @@ imu:
     accel_bias_rw_m_s3_sqrt_hz: 6.864655e-05            # 7 ug/sqrt(s)
     gyro_bias_sigma_rad_s: 0.008726646259971648         # 0.5 deg/s turn-on (consumer MEMS)
     accel_bias_sigma_m_s2: 0.294                        # 30 mg turn-on
+  # Beyond white noise and bias random walk: magnitudes typical of consumer MEMS datasheets
+  # (not from the log's README), so the filter does not trust the model more than it deserves
+  # (docs/estimators.md, "Honest noise"). Without them eskf rejects about twice as many fixes.
+  unmodelled:
+    gyro_scale: 0.01                          # 1%
+    accel_scale: 0.01
+    gyro_misalignment_rad: 0.005              # 0.3 deg
+    accel_misalignment_rad: 0.005
+    gyro_g_sensitivity_rad_s_per_m_s2: 1.8e-4 # 0.1 deg/s/g
+    gyro_bias_instability_rad_s: 5.0e-5       # 10 deg/h
+    accel_bias_instability_m_s2: 1.0e-3       # 0.1 mg
 mounting:
   # IMU to body: roll 180, yaw 180, then the residual (0, -6.79, 5.35) deg (roll, pitch, yaw).
   sensor_to_body_deg: [[180, 0, 180], [0, -6.79, 5.35]]

@@ -117,6 +117,14 @@ struct NisResult {
 /// throws std::invalid_argument.
 NisResult ComputeNis(const std::vector<Innovation>& innovations, const NisOptions& options = {});
 
+/// The innovations' negative log-likelihood under the estimator's own model, up to a constant:
+/// 0.5 sum_k (min(y_k^T S_k^-1 y_k, nis_cap) + ln det S_k) over every innovation, rejected ones
+/// included with their NIS capped (so one outlier cannot decide, and a run that rejects more is
+/// not rewarded for it). The lower, the better the data fit the model: seanav-run
+/// --estimate-time-offset compares IMU-GNSS time offsets by it. An S that is not positive
+/// definite throws std::invalid_argument.
+double InnovationNegLogLikelihood(const std::vector<Innovation>& innovations, double nis_cap);
+
 /// NIS averaged over Monte-Carlo runs, innovation by innovation, of one kind.
 struct MonteCarloNisKind {
   std::string kind;

@@ -41,8 +41,15 @@ struct ImportConfig {
   /// GPST of the first row (ns since the GPS epoch) when no tag file is given (tick time base).
   GpstNs imu_start_gpst = 0;
   bool imu_start_given = false;
-  /// s added to the IMU stamps: t_true = t_stamp + offset (the drive log: -0.125 s, a logging
-  /// delay; docs/logs.md).
+  /// How the rows are put on GPST with a tag file (tick time base): `tick` (default): the first
+  /// row at the tag's start, the rest by their tick; `arrival`: by their tick, shifted by the
+  /// median over rows of (arrival - tick time), a row's arrival being the time the tag file says
+  /// its last byte had been written. The logger's host received the rows some 100 ms after the
+  /// tag's start; `arrival` stamps them as received, as RTKLIB does, and the offset below then
+  /// takes off the transport delay.
+  bool arrival_timing = false;
+  /// s added to the IMU stamps: t_true = t_stamp + offset (the drive log: -0.125 s on its
+  /// arrival times, a logging delay; docs/logs.md).
   double imu_time_offset_s = 0.0;
   ImuNoiseParams imu_noise;            ///< the estimators' noise model (dataset.yaml units)
   ImuUnmodelledErrors imu_unmodelled;  ///< optional
@@ -89,6 +96,10 @@ ImportConfig ReadImportConfig(const std::string& path);
 struct ImportReport {
   ImuCsvReport imu;
   GpstNs epoch_gpst = 0;  ///< GPST of the data set's t = 0
+  /// With arrival timing: arrival - tick time over the rows (s): median (the shift applied),
+  /// smallest and largest, and the stream bytes per file byte rule used ("\r\n" stripped or not).
+  double arrival_median_s = 0.0, arrival_min_s = 0.0, arrival_max_s = 0.0;
+  bool arrival_used = false, arrival_crlf_added = false;
   std::size_t gnss_read = 0, gnss_kept = 0;
   std::size_t gnss_before_imu = 0, gnss_after_imu = 0;  ///< dropped: outside the IMU's span
   std::size_t gnss_quality_dropped = 0, gnss_floored_pos = 0, gnss_floored_vel = 0;

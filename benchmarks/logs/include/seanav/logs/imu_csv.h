@@ -68,6 +68,10 @@ struct ImuCsvRow {
   Eigen::Vector3d w_s = Eigen::Vector3d::Zero();  ///< mean rate over the row, sensor frame (rad/s)
   Eigen::Vector3d f_s = Eigen::Vector3d::Zero();  ///< mean specific force (m/s^2)
   std::size_t line = 0;
+  /// Bytes of the file up to the end of this row's line, its newline included (where a stream
+  /// logger's .tag byte offsets point), and whether the line ended in "\r\n".
+  std::size_t end_byte = 0;
+  bool crlf = false;
 };
 
 /// What the reader saw, for the import report. Nothing it left out goes unsaid.
