@@ -22,9 +22,17 @@ endif()
 option(SEANAV_WERROR "Treat compiler warnings as errors" ${_seanav_werror_default})
 option(SEANAV_BUILD_TESTS "Build the test suite" ON)
 option(SEANAV_BUILD_BENCHMARKS "Build the seanav-* tools and the speed benchmarks" ON)
+# libFuzzer targets of the readers (tests/fuzz, docs/testing.md); clang only, the `fuzz` preset.
+option(SEANAV_FUZZ "Build the libFuzzer targets of the readers (clang)" OFF)
+if(SEANAV_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "SEANAV_FUZZ needs clang (libFuzzer): use the fuzz preset, or "
+                      "-DCMAKE_CXX_COMPILER=clang++")
+endif()
 
 # Never -march=native: Eigen's alignment must match Debian's Ceres build.
-set(SEANAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+# -Wshadow=local is GCC's; clang (the fuzz preset) has no such option.
+set(SEANAV_WARNINGS -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
+                    -Wnon-virtual-dtor)
 if(SEANAV_WERROR)
   list(APPEND SEANAV_WARNINGS -Werror)
 endif()
@@ -52,6 +60,9 @@ add_subdirectory(benchmarks)  # sim and eval always (the tests use them); tools 
 if(SEANAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SEANAV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installed package: find_package(seanav) gives seanav::core, seanav::factors, seanav::solvers,

@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 (bookworm) packages seanav builds, tests and plots with.
 # Idempotent: a quiet no-op when everything is present. Run as root (or with sudo available).
+# Usage: scripts/setup.sh [--fuzz]
+#   --fuzz  also clang, libFuzzer and the LLVM coverage tools, for the fuzz preset
+#           (scripts/fuzz.sh, docs/testing.md); the normal build and CI do not need them.
 set -euo pipefail
+fuzz=0
+case "${1:-}" in
+  "") ;;
+  --fuzz) fuzz=1 ;;
+  -h|--help) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) echo "setup.sh: unknown argument $1 (usage: setup.sh [--fuzz])" >&2; exit 2 ;;
+esac
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config         # compiler and build tools
@@ -15,6 +25,14 @@ PACKAGES=(
   libgeographiclib-dev                                 # independent oracle for the Earth model (tests)
   python3 python3-numpy python3-matplotlib             # plots (always /usr/bin/python3)
 )
+# The sanitize preset (CI's sanitizer stage) needs nothing more: GCC's ASan and UBSan runtimes
+# (libasan8, libubsan1) come with build-essential.
+if [ $fuzz -eq 1 ]; then
+  PACKAGES+=(
+    clang libclang-rt-14-dev                           # clang 14 and libFuzzer (-fsanitize=fuzzer)
+    llvm-14                                            # llvm-profdata-14, llvm-cov-14 (fuzz.sh --coverage)
+  )
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
