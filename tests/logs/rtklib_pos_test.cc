@@ -133,6 +133,21 @@ TEST(RtklibPos, QualityFilterAndSigmaFloorAreCountedAndFloatFlagsRead) {
   EXPECT_FALSE(p.epochs[0].fix.has_velocity);
 }
 
+// Found by rtklib_pos_fuzz: a year or GPS week far out overflowed the int64 ns of GPST
+// (undefined behaviour) instead of being refused.
+TEST(RtklibPos, TimesBeyondTheInt64SpanAreRefused) {
+  const std::string h = kHeader;
+  std::string e = Error(h + "4050/07/08" + kLine1.substr(10));
+  EXPECT_NE(e.find(":3:1: the year 4050 is outside 1980 to 2179"), std::string::npos) << e;
+  e = Error(h + "756236 243258.499" + kLine1.substr(23));
+  EXPECT_NE(e.find(":3:1: expected a GPS week in [0, 10434]"), std::string::npos) << e;
+  // The last week and year taken: week 10434 holds 2179-12-31 (Python's datetime: 73043 days
+  // after 1980-01-06).
+  EXPECT_EQ(Error(h + "10434 0.000" + kLine1.substr(23)), "");
+  EXPECT_EQ(GpstFromCalendar(2179, 12, 31, 0, 0, 0.0), 73043LL * 86400 * kNsPerSecond);
+  EXPECT_THROW(GpstFromCalendar(1979, 12, 31, 0, 0, 0.0), std::invalid_argument);
+}
+
 TEST(RtklibPos, BadInputIsRefusedWithLineAndColumn) {
   const std::string h = kHeader;
   std::string e =

@@ -15,6 +15,9 @@ namespace seanav::logs {
 namespace {
 
 constexpr std::int64_t kNsPerDay = 86400LL * kNsPerSecond;
+// The times a solution may have: from the GPS epoch to the end of 2179, GPS week 10434, well
+// inside the int64 ns of GpstNs (292 years), so no product of a date overflows.
+constexpr int kFirstYear = 1980, kLastYear = 2179, kLastWeek = 10434;
 
 // Days from 1970-01-01 to a proleptic Gregorian date: the era arithmetic of the civil
 // calendar (400-year cycles of 146097 days; years counted from March so the leap day is last),
@@ -95,6 +98,9 @@ GpstNs GpstFromWeekSeconds(int week, double seconds_of_week) {
 
 GpstNs GpstFromCalendar(int year, int month, int day, int hour, int minute, double second) {
   static const int kDays[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  if (year < kFirstYear || year > kLastYear)
+    throw std::invalid_argument("the year " + std::to_string(year) + " is outside " +
+                                std::to_string(kFirstYear) + " to " + std::to_string(kLastYear));
   if (month < 1 || month > 12 || day < 1 ||
       day > kDays[month - 1] + (month == 2 && LeapYear(year) ? 1 : 0))
     throw std::invalid_argument("not a date: " + std::to_string(year) + "/" +
@@ -163,8 +169,9 @@ PosFile ReadRtklibPos(const std::string& path, const PosOptions& options) {
     } else {
       const int week = r.Integer(f[0], "GPS week");
       const double tow = r.Number(f[1], "seconds of week");
-      if (week < 0 || tow < 0.0 || tow >= 604800.0)
-        r.Fail(f[0], "expected a GPS week >= 0 and seconds of week in [0, 604800)");
+      if (week < 0 || week > kLastWeek || tow < 0.0 || tow >= 604800.0)
+        r.Fail(f[0], "expected a GPS week in [0, " + std::to_string(kLastWeek) +
+                         "] and seconds of week in [0, 604800)");
       t = GpstFromWeekSeconds(week, tow);
     }
     if (out.time_system == "UTC") t += GpsUtcLeapSeconds(t) * kNsPerSecond;

@@ -30,7 +30,8 @@ using GpstNs = std::int64_t;
 /// ns since the GPS epoch of a GPS week and seconds of week.
 GpstNs GpstFromWeekSeconds(int week, double seconds_of_week);
 /// ns since the GPS epoch of a calendar date and time of day in GPST. Throws
-/// std::invalid_argument for an invalid date or a time outside [0, 86400).
+/// std::invalid_argument for an invalid date, a year outside 1980 to 2179, or a time outside
+/// [0, 86400). The reader takes GPS weeks 0 to 10434 (the same span).
 GpstNs GpstFromCalendar(int year, int month, int day, int hour, int minute, double second);
 /// GPST - UTC (s) at a UTC instant given as ns since 1980-01-06 00:00:00 UTC: the leap seconds
 /// inserted since 1980 (IERS Bulletin C; 18 s since 2017-01-01). Valid until the next leap
