@@ -524,8 +524,9 @@ Dataset ReadDataset(const std::string& dir) {
   const YAML::Node q = in.Get(ini, "q_nb_wxyz", "initial");
   if (!q.IsSequence() || q.size() != 4)
     in.Fail(q, "initial.q_nb_wxyz: expected 4 numbers qw, qx, qy, qz");
-  e.q_nb = Eigen::Quaterniond(q[0].as<double>(), q[1].as<double>(), q[2].as<double>(),
-                              q[3].as<double>());
+  const std::string qw = "initial.q_nb_wxyz";
+  e.q_nb = Eigen::Quaterniond(in.ToNumber(q[0], qw), in.ToNumber(q[1], qw), in.ToNumber(q[2], qw),
+                              in.ToNumber(q[3], qw));
   if (std::abs(e.q_nb.norm() - 1.0) > 1e-6) in.Fail(q, "initial.q_nb_wxyz: not a unit quaternion");
   e.q_nb.normalize();
   e.b_g = in.Vec3(ini, "gyro_bias_rad_s", "initial");

@@ -71,6 +71,18 @@ class DatasetFiles : public ::testing::Test {
     return "no error";
   }
 
+  // Replaces the text from `from` to the end of its line in dataset.yaml by `to`.
+  void EditYaml(const std::string& from, const std::string& to) {
+    std::ifstream in(dir_ + "/dataset.yaml");
+    std::stringstream all;
+    all << in.rdbuf();
+    std::string y = all.str();
+    const std::size_t at = y.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    y.replace(at, y.find('\n', at) - at, to);
+    std::ofstream(dir_ + "/dataset.yaml", std::ios::trunc) << y;
+  }
+
   std::string dir_;
   Dataset data_;
 };
@@ -273,6 +285,15 @@ TEST_F(DatasetFiles, BadSigmaAndBadYaml) {
   y.replace(y.find("rate_hz: 100"), 12, "rate_hz: fast");
   std::ofstream(dir_ + "/dataset.yaml", std::ios::trunc) << y;
   EXPECT_THAT(ReadError(), HasSubstr("imu.rate_hz: expected a number"));
+}
+
+// Inputs dataset_fuzz found escaping the reader: each must be a DataError naming the line.
+TEST_F(DatasetFiles, FuzzFindingsAreRefusedWithTheLine) {
+  // The initial quaternion's numbers went to yaml-cpp unchecked (YAML::BadConversion).
+  EditYaml("q_nb_wxyz:", "q_nb_wxyz: [1, 0, 0, x]");
+  EXPECT_THAT(ReadError(),
+              ::testing::MatchesRegex(
+                  ".*dataset.yaml:[0-9]+: initial.q_nb_wxyz: expected a number, got 'x'"));
 }
 
 TEST_F(DatasetFiles, UnmodelledErrorsAndCorrelatedGnssRoundTripAndAreChecked) {
