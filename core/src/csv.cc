@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 namespace seanav {
@@ -112,7 +113,7 @@ bool ParseTime(std::string_view s, TimeNs* t) {
   const std::string_view ip = s.substr(0, dot);
   const std::string_view fp =
       dot == std::string_view::npos ? std::string_view() : s.substr(dot + 1);
-  if (ip.empty() || ip.size() > 10) return false;  // up to ~317 years of seconds
+  if (ip.empty() || ip.size() > 10) return false;  // 10 digits: see the bound below
   if (dot != std::string_view::npos && (fp.empty() || fp.size() > 9)) return false;
   std::int64_t sec = 0, frac = 0;
   for (char c : ip) {
@@ -127,6 +128,8 @@ bool ParseTime(std::string_view s, TimeNs* t) {
     }
     frac = frac * 10 + d;
   }
+  // int64 ns hold 9223372036.85 s (292 years): a larger time is malformed, not an overflow.
+  if (sec > (std::numeric_limits<std::int64_t>::max() - 999'999'999) / kNsPerSecond) return false;
   const std::int64_t ns = sec * kNsPerSecond + frac;
   *t = neg ? -ns : ns;
   return true;

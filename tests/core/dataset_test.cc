@@ -294,6 +294,16 @@ TEST_F(DatasetFiles, FuzzFindingsAreRefusedWithTheLine) {
   EXPECT_THAT(ReadError(),
               ::testing::MatchesRegex(
                   ".*dataset.yaml:[0-9]+: initial.q_nb_wxyz: expected a number, got 'x'"));
+  // A time of 10 digits of seconds beyond int64 ns overflowed (undefined behaviour) in ParseTime.
+  SetUp();
+  EditLine("imu.csv", 2, "9999999999.1" + Line("imu.csv", 2).substr(Line("imu.csv", 2).find(',')));
+  EXPECT_THAT(ReadError(), HasSubstr("imu.csv:2:1 (t_s): expected a time in seconds"));
+  TimeNs t = 0;
+  EXPECT_TRUE(ParseTime("9223372035.999999999", &t));
+  EXPECT_EQ(t, 9223372035999999999);
+  EXPECT_TRUE(ParseTime("-9223372035.999999999", &t));
+  EXPECT_EQ(t, -9223372035999999999);
+  EXPECT_FALSE(ParseTime("9223372036", &t));
 }
 
 TEST_F(DatasetFiles, UnmodelledErrorsAndCorrelatedGnssRoundTripAndAreChecked) {
