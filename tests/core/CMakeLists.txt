@@ -15,3 +15,5 @@ seanav_add_test(core_dual_test SOURCES dual_test.cc DEPS seanav::core Ceres::cer
 seanav_add_test(core_tum_test SOURCES tum_test.cc DEPS seanav::core seanav_geographiclib)
 # IMU fault detection on hand-made rows and on the simulator's injected faults.
 seanav_add_test(core_imu_faults_test SOURCES imu_faults_test.cc DEPS seanav::core seanav::sim)
+# The strict YAML reader of core/internal, on what its fuzz target found.
+seanav_add_test(core_yaml_reader_test SOURCES yaml_reader_test.cc DEPS seanav::core seanav_yaml_reader)

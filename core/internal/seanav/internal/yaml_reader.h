@@ -41,7 +41,7 @@ class YamlReader {
             const std::set<std::string>& allowed) const {
     if (!map.IsMap()) Fail(map, where + ": expected a mapping");
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = KeyName(kv.first, where);
       if (!allowed.count(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -72,7 +72,7 @@ class YamlReader {
   }
   double Number(const YAML::Node& map, const std::string& key, const std::string& where,
                 double def) const {
-    const YAML::Node n = map[key];
+    const YAML::Node n = Optional(map, key, where);
     return n ? ToNumber(n, where + "." + key) : def;
   }
   Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key,
@@ -81,13 +81,13 @@ class YamlReader {
   }
   Eigen::Vector3d Vec3(const YAML::Node& map, const std::string& key, const std::string& where,
                        const Eigen::Vector3d& def) const {
-    const YAML::Node n = map[key];
+    const YAML::Node n = Optional(map, key, where);
     return n ? ToVec3(n, where + "." + key) : def;
   }
   /// A scalar as text; "" if absent and not required.
   std::string String(const YAML::Node& map, const std::string& key, const std::string& where,
                      bool required = true) const {
-    const YAML::Node n = map[key];
+    const YAML::Node n = Optional(map, key, where);
     if (!n) {
       if (required) Fail(map, where + ": missing '" + key + "'");
       return {};
@@ -97,7 +97,7 @@ class YamlReader {
   }
   bool Bool(const YAML::Node& map, const std::string& key, const std::string& where,
             bool def) const {
-    const YAML::Node n = map[key];
+    const YAML::Node n = Optional(map, key, where);
     if (!n) return def;
     try {
       return n.as<bool>();
@@ -112,7 +112,7 @@ class YamlReader {
     if (!map.IsMap()) Fail(map, what + ": expected a mapping of named numbers");
     std::map<std::string, std::vector<double>> out;
     for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = KeyName(kv.first, what);
       std::vector<double> v;
       if (kv.second.IsSequence()) {
         for (std::size_t j = 0; j < kv.second.size(); ++j)
@@ -127,6 +127,18 @@ class YamlReader {
   const std::string& file() const { return file_; }
 
  private:
+  /// The value at `key` of a mapping, undefined if absent; an error if `map` is no mapping
+  /// (yaml-cpp would throw its own exception for a scalar).
+  YAML::Node Optional(const YAML::Node& map, const std::string& key,
+                      const std::string& where) const {
+    if (!map.IsMap()) Fail(map, where + ": expected a mapping");
+    return map[key];
+  }
+  /// A mapping's key as text; an error for a key that is a list or a mapping.
+  std::string KeyName(const YAML::Node& key, const std::string& where) const {
+    if (!key.IsScalar()) Fail(key, where + ": expected a key name, got a list or a mapping");
+    return key.Scalar();
+  }
   Eigen::Vector3d ToVec3(const YAML::Node& n, const std::string& what) const {
     if (!n.IsSequence() || n.size() != 3) Fail(n, what + ": expected a list of 3 numbers");
     Eigen::Vector3d v;
