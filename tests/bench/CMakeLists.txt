@@ -1,3 +1,3 @@
-seanav_add_test(bench_suite_test SOURCES suite_test.cc DEPS seanav::bench)
+seanav_add_test(bench_suite_test SOURCES suite_test.cc DEPS seanav::bench yaml-cpp)
 # The accuracy baselines of the default and regression suites (one ctest per run).
 seanav_add_test(bench_baselines_test SOURCES baselines_test.cc DEPS seanav::bench LABELS regression)

@@ -3,6 +3,7 @@
 #include "seanav/bench/suite.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
@@ -233,6 +234,28 @@ TEST(Baselines, EveryMovedOrMissingMetricIsNamedWithItsValueAndBaseline) {
   const Baselines r = ReadBaselines(p);
   EXPECT_EQ(r.cases, b.cases);
   EXPECT_EQ(r.relative_tolerance, 0.05);
+}
+
+// baselines_fuzz found a metric that is not a number escaping ReadBaselines as yaml-cpp's
+// TypedBadConversion, which names no file; so did a key that is a list. Both name file and line.
+TEST(Baselines, ANonNumberOrAKeyThatIsNoNameIsRefusedWithTheLine) {
+  auto error = [](const std::string& text) -> std::string {
+    const std::string p = Write("baselines_bad", text);
+    try {
+      (void)ReadBaselines(p);
+    } catch (const YAML::Exception& e) {
+      return std::string("yaml-cpp's exception: ") + e.what();
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what()).substr(p.size());
+    }
+    return "no error";
+  };
+  EXPECT_EQ(error("relative_tolerance: 0.05\ncases:\n  k/eskf:\n    h_rms_m: 1x\n"),
+            ":4: expected a number");
+  EXPECT_EQ(error("relative_tolerance: [1]\ncases: {}\n"), ":1: expected a number");
+  EXPECT_EQ(error("relative_tolerance: 0.05\ncases:\n  k/eskf:\n    [a]: 1\n"),
+            ":4: expected a name, got a list or a mapping");
+  EXPECT_EQ(error("relative_tolerance: 0.05\ncases:\n  k/eskf:\n    h_rms_m: 1.5\n"), "no error");
 }
 
 }  // namespace

@@ -46,16 +46,29 @@ Baselines ReadBaselines(const std::string& path) {
   } catch (const YAML::ParserException& e) {
     throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  // A scalar as a number or a name, else an error naming the line (not yaml-cpp's exception).
+  auto fail = [&](const YAML::Node& n, const std::string& what) {
+    throw std::runtime_error(path + ":" + std::to_string(n.Mark().line + 1) + ": " + what);
+  };
+  auto number = [&](const YAML::Node& n) {
+    try {
+      if (n.IsScalar()) return n.as<double>();
+    } catch (const YAML::Exception&) {
+    }
+    fail(n, "expected a number");
+    return 0.0;
+  };
+  auto name = [&](const YAML::Node& n) {
+    if (!n.IsScalar()) fail(n, "expected a name, got a list or a mapping");
+    return n.Scalar();
+  };
   Baselines b;
   if (!root.IsMap() || !root["relative_tolerance"] || !root["cases"] || !root["cases"].IsMap())
     throw std::runtime_error(path + ": expected relative_tolerance and a mapping cases");
-  b.relative_tolerance = root["relative_tolerance"].as<double>();
+  b.relative_tolerance = number(root["relative_tolerance"]);
   for (const auto& c : root["cases"]) {
-    if (!c.second.IsMap())
-      throw std::runtime_error(path + ":" + std::to_string(c.second.Mark().line + 1) +
-                               ": expected a mapping of metrics");
-    for (const auto& m : c.second)
-      b.cases[c.first.as<std::string>()][m.first.as<std::string>()] = m.second.as<double>();
+    if (!c.second.IsMap()) fail(c.second, "expected a mapping of metrics");
+    for (const auto& m : c.second) b.cases[name(c.first)][name(m.first)] = number(m.second);
   }
   return b;
 }
