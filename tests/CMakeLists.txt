@@ -49,6 +49,10 @@ add_test(NAME format.ClangFormat COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/chec
 
 # The command-line programs end to end (help, errors, simulate -> run, seanav-paper figures).
 if(SEANAV_BUILD_BENCHMARKS)
+  # The tools' options file reader (benchmarks/tools/app_common.h).
+  seanav_add_test(tools_options_file_test SOURCES tools/options_file_test.cc
+                  DEPS seanav::core yaml-cpp Ceres::ceres Boost::program_options)
+  target_include_directories(tools_options_file_test PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks/tools)
   add_test(NAME tools.CommandLine
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh ${CMAKE_BINARY_DIR}/bin
                    ${PROJECT_BINARY_DIR}/cli_test)

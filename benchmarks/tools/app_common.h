@@ -113,10 +113,13 @@ inline OptionValues ReadOptionsFile(const std::string& path, const std::string& 
     root = root["options"];
   }
   for (const auto& kv : root) {
+    if (!kv.first.IsScalar())
+      throw DataError(path + ":" + std::to_string(kv.first.Mark().line + 1) +
+                      ": expected an option name, got a list or a mapping");
     if (!kv.second.IsScalar())
       throw DataError(path + ":" + std::to_string(kv.second.Mark().line + 1) + ": option '" +
-                      kv.first.as<std::string>() + "': expected a single value");
-    v.emplace_back(kv.first.as<std::string>(), kv.second.Scalar());
+                      kv.first.Scalar() + "': expected a single value");
+    v.emplace_back(kv.first.Scalar(), kv.second.Scalar());
   }
   return v;
 }
