@@ -436,6 +436,21 @@ TEST_F(ScenarioFiles, ErrorsNameTheLine) {
   EXPECT_THAT(Error(head_ + "segments: [\n"), HasSubstr("YAML syntax"));
 }
 
+// Sea-state integers cast from doubles out of int's or uint64's range (undefined behaviour,
+// UBSan through scenario_fuzz on hand-made inputs): now refused with the line.
+TEST_F(ScenarioFiles, SeaStateWholeNumbersAreCheckedBeforeTheirCast) {
+  const std::string tail = "segments:\n  - {type: cruise, duration_s: 10}\n";
+  EXPECT_THAT(Error(head_ + "sea_state: {number: 1e30}\n" + tail),
+              HasSubstr(":4: sea_state.number: expected a whole number in [0, 1000000]"));
+  EXPECT_THAT(Error(head_ + "sea_state: {number: 4, components: 1e30}\n" + tail),
+              HasSubstr(":4: sea_state.components: expected a whole number in [0, 1000000]"));
+  EXPECT_THAT(Error(head_ + "sea_state: {number: 4, seed: -5}\n" + tail),
+              HasSubstr(":4: sea_state.seed: expected a whole number in [0, 9007199254740992]"));
+  EXPECT_THAT(Error(head_ + "sea_state: {number: 4.5}\n" + tail),
+              HasSubstr(":4: sea_state.number: expected a whole number"));
+  EXPECT_EQ(Error(head_ + "sea_state: {number: 4, seed: 7}\n" + tail), "no error");
+}
+
 TEST(Scenarios, AllShippedScenariosLoad) {
   for (const char* name : {"paper_straight", "paper_turn", "harbour", "coastal"}) {
     const Scenario s = LoadScenario(ScenarioPath(name));

@@ -168,14 +168,22 @@ Scenario LoadScenario(const std::string& path) {
            {"number", "hs_m", "tp_s", "spectrum", "gamma", "direction_deg", "components", "seed",
             "roll_period_s", "roll_damping", "vessel_length_m", "vessel_beam_m"});
     s.has_waves = true;
+    // A whole number in [0, max], checked before its cast (a double out of an integer's range
+    // is undefined behaviour to cast).
+    auto whole = [&](const std::string& key, double def, double max) {
+      const double x = r.Number(w, key, "sea_state", def);
+      if (x != std::floor(x) || x < 0.0 || x > max)
+        r.Fail(w[key], "sea_state." + key + ": expected a whole number in [0, " +
+                           std::to_string(static_cast<long long>(max)) + "]");
+      return x;
+    };
     if (w["number"]) {
-      const double n = r.Number(w, "number", "sea_state");
+      const double n = whole("number", 0.0, 1e6);
       try {
         s.sea = SeaStatePreset(static_cast<int>(n));
       } catch (const std::invalid_argument& e) {
         r.Fail(w["number"], std::string("sea_state.number: ") + e.what());
       }
-      if (n != std::floor(n)) r.Fail(w["number"], "sea_state.number: expected a whole number");
     }
     s.sea.significant_height = r.Number(w, "hs_m", "sea_state", s.sea.significant_height);
     s.sea.peak_period = r.Number(w, "tp_s", "sea_state", s.sea.peak_period);
@@ -189,9 +197,8 @@ Scenario LoadScenario(const std::string& path) {
     }
     s.sea.gamma = r.Number(w, "gamma", "sea_state", s.sea.gamma);
     s.sea.direction = r.Number(w, "direction_deg", "sea_state", s.sea.direction / kDeg) * kDeg;
-    s.sea.num_components =
-        static_cast<int>(r.Number(w, "components", "sea_state", s.sea.num_components));
-    s.wave_seed = static_cast<std::uint64_t>(r.Number(w, "seed", "sea_state", 0.0));
+    s.sea.num_components = static_cast<int>(whole("components", s.sea.num_components, 1e6));
+    s.wave_seed = static_cast<std::uint64_t>(whole("seed", 0.0, 9007199254740992.0));  // 2^53
     s.sea.vessel.roll_period = r.Number(w, "roll_period_s", "sea_state", s.sea.vessel.roll_period);
     s.sea.vessel.roll_damping = r.Number(w, "roll_damping", "sea_state", s.sea.vessel.roll_damping);
     s.sea.vessel.length = r.Number(w, "vessel_length_m", "sea_state", s.sea.vessel.length);
