@@ -69,6 +69,21 @@ TEST(Suite, BadInputIsRefusedWithFileLineAndWhatWasExpected) {
   EXPECT_NE(e.find("YAML syntax"), std::string::npos) << e;
 }
 
+// Through suite_fuzz on hand-made inputs: an option name or label that is a list escaped as
+// yaml-cpp's TypedBadConversion (no file named), and a first_seed beyond uint64 was cast
+// (undefined behaviour) before its check. Both are refused with the line now.
+TEST(Suite, KeysThatAreNotNamesAndSeedsBeyondUint64AreRefused) {
+  const std::string head = "name: x\nscenarios: [coastal]\nestimators: [eskf]\n";
+  std::string e = LoadError(head + "options:\n  [a]: 1\n");
+  EXPECT_NE(e.find(":5: options: expected an option name"), std::string::npos) << e;
+  e = LoadError("name: x\nscenarios: [coastal]\nestimators:\n  - {[a]: {estimator: eskf}}\n");
+  EXPECT_NE(e.find(":4: suite.estimators: expected a label"), std::string::npos) << e;
+  e = LoadError(head + "first_seed: 1e30\n");
+  EXPECT_NE(e.find(":4: suite.first_seed: expected an integer >= 0"), std::string::npos) << e;
+  e = LoadError(head + "first_seed: 18446744073709549568\n");  // the largest double < 2^64
+  EXPECT_EQ(e, "");
+}
+
 TEST(Suite, BlocksExpandInOrderAndShardsPartitionTheRuns) {
   const Suite s = LoadSuite(Write("blocks", R"(name: blocks
 estimators: [eskf]

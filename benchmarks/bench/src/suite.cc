@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -38,9 +39,10 @@ OptionValues Options(const Reader& r, const YAML::Node& n, const std::string& wh
   if (n.IsNull()) return v;
   if (!n.IsMap()) r.Fail(n, what + ": expected a mapping of option names to values");
   for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) r.Fail(kv.first, what + ": expected an option name");
     if (!kv.second.IsScalar())
-      r.Fail(kv.second, what + "." + kv.first.as<std::string>() + ": expected a single value");
-    v.emplace_back(kv.first.as<std::string>(), kv.second.Scalar());
+      r.Fail(kv.second, what + "." + kv.first.Scalar() + ": expected a single value");
+    v.emplace_back(kv.first.Scalar(), kv.second.Scalar());
   }
   return v;
 }
@@ -57,7 +59,8 @@ std::vector<EstimatorEntry> Estimators(const Reader& r, const YAML::Node& n,
       e.label = e.name = x.Scalar();
     } else if (x.IsMap() && x.size() == 1) {
       const auto kv = *x.begin();
-      e.label = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) r.Fail(kv.first, what + ": expected a label");
+      e.label = kv.first.Scalar();
       const std::string w = what + "." + e.label;
       r.Keys(kv.second, w, {"estimator", "options"});
       e.name = r.String(kv.second, "estimator", w);
@@ -137,7 +140,8 @@ Suite LoadSuite(const std::string& path, const std::vector<std::string>& scenari
     if (n["estimators"]) b.estimators = Estimators(r, n["estimators"], where + ".estimators");
     if (n["first_seed"]) {
       const double x = r.Number(n, "first_seed", where);
-      if (x < 0 || x != static_cast<double>(static_cast<std::uint64_t>(x)))
+      // Checked before the cast: a double beyond uint64 is undefined behaviour to cast.
+      if (!(x >= 0.0 && x < 18446744073709551616.0) || x != std::floor(x))
         r.Fail(n["first_seed"], where + ".first_seed: expected an integer >= 0");
       b.first_seed = static_cast<std::uint64_t>(x);
     }
