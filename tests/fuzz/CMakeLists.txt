@@ -31,3 +31,6 @@ seanav_add_fuzz_target(options_fuzz DEPS seanav::solvers Ceres::ceres Boost::pro
 target_include_directories(options_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks/tools)
 seanav_add_fuzz_target(rtklib_pos_fuzz DEPS seanav::logs)
 seanav_add_fuzz_target(rtklib_tag_fuzz DEPS seanav::logs)
+seanav_add_fuzz_target(imu_csv_fuzz DEPS seanav::logs)
+seanav_add_fuzz_target(import_fuzz DEPS seanav::logs)
+seanav_add_fuzz_target(kfgins_fuzz DEPS seanav::logs)

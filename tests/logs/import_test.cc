@@ -213,6 +213,11 @@ TEST(Import, ConfigErrorsNameTheLine) {
   bad_time.replace(bad_time.find("19:34:21.854"), 12, "19:34");
   e = error(bad_time);
   EXPECT_NE(e.find("bad.yaml:5: imu.start_gpst: expected"), std::string::npos) << e;
+  // Found by import_fuzz: a year far beyond 2179 overflowed int64 ns (UBSan).
+  std::string far = Config();
+  far.replace(far.find("2025-07-08"), 4, "9999");
+  e = error(far);
+  EXPECT_NE(e.find("bad.yaml:5: imu.start_gpst: expected"), std::string::npos) << e;
 }
 
 // The shared drive log (not ours; ../shared/data/rtklibexplorer_drive/), with the config we ship.

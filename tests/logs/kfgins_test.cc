@@ -181,7 +181,7 @@ TEST(KfGinsImu, RefusesBadRowsWithLineAndColumn) {
       ImuError(a + eight).substr(p.size()),
       ":2:" + std::to_string(eight.size() - 3) + ": the number of columns changed (7 on line 1)");
   EXPECT_EQ(Error([&] { (void)ReadKfGinsImu(Write("ok.txt", a), -1); }),
-            "invalid_argument: GPS week -1: expected >= 0");
+            "invalid_argument: GPS week -1: expected 0 .. 10434");
   KfGinsImuOptions o;
   o.max_interval_s = 0.004;
   EXPECT_EQ(o.Validate(), "imu.max_interval_s: expected more than one nominal interval 1/rate_hz");
@@ -289,6 +289,9 @@ TEST(KfGinsNav, RefusesBadRowsWithLineAndColumn) {
                 "ve_m_s vd_m_s roll_deg pitch_deg yaw_deg) in a KF-GINS .nav file, got 10");
   EXPECT_EQ(NavError(a + "2200.5 1000.6 30.5 114.25 21.5 1 -2 0.5 5 -10 250\n"),
             p + ":2:1: gps_week: expected a whole number, got '2200.5'");
+  // Found by kfgins_fuzz: a week this large overflowed int64 ns (UBSan).
+  EXPECT_EQ(NavError(a + "165495918 1000.6 30.5 114.25 21.5 1 -2 0.5 5 -10 250\n"),
+            p + ":2:1: gps_week: expected 0 .. 10434");
   EXPECT_EQ(NavError(a + "2200 1000.6 30.5 114.25 21.5 1 -2 0.5 181 -10 250\n"),
             p + ":2:39: roll: expected degrees in [-180, 180]");
   EXPECT_EQ(NavError(a + "2200 1000.6 30.5 114.25 21.5 1 -2 0.5 5 -91 250\n"),

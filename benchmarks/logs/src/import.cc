@@ -40,6 +40,7 @@ bool ParseGpstText(const std::string& s, GpstNs* t) {
   char tail = 0;
   if (std::sscanf(s.c_str(), "%d-%d-%d %d:%d:%lf%c", &y, &mo, &d, &h, &mi, &sec, &tail) != 6)
     return false;
+  if (y < 1980 || y > 2179) return false;  // int64 ns from 1980 (the .pos reader's limit)
   try {
     *t = GpstFromCalendar(y, mo, d, h, mi, sec);
   } catch (const std::invalid_argument&) {
@@ -294,8 +295,18 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   rep.imu = imu.report;
   if (imu.rows.size() < 2) throw DataError(c.ImuPath() + ": fewer than 2 IMU rows");
 
-  // GPST of every row (ns), the offset applied.
+  // GPST of every row (ns), the offset applied. Times far outside a log's span (a counter in
+  // the wrong unit) are refused before they can overflow ns.
   const GpstNs offset = SecondsToNs(c.imu_time_offset_s);
+  for (const ImuCsvRow& row : imu.rows) {
+    const double rel = row.time_s - imu.rows.front().time_s;
+    const bool absolute = mapping.time_base != ImuCsvMapping::TimeBase::kTick;
+    if (!(rel < 1e7) || (absolute && !(row.time_s >= 0.0 && row.time_s < 1e10)))
+      throw DataError(c.ImuPath() + ":" + std::to_string(row.line) + ": time " +
+                      std::to_string(row.time_s) + " s lies " +
+                      (absolute ? "outside [0, 1e10) s or " : "") +
+                      "over 1e7 s after the first row's (is the mapping's time unit right?)");
+  }
   std::vector<GpstNs> gpst(imu.rows.size());
   switch (mapping.time_base) {
     case ImuCsvMapping::TimeBase::kTick: {

@@ -157,8 +157,8 @@ class RowReader {
 };
 
 void CheckWeek(int gps_week) {
-  if (gps_week < 0)
-    throw std::invalid_argument("GPS week " + std::to_string(gps_week) + ": expected >= 0");
+  if (gps_week < 0 || gps_week > 10434)
+    throw std::invalid_argument("GPS week " + std::to_string(gps_week) + ": expected 0 .. 10434");
 }
 
 template <typename T>
@@ -332,7 +332,8 @@ KfGinsNavFile ReadKfGinsNav(const std::string& path, RepeatedRows repeated) {
     KfGinsNavRow row;
     row.line = rr.line();
     row.week = r.Integer(f[0], "gps_week");
-    if (row.week < 0) r.Fail(f[0], "gps_week: expected >= 0");
+    // Week 10434 ends in 2179, where int64 ns from 1980 run out (as the .pos reader's limit).
+    if (row.week < 0 || row.week > 10434) r.Fail(f[0], "gps_week: expected 0 .. 10434");
     row.gpst = GpstFromWeekSeconds(row.week, rr.SecondsOfWeek(1));
     rr.LatLon(2);
     row.pos = {v[2] * kDeg, v[3] * kDeg, v[4]};
