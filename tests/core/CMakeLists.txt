@@ -17,3 +17,4 @@ seanav_add_test(core_tum_test SOURCES tum_test.cc DEPS seanav::core seanav_geogr
 seanav_add_test(core_imu_faults_test SOURCES imu_faults_test.cc DEPS seanav::core seanav::sim)
 # The strict YAML reader of core/internal, on what its fuzz target found.
 seanav_add_test(core_yaml_reader_test SOURCES yaml_reader_test.cc DEPS seanav::core seanav_yaml_reader)
+seanav_add_test(core_body_point_test SOURCES body_point_test.cc DEPS seanav::core)
