@@ -5,6 +5,7 @@ seanav_add_library(logs
     src/imu_csv.cc
     src/import.cc
     src/kfgins.cc
+    src/kfgins_config.cc
     src/rtklib_pos.cc
     src/rtklib_tag.cc
   PUBLIC_DEPS seanav::core

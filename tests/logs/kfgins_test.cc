@@ -485,3 +485,82 @@ TEST(KfGinsToDataset, RefusesBadOptionsAndDisjointFiles) {
 
 }  // namespace
 }  // namespace seanav::logs
+
+namespace seanav::logs {
+namespace {
+
+// A configuration in KF-GINS's layout (its dataset/kf-gins.yaml's keys), with our own numbers.
+const char* kConfig =
+    "imupath: \"./data/imu.txt\"\n"
+    "gnsspath: \"./data/gnss.txt\"\n"
+    "outputpath: \"./out\"\n"
+    "imudatalen: 7\n"
+    "imudatarate: 100\n"
+    "starttime: 1000.5\n"
+    "endtime: -1\n"
+    "initpos: [ 30.5, 114.25, 21.5 ]\n"
+    "initvel: [ 1.0, -2.0, 0.5 ]\n"
+    "initatt: [ 0.5, -2.0, 185.0 ]\n"
+    "initgyrbias: [ 0, 0, 0 ]\n"
+    "initaccbias: [ 0, 0, 0 ]\n"
+    "initgyrscale: [ 0, 0, 0 ]\n"
+    "initaccscale: [ 0, 0, 0 ]\n"
+    "initposstd: [ 0.01, 0.02, 0.03 ]\n"
+    "initvelstd: [ 0.004, 0.005, 0.006 ]\n"
+    "initattstd: [ 0.01, 0.01, 0.05 ]\n"
+    "imunoise:\n"
+    "  arw: [0.003, 0.004, 0.003]\n"
+    "  vrw: [0.03, 0.03, 0.03]\n"
+    "  gbstd: [0.027, 0.027, 0.027]\n"
+    "  abstd: [15.0, 15.0, 15.0]\n"
+    "  gsstd: [300.0, 300.0, 300.0]\n"
+    "  asstd: [300.0, 300.0, 300.0]\n"
+    "  corrtime: 4.0\n"
+    "antlever:  [ 0.136, -0.301, -0.184 ]\n";
+
+TEST(KfGinsConfig, MapsKfGinsKeysOntoTheOptions) {
+  const KfGinsConfig c = ReadKfGinsConfig(Write("kf-gins.yaml", kConfig), "truth.nav");
+  EXPECT_EQ(c.files.imu, "./data/imu.txt");
+  EXPECT_EQ(c.files.gnss, "./data/gnss.txt");
+  EXPECT_EQ(c.files.nav, "truth.nav");
+  const KfGinsOptions& o = c.options;
+  EXPECT_EQ(o.imu.rate_hz, 100.0);
+  EXPECT_EQ(o.start_sow_s, 1000.5);
+  EXPECT_EQ(o.end_sow_s, -1.0);
+  EXPECT_FALSE(o.initial_from_truth);  // KF-GINS starts from its config's state
+  EXPECT_EQ(o.initial_pos_deg_deg_m, Eigen::Vector3d(30.5, 114.25, 21.5));
+  EXPECT_EQ(o.initial_vel_n_m_s, Eigen::Vector3d(1.0, -2.0, 0.5));
+  EXPECT_EQ(o.initial_rpy_deg, Eigen::Vector3d(0.5, -2.0, 185.0));
+  EXPECT_EQ(o.initial_sigma_pos_m, Eigen::Vector3d(0.01, 0.02, 0.03));
+  EXPECT_EQ(o.initial_sigma_att_deg, Eigen::Vector3d(0.01, 0.01, 0.05));
+  EXPECT_EQ(o.arw_deg_sqrt_h, 0.004);  // the largest axis, and a note says so
+  ASSERT_EQ(c.notes.size(), 1u);
+  EXPECT_NE(c.notes[0].find("imunoise.arw: the axes differ"), std::string::npos) << c.notes[0];
+  EXPECT_EQ(o.vrw_m_s_sqrt_h, 0.03);
+  EXPECT_EQ(o.gyro_bias_std_deg_h, 0.027);
+  EXPECT_EQ(o.accel_bias_std_mgal, 15.0);
+  EXPECT_EQ(o.gyro_scale_std_ppm, 300.0);
+  EXPECT_EQ(o.bias_corr_time_h, 4.0);
+  EXPECT_EQ(o.lever_arm_b_m, Eigen::Vector3d(0.136, -0.301, -0.184));
+}
+
+TEST(KfGinsConfig, RefusesWhatItCannotHonour) {
+  std::string scale = kConfig;
+  scale.replace(scale.find("initgyrscale: [ 0, 0, 0 ]"), 25, "initgyrscale: [ 0, 50, 0 ]");
+  const std::string p = Write("scale.yaml", scale);
+  EXPECT_EQ(Error([&] { (void)ReadKfGinsConfig(p); }),
+            p + ":13: initgyrscale: initial scale-factor errors and their sigmas are not states "
+                "in seanav yet (give 0, or leave the key out)");
+  const std::string q = Write("unknown.yaml", std::string(kConfig) + "gnssvel: true\n");
+  EXPECT_NE(
+      Error([&] { (void)ReadKfGinsConfig(q); }).find(q + ":27: kf-gins: unknown key 'gnssvel'"),
+      std::string::npos);
+  std::string len = kConfig;
+  len.replace(len.find("imudatalen: 7"), 13, "imudatalen: 9");
+  const std::string r = Write("len.yaml", len);
+  EXPECT_EQ(Error([&] { (void)ReadKfGinsConfig(r); }),
+            r + ":4: imudatalen: expected 7 or 8 (columns)");
+}
+
+}  // namespace
+}  // namespace seanav::logs

@@ -200,4 +200,22 @@ struct KfGinsReport {
 Dataset KfGinsToDataset(const KfGinsFiles& files, const KfGinsOptions& options,
                         KfGinsReport* report = nullptr);
 
+/// KF-GINS's own configuration file (YAML; its repository's dataset/kf-gins.yaml) as the files
+/// and options above: imupath, gnsspath (relative to the working directory, as KF-GINS takes
+/// them), imudatalen (7 or 8), imudatarate, starttime, endtime, initpos, initvel, initatt,
+/// initgyrbias, initaccbias, initposstd, initvelstd, initattstd, initbgstd, initbastd,
+/// imunoise {arw, vrw, gbstd, abstd, gsstd, asstd, corrtime}, antlever; outputpath is read and
+/// not used. The initial state is the config's (initial_from_truth false), as KF-GINS starts.
+/// Per-axis noise lists become one value per sensor, the largest of the three (seanav's noise
+/// model is per sensor); `notes` says where the axes differed. Initial scale-factor errors
+/// (initgyrscale, initaccscale, initsgstd, initsastd) other than zero are refused: seanav does
+/// not estimate scale factors yet. `truth_nav` (optional) is the .nav truth. Strict: an
+/// unknown key or a bad value names the file and line (DataError).
+struct KfGinsConfig {
+  KfGinsFiles files;
+  KfGinsOptions options;
+  std::vector<std::string> notes;
+};
+KfGinsConfig ReadKfGinsConfig(const std::string& path, const std::string& truth_nav = "");
+
 }  // namespace seanav::logs
