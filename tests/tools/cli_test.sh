@@ -8,7 +8,8 @@ work=$2
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-for p in seanav-earth seanav-simulate seanav-run seanav-paper seanav-mc seanav-bench; do
+for p in seanav-earth seanav-simulate seanav-run seanav-paper seanav-mc seanav-bench seanav-import \
+    seanav-align; do
   # Output to a file, not a pipe: grep -q exits at its first match, and the writer's SIGPIPE
   # would fail the pipeline under pipefail now and then.
   "$bin/$p" --help > help.txt || fail "$p --help failed"
@@ -81,4 +82,15 @@ grep -q "Usage" help.txt || fail "seanav-allan --help has no usage line"
 "$bin/seanav-allan" ds_allan/imu.csv --out allan -q > allan.txt || fail "seanav-allan: $(cat allan.txt)"
 for f in allan.csv allan_params.csv allan.png; do test -s "allan/$f" || fail "allan/$f missing"; done
 grep -q "^gyro_z " allan.txt && grep -q "gyro_noise_rad_s_sqrt_hz:" allan.txt || fail "seanav-allan table: $(cat allan.txt)"
+# seanav-import: an unknown log lists the shipped ones; a failed import leaves DIR as it was.
+if "$bin/seanav-import" no_such_log --out imp 2> err.txt; then fail "unknown log accepted"; fi
+grep -q "rtklibexplorer_drive" err.txt || fail "seanav-import unknown log: $(cat err.txt)"
+mkdir -p imp && echo keep > imp/marker
+printf 'name: x\nimu: {file: i.csv, mapping: m.yaml, start_gpst: "2025-07-08 19:34:21"}\ngnss: {file: g.pos}\n' > bad_import.yaml
+if "$bin/seanav-import" bad_import.yaml --out imp 2> err.txt; then fail "bad import accepted"; fi
+grep -q "bad_import.yaml" err.txt || fail "seanav-import bad config: $(cat err.txt)"
+test -f imp/marker || fail "seanav-import: a failed import touched the output folder"
+# seanav-run --point refuses a malformed point.
+if "$bin/seanav-run" -e eskf -d ds_allan --point 1,2 2> err.txt; then fail "bad --point accepted"; fi
+grep -q "FWD,RIGHT,DOWN" err.txt || fail "seanav-run --point: $(cat err.txt)"
 echo "cli_test: all checks passed"
