@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "seanav/core/atomic_file.h"
+#include "seanav/internal/imu_params_yaml.h"
 #include "seanav/internal/yaml_reader.h"
 
 namespace seanav {
@@ -17,6 +18,11 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDeg = earth::kDegToRad;
 
+using internal::ImuUnmodelledNode;
+using internal::ReadImuNoise;
+using internal::ReadImuUnmodelled;
+using internal::WithImuNoiseKeys;
+using internal::WriteImuNoise;
 using internal::YamlNumber;
 using internal::YamlVec3;
 using YamlIn = internal::YamlReader<DataError>;
@@ -242,25 +248,8 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   imu["file"] = "imu.csv";
   imu["rows"] = d.imu.size();
   imu["rate_hz"] = YamlNumber(i.imu_rate_hz);
-  imu["gyro_noise_rad_s_sqrt_hz"] = YamlNumber(i.imu_noise.gyro_noise);
-  imu["accel_noise_m_s2_sqrt_hz"] = YamlNumber(i.imu_noise.accel_noise);
-  imu["gyro_bias_rw_rad_s2_sqrt_hz"] = YamlNumber(i.imu_noise.gyro_bias_rw);
-  imu["accel_bias_rw_m_s3_sqrt_hz"] = YamlNumber(i.imu_noise.accel_bias_rw);
-  imu["gyro_bias_sigma_rad_s"] = YamlNumber(i.imu_noise.gyro_bias_sigma);
-  imu["accel_bias_sigma_m_s2"] = YamlNumber(i.imu_noise.accel_bias_sigma);
-  if (!i.imu_unmodelled.IsZero()) {
-    const ImuUnmodelledErrors& u = i.imu_unmodelled;
-    YAML::Node n;
-    n["gyro_scale"] = YamlNumber(u.gyro_scale);
-    n["accel_scale"] = YamlNumber(u.accel_scale);
-    n["gyro_misalignment_rad"] = YamlNumber(u.gyro_misalignment);
-    n["accel_misalignment_rad"] = YamlNumber(u.accel_misalignment);
-    n["accel_vertical_coupling"] = YamlNumber(u.accel_vertical_coupling);
-    n["gyro_g_sensitivity_rad_s_per_m_s2"] = YamlNumber(u.gyro_g_sensitivity);
-    n["gyro_bias_instability_rad_s"] = YamlNumber(u.gyro_bias_instability);
-    n["accel_bias_instability_m_s2"] = YamlNumber(u.accel_bias_instability);
-    imu["unmodelled"] = n;
-  }
+  WriteImuNoise(i.imu_noise, imu);
+  if (!i.imu_unmodelled.IsZero()) imu["unmodelled"] = ImuUnmodelledNode(i.imu_unmodelled);
   y["imu"] = imu;
   YAML::Node g;
   g["file"] = "gnss.csv";
@@ -442,34 +431,14 @@ Dataset ReadDataset(const std::string& dir) {
   if (const std::string e = i.earth.Validate(); !e.empty()) in.Fail(o, e);
 
   const YAML::Node imu = in.Get(y, "imu", "dataset");
-  in.Keys(imu, "imu",
-          {"file", "rows", "rate_hz", "gyro_noise_rad_s_sqrt_hz", "accel_noise_m_s2_sqrt_hz",
-           "gyro_bias_rw_rad_s2_sqrt_hz", "accel_bias_rw_m_s3_sqrt_hz", "gyro_bias_sigma_rad_s",
-           "accel_bias_sigma_m_s2", "unmodelled"});
+  in.Keys(imu, "imu", WithImuNoiseKeys({"file", "rows", "rate_hz", "unmodelled"}));
   i.imu_rate_hz = in.Number(imu, "rate_hz", "imu");
-  i.imu_noise.gyro_noise = in.Number(imu, "gyro_noise_rad_s_sqrt_hz", "imu");
-  i.imu_noise.accel_noise = in.Number(imu, "accel_noise_m_s2_sqrt_hz", "imu");
-  i.imu_noise.gyro_bias_rw = in.Number(imu, "gyro_bias_rw_rad_s2_sqrt_hz", "imu");
-  i.imu_noise.accel_bias_rw = in.Number(imu, "accel_bias_rw_m_s3_sqrt_hz", "imu");
-  i.imu_noise.gyro_bias_sigma = in.Number(imu, "gyro_bias_sigma_rad_s", "imu");
-  i.imu_noise.accel_bias_sigma = in.Number(imu, "accel_bias_sigma_m_s2", "imu");
+  i.imu_noise = ReadImuNoise(in, imu, "imu");
   if (const std::string e = i.imu_noise.Validate(); !e.empty()) in.Fail(imu, "imu: " + e);
   if (const YAML::Node u = imu["unmodelled"]) {
     const std::string w = "imu.unmodelled";
-    in.Keys(u, w,
-            {"gyro_scale", "accel_scale", "gyro_misalignment_rad", "accel_misalignment_rad",
-             "accel_vertical_coupling", "gyro_g_sensitivity_rad_s_per_m_s2",
-             "gyro_bias_instability_rad_s", "accel_bias_instability_m_s2"});
-    ImuUnmodelledErrors& x = i.imu_unmodelled;
-    x.gyro_scale = in.Number(u, "gyro_scale", w, 0.0);
-    x.accel_scale = in.Number(u, "accel_scale", w, 0.0);
-    x.gyro_misalignment = in.Number(u, "gyro_misalignment_rad", w, 0.0);
-    x.accel_misalignment = in.Number(u, "accel_misalignment_rad", w, 0.0);
-    x.accel_vertical_coupling = in.Number(u, "accel_vertical_coupling", w, 0.0);
-    x.gyro_g_sensitivity = in.Number(u, "gyro_g_sensitivity_rad_s_per_m_s2", w, 0.0);
-    x.gyro_bias_instability = in.Number(u, "gyro_bias_instability_rad_s", w, 0.0);
-    x.accel_bias_instability = in.Number(u, "accel_bias_instability_m_s2", w, 0.0);
-    if (const std::string e = x.Validate(); !e.empty()) in.Fail(u, w + ": " + e);
+    i.imu_unmodelled = ReadImuUnmodelled(in, u, w);
+    if (const std::string e = i.imu_unmodelled.Validate(); !e.empty()) in.Fail(u, w + ": " + e);
   }
   if (!(i.imu_rate_hz > 0.0)) in.Fail(imu, "imu.rate_hz: expected > 0");
   const YAML::Node g = in.Get(y, "gnss", "dataset");

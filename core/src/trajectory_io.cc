@@ -83,19 +83,15 @@ Trajectory AtBodyPoint(Trajectory t, const Eigen::Vector3d& l_b) {
     e->pos = earth::LocalNed(e->pos).FromNed(d_n);
     return d_n;
   };
-  for (EstimateEpoch& e : t.epochs) {
-    const Eigen::Vector3d d_n = move(&e);
-    if (!e.has_covariance) continue;
-    Eigen::Matrix<double, 15, 15> T = Eigen::Matrix<double, 15, 15>::Identity();
-    T.block<3, 3>(kPos, kAtt) << 0, d_n.z(), -d_n.y(), -d_n.z(), 0, d_n.x(), d_n.y(), -d_n.x(), 0;
-    e.P = T * e.P * T.transpose();
-  }
-  for (EstimateEpoch& e : t.online) {
-    const Eigen::Vector3d d_n = move(&e);
-    if (!e.has_covariance) continue;
-    Eigen::Matrix<double, 15, 15> T = Eigen::Matrix<double, 15, 15>::Identity();
-    T.block<3, 3>(kPos, kAtt) << 0, d_n.z(), -d_n.y(), -d_n.z(), 0, d_n.x(), d_n.y(), -d_n.x(), 0;
-    e.P = T * e.P * T.transpose();
+  // dp' = dp - [d_n x] phi_n (the header): P' = T P T' with T's position-attitude block -[d_n x].
+  for (std::vector<EstimateEpoch>* list : {&t.epochs, &t.online}) {
+    for (EstimateEpoch& e : *list) {
+      const Eigen::Vector3d d_n = move(&e);
+      if (!e.has_covariance) continue;
+      Eigen::Matrix<double, 15, 15> T = Eigen::Matrix<double, 15, 15>::Identity();
+      T.block<3, 3>(kPos, kAtt) << 0, d_n.z(), -d_n.y(), -d_n.z(), 0, d_n.x(), d_n.y(), -d_n.x(), 0;
+      e.P = T * e.P * T.transpose();
+    }
   }
   for (StateEstimate& e : t.dense) move(&e);
   return t;

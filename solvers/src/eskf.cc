@@ -92,12 +92,7 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
         o->mechanization.max_interval = SecondsToNs(x);
       },
       [o] { return OptionNumberText(NsToSeconds(o->mechanization.max_interval)); });
-  t->Number("imu_gap_factor", &o->imu_gap.factor, "",
-            "an IMU row longer than this x the data set's interval is a gap", 1.0, inf, true);
-  t->Number("imu_gap_rate_sigma", &o->imu_gap.rate_sigma, "rad/s",
-            "the rate an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
-  t->Number("imu_gap_force_sigma", &o->imu_gap.specific_force_sigma, "m/s^2",
-            "the specific force an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
+  BindImuGap(&o->imu_gap, t);
   t->Bool("force_flat_earth", &o->force_flat_earth,
           "process in flat-Earth NED at the data set's origin whatever the data set says");
   t->Bool("noise_from_dataset", &o->noise_from_dataset,

@@ -170,4 +170,14 @@ void BindUnmodelledTimes(double* correlation_time, double* bias_instability_time
             "bias instability B as a bias random walk of density B^2 / this", 0.0, inf, true);
 }
 
+void BindImuGap(ImuGapOptions* gap, OptionTable* t) {
+  const double inf = std::numeric_limits<double>::infinity();
+  t->Number("imu_gap_factor", &gap->factor, "",
+            "an IMU row longer than this x the data set's interval is a gap", 1.0, inf, true);
+  t->Number("imu_gap_rate_sigma", &gap->rate_sigma, "rad/s",
+            "the rate an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
+  t->Number("imu_gap_force_sigma", &gap->specific_force_sigma, "m/s^2",
+            "the specific force an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
+}
+
 }  // namespace seanav

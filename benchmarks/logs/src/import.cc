@@ -9,6 +9,7 @@
 #include "seanav/core/csv.h"
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
+#include "seanav/internal/imu_params_yaml.h"
 #include "seanav/internal/yaml_reader.h"
 #include "seanav/logs/rtklib_tag.h"
 
@@ -146,30 +147,10 @@ ImportConfig ReadImportConfig(const std::string& path) {
       r.Fail(im["timing"], "imu.timing: arrival needs a tag file (imu.tag)");
   }
   const YAML::Node n = r.Get(im, "noise", "imu");
-  r.Keys(n, "imu.noise",
-         {"gyro_noise_rad_s_sqrt_hz", "accel_noise_m_s2_sqrt_hz", "gyro_bias_rw_rad_s2_sqrt_hz",
-          "accel_bias_rw_m_s3_sqrt_hz", "gyro_bias_sigma_rad_s", "accel_bias_sigma_m_s2"});
-  c.imu_noise.gyro_noise = r.Number(n, "gyro_noise_rad_s_sqrt_hz", "imu.noise");
-  c.imu_noise.accel_noise = r.Number(n, "accel_noise_m_s2_sqrt_hz", "imu.noise");
-  c.imu_noise.gyro_bias_rw = r.Number(n, "gyro_bias_rw_rad_s2_sqrt_hz", "imu.noise");
-  c.imu_noise.accel_bias_rw = r.Number(n, "accel_bias_rw_m_s3_sqrt_hz", "imu.noise");
-  c.imu_noise.gyro_bias_sigma = r.Number(n, "gyro_bias_sigma_rad_s", "imu.noise");
-  c.imu_noise.accel_bias_sigma = r.Number(n, "accel_bias_sigma_m_s2", "imu.noise");
-  if (const YAML::Node u = im["unmodelled"]) {
-    r.Keys(u, "imu.unmodelled",
-           {"gyro_scale", "accel_scale", "gyro_misalignment_rad", "accel_misalignment_rad",
-            "accel_vertical_coupling", "gyro_g_sensitivity_rad_s_per_m_s2",
-            "gyro_bias_instability_rad_s", "accel_bias_instability_m_s2"});
-    const std::string w = "imu.unmodelled";
-    c.imu_unmodelled.gyro_scale = r.Number(u, "gyro_scale", w, 0.0);
-    c.imu_unmodelled.accel_scale = r.Number(u, "accel_scale", w, 0.0);
-    c.imu_unmodelled.gyro_misalignment = r.Number(u, "gyro_misalignment_rad", w, 0.0);
-    c.imu_unmodelled.accel_misalignment = r.Number(u, "accel_misalignment_rad", w, 0.0);
-    c.imu_unmodelled.accel_vertical_coupling = r.Number(u, "accel_vertical_coupling", w, 0.0);
-    c.imu_unmodelled.gyro_g_sensitivity = r.Number(u, "gyro_g_sensitivity_rad_s_per_m_s2", w, 0.0);
-    c.imu_unmodelled.gyro_bias_instability = r.Number(u, "gyro_bias_instability_rad_s", w, 0.0);
-    c.imu_unmodelled.accel_bias_instability = r.Number(u, "accel_bias_instability_m_s2", w, 0.0);
-  }
+  r.Keys(n, "imu.noise", internal::WithImuNoiseKeys({}));
+  c.imu_noise = internal::ReadImuNoise(r, n, "imu.noise");
+  if (const YAML::Node u = im["unmodelled"])
+    c.imu_unmodelled = internal::ReadImuUnmodelled(r, u, "imu.unmodelled");
 
   if (const YAML::Node m = y["mounting"]) {
     r.Keys(m, "mounting", {"sensor_to_body_deg", "imu_m", "antenna_m"});

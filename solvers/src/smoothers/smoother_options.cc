@@ -65,12 +65,7 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
         }
         return std::string("none");
       });
-  t->Number("imu_gap_factor", &o->imu_gap.factor, "",
-            "an IMU row longer than this x the data set's interval is a gap", 1.0, inf, true);
-  t->Number("imu_gap_rate_sigma", &o->imu_gap.rate_sigma, "rad/s",
-            "the rate an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
-  t->Number("imu_gap_force_sigma", &o->imu_gap.specific_force_sigma, "m/s^2",
-            "the specific force an IMU gap's held row misses (1-sigma per axis)", 0.0, inf);
+  BindImuGap(&o->imu_gap, t);
   t->Number("loss_scale", &o->loss_scale, "sigma",
             "the loss's scale, in whitened residual units (Huber: quadratic up to this norm)", 0.0,
             inf, true);

@@ -13,7 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "seanav/core/estimate.h"  // OptionValues
+#include "seanav/core/estimate.h"    // OptionValues
+#include "seanav/core/imu_faults.h"  // ImuGapOptions
 
 namespace seanav {
 
@@ -77,5 +78,9 @@ std::string OptionNumberText(double x);
 /// The honest noise's two time constants (docs/estimators.md, "Honest noise"), which the filters
 /// and the smoothers share: unmodelled_correlation_time and bias_instability_time (s).
 void BindUnmodelledTimes(double* correlation_time, double* bias_instability_time, OptionTable* t);
+
+/// Crossing an IMU gap (core/imu_faults.h), which the filters and the smoothers share:
+/// imu_gap_factor, imu_gap_rate_sigma (rad/s) and imu_gap_force_sigma (m/s^2).
+void BindImuGap(ImuGapOptions* gap, OptionTable* t);
 
 }  // namespace seanav
