@@ -9,6 +9,22 @@ cases:
     pos3d_rms_m: 0.6501030653327379
     vel_rms_m_s: 0.03475794508106265
     yaw_rms_deg: 0.7098658419394379
+  coastal_outliers_30_100/industrial/realistic/seed0/batch-huber:
+    att_rms_deg: 0.3436005150847269
+    h_p95_m: 0.39970649070504144
+    h_rms_m: 0.24383642449430298
+    nees_pos: 2.5882903940957274
+    pos3d_rms_m: 0.35174817268233977
+    vel_rms_m_s: 0.015065790236239978
+    yaw_rms_deg: 0.3390890187338923
+  coastal_outliers_30_100/industrial/realistic/seed0/eskf:
+    att_rms_deg: 0.7145524681508187
+    h_p95_m: 0.6732539160610829
+    h_rms_m: 0.40220982725835847
+    nees_pos: 2.9297462502660414
+    pos3d_rms_m: 0.6516993541317582
+    vel_rms_m_s: 0.03475171123638803
+    yaw_rms_deg: 0.7121716863296051
   harbour/industrial/matched/seed0/eskf:
     att_rms_deg: 0.712582681618006
     h_p95_m: 0.6250341934422882

@@ -73,6 +73,10 @@ const std::map<std::string, Bound> kBounds = {
     {"coastal/realistic/eskf", {1.0, 3.0, 6.0}},
     {"trawler/realistic/eskf", {1.5, 3.0, 6.0}},
     {"trawler/realistic/rts", {1.0, 3.0}},
+    // 3% of the fixes off by 30-100 m. Unprotected (gate_probability 0, or no loss), seed 0 gave
+    // a mean position NEES of 24 (eskf) and 26 (batch), which the NEES bound catches.
+    {"coastal_outliers_30_100/realistic/eskf", {1.0, 3.0, 6.0}},
+    {"coastal_outliers_30_100/realistic/batch-huber", {0.6, 1.0, 6.0}},
 };
 // The bound's own sigmas (RMS over epochs, smoothing S), per scenario on matched data.
 const std::map<std::string, Bound> kCrlbBounds = {
