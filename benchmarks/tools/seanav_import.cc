@@ -138,7 +138,8 @@ int main(int argc, char** argv) {
       }
     }
     logs::ImportReport report;
-    write(logs::ImportLog(config, &report), report.Lines());
+    const Dataset d = logs::ImportLog(config, &report);  // fills the report: before its Lines()
+    write(d, report.Lines());
   } catch (const std::exception& e) {
     std::cerr << "seanav-import: " << e.what() << "\n";
     return 1;

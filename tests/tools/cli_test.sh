@@ -90,6 +90,31 @@ printf 'name: x\nimu: {file: i.csv, mapping: m.yaml, start_gpst: "2025-07-08 19:
 if "$bin/seanav-import" bad_import.yaml --out imp 2> err.txt; then fail "bad import accepted"; fi
 grep -q "bad_import.yaml" err.txt || fail "seanav-import bad config: $(cat err.txt)"
 test -f imp/marker || fail "seanav-import: a failed import touched the output folder"
+# seanav-import end to end on a 2 s log written here: the report counts what was read (it once
+# printed zeros, read before the import filled it).
+mkdir -p implog
+printf 'fields: 7\ntime: {column: 7, unit: ms}\naccel: {columns: [1, 2, 3], unit: g}\ngyro: {columns: [4, 5, 6], unit: deg/s}\n' > implog/map.yaml
+awk 'BEGIN { for (i = 0; i < 200; ++i) printf "0,0,-1,0.01,0.02,%.3f,%d\n", 0.03 + 0.001 * (i % 7), 5000 + 10 * i }' > implog/imu.csv
+{ echo "%  GPST                  latitude(deg) longitude(deg)  height(m)   Q  ns   sdn(m)   sde(m)   sdu(m)  sdne(m)  sdeu(m)  sdun(m) age(s)  ratio"
+  for s in 22.000 22.500 23.000 23.500; do
+    echo "2025/07/08 19:34:$s   40.0966268 -105.1474483  1601.4740   1  21   0.0200   0.0300   0.0500   0.0000   0.0000   0.0000   0.00    0.0"
+  done; } > implog/sol.pos
+cat > implog/import.yaml <<'YAML'
+name: cli
+imu:
+  file: imu.csv
+  mapping: map.yaml
+  start_gpst: "2025-07-08 19:34:21.854"
+  noise: {gyro_noise_rad_s_sqrt_hz: 1e-4, accel_noise_m_s2_sqrt_hz: 1e-3, gyro_bias_rw_rad_s2_sqrt_hz: 1e-6,
+          accel_bias_rw_m_s3_sqrt_hz: 1e-4, gyro_bias_sigma_rad_s: 1e-3, accel_bias_sigma_m_s2: 0.05}
+gnss: {file: sol.pos}
+initial: {yaw_deg: 0, level_s: 1}
+YAML
+"$bin/seanav-import" implog/import.yaml --out imp_ok > imp.txt 2>&1 || fail "seanav-import: $(cat imp.txt)"
+grep -q "^IMU rows: 200 read, 200 kept" imp.txt || fail "seanav-import report: $(cat imp.txt)"
+grep -q "^GNSS epochs: 4 read, 4 kept" imp.txt || fail "seanav-import report: $(cat imp.txt)"
+grep -q "^IMU rows: 200 read" imp_ok/import_report.txt || fail "import_report.txt: $(cat imp_ok/import_report.txt)"
+test -s imp_ok/dataset.yaml || fail "seanav-import wrote no dataset.yaml"
 # seanav-run --point refuses a malformed point.
 if "$bin/seanav-run" -e eskf -d ds_allan --point 1,2 2> err.txt; then fail "bad --point accepted"; fi
 grep -q "FWD,RIGHT,DOWN" err.txt || fail "seanav-run --point: $(cat err.txt)"
