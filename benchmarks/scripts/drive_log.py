@@ -2,6 +2,7 @@
 """The shared drive log's table: every estimator with GNSS withheld in 15 s and 30 s windows.
 
 Usage: drive_log.py [--bin DIR] [--out DIR] [--log-dir DIR] [--estimators a,b,...]
+                    [--align given|wahba|level_cog]
 
 Imports ../shared/data/rtklibexplorer_drive/ (not part of seanav; skipped, saying so, when it is
 absent) with data/logs/rtklibexplorer_drive/import.yaml, runs each estimator with seanav-run
@@ -38,6 +39,9 @@ def main():
                     help="comma-separated estimators (default: all)")
     ap.add_argument("--set", action="append", default=[],
                     help="ESTIMATOR:KEY=VALUE passed to that estimator (repeatable)")
+    ap.add_argument("--align", default="given", choices=["given", "wahba", "level_cog"],
+                    help="seanav-run --align: given (the config's levelled attitude and yaw, the "
+                    "default) or an alignment over the first 60 s, the estimators starting there")
     a = ap.parse_args()
     if not os.path.exists(os.path.join(a.log_dir, "imu_1934.csv")):
         print(f"drive_log.py: the shared drive log is not at {a.log_dir} (it is not part of "
@@ -52,7 +56,7 @@ def main():
     for est in a.estimators.split(","):
         out = os.path.join(a.out, est)
         cmd = [os.path.join(a.bin, "seanav-run"), "-e", est, "-d", data, "-o", out,
-               "--drop-gnss", drop]
+               "--drop-gnss", drop, "--align", a.align]
         for s in a.set:
             e, kv = s.split(":", 1)
             if e == est:

@@ -15,6 +15,7 @@
 #include "seanav/bench/suite.h"
 #include "seanav/core/dataset.h"
 #include "seanav/core/imu_faults.h"
+#include "seanav/core/so3.h"
 #include "seanav/core/trajectory_io.h"
 #include "seanav/core/tum.h"
 #include "seanav/eval/consistency.h"
@@ -190,9 +191,16 @@ int main(int argc, char** argv) {
     if (align.method != AlignmentMethod::kGiven) {
       const AlignmentResult a = Align(d, align);
       const AlignmentDropped n = ApplyAlignment(a, &d);
+      const so3::EulerZYX<double> e = so3::EulerFromQuat(a.initial.q_nb);
+      const Eigen::Vector3d s = a.initial.sigma.att * earth::kRadToDeg;
       std::fprintf(
           stderr, "seanav-run: aligned at %.3f s (%s); dropped %zu IMU, %zu GNSS, %zu other rows\n",
           NsToSeconds(a.t_end), a.note.c_str(), n.imu, n.gnss, n.series);
+      std::fprintf(stderr,
+                   "seanav-run: aligned attitude roll %.3f, pitch %.3f, yaw %.3f deg; 1-sigma "
+                   "of phi_n (N, E, D) %.3f, %.3f, %.3f deg\n",
+                   e.roll * earth::kRadToDeg, e.pitch * earth::kRadToDeg, e.yaw * earth::kRadToDeg,
+                   s.x(), s.y(), s.z());
     }
     // The simulator's record is not the estimators' business, but a broken one is an error.
     (void)sim::ReadProvenance(d.info);

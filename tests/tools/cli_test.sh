@@ -115,6 +115,11 @@ grep -q "^IMU rows: 200 read, 200 kept" imp.txt || fail "seanav-import report: $
 grep -q "^GNSS epochs: 4 read, 4 kept" imp.txt || fail "seanav-import report: $(cat imp.txt)"
 grep -q "^IMU rows: 200 read" imp_ok/import_report.txt || fail "import_report.txt: $(cat imp_ok/import_report.txt)"
 test -s imp_ok/dataset.yaml || fail "seanav-import wrote no dataset.yaml"
+# seanav-run --align says where it aligned and which attitude it found.
+"$bin/seanav-simulate" --scenario paper_turn --seed 3 --out ds_align -q > /dev/null
+"$bin/seanav-run" -e eskf -d ds_align --align level_cog > /dev/null 2> err.txt || fail "seanav-run --align: $(cat err.txt)"
+grep -q "aligned at .* (level_cog)" err.txt && grep -q "aligned attitude roll .* yaw .* deg; 1-sigma" err.txt \
+  || fail "seanav-run --align: $(cat err.txt)"
 # seanav-run --point refuses a malformed point.
 if "$bin/seanav-run" -e eskf -d ds_allan --point 1,2 2> err.txt; then fail "bad --point accepted"; fi
 grep -q "FWD,RIGHT,DOWN" err.txt || fail "seanav-run --point: $(cat err.txt)"
