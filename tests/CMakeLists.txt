@@ -37,11 +37,15 @@ add_subdirectory(bench)
 add_subdirectory(logs)
 add_subdirectory(architecture)
 
-# find_package(seanav) from an installed tree, in a separate project.
+# find_package(seanav) from an installed tree, in a separate project. The consumer is built with
+# this build's compiler flags: libraries built with sanitizers (the sanitize preset) link only
+# into programs built with them, for a user as for this test.
 add_test(NAME install.FindPackageConsumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/install_test -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+                 -DGENERATOR=${CMAKE_GENERATOR} "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                 "-DCONSUMER_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install.FindPackageConsumer PROPERTIES TIMEOUT 600)
 
 # Every C++ file clang-format clean (.clang-format; fix with scripts/check_format.sh --fix).
