@@ -2,7 +2,7 @@
 // unmodelled errors (ImuUnmodelledErrors), one table each for every file that holds them:
 // dataset.yaml's `imu` record (written and read, core/src/dataset.cc) and an import config's
 // `imu.noise` and `imu.unmodelled` (read, benchmarks/logs/src/import.cc). The units are in the
-// key names (docs/datasets.md, "dataset.yaml").
+// key names (docs/dataset_format.md).
 #pragma once
 
 #include <yaml-cpp/yaml.h>
