@@ -689,11 +689,15 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
           out.innovations.push_back(f.Update(*meas[mi].model, meas[mi].m,
                                              meas[mi].R_gain.size() ? &meas[mi].R_gain : nullptr));
       if (smoother) {
-        // A re-acquisition's scaling counts as process noise at this epoch: the smoother sees
-        // the prediction scaled as the update did.
+        // A re-acquisition's scaling P -> D P D is part of this epoch's transition: the smoother
+        // sees the prediction scaled as the update did, and Phi -> D Phi, so P- = Phi P+ Phi^T +
+        // Q still holds with Q >= 0 (D Q D). Taken as process noise instead (P- scaled, Phi
+        // not), P- - Phi P+ Phi^T is indefinite (the bias block unscaled, its cross terms
+        // scaled), and the backward pass gave negative variances (docs/estimators.md).
         if (f.covariance_scale() != 1.0) {
           const Vec15 D = NavigationScale(f.covariance_scale());
           se.P_predicted = D.asDiagonal() * se.P_predicted * D.asDiagonal();
+          se.Phi = D.asDiagonal() * se.Phi;
         }
         se.updated = f.state();
         se.P_updated = f.P();

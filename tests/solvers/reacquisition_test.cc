@@ -5,6 +5,8 @@
 // never lets an outlier through, and that it changes nothing when it does not fire.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -91,12 +93,43 @@ TEST(Reacquisition, ALockoutEndsAtTheThirdFixAndTheFilterFollowsTheFixesAgain) {
   EXPECT_NEAR(std::abs(end.dp_n(0)), 40.0, 3.0);
   EXPECT_LT(std::abs(end.dp_n(1)), 3.0);
 
-  // The RTS pass takes the scaling as process noise at that epoch: its output is finite and
+  // The RTS pass takes the scaling as part of that epoch's transition: its output is finite and
   // after the jump as close to the displaced fixes.
   const Trajectory r = MakeEstimator("rts")->Run(d);
   const eval::ErrorSeries er = eval::ComputeErrors(r, d);
   EXPECT_NEAR(std::abs(er.epochs.at(jump + 60).dp_n(0)), 40.0, 3.0);
   for (const eval::EpochError& x : er.epochs) ASSERT_TRUE(x.dp_n.allFinite());
+  // The smoother's record at the re-acquisition: the filter's prediction there must still be
+  // its update carried through the transition plus a positive semi-definite noise,
+  // P-_{k+1} - Phi P+_k Phi^T >= 0 (scaled by P-'s diagonal, so units do not matter).
+  std::vector<SmootherEpoch> rec;
+  RunFilter(d, EskfOptions(), &rec);
+  double q_min = 0.0;
+  for (std::size_t k = 0; k + 1 < rec.size(); ++k) {
+    const SmootherEpoch& a = rec[k];
+    const SmootherEpoch& b = rec[k + 1];
+    const ErrorCovariance Q = b.P_predicted - b.Phi * a.P_updated * b.Phi.transpose();
+    const Vector15d w = b.P_predicted.diagonal().cwiseSqrt().cwiseInverse();
+    const ErrorCovariance Qw = w.asDiagonal() * Q * w.asDiagonal();
+    q_min =
+        std::min(q_min, Eigen::SelfAdjointEigenSolver<ErrorCovariance>(0.5 * (Qw + Qw.transpose()))
+                            .eigenvalues()(0));
+  }
+  EXPECT_GT(q_min, -1e-9);
+  // Every smoothed covariance is positive definite. With the scaling taken as process noise
+  // (P- scaled, the transition not) the pair broke P- >= Phi P+ Phi^T, and the backward pass
+  // gave negative variances before the jump (the drive log showed 415 of 2184 epochs so).
+  ASSERT_EQ(r.epochs.size(), t.epochs.size());
+  for (std::size_t k = 0; k < r.epochs.size(); ++k) {
+    const ErrorCovariance& P = r.epochs[k].P;
+    // Correlations, so the test does not depend on the states' units.
+    const Vector15d d_inv = P.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseInverse();
+    ASSERT_GT(P.diagonal().minCoeff(), 0.0) << "epoch " << k;
+    const ErrorCovariance R = d_inv.asDiagonal() * P * d_inv.asDiagonal();
+    const double lambda_min = Eigen::SelfAdjointEigenSolver<ErrorCovariance>(R).eigenvalues()(0);
+    ASSERT_GT(lambda_min, -1e-9) << "epoch " << k << " (t = " << NsToSeconds(r.epochs[k].t)
+                                 << " s)";
+  }
 }
 
 // The window's rule (solvers/src/smoothers/window.cc): after three refused measurements of a
