@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "seanav/eval/errors.h"
 #include "seanav/sim/simulate.h"
@@ -117,8 +118,9 @@ TEST(Reacquisition, ALockoutEndsAtTheThirdFixAndTheFilterFollowsTheFixesAgain) {
   }
   EXPECT_GT(q_min, -1e-9);
   // Every smoothed covariance is positive definite. With the scaling taken as process noise
-  // (P- scaled, the transition not) the pair broke P- >= Phi P+ Phi^T, and the backward pass
-  // gave negative variances before the jump (the drive log showed 415 of 2184 epochs so).
+  // (P- scaled, the transition not) the record broke P- >= Phi P+ Phi^T (-0.45 here), and on
+  // the shared drive log the backward pass gave 415 of 2184 epochs a negative variance; here
+  // the old pass stayed positive definite, so the record check is the one that catches it.
   ASSERT_EQ(r.epochs.size(), t.epochs.size());
   for (std::size_t k = 0; k < r.epochs.size(); ++k) {
     const ErrorCovariance& P = r.epochs[k].P;
