@@ -15,6 +15,7 @@ seanav_add_library(core
     src/noise.cc
     src/preintegration.cc
     src/state.cc
+    src/stationarity.cc
     src/trajectory_io.cc
     src/tum.cc
     src/version.cc

@@ -2,6 +2,7 @@
 # smoothers (src/smoothers/) use Ceres through seanav::factors; the filters and rts do not.
 seanav_add_library(solvers
   SOURCES
+    src/aiding.cc
     src/alignment.cc
     src/dense_output.cc
     src/eskf.cc

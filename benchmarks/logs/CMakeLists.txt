@@ -2,6 +2,7 @@
 # simulator: the simulator makes data sets, these read them. Depends on core only.
 seanav_add_library(logs
   SOURCES
+    src/gnss_timing.cc
     src/imu_csv.cc
     src/import.cc
     src/kfgins.cc

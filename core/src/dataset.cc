@@ -171,12 +171,33 @@ const std::vector<std::string>& DatasetRecordPaths() {
   return p;
 }
 
+std::string PlatformName(Platform p) {
+  switch (p) {
+    case Platform::kVessel:
+      return "vessel";
+    case Platform::kLand:
+      return "land";
+    case Platform::kUnknown:
+      break;
+  }
+  return "unknown";
+}
+
+std::optional<Platform> PlatformFromName(const std::string& name) {
+  if (name == "vessel") return Platform::kVessel;
+  if (name == "land") return Platform::kLand;
+  if (name == "unknown") return Platform::kUnknown;
+  return std::nullopt;
+}
+
 std::string GnssSetup::Validate() const {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return "gnss rate must be > 0 Hz";
   if (!(time_offset >= 0.0) || !(time_offset < 1.0 / rate_hz))
     return "gnss time offset must be in [0, 1/rate)";
   if (!lever_arm_b.allFinite()) return "gnss lever arm must be finite";
   if (!(latency >= 0.0) || latency > 1.0) return "gnss latency must be in [0, 1] s";
+  if (velocity_latency && (!(*velocity_latency >= 0.0) || *velocity_latency > 1.0))
+    return "gnss velocity latency must be in [0, 1] s";
   for (int i = 0; i < 3; ++i)
     if (!(correlated_sigma_pos(i) >= 0.0) || !(correlated_sigma_vel(i) >= 0.0) ||
         !std::isfinite(correlated_sigma_pos(i)) || !std::isfinite(correlated_sigma_vel(i)))
@@ -236,6 +257,7 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   y["description"] = i.description;
   y["model"] = i.model;
   y["imu_grade"] = i.imu_grade;
+  if (i.platform != Platform::kUnknown) y["platform"] = PlatformName(i.platform);
   y["seed"] = std::to_string(i.seed);
   y["earth"] = i.earth.flat_earth ? "flat" : "wgs84";
   y["origin"]["lat_deg"] = YamlNumber(i.earth.origin.lat / kDeg);
@@ -261,6 +283,8 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   g["sigma_pos_m"] = YamlVec3(i.gnss.sigma_pos);
   if (i.gnss.velocity) g["sigma_vel_m_s"] = YamlVec3(i.gnss.sigma_vel);
   if (i.gnss.latency != 0.0) g["latency_s"] = YamlNumber(i.gnss.latency);
+  if (i.gnss.velocity_latency && *i.gnss.velocity_latency != i.gnss.latency)
+    g["velocity_latency_s"] = YamlNumber(*i.gnss.velocity_latency);
   if (i.gnss.correlations) g["correlations"] = true;
   if (!i.gnss.correlated_sigma_pos.isZero() || !i.gnss.correlated_sigma_vel.isZero()) {
     YAML::Node c;
@@ -403,8 +427,9 @@ Dataset ReadDataset(const std::string& dir) {
   }
   if (!y.IsMap()) throw DataError(yaml_path + ": expected a mapping");
   in.Keys(y, "dataset",
-          {"format", "name", "scenario", "description", "model", "imu_grade", "seed", "earth",
-           "origin", "imu", "gnss", "initial", "truth", "measurements", "imu_realistic", "import"});
+          {"format", "name", "scenario", "description", "model", "imu_grade", "platform", "seed",
+           "earth", "origin", "imu", "gnss", "initial", "truth", "measurements", "imu_realistic",
+           "import"});
   if (in.String(y, "format", "dataset") != "seanav-dataset 1")
     in.Fail(y["format"], "format: expected 'seanav-dataset 1'");
   Dataset d;
@@ -414,6 +439,11 @@ Dataset ReadDataset(const std::string& dir) {
   i.description = y["description"] ? y["description"].Scalar() : "";
   i.model = in.String(y, "model", "dataset");
   i.imu_grade = in.String(y, "imu_grade", "dataset");
+  if (y["platform"]) {
+    const std::optional<Platform> p = PlatformFromName(in.String(y, "platform", "dataset"));
+    if (!p) in.Fail(y["platform"], "platform: expected vessel, land or unknown");
+    i.platform = *p;
+  }
   try {
     i.seed = std::stoull(in.String(y, "seed", "dataset"));
   } catch (const std::exception&) {
@@ -442,9 +472,10 @@ Dataset ReadDataset(const std::string& dir) {
   }
   if (!(i.imu_rate_hz > 0.0)) in.Fail(imu, "imu.rate_hz: expected > 0");
   const YAML::Node g = in.Get(y, "gnss", "dataset");
-  in.Keys(g, "gnss",
-          {"file", "rows", "rate_hz", "time_offset_s", "lever_arm_m", "velocity", "sigma_pos_m",
-           "sigma_vel_m_s", "latency_s", "correlations", "correlated", "errors"});
+  in.Keys(
+      g, "gnss",
+      {"file", "rows", "rate_hz", "time_offset_s", "lever_arm_m", "velocity", "sigma_pos_m",
+       "sigma_vel_m_s", "latency_s", "velocity_latency_s", "correlations", "correlated", "errors"});
   i.gnss.rate_hz = in.Number(g, "rate_hz", "gnss");
   i.gnss.time_offset = in.Number(g, "time_offset_s", "gnss", 0.0);
   i.gnss.lever_arm_b = in.Vec3(g, "lever_arm_m", "gnss");
@@ -470,6 +501,11 @@ Dataset ReadDataset(const std::string& dir) {
   }
   if (!(i.gnss.latency >= 0.0) || i.gnss.latency > 1.0)
     in.Fail(g["latency_s"], "gnss.latency_s: expected a latency in [0, 1] s");
+  if (g["velocity_latency_s"]) {
+    i.gnss.velocity_latency = in.Number(g, "velocity_latency_s", "gnss");
+    if (!(*i.gnss.velocity_latency >= 0.0) || *i.gnss.velocity_latency > 1.0)
+      in.Fail(g["velocity_latency_s"], "gnss.velocity_latency_s: expected a latency in [0, 1] s");
+  }
 
   i.source = yaml_path;
   // The simulator's records: kept as they are (sim/provenance.h reads them).

@@ -4,6 +4,7 @@
 
 #include "seanav/core/earth.h"
 #include "seanav/core/gnss_measurement.h"
+#include "seanav/core/motion_constraints.h"
 
 namespace seanav {
 
@@ -88,6 +89,44 @@ std::vector<std::unique_ptr<MeasurementKindInfo>> BuiltInKinds() {
       [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
         OnlyKeys("gnss_velocity", p, {"lever_arm_m"});
         return std::make_unique<GnssVelocityModel>(LeverArm("gnss_velocity", p));
+      }}));
+  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
+      "zero_velocity",
+      "at rest (ZUPT): z = 0, the IMU's velocity w.r.t. the Earth, NED (m/s)",
+      3,
+      {"vn_m_s", "ve_m_s", "vd_m_s"},
+      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
+        OnlyKeys("zero_velocity", p, {});
+        return std::make_unique<AutoDiffMeasurementModel<ZeroVelocityFunctor>>(
+            "zero_velocity", std::vector<std::string>{"vn_m_s", "ve_m_s", "vd_m_s"});
+      }}));
+  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
+      "zero_angular_rate",
+      "at rest (ZARU): z = the mean gyro reading over a rest window, the bias plus the Earth "
+      "rate, body (rad/s)",
+      3,
+      {"wx_rad_s", "wy_rad_s", "wz_rad_s"},
+      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
+        OnlyKeys("zero_angular_rate", p, {});
+        return std::make_unique<AutoDiffMeasurementModel<ZeroAngularRateFunctor>>(
+            "zero_angular_rate", std::vector<std::string>{"wx_rad_s", "wy_rad_s", "wz_rad_s"});
+      }}));
+  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
+      "nonholonomic",
+      "a wheeled land vehicle's constraint (NHC): z = 0, the lateral and vertical body velocity "
+      "of the point at point_m (b, m) from the IMU (m/s); needs the gyro rate",
+      2,
+      {"vy_m_s", "vz_m_s"},
+      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
+        OnlyKeys("nonholonomic", p, {"point_m"});
+        NonholonomicFunctor f;
+        if (const auto it = p.find("point_m"); it != p.end()) {
+          if (it->second.size() != 3)
+            throw std::invalid_argument("nonholonomic: point_m needs 3 numbers (m, in b)");
+          f.l_b = Eigen::Vector3d(it->second[0], it->second[1], it->second[2]);
+        }
+        return std::make_unique<AutoDiffMeasurementModel<NonholonomicFunctor>>(
+            "nonholonomic", std::vector<std::string>{"vy_m_s", "vz_m_s"}, f);
       }}));
   return v;
 }

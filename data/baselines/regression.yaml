@@ -26,21 +26,21 @@ cases:
     vel_rms_m_s: 0.03475171123638803
     yaw_rms_deg: 0.7121716863296051
   harbour/industrial/matched/seed0/eskf:
-    att_rms_deg: 0.712582681618006
-    h_p95_m: 0.6250341934422882
-    h_rms_m: 0.37277930908357315
-    nees_pos: 2.8603348422570907
-    pos3d_rms_m: 0.6696918232338536
-    vel_rms_m_s: 0.030974899722691292
-    yaw_rms_deg: 0.711718603510545
+    att_rms_deg: 0.8627274014055858
+    h_p95_m: 0.6011246152696769
+    h_rms_m: 0.365914955384639
+    nees_pos: 2.843741644248726
+    pos3d_rms_m: 0.6689991010956577
+    vel_rms_m_s: 0.03030228558331188
+    yaw_rms_deg: 0.8620380666354724
   harbour/industrial/matched/seed0/rts:
-    att_rms_deg: 0.12872026158437777
-    h_p95_m: 0.4170801504348672
-    h_rms_m: 0.2509155581569352
-    nees_pos: 3.5114002692677326
-    pos3d_rms_m: 0.4269657065431954
-    vel_rms_m_s: 0.013216323229045122
-    yaw_rms_deg: 0.1285226425306253
+    att_rms_deg: 0.07198143380369139
+    h_p95_m: 0.40829572468056324
+    h_rms_m: 0.23965721242874496
+    nees_pos: 3.425426271419793
+    pos3d_rms_m: 0.41607794665583575
+    vel_rms_m_s: 0.012263502295626087
+    yaw_rms_deg: 0.07164365868301655
   trawler/industrial/realistic/seed0/eskf:
     att_rms_deg: 1.0385336670932388
     h_p95_m: 0.9315448918469121

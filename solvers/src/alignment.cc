@@ -103,6 +103,31 @@ std::vector<WindowFix> NavigationSide(const Dataset& d, const AlignmentOptions& 
     w.push_back(x);
   }
   *velocity_form = all_velocity;
+  // Velocities with a latency of their own (GnssSetup::velocity_latency) were valid at another
+  // time than the positions: each is moved to its position's time by linear interpolation
+  // between the velocities valid around it (the nearest at the ends).
+  const TimeNs velocity_shift = SecondsToNs(d.info.gnss.VelocityLatency()) - latency;
+  if (all_velocity && velocity_shift != 0 && w.size() > 1) {
+    std::vector<TimeNs> tv;
+    std::vector<Vec3> v;
+    for (const WindowFix& x : w) {
+      tv.push_back(x.t - velocity_shift);
+      v.push_back(x.v_ant);
+    }
+    for (WindowFix& x : w) {
+      const auto it = std::lower_bound(tv.begin(), tv.end(), x.t);
+      if (it == tv.begin()) {
+        x.v_ant = v.front();
+      } else if (it == tv.end()) {
+        x.v_ant = v.back();
+      } else {
+        const std::size_t j = static_cast<std::size_t>(it - tv.begin());
+        const double s =
+            static_cast<double>(x.t - tv[j - 1]) / static_cast<double>(tv[j] - tv[j - 1]);
+        x.v_ant = v[j - 1] + s * (v[j] - v[j - 1]);
+      }
+    }
+  }
   const std::size_t need = all_velocity ? 3 : 4;
   if (w.size() < need) {
     std::ostringstream m;

@@ -22,11 +22,12 @@ using Vec15 = Eigen::Matrix<double, 15, 1>;
 
 void Symmetrize(Mat15* P) { *P = 0.5 * (*P + P->transpose()).eval(); }
 
-// Re-acquisition scales the navigation covariance by s: P -> D P D with D = sqrt(s) on position,
-// velocity and attitude and 1 on the biases. This is D's diagonal.
-Vec15 NavigationScale(double s) {
+// Re-acquisition scales the covariance: P -> D P D with D = sqrt(s) on position and velocity,
+// sqrt(min(s, attitude_cap)) on the attitude, and 1 on the biases. This is D's diagonal.
+Vec15 NavigationScale(double s, double attitude_cap) {
   Vec15 d = Vec15::Ones();
-  d.head<9>().setConstant(std::sqrt(s));
+  d.head<6>().setConstant(std::sqrt(s));
+  d.segment<3>(kAtt).setConstant(std::sqrt(std::min(s, attitude_cap)));
   return d;
 }
 
@@ -47,11 +48,17 @@ std::string FilterOptions::Validate() const {
     return "reacquire_span must be > 0 s";
   if (!(reacquire_probability > 0.0) || !(reacquire_probability < 1.0))
     return "reacquire_probability must be in (0, 1)";
+  if (!(reacquire_gap > 0.0) || !std::isfinite(reacquire_gap)) return "reacquire_gap must be > 0 s";
+  if (!(reacquire_attitude_sigma > 0.0) || !std::isfinite(reacquire_attitude_sigma))
+    return "reacquire_attitude_sigma must be > 0 rad";
+  if (!(reacquire_lockout >= 0.0) || !std::isfinite(reacquire_lockout))
+    return "reacquire_lockout must be >= 0 s";
   if (!(unmodelled_correlation_time > 0.0) || !std::isfinite(unmodelled_correlation_time))
     return "unmodelled_correlation_time must be > 0 s";
   if (!(bias_instability_time > 0.0) || !std::isfinite(bias_instability_time))
     return "bias_instability_time must be > 0 s";
   if (const std::string e = unmodelled.Validate(); !e.empty()) return "unmodelled errors: " + e;
+  if (const std::string e = aiding.Validate(); !e.empty()) return e;
   if (record_for_smoother && !updates) return "record_for_smoother needs updates";
   return {};
 }
@@ -114,6 +121,9 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
   t->Bool("use_velocity", &o->use_velocity, "GNSS velocity updates (when the data set has them)");
   t->Bool("use_lever_arm", &o->use_lever_arm,
           "the antenna at its lever arm (false: at the IMU, as the paper)");
+  BindAidingOptions(&o->aiding, t);
+  t->Bool("hold_heading_at_rest", &o->hold_heading_at_rest,
+          "updates inside a rest window leave the heading untouched (it is unobservable there)");
   t->Bool("joseph", &o->joseph,
           "Joseph-form covariance update (false: P = (I - K H) P, as the paper)");
   t->Number("gate_probability", &o->gate_probability, "",
@@ -128,6 +138,17 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
             true);
   t->Number("reacquire_probability", &o->reacquire_probability, "",
             "chi-square probability of the run's consistency test", 0.0, 1.0, true, true);
+  t->Number("reacquire_gap", &o->reacquire_gap, "s",
+            "a run of rejections this long after the kind's last accepted measurement follows "
+            "an outage and may re-acquire at once",
+            0.0, inf, true);
+  t->Number("reacquire_lockout", &o->reacquire_lockout, "s",
+            "a run inside a continuing stream of measurements may re-acquire after this long", 0.0,
+            inf);
+  t->Number("reacquire_attitude_sigma", &o->reacquire_attitude_sigma, "rad",
+            "a re-acquisition that only attitude can explain grows its covariance to no sigma "
+            "beyond this (or its own, if larger)",
+            0.0, inf, true);
   t->Bool("unmodelled_noise", &o->unmodelled_noise,
           "process noise and bias prior for the data set's imu.unmodelled errors, and GNSS "
           "weights for its gnss.correlated errors");
@@ -139,17 +160,26 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
 
 FilterOptions EskfOptions() { return FilterOptions{}; }
 
+FilterOptions RtsFilterOptions() {
+  FilterOptions o;
+  o.hold_heading_at_rest = false;
+  return o;
+}
+
 FilterOptions PaperEkfOptions() {
   FilterOptions o;
-  o.force_flat_earth = true;    // the paper works in a flat-Earth NED frame
-  o.covariance_interval = 0.0;  // P = Phi P Phi^T + Q at every IMU step
-  o.second_order = false;       // Phi = I + F dt, Q = Qc dt
-  o.use_velocity = false;       // GPS position updates only
-  o.use_lever_arm = false;      // the paper's antenna is at the IMU
-  o.joseph = false;             // P = (I - K H) P
-  o.gate_probability = 0.0;     // no innovation gate
-  o.reacquire_after = 0;        // nor a re-acquisition rule
-  o.unmodelled_noise = false;   // the paper's process noise is white noise and random walks
+  o.force_flat_earth = true;       // the paper works in a flat-Earth NED frame
+  o.covariance_interval = 0.0;     // P = Phi P Phi^T + Q at every IMU step
+  o.second_order = false;          // Phi = I + F dt, Q = Qc dt
+  o.use_velocity = false;          // GPS position updates only
+  o.use_lever_arm = false;         // the paper's antenna is at the IMU
+  o.joseph = false;                // P = (I - K H) P
+  o.gate_probability = 0.0;        // no innovation gate
+  o.reacquire_after = 0;           // nor a re-acquisition rule
+  o.unmodelled_noise = false;      // the paper's process noise is white noise and random walks
+  o.aiding.zero_velocity = false;  // nor stationary updates
+  o.aiding.zero_angular_rate = false;
+  o.hold_heading_at_rest = false;
   return o;
 }
 
@@ -325,7 +355,7 @@ MeasurementContext ErrorStateFilter::Context() const {
 }
 
 Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measurement& m,
-                                    const Eigen::MatrixXd* R_gain) {
+                                    const Eigen::MatrixXd* R_gain, bool may_reacquire) {
   if (m.t != x_.nav.t)
     throw std::invalid_argument("filter: a " + model.kind() +
                                 " measurement at t = " + FormatTime(m.t) +
@@ -347,12 +377,15 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
   Eigen::MatrixXd H;
   const Eigen::VectorXd y = model.FilterInnovation(earth(), x_, Context(), m.z, &H);
   Apply(y, H, m.R, R_gain, true, &in);
-  if (opt_.reacquire_after > 0) {
-    if (in.rejected)
+  if (opt_.reacquire_after > 0 && may_reacquire) {
+    if (in.rejected) {
+      if (runs_[in.kind].empty()) run_start_[in.kind] = in.t;
       Reacquire(y, H, m.R, R_gain, &in);
-    else
+    } else {
       runs_[in.kind].clear();  // an accepted measurement ends the kind's run
+    }
   }
+  if (!in.rejected) last_accepted_[in.kind] = in.t;
   return in;
 }
 
@@ -432,16 +465,36 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
   const double stat = LineFitChiSquare(run);
   const double limit = dof > 0 ? internal::ChiSquareQuantile(dof, opt_.reacquire_probability) : 0.0;
   if (dof > 0 && !(stat <= limit)) return;  // the run disagrees with itself: an outlier in it
-  // The scale s of the navigation covariance (position, velocity, attitude: P -> D P D with
-  // D = sqrt(s) there, 1 on the biases) at which the newest innovation is typical:
-  // y^T (H D P D H^T + R)^-1 y = dim. NIS falls as s grows; bisection on log s.
+  // A lockout follows an outage: the run began at least reacquire_gap after the kind's last
+  // accepted measurement (or there was none). Inside a continuing stream the rejections are the
+  // model's mismatch, and the run must last reacquire_lockout before it may re-acquire.
+  const auto la = last_accepted_.find(in->kind);
+  const TimeNs first = run_start_[in->kind];
+  const bool after_outage =
+      la == last_accepted_.end() || first - la->second >= SecondsToNs(opt_.reacquire_gap);
+  if (!after_outage && in->t - first < SecondsToNs(opt_.reacquire_lockout)) return;
+  // The scale s of the navigation covariance (P -> D P D, NavigationScale: sqrt(s) on position
+  // and velocity, 1 on the biases) at which the newest innovation is typical:
+  // y^T (H D P D H^T + R)^-1 y = dim. NIS falls as s grows; bisection on log s. The attitude is
+  // not scaled: the drift of an INS in an outage shows in its position and velocity first, and
+  // an attitude covariance grown with them lets one fix drag the heading (on harbour, a 40 m
+  // lockout after a 30 s outage moved the heading 3.4 deg with the attitude scaled up to a 5 deg
+  // sigma, 0.25 deg without). Only where no growth of position and velocity explains the
+  // innovation (a kind that sees the attitude alone) does the attitude grow, to no sigma beyond
+  // reacquire_attitude_sigma (or its own, if larger).
+  const double max_att_var = P_.block<3, 3>(kAtt, kAtt).diagonal().maxCoeff();
+  const double att_sigma = opt_.reacquire_attitude_sigma;
+  const double attitude_only_cap =
+      max_att_var > 0.0 ? std::max(1.0, att_sigma * att_sigma / max_att_var) : 1.0;
+  double attitude_cap = 1.0;
   auto nis_at = [&](double scale) {
-    const Eigen::MatrixXd HD = H * NavigationScale(scale).asDiagonal();
+    const Eigen::MatrixXd HD = H * NavigationScale(scale, attitude_cap).asDiagonal();
     const Eigen::MatrixXd S = HD * P_ * HD.transpose() + R;
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     return y.dot(llt.solve(y));
   };
   const double kMaxScale = 1e12;
+  if (nis_at(kMaxScale) > dim) attitude_cap = attitude_only_cap;
   if (nis_at(kMaxScale) > dim) {
     log_.push_back("t = " + FormatTime(in->t) + " s: " + in->kind + ": " +
                    std::to_string(run.size()) +
@@ -456,19 +509,22 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
     (nis_at(std::exp(mid)) > dim ? lo : hi) = mid;
   }
   const double scale = std::exp(hi);
-  const Vec15 d = NavigationScale(scale);
+  const Vec15 d = NavigationScale(scale, attitude_cap);
+  const double att_scale = std::min(scale, attitude_cap);
   P_ = d.asDiagonal() * P_ * d.asDiagonal();
+  D_since_reset_ = d.cwiseProduct(D_since_reset_);
   scale_since_reset_ *= scale;
   const double nis_before = in->nis;
   *in = Innovation{in->t, in->kind, {}, {}, 0.0, false, scale};
   Apply(y, H, R, R_gain, false, in);
   char buf[320];
   std::snprintf(buf, sizeof buf,
-                "t = %s s: %s re-acquired after %zu consecutive rejections (NIS %.1f; the run "
-                "agrees among itself, line-fit chi-square %.2f <= %.2f with %d dof): navigation "
-                "covariance scaled by %.3g",
-                FormatTime(in->t).c_str(), in->kind.c_str(), run.size(), nis_before, stat, limit,
-                dof, scale);
+                "t = %s s: %s re-acquired after %zu consecutive rejections %s (NIS %.1f; the "
+                "run agrees among itself, line-fit chi-square %.2f <= %.2f with %d dof): "
+                "position and velocity covariance scaled by %.3g, attitude by %.3g",
+                FormatTime(in->t).c_str(), in->kind.c_str(), run.size(),
+                after_outage ? "after an outage" : "in a continuing stream", nis_before, stat,
+                limit, dof, scale, att_scale);
   log_.emplace_back(buf);
   run.clear();
 }
@@ -516,8 +572,9 @@ void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::Matr
   } else {
     K = llt.solve(PHt.transpose()).transpose();
   }
+  if (hold_heading_) K.row(kAtt + 2).setZero();  // a consider state (Schmidt): Joseph below
   const Vec15 dx = K * y;
-  if (opt_.joseph) {
+  if (opt_.joseph || hold_heading_) {
     // P = (I - K H) P (I - K H)^T + K R K^T: stays symmetric positive semi-definite.
     const Mat15 IKH = Mat15::Identity() - K * H;
     P_ = IKH * P_ * IKH.transpose() + K * Rg * K.transpose();
@@ -553,6 +610,7 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
   const MeasurementModel* vel = (*models)[1].get();
   std::vector<ScheduledMeasurement> out;
   const TimeNs gnss_latency = SecondsToNs(d.info.gnss.latency);
+  const TimeNs velocity_latency = SecondsToNs(d.info.gnss.VelocityLatency());
   // A correlated error (gnss.correlated: Gauss-Markov, sigma s, time tau) sampled every dt
   // carries the information of a white error of variance s^2 2 tau / dt: the same spectral
   // density at low frequency (Maybeck 1979, Sec. 4.11; Brown & Hwang 2012, Sec. 2.9), which is
@@ -566,24 +624,31 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
     return R + Eigen::Matrix3d(sigma_c.cwiseAbs2().asDiagonal()) * (k - 1.0);
   };
   for (const GnssFix& fix : d.gnss) {
-    const TimeNs t = fix.t - gnss_latency;  // time of validity
-    if (t <= d.info.initial.t) continue;    // before the start: not used
-    if (options.use_position) {
+    const TimeNs t = fix.t - gnss_latency;        // time of validity
+    const TimeNs t_v = fix.t - velocity_latency;  // the velocity's (GnssSetup::velocity_latency)
+    if (options.use_position && t > d.info.initial.t) {
       const Eigen::Matrix3d R = fix.PositionCovariance();
       ScheduledMeasurement s{pos,
                              {t, GnssFixInWorld(earth, fix.pos), R},
                              gain_covariance(R, gs.correlated_sigma_pos, gs.correlated_tau_pos)};
       out.push_back(std::move(s));
     }
-    if (options.use_velocity && fix.has_velocity) {
+    if (options.use_velocity && fix.has_velocity && t_v > d.info.initial.t) {
       const Eigen::Matrix3d R = fix.VelocityCovariance();
-      ScheduledMeasurement s{
-          vel, {t, fix.v_n, R}, gain_covariance(R, gs.correlated_sigma_vel, gs.correlated_tau_vel)};
+      ScheduledMeasurement s{vel,
+                             {t_v, fix.v_n, R},
+                             gain_covariance(R, gs.correlated_sigma_vel, gs.correlated_tau_vel)};
       out.push_back(std::move(s));
     }
   }
-  // Every further series through its registered kind's model.
-  for (const MeasurementSeries& series : d.series) {
+  // Every further series through its registered kind's model, the aiding rows among them.
+  std::vector<RestWindow> rest;
+  std::vector<MeasurementSeries> series_all = d.series;
+  const std::size_t own = series_all.size();  // the data set's; the aiding rows follow
+  for (MeasurementSeries& s : AidingSeries(d, options.aiding, &rest))
+    series_all.push_back(std::move(s));
+  for (std::size_t si = 0; si < series_all.size(); ++si) {
+    const MeasurementSeries& series = series_all[si];
     const MeasurementKindInfo* info = FindMeasurementKind(series.kind);
     if (!info)
       throw std::invalid_argument("the data set has " + series.kind +
@@ -595,12 +660,18 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
       Measurement m = row;
       m.t = row.t - latency;
       if (m.t <= d.info.initial.t) continue;  // before the start: not used
-      out.push_back({model, std::move(m), {}});
+      out.push_back({model, std::move(m), {}, false, si >= own});
     }
   }
   std::stable_sort(
       out.begin(), out.end(),
       [](const ScheduledMeasurement& a, const ScheduledMeasurement& b) { return a.m.t < b.m.t; });
+  // Mark what lies in a still window (t_start, t_end]; both lists are in time order.
+  std::size_t r = 0;
+  for (ScheduledMeasurement& m : out) {
+    while (r < rest.size() && rest[r].t_end < m.m.t) ++r;
+    m.still = r < rest.size() && m.m.t > rest[r].t_start;
+  }
   return out;
 }
 
@@ -684,10 +755,14 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
         se.P_predicted = f.P();
         se.Phi = f.transition();
       }
-      for (; mi < meas.size() && meas[mi].m.t == te; ++mi)
-        if (opt.updates)
-          out.innovations.push_back(f.Update(*meas[mi].model, meas[mi].m,
-                                             meas[mi].R_gain.size() ? &meas[mi].R_gain : nullptr));
+      for (; mi < meas.size() && meas[mi].m.t == te; ++mi) {
+        if (!opt.updates) continue;
+        f.HoldHeading(opt.hold_heading_at_rest && meas[mi].still);
+        out.innovations.push_back(f.Update(*meas[mi].model, meas[mi].m,
+                                           meas[mi].R_gain.size() ? &meas[mi].R_gain : nullptr,
+                                           !meas[mi].aiding));
+        f.HoldHeading(false);
+      }
       if (smoother) {
         // A re-acquisition's scaling P -> D P D is part of this epoch's transition: the smoother
         // sees the prediction scaled as the update did, and Phi -> D Phi, so P- = Phi P+ Phi^T +
@@ -695,7 +770,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
         // not), P- - Phi P+ Phi^T is indefinite (the bias block unscaled, its cross terms
         // scaled), and the backward pass gave negative variances (docs/estimators.md).
         if (f.covariance_scale() != 1.0) {
-          const Vec15 D = NavigationScale(f.covariance_scale());
+          const Vector15d& D = f.covariance_scaling();
           se.P_predicted = D.asDiagonal() * se.P_predicted * D.asDiagonal();
           se.Phi = D.asDiagonal() * se.Phi;
         }

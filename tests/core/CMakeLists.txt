@@ -18,3 +18,5 @@ seanav_add_test(core_imu_faults_test SOURCES imu_faults_test.cc DEPS seanav::cor
 # The strict YAML reader of core/internal, on what its fuzz target found.
 seanav_add_test(core_yaml_reader_test SOURCES yaml_reader_test.cc DEPS seanav::core seanav_yaml_reader)
 seanav_add_test(core_body_point_test SOURCES body_point_test.cc DEPS seanav::core)
+# The rest detector on rows made in the test (a parked, creeping and driving vehicle).
+seanav_add_test(core_stationarity_test SOURCES stationarity_test.cc DEPS seanav::core)

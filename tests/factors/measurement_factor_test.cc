@@ -103,9 +103,17 @@ TEST(MeasurementFactor, JacobiansOfEveryKindMatchCentralDifferencesAndTheGradien
     const EarthModel earth = Earth(flat);
     for (int trial = 0; trial < 5; ++trial) {
       const ImuState x = RandomStateIn(flat, &rng);
-      MeasurementParams params{{"lever_arm_m", {1.0, -0.5, -4.0}}};
+      // Each kind with the parameters it takes: the GNSS kinds a lever arm, the non-holonomic
+      // constraint the point it holds at, the others none.
+      const auto params = [](const std::string& kind) -> MeasurementParams {
+        if (kind == "gnss_position" || kind == "gnss_velocity")
+          return {{"lever_arm_m", {1.0, -0.5, -4.0}}};
+        if (kind == "nonholonomic") return {{"point_m", {-1.2, 0.3, 0.8}}};
+        return {};
+      };
       std::vector<std::unique_ptr<MeasurementModel>> models;
-      for (const MeasurementKindInfo* k : MeasurementKinds()) models.push_back(k->make(params));
+      for (const MeasurementKindInfo* k : MeasurementKinds())
+        models.push_back(k->make(params(k->kind)));
       std::vector<const MeasurementModel*> all;
       for (const auto& m : models) all.push_back(m.get());
       all.push_back(&heading);
@@ -135,8 +143,12 @@ TEST(MeasurementFactor, JacobiansOfEveryKindMatchCentralDifferencesAndTheGradien
         const double tol = ecef_position ? 5e-6 : 1e-7;
         EXPECT_TRUE(test::MatricesNear(TangentJacobian(*f, &b), Jn, tol, tol)) << what;
         // Ceres' GradientChecker (Ridders in the ambient space, relative 1e-6) where no entry is
-        // a structural zero computed in floating point.
-        if (model->kind() != "heading") {
+        // a structural zero computed in floating point: the heading's, the zero angular rate's
+        // attitude Jacobian (the Earth rate turned, 7e-5 rad/s, whose near-zero entries are
+        // rounding on both sides) and the non-holonomic one's (an entry zero in flat Earth that
+        // rounds to 1e-16).
+        if (model->kind() != "heading" && model->kind() != "zero_angular_rate" &&
+            model->kind() != "nonholonomic") {
           const std::vector<double*> p = b.Pointers();
           ceres::GradientChecker checker(f.get(), &manifolds, ceres::NumericDiffOptions{});
           EXPECT_TRUE(ProbeOk(checker, p.data(), 1e-6)) << what;

@@ -191,6 +191,66 @@ TEST(Import, ArrivalTimingUsesTheTagsByteOffsetsWithCrLfStripped) {
             GpstFromCalendar(2025, 7, 8, 19, 34, 21.854) + 150'000'000 - 125'000'000);
 }
 
+TEST(Import, QualitySigmasVelocityLatencyAndPlatform) {
+  WriteLog();
+  // Keep the Q5 epoch: its sigmas scaled by 5 (0.1, 0.15, 0.25 m), the fixed ones raised to a
+  // floor of 0.025 m where smaller (north and east; down stays 0.05).
+  std::string cfg = Config();
+  const std::string gnss_line = "gnss: {file: sol.pos, quality: [1]}\n";
+  cfg.replace(cfg.find(gnss_line), gnss_line.size(),
+              "gnss:\n  file: sol.pos\n  quality: [1, 5]\n  velocity_latency_s: 0.1\n"
+              "  sigma_by_quality:\n    1: {floor_pos_m: 0.025}\n    5: {scale: 5}\n");
+  Write("import.yaml", "platform: land\n" + cfg);
+  const ImportConfig c = ReadImportConfig((Dir() / "import.yaml").string());
+  ImportReport rep;
+  const Dataset d = ImportLog(c, &rep);
+  EXPECT_EQ(d.info.platform, Platform::kLand);
+  EXPECT_FALSE(rep.velocity_latency_auto);
+  EXPECT_DOUBLE_EQ(d.info.gnss.VelocityLatency(), 0.1);
+  // The epochs kept: 19 fixed ones and the single one (the file's 6th, 19:34:22.749).
+  ASSERT_EQ(d.gnss.size(), 20u);
+  int singles = 0;
+  for (const GnssFix& f : d.gnss) {
+    if (f.t == 1'020'000'000) {  // 22.749 - 21.729
+      ++singles;
+      EXPECT_NEAR((f.sigma_pos - Eigen::Vector3d(0.1, 0.15, 0.25)).norm(), 0.0, 1e-12);
+    } else {
+      EXPECT_NEAR((f.sigma_pos - Eigen::Vector3d(0.025, 0.03, 0.05)).norm(), 0.0, 1e-12);
+    }
+  }
+  EXPECT_EQ(singles, 1);
+  // Written and read back, the data set keeps both.
+  const fs::path out = Dir() / "dataset_q";
+  fs::remove_all(out);
+  WriteDataset(d, out.string());
+  const Dataset back = ReadDataset(out.string());
+  EXPECT_EQ(back.info.platform, Platform::kLand);
+  EXPECT_DOUBLE_EQ(back.info.gnss.VelocityLatency(), 0.1);
+  EXPECT_DOUBLE_EQ(back.info.gnss.latency, 0.0);
+
+  // Refusals name the line.
+  Write("bad.yaml", "platform: boat\n" + Config());
+  EXPECT_THROW(ReadImportConfig((Dir() / "bad.yaml").string()), DataError);
+  std::string bad = cfg;
+  bad.replace(bad.find("5: {scale: 5}"), 13, "7: {scale: 5}");
+  Write("bad.yaml", bad);
+  try {
+    ReadImportConfig((Dir() / "bad.yaml").string());
+    ADD_FAILURE() << "a quality flag 7 was accepted";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sigma_by_quality"), std::string::npos) << e.what();
+  }
+  bad = cfg;
+  bad.replace(bad.find("5: {scale: 5}"), 13, "5: {scale: 0}");
+  Write("bad.yaml", bad);
+  EXPECT_THROW(ReadImportConfig((Dir() / "bad.yaml").string()), DataError);
+  bad = cfg;
+  bad.replace(bad.find("velocity_latency_s: 0.1"), 23, "velocity_latency_s: soon");
+  Write("bad.yaml", bad);
+  EXPECT_THROW(ReadImportConfig((Dir() / "bad.yaml").string()), DataError);
+}
+
 TEST(Import, ConfigErrorsNameTheLine) {
   WriteLog();
   auto error = [](const std::string& text) {
@@ -230,14 +290,18 @@ TEST(Import, SharedDriveLogIfPresent) {
       (fs::path(SEANAV_SOURCE_DIR) / "data/logs/rtklibexplorer_drive/import.yaml").string());
   ImportReport rep;
   const Dataset d = ImportLog(c, &rep);
-  // Rows stamped as received: the tag's offsets count "\r\n" line ends (the stream's 2530622
-  // bytes are the file's 2475762 plus one per line), and the rows arrive 130-155 ms after
-  // their tick time from the tag's start (19:34:21.854; an independent Python count on every
-  // 500th row); less the README's 0.125 s.
-  EXPECT_TRUE(rep.arrival_crlf_added);
-  EXPECT_GT(rep.arrival_median_s, 0.130);
-  EXPECT_LT(rep.arrival_median_s, 0.155);
-  EXPECT_EQ(FormatGpst(rep.epoch_gpst).substr(0, 23), "2025-07-08 19:34:21.871");
+  // Rows timed by the IMU's counter from the tag's start (19:34:21.854), less the README's
+  // 0.125 s (docs/logs.md, "Timing": that offset is for tick times).
+  EXPECT_FALSE(rep.arrival_used);
+  EXPECT_EQ(FormatGpst(rep.epoch_gpst).substr(0, 23), "2025-07-08 19:34:21.729");
+  // The .pos's velocities lag its positions by about half its 0.25 s interval (an independent
+  // Python fit of position differences against integrated velocities gave 0.125 s).
+  EXPECT_TRUE(rep.velocity_latency_auto);
+  ASSERT_TRUE(rep.velocity_latency.found) << rep.velocity_latency.Describe();
+  EXPECT_NEAR(rep.velocity_latency.latency_s, 0.125, 0.01) << rep.velocity_latency.Describe();
+  EXPECT_LT(rep.velocity_latency.rms_at_estimate_m, 0.5 * rep.velocity_latency.rms_at_zero_m);
+  EXPECT_DOUBLE_EQ(d.info.gnss.VelocityLatency(), rep.velocity_latency.latency_s);
+  EXPECT_EQ(d.info.platform, Platform::kLand);
   EXPECT_EQ(rep.imu.repeated, 1138u);
   EXPECT_EQ(rep.gnss_read, 2197u);
   // The README's mounting makes the car level at rest (a parked car: within 3 deg) and the

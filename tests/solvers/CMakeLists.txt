@@ -9,3 +9,5 @@ seanav_add_test(solvers_smoother_test SOURCES smoother_test.cc DEPS seanav::solv
 seanav_add_test(solvers_smoother_linear_chain_test SOURCES smoother_linear_chain_test.cc DEPS seanav::solvers)
 seanav_add_test(solvers_alignment_test SOURCES alignment_test.cc DEPS seanav::solvers seanav::sim)
 seanav_add_test(solvers_imu_gap_test SOURCES imu_gap_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
+# Stationary updates and the non-holonomic constraint on simulated voyages (sea states 0-4, a parked car).
+seanav_add_test(solvers_aiding_test SOURCES aiding_test.cc DEPS seanav::solvers seanav::sim seanav::eval)

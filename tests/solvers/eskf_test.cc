@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "seanav/core/so3.h"
 #include "seanav/sim/simulate.h"
@@ -189,6 +190,31 @@ TEST(Eskf, FullGnssCovariancesReachTheUpdateAndLatencyMovesItsTime) {
   ASSERT_EQ(tl.innovations.size(), a.innovations.size());
   for (std::size_t k = 0; k < tl.innovations.size(); ++k)
     EXPECT_EQ(tl.innovations[k].t, a.innovations[k].t - 250'000'000);
+  // Velocities with a latency of their own (GnssSetup::velocity_latency): the velocity updates
+  // at stamp - 0.4 s, the positions' still at stamp - 0.25 s. (paper_turn has no velocities:
+  // every fix gets one, the gate off so that each is applied where it is scheduled.)
+  l.info.gnss.velocity = true;
+  l.info.gnss.sigma_vel = Eigen::Vector3d::Constant(0.5);
+  for (GnssFix& f : l.gnss) {
+    f.has_velocity = true;
+    f.sigma_vel = Eigen::Vector3d::Constant(0.5);
+  }
+  Dataset l0 = l;
+  l0.info.gnss.latency = 0.0;
+  l.info.gnss.velocity_latency = 0.4;
+  FilterOptions no_gate = EskfOptions();
+  no_gate.gate_probability = 0.0;
+  const Trajectory ta = RunFilter(l0, no_gate), tv = RunFilter(l, no_gate);
+  ASSERT_EQ(tv.innovations.size(), ta.innovations.size());
+  std::map<std::string, std::vector<TimeNs>> by_kind_a, by_kind_v;
+  for (const Innovation& in : ta.innovations) by_kind_a[in.kind].push_back(in.t);
+  for (const Innovation& in : tv.innovations) by_kind_v[in.kind].push_back(in.t);
+  ASSERT_EQ(by_kind_v["gnss_velocity"].size(), by_kind_a["gnss_velocity"].size());
+  ASSERT_FALSE(by_kind_v["gnss_velocity"].empty());
+  for (std::size_t k = 0; k < by_kind_v["gnss_velocity"].size(); ++k) {
+    EXPECT_EQ(by_kind_v["gnss_velocity"][k], by_kind_a["gnss_velocity"][k] - 400'000'000);
+    EXPECT_EQ(by_kind_v["gnss_position"][k], by_kind_a["gnss_position"][k] - 250'000'000);
+  }
 }
 
 }  // namespace

@@ -97,8 +97,15 @@ TEST(Options, OptionsReachTheEstimator) {
   const Dataset d = sim::Simulate(sc, so);
   const Trajectory base = MakeEstimator("eskf")->Run(d);
   const Trajectory pos_only = MakeEstimator("eskf", {{"use_velocity", "false"}})->Run(d);
-  EXPECT_EQ(pos_only.innovations.size() * 2, base.innovations.size());
-  for (const Innovation& in : pos_only.innovations) EXPECT_EQ(in.kind, "gnss_position");
+  // The GNSS updates (stationary ones may come beside them: paper_turn starts at rest).
+  const auto count = [](const Trajectory& t, const std::string& kind) {
+    std::size_t n = 0;
+    for (const Innovation& in : t.innovations) n += in.kind == kind;
+    return n;
+  };
+  EXPECT_EQ(count(pos_only, "gnss_position"), count(base, "gnss_position"));
+  EXPECT_EQ(count(base, "gnss_velocity"), count(base, "gnss_position"));
+  EXPECT_EQ(count(pos_only, "gnss_velocity"), 0u);
   // The options used are in the trajectory, defaults included.
   bool found = false;
   for (const auto& kv : pos_only.options)

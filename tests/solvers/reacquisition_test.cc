@@ -1,7 +1,8 @@
 // The filter's re-acquisition rule (docs/estimators.md, "Re-acquisition"), on harbour data sets
-// edited to make the cases: a lockout (every fix after a time displaced by 40 m, as an INS that
-// drifted that far in an outage sees them), isolated and paired outliers, and a run of outliers
-// that disagree among themselves. Checked against the rule's statement: when it fires, that it
+// edited to make the cases: a lockout after an outage (every fix after a 30 s outage displaced
+// by 40 m, as an INS that drifted that far in it sees them), the same jump in a continuing
+// stream of fixes, isolated and paired outliers, and a run of outliers that disagree among
+// themselves. Checked against the rule's statement: when it fires, that it
 // never lets an outlier through, and that it changes nothing when it does not fire.
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "seanav/core/so3.h"
 #include "seanav/eval/errors.h"
 #include "seanav/sim/simulate.h"
 #include "seanav/solvers/eskf.h"
@@ -54,11 +56,26 @@ FilterOptions NoRule() {
   return o;
 }
 
+// A lockout after an outage: the fixes of the 30 s before fix `jump` withheld, and every fix
+// from there on 40 m further north, as an INS that drifted that far in the outage sees them.
+// Returns the index, in the edited data set, of the first displaced fix. Without the outage
+// (outage false) the jump comes in a continuing stream of fixes.
+std::size_t MakeLockout(Dataset* d, bool outage) {
+  const std::size_t jump = 400;
+  for (std::size_t k = jump; k < d->gnss.size(); ++k)
+    Displace(&d->gnss[k], Eigen::Vector3d(40.0, 0.0, 0.0));
+  if (!outage) return jump;
+  d->gnss.erase(d->gnss.begin() + (jump - 30), d->gnss.begin() + jump);
+  return jump - 30;
+}
+
+double YawDeg(const EstimateEpoch& e) {
+  return so3::EulerFromMatrix(e.q_nb.toRotationMatrix()).yaw * 180.0 / M_PI;
+}
+
 TEST(Reacquisition, ALockoutEndsAtTheThirdFixAndTheFilterFollowsTheFixesAgain) {
   Dataset d = Harbour();
-  const std::size_t jump = 400;  // fix index: from here on every fix is 40 m further north
-  for (std::size_t k = jump; k < d.gnss.size(); ++k)
-    Displace(&d.gnss[k], Eigen::Vector3d(40.0, 0.0, 0.0));
+  const std::size_t jump = MakeLockout(&d, true);
 
   // Without the rule: locked out, every position fix after the jump refused.
   const Trajectory locked = RunFilter(d, NoRule());
@@ -82,15 +99,31 @@ TEST(Reacquisition, ALockoutEndsAtTheThirdFixAndTheFilterFollowsTheFixesAgain) {
   // bisection's target).
   EXPECT_NEAR(p[jump + 2]->nis, 3.0, 1e-6);
   ASSERT_EQ(t.log.size(), 1u);
-  EXPECT_NE(t.log[0].find("gnss_position re-acquired after 3 consecutive rejections"),
+  EXPECT_NE(t.log[0].find("gnss_position re-acquired after 3 consecutive rejections after an "
+                          "outage"),
             std::string::npos)
       << t.log[0];
+  EXPECT_NE(t.log[0].find("position and velocity covariance scaled"), std::string::npos)
+      << t.log[0];
+  // The fix the INS's drift explains moves position and velocity, not the heading: the attitude
+  // covariance is not scaled (its sigmas do not grow at the re-acquisition) and the heading
+  // moves by less than 0.5 deg there.
+  std::size_t e_re = 0;
+  while (t.epochs[e_re].t < p[jump + 2]->t) ++e_re;
+  const EstimateEpoch& before = t.epochs[e_re - 1];
+  const EstimateEpoch& after = t.epochs[e_re];
+  for (int i = kAtt; i < kAtt + 3; ++i) EXPECT_LE(after.P(i, i), before.P(i, i) * 1.01) << i;
+  std::printf("[figure] the re-acquisition moved the heading by %.3f deg\n",
+              YawDeg(after) - YawDeg(before));
+  EXPECT_LT(std::abs(YawDeg(after) - YawDeg(before)), 0.5);
   std::size_t later_refused = 0;
   for (std::size_t k = jump + 3; k < p.size(); ++k) later_refused += p[k]->rejected;
   EXPECT_LT(later_refused, 5u);
   // 60 s after the jump the estimate is 40 m north of the truth, within a few metres.
   const eval::ErrorSeries e = eval::ComputeErrors(t, d);
-  const eval::EpochError& end = e.epochs.at(jump + 60);
+  std::size_t e60 = 0;
+  while (e.epochs[e60].t < p[jump]->t + SecondsToNs(60.0)) ++e60;
+  const eval::EpochError& end = e.epochs.at(e60);
   EXPECT_NEAR(std::abs(end.dp_n(0)), 40.0, 3.0);
   EXPECT_LT(std::abs(end.dp_n(1)), 3.0);
 
@@ -98,7 +131,7 @@ TEST(Reacquisition, ALockoutEndsAtTheThirdFixAndTheFilterFollowsTheFixesAgain) {
   // after the jump as close to the displaced fixes.
   const Trajectory r = MakeEstimator("rts")->Run(d);
   const eval::ErrorSeries er = eval::ComputeErrors(r, d);
-  EXPECT_NEAR(std::abs(er.epochs.at(jump + 60).dp_n(0)), 40.0, 3.0);
+  EXPECT_NEAR(std::abs(er.epochs.at(e60).dp_n(0)), 40.0, 3.0);
   for (const eval::EpochError& x : er.epochs) ASSERT_TRUE(x.dp_n.allFinite());
   // The smoother's record at the re-acquisition: the filter's prediction there must still be
   // its update carried through the transition plus a positive semi-definite noise,
@@ -134,13 +167,32 @@ TEST(Reacquisition, ALockoutEndsAtTheThirdFixAndTheFilterFollowsTheFixesAgain) {
   }
 }
 
+// In a continuing stream of fixes a run of refusals is model mismatch, not a lockout: the rule
+// waits until the run has lasted reacquire_lockout (10 s, ten fixes at 1 Hz) and then scales
+// position and velocity only.
+TEST(Reacquisition, InAContinuingStreamTheRuleWaitsForTheLockoutTime) {
+  Dataset d = Harbour();
+  const std::size_t jump = MakeLockout(&d, false);
+  const Trajectory t = RunFilter(d, EskfOptions());
+  const auto p = PositionInnovations(t);
+  ASSERT_EQ(p.size(), d.gnss.size());
+  for (std::size_t k = jump; k < jump + 10; ++k) EXPECT_TRUE(p[k]->rejected) << k - jump;
+  EXPECT_FALSE(p[jump + 10]->rejected);
+  EXPECT_GT(p[jump + 10]->reacquire_scale, 1.0);
+  ASSERT_EQ(t.log.size(), 1u);
+  EXPECT_NE(t.log[0].find("in a continuing stream"), std::string::npos) << t.log[0];
+  EXPECT_NE(t.log[0].find("position and velocity covariance scaled"), std::string::npos)
+      << t.log[0];
+  const eval::ErrorSeries e = eval::ComputeErrors(t, d);
+  EXPECT_NEAR(std::abs(e.epochs.at(jump + 60).dp_n(0)), 40.0, 3.0);
+}
+
 // The window's rule (solvers/src/smoothers/window.cc): after three refused measurements of a
-// kind in a row it takes the next without the check, and its re-solve follows the fixes.
+// kind in a row following an outage it takes the next without the check, and its re-solve
+// follows the fixes.
 TEST(Reacquisition, TheWindowTakesTheFourthFixAfterThreeRefusedAndFollowsTheFixes) {
   Dataset d = Harbour();
-  const std::size_t jump = 400;
-  for (std::size_t k = jump; k < d.gnss.size(); ++k)
-    Displace(&d.gnss[k], Eigen::Vector3d(40.0, 0.0, 0.0));
+  const std::size_t jump = MakeLockout(&d, true);
   const Trajectory t = MakeEstimator("window")->Run(d);
   const auto p = PositionInnovations(t);
   ASSERT_EQ(p.size(), d.gnss.size());
@@ -148,7 +200,7 @@ TEST(Reacquisition, TheWindowTakesTheFourthFixAfterThreeRefusedAndFollowsTheFixe
   for (std::size_t k = jump; k < jump + 3; ++k) EXPECT_TRUE(p[k]->rejected) << k;
   EXPECT_FALSE(p[jump + 3]->rejected);
   // The motion into that state inflated so that the fix is typical against the prediction (NIS
-  // = dof, the bisection's target), as the filter scales its navigation covariance.
+  // = dof, the bisection's target), as the filter scales its covariance.
   EXPECT_GT(p[jump + 3]->reacquire_scale, 1.0);
   EXPECT_NEAR(p[jump + 3]->nis, 3.0, 1e-6);
   bool logged = false;
@@ -158,21 +210,29 @@ TEST(Reacquisition, TheWindowTakesTheFourthFixAfterThreeRefusedAndFollowsTheFixe
   const eval::ErrorSeries e = eval::ComputeErrors(t, d);
   int taken = 0;
   for (std::size_t k = jump; k < p.size(); ++k) taken += p[k]->reacquire_scale > 0.0;
-  for (std::size_t dt : {10, 30, 60, 120, 200})
-    if (jump + dt < e.epochs.size())
-      std::printf("[figure] window %zu s after a 40 m jump: %.2f m north; %d re-acquisitions\n", dt,
-                  e.epochs.at(jump + dt).dp_n(0), taken);
+  // Epochs (fixes) 10, 60 and 200 s after the jump.
+  const auto at = [&](double dt) -> const eval::EpochError& {
+    std::size_t i = 0;
+    while (e.epochs[i].t < p[jump]->t + SecondsToNs(dt)) ++i;
+    return e.epochs.at(i);
+  };
+  for (double dt : {10.0, 30.0, 60.0, 120.0, 200.0})
+    std::printf("[figure] window %.0f s after a 40 m jump: %.2f m north; %d re-acquisitions\n", dt,
+                at(dt).dp_n(0), taken);
   // The window follows at once: the inflated motion lets the state jump there, and the fixes
-  // before the jump leave the window within its 10 s. Measured: 41.15, 40.53 and 40.28 m north
-  // at 10, 30 and 60 s, with one re-acquisition. (Before the inflation the window followed by
-  // the fixes it forced, one in four: 6.5, 23.4 and 39.9 m at 10, 60 and 200 s.)
+  // before the jump leave the window within its 10 s.
   EXPECT_EQ(taken, 1);
-  EXPECT_NEAR(std::abs(e.epochs.at(jump + 10).dp_n(0)), 40.0, 2.0);
-  EXPECT_NEAR(std::abs(e.epochs.at(jump + 60).dp_n(0)), 40.0, 2.0);
-  const eval::EpochError& end = e.epochs.at(jump + 200);
-  EXPECT_NEAR(std::abs(end.dp_n(0)), 40.0, 2.0);
-  EXPECT_LT(std::abs(end.dp_n(1)), 3.0);
+  EXPECT_NEAR(std::abs(at(10.0).dp_n(0)), 40.0, 2.0);
+  EXPECT_NEAR(std::abs(at(60.0).dp_n(0)), 40.0, 2.0);
+  EXPECT_NEAR(std::abs(at(200.0).dp_n(0)), 40.0, 2.0);
+  EXPECT_LT(std::abs(at(200.0).dp_n(1)), 3.0);
   for (const eval::EpochError& x : e.epochs) ASSERT_TRUE(x.dp_n.allFinite());
+  // Without the outage the window waits ten refused fixes (kReacquireLockout) as the filter.
+  Dataset c = Harbour();
+  const std::size_t jc = MakeLockout(&c, false);
+  const auto pc = PositionInnovations(MakeEstimator("window")->Run(c));
+  for (std::size_t k = jc; k < jc + 10; ++k) EXPECT_TRUE(pc[k]->rejected) << k - jc;
+  EXPECT_FALSE(pc[jc + 10]->rejected);
 }
 
 TEST(Reacquisition, NoOutlierGetsThroughAndWhenTheRuleDoesNotFireNothingChanges) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "seanav/core/csv.h"
@@ -84,6 +85,9 @@ std::string ImportConfig::Validate() const {
   if (const std::string e = imu_unmodelled.Validate(); !e.empty()) return "imu.unmodelled: " + e;
   if (!(level_s > 0.0) || level_s > 600.0) return "initial.level_s: expected (0, 600] s";
   if (!(gnss_latency_s >= 0.0) || gnss_latency_s > 1.0) return "gnss.latency_s: expected [0, 1] s";
+  if (gnss_velocity_latency_s &&
+      (!(*gnss_velocity_latency_s >= 0.0) || *gnss_velocity_latency_s > 1.0))
+    return "gnss.velocity_latency_s: expected [0, 1] s, or auto";
   if ((initial_sigma.pos.array() <= 0.0).any() || (initial_sigma.vel.array() <= 0.0).any() ||
       (initial_sigma.att.array() <= 0.0).any())
     return "initial sigmas must be > 0";
@@ -115,10 +119,16 @@ ImportConfig ReadImportConfig(const std::string& path) {
     throw DataError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   const Reader r(path);
-  r.Keys(y, "import", {"name", "description", "log_dir", "imu", "mounting", "gnss", "initial"});
+  r.Keys(y, "import",
+         {"name", "description", "platform", "log_dir", "imu", "mounting", "gnss", "initial"});
   ImportConfig c;
   c.source = path;
   c.name = r.String(y, "name", "import");
+  if (y["platform"]) {
+    const std::optional<Platform> p = PlatformFromName(r.String(y, "platform", "import"));
+    if (!p) r.Fail(y["platform"], "platform: expected vessel, land or unknown");
+    c.platform = *p;
+  }
   c.description = r.String(y, "description", "import", false);
   c.log_dir = r.String(y, "log_dir", "import", false);
 
@@ -174,8 +184,9 @@ ImportConfig ReadImportConfig(const std::string& path) {
 
   const YAML::Node g = r.Get(y, "gnss", "import");
   r.Keys(g, "gnss",
-         {"file", "quality", "sigma_floor_pos_m", "sigma_floor_vel_m_s", "velocity", "latency_s",
-          "nominal_sigma_pos_m", "nominal_sigma_vel_m_s"});
+         {"file", "quality", "sigma_floor_pos_m", "sigma_floor_vel_m_s", "sigma_by_quality",
+          "velocity", "latency_s", "velocity_latency_s", "nominal_sigma_pos_m",
+          "nominal_sigma_vel_m_s"});
   c.gnss_file = r.String(g, "file", "gnss");
   if (const YAML::Node q = g["quality"]) {
     if (!q.IsSequence()) r.Fail(q, "gnss.quality: expected a list of RTKLIB Q flags (1..6)");
@@ -188,8 +199,37 @@ ImportConfig ReadImportConfig(const std::string& path) {
   }
   c.pos.sigma_floor_pos_m = r.Number(g, "sigma_floor_pos_m", "gnss", 0.0);
   c.pos.sigma_floor_vel_m_s = r.Number(g, "sigma_floor_vel_m_s", "gnss", 0.0);
+  if (const YAML::Node q = g["sigma_by_quality"]) {
+    if (!q.IsMap())
+      r.Fail(q,
+             "gnss.sigma_by_quality: expected a mapping from RTKLIB Q flags (1..6) to "
+             "{scale, floor_pos_m, floor_vel_m_s}");
+    for (const auto& kv : q) {
+      const double flag = r.ToNumber(kv.first, "gnss.sigma_by_quality");
+      if (flag != std::floor(flag) || flag < 1 || flag > 6)
+        r.Fail(kv.first, "gnss.sigma_by_quality: expected RTKLIB Q flags 1 (fix) .. 6 (PPP)");
+      const std::string w = "gnss.sigma_by_quality." + kv.first.Scalar();
+      r.Keys(kv.second, w, {"scale", "floor_pos_m", "floor_vel_m_s"});
+      PosOptions::QualitySigma qs;
+      qs.scale = r.Number(kv.second, "scale", w, 1.0);
+      qs.floor_pos_m = r.Number(kv.second, "floor_pos_m", w, 0.0);
+      qs.floor_vel_m_s = r.Number(kv.second, "floor_vel_m_s", w, 0.0);
+      if (!(qs.scale > 0.0) || !std::isfinite(qs.scale))
+        r.Fail(kv.second, w + ".scale: expected a number > 0");
+      if (!(qs.floor_pos_m >= 0.0) || !(qs.floor_vel_m_s >= 0.0) ||
+          !std::isfinite(qs.floor_pos_m) || !std::isfinite(qs.floor_vel_m_s))
+        r.Fail(kv.second, w + ": floors must be >= 0 (m, m/s)");
+      c.pos.sigma_by_quality[static_cast<int>(flag)] = qs;
+    }
+  }
   c.gnss_velocity = r.Bool(g, "velocity", "gnss", true);
   c.gnss_latency_s = r.Number(g, "latency_s", "gnss", 0.0);
+  if (const YAML::Node vl = g["velocity_latency_s"]) {
+    if (vl.IsScalar() && vl.Scalar() == "auto")
+      c.gnss_velocity_latency_auto = true;
+    else
+      c.gnss_velocity_latency_s = r.ToNumber(vl, "gnss.velocity_latency_s (s, or auto)");
+  }
   c.nominal_sigma_pos_m = r.Vec3(g, "nominal_sigma_pos_m", "gnss", Eigen::Vector3d::Zero());
   c.nominal_sigma_vel_m_s = r.Vec3(g, "nominal_sigma_vel_m_s", "gnss", Eigen::Vector3d::Zero());
 
@@ -260,6 +300,17 @@ std::vector<std::string> ImportReport::Lines() const {
     << " velocities; median step " << gnss_median_step_s << " s";
   out.push_back(o.str());
   o.str("");
+  if (velocity_latency_auto) {
+    out.push_back("  velocity latency (auto, from the .pos's positions and velocities): " +
+                  velocity_latency.Describe() +
+                  (velocity_latency.found ? "" : "; the positions' latency kept"));
+  }
+  if (velocity_latency_applied_s != 0.0) {
+    o << "  velocities taken " << velocity_latency_applied_s
+      << " s before their stamps (their time of validity)";
+    out.push_back(o.str());
+    o.str("");
+  }
   o.precision(4);
   o << "levelling: mean specific force in b (" << level_f_b.x() << ", " << level_f_b.y() << ", "
     << level_f_b.z() << ") m/s^2, |f| - g = " << level_f_b.norm() - level_gravity_m_s2
@@ -350,6 +401,7 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   info.name = c.name;
   info.description = c.description;
   info.model = "real";
+  info.platform = c.platform;
   info.imu_noise = c.imu_noise;
   info.imu_unmodelled = c.imu_unmodelled;
   info.imu_rate_hz = 1.0 / rep.imu.median_step_s;
@@ -416,6 +468,13 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   gs.velocity = velocity;
   gs.correlations = true;
   gs.latency = c.gnss_latency_s;
+  if (c.gnss_velocity_latency_s) gs.velocity_latency = *c.gnss_velocity_latency_s;
+  if (c.gnss_velocity_latency_auto && velocity) {
+    rep.velocity_latency_auto = true;
+    rep.velocity_latency = EstimateVelocityLatency(d.gnss);
+    gs.velocity_latency = c.gnss_latency_s + rep.velocity_latency.latency_s;  // 0 if not found
+  }
+  rep.velocity_latency_applied_s = gs.VelocityLatency();
   gs.sigma_pos = c.nominal_sigma_pos_m.isZero()
                      ? Eigen::Vector3d(Median(sn), Median(se), Median(sd))
                      : c.nominal_sigma_pos_m;
@@ -491,6 +550,9 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   em << YAML::Key << "gnss_kept" << YAML::Value << rep.gnss_kept;
   em << YAML::Key << "gnss_quality_dropped" << YAML::Value << rep.gnss_quality_dropped;
   em << YAML::Key << "gnss_outside_imu" << YAML::Value << rep.gnss_before_imu + rep.gnss_after_imu;
+  if (rep.velocity_latency_auto)
+    em << YAML::Key << "gnss_velocity_latency" << YAML::Value
+       << ("auto: " + rep.velocity_latency.Describe());
   em << YAML::EndMap;
   DatasetRecord rec;
   rec.path = "import";

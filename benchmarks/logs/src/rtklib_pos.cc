@@ -51,10 +51,10 @@ using internal::Split;
 double SignedSquare(double x) { return x < 0 ? -x * x : x * x; }
 
 // Sigmas and correlations (NE, ED, DN) of a NED covariance from RTKLIB's ENU-signed fields
-// sdn sde sdu sdne sdeu sdun; the floor raises small sigmas, keeping the correlations.
-// Returns false if a sigma had to be raised.
-bool NedSigmas(const LineReader& r, const std::vector<Field>& f, std::size_t i0, double floor,
-               const char* what, Eigen::Vector3d* sigma, Eigen::Vector3d* corr) {
+// sdn sde sdu sdne sdeu sdun; the sigmas are multiplied by `scale`, then the floor raises small
+// ones, keeping the correlations. Returns true if a sigma had to be raised.
+bool NedSigmas(const LineReader& r, const std::vector<Field>& f, std::size_t i0, double scale,
+               double floor, const char* what, Eigen::Vector3d* sigma, Eigen::Vector3d* corr) {
   double s[3], c[3];
   for (int k = 0; k < 3; ++k) {
     s[k] = r.Number(f[i0 + k], what);
@@ -76,6 +76,7 @@ bool NedSigmas(const LineReader& r, const std::vector<Field>& f, std::size_t i0,
                           rho(cov_dn, s[2], s[0], f[i0 + 5]));
   bool floored = false;
   for (int k = 0; k < 3; ++k) {
+    s[k] *= scale;
     if (s[k] < floor) {
       s[k] = floor;
       floored = true;
@@ -194,7 +195,14 @@ PosFile ReadRtklibPos(const std::string& path, const PosOptions& options) {
     e.quality = r.Integer(f[5], "Q (quality flag)");
     e.satellites = r.Integer(f[6], "ns (satellites)");
     if (e.quality < 0 || e.satellites < 0) r.Fail(f[5], "Q and ns must be >= 0");
-    if (NedSigmas(r, f, 7, options.sigma_floor_pos_m, "position sigma", &e.fix.sigma_pos,
+    PosOptions::QualitySigma qs;
+    if (const auto it = options.sigma_by_quality.find(e.quality);
+        it != options.sigma_by_quality.end())
+      qs = it->second;
+    const double floor_pos = qs.floor_pos_m > 0.0 ? qs.floor_pos_m : options.sigma_floor_pos_m;
+    const double floor_vel =
+        qs.floor_vel_m_s > 0.0 ? qs.floor_vel_m_s : options.sigma_floor_vel_m_s;
+    if (NedSigmas(r, f, 7, qs.scale, floor_pos, "position sigma", &e.fix.sigma_pos,
                   &e.fix.corr_pos))
       ++out.floored_pos;
     e.age_s = r.Number(f[13], "age");
@@ -204,7 +212,7 @@ PosFile ReadRtklibPos(const std::string& path, const PosOptions& options) {
       const double vn = r.Number(f[15], "vn"), ve = r.Number(f[16], "ve"),
                    vu = r.Number(f[17], "vu");
       e.fix.v_n = Eigen::Vector3d(vn, ve, -vu);
-      if (NedSigmas(r, f, 18, options.sigma_floor_vel_m_s, "velocity sigma", &e.fix.sigma_vel,
+      if (NedSigmas(r, f, 18, qs.scale, floor_vel, "velocity sigma", &e.fix.sigma_vel,
                     &e.fix.corr_vel))
         ++out.floored_vel;
     }

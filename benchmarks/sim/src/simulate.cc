@@ -85,6 +85,7 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
   info.description = sc.description;
   info.model = opt.model;
   info.imu_grade = grade.name;
+  info.platform = Platform::kVessel;  // every scenario is a voyage
   info.seed = opt.seed;
   info.earth = sc.earth;
   if (info.earth.flat_earth && std::isnan(info.earth.flat_gravity))

@@ -3,6 +3,7 @@
 # and never committed). Mounting, offset and noise from the log's README ("What the log's
 # author used"), which calls them a starting point.
 name: rtklibexplorer_drive
+platform: land                 # a car: the non-holonomic constraint may be used (off by default)
 description: >-
   Car drive with a consumer MEMS IMU (100 Hz) and u-blox-class RTK GNSS (4 Hz, almost all
   fixed): residential hill streets, then tight manoeuvres in a flat parking lot. Stationary for
@@ -12,8 +13,8 @@ imu:
   file: imu_1934.csv
   mapping: imu_mapping.yaml
   tag: imu_1934.csv.tag
-  timing: arrival              # rows stamped as the logger received them (the tag's offsets)
-  time_offset_s: -0.125        # the logging delay the README gives, on those arrival times
+  timing: tick                 # rows by the IMU's own counter from the tag's start
+  time_offset_s: -0.125        # the logging delay the README gives, on those tick times
   noise:
     gyro_noise_rad_s_sqrt_hz: 6.632251157578452e-05     # 0.0038 deg/s/sqrt(Hz)
     accel_noise_m_s2_sqrt_hz: 6.864655e-04              # 70 ug/sqrt(Hz)
@@ -43,6 +44,7 @@ gnss:
   sigma_floor_pos_m: 0.02      # RTKLIB's fixed sigmas (~1 cm) leave out multipath
   sigma_floor_vel_m_s: 0.02
   velocity: true
+  velocity_latency_s: auto     # the .pos's velocities lag its positions (docs/logs.md)
 initial:
   level_s: 10                  # the car is at rest for the first ~37 s
   yaw_deg: -6                  # the course of the first metres driven (19:34:58 GPST)

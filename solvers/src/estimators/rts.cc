@@ -1,5 +1,6 @@
 // `rts`: the Rauch-Tung-Striebel smoother over an eskf run (solvers/rts.h), the closed-loop
-// reset accounted for. Its options are the filter's (eskf defaults); dense output re-propagates
+// reset accounted for. Its options are the filter's (eskf defaults but hold_heading_at_rest:
+// RtsFilterOptions); dense output re-propagates
 // the mechanization from each smoothed epoch with its smoothed biases (DenseFromStates).
 #include "seanav/solvers/rts.h"
 
@@ -62,13 +63,13 @@ class RtsEstimator : public Estimator {
 EstimatorInfo Rts() {
   return {"rts", "Rauch-Tung-Striebel smoother over the eskf run (closed-loop reset accounted for)",
           [] {
-            FilterOptions o = EskfOptions();
+            FilterOptions o = RtsFilterOptions();
             OptionTable t;
             BindFilterOptions(&o, &t);
             return t.List();
           },
           [](const OptionValues& values) -> std::unique_ptr<Estimator> {
-            return std::make_unique<RtsEstimator>(FilterOptionsWith(EskfOptions(), values));
+            return std::make_unique<RtsEstimator>(FilterOptionsWith(RtsFilterOptions(), values));
           }};
 }
 

@@ -28,10 +28,15 @@ double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
                                     const EarthModel& earth) {
   const auto text = [](bool b) { return std::string(b ? "true" : "false"); };
-  const OptionValues values = {{"use_position", text(o.use_position)},
-                               {"use_velocity", text(o.use_velocity)},
-                               {"use_lever_arm", text(o.use_lever_arm)},
-                               {"unmodelled_noise", text(o.unmodelled_noise)}};
+  OptionValues values = {{"use_position", text(o.use_position)},
+                         {"use_velocity", text(o.use_velocity)},
+                         {"use_lever_arm", text(o.use_lever_arm)},
+                         {"unmodelled_noise", text(o.unmodelled_noise)}};
+  // The same aiding rows as the batch's own (solvers/aiding.h).
+  AidingOptions aiding = o.aiding;
+  OptionTable table;
+  BindAidingOptions(&aiding, &table);
+  for (const auto& kv : table.Values()) values.push_back(kv);
   const Trajectory rts = MakeEstimator("rts", values)->Run(d);
   std::map<TimeNs, ImuState> out;
   for (const EstimateEpoch& e : rts.epochs) out[e.t] = ToImuState(earth, FromEstimate(earth, e));

@@ -139,6 +139,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   fo.use_position = o.use_position;
   fo.use_velocity = o.use_velocity;
   fo.use_lever_arm = o.use_lever_arm;
+  fo.aiding = o.aiding;
   fo.unmodelled_noise = o.unmodelled_noise;
   s.meas = ScheduleMeasurements(d, fo, *s.earth, &s.models);
 

@@ -23,6 +23,7 @@ std::string SmootherOptions::Validate() const {
     return "relinearize thresholds must be > 0";
   if (!positive(unmodelled_correlation_time)) return "unmodelled_correlation_time must be > 0 s";
   if (!positive(bias_instability_time)) return "bias_instability_time must be > 0 s";
+  if (const std::string e = aiding.Validate(); !e.empty()) return e;
   return {};
 }
 
@@ -31,6 +32,7 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
   t->Bool("use_position", &o->use_position, "GNSS position factors");
   t->Bool("use_velocity", &o->use_velocity, "GNSS velocity factors (when the data set has them)");
   t->Bool("use_lever_arm", &o->use_lever_arm, "false: the antenna taken at the IMU");
+  BindAidingOptions(&o->aiding, t);
   t->Bool("unmodelled_noise", &o->unmodelled_noise,
           "preintegration noise, bias random walk and bias prior for the data set's "
           "imu.unmodelled errors, and GNSS weights for its gnss.correlated errors");

@@ -194,9 +194,19 @@ class Window {
         in.rejected = o_.gate_probability > 0.0 && in.nis > Gate(static_cast<int>(in.y.size()));
         // Re-acquisition: after kReacquireAfter refused measurements of a kind in a row, the
         // next is taken without the check (the window re-solves its states with it, so a run of
-        // consistent fixes pulls a drifted window back, which a filter cannot do).
+        // consistent fixes pulls a drifted window back, which a filter cannot do). As the
+        // filter's rule (FilterOptions::reacquire_gap, reacquire_lockout, at their defaults): a
+        // run inside a continuing stream (its first refusal within kReacquireGap of the kind's
+        // last accepted measurement) is model mismatch and must last kReacquireLockout first;
+        // aiding rows (the platform's motion) are never re-acquired.
         int& run = rejected_run_[in.kind];
-        if (in.rejected && run >= kReacquireAfter) {
+        if (in.rejected && run == 0) run_start_[in.kind] = in.t;
+        const auto la = last_accepted_.find(in.kind);
+        const bool after_outage = la == last_accepted_.end() ||
+                                  run_start_[in.kind] - la->second >= SecondsToNs(kReacquireGap);
+        const bool eligible = !sm.aiding && (after_outage || in.t - run_start_[in.kind] >=
+                                                                 SecondsToNs(kReacquireLockout));
+        if (in.rejected && run >= kReacquireAfter && eligible) {
           in.rejected = false;
           const double nis_before = in.nis;
           const double scale = Reacquire(sm, H, &in, &P_pred);
@@ -207,6 +217,7 @@ class Window {
                                        : std::string(", without inflating the motion")));
         }
         run = in.rejected ? run + 1 : 0;
+        if (!in.rejected) last_accepted_[in.kind] = in.t;
         rep.rejected += in.rejected;
         t.innovations.push_back(in);
         if (in.rejected) continue;
@@ -522,7 +533,11 @@ class Window {
   std::vector<double> gates_;
   bool relinearized_last_ = false;  ///< IMU factors re-integrated after the last solve
   static constexpr int kReacquireAfter = 3;
-  std::map<std::string, int> rejected_run_;  ///< refused measurements in a row, per kind
+  static constexpr double kReacquireGap = 3.0;       ///< s
+  static constexpr double kReacquireLockout = 10.0;  ///< s
+  std::map<std::string, int> rejected_run_;          ///< refused measurements in a row, per kind
+  /// Per kind: the last accepted measurement's time, and the current run's first refusal.
+  std::map<std::string, TimeNs> last_accepted_, run_start_;
   TimeNs current_t_ = 0;
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,14 @@ struct GnssSetup {
   /// s: a fix stamped t measured the antenna at t - latency (dataset.yaml gnss.latency_s,
   /// optional, 0 if absent). Estimators take the fix at that time of validity.
   double latency = 0.0;
+  /// s: the velocities' own latency where it differs from the positions' (dataset.yaml
+  /// gnss.velocity_latency_s, optional; absent: `latency`). A velocity the receiver derives
+  /// from consecutive epochs (position or carrier-phase differences, or a filter's velocity
+  /// state) is the mean over the interval before its stamp, valid half an interval earlier:
+  /// the drive log's 4 Hz RTKLIB velocities lag its positions by 0.125 s (docs/logs.md).
+  std::optional<double> velocity_latency;
+  /// The latency the velocities are taken at: velocity_latency if given, else latency.
+  double VelocityLatency() const { return velocity_latency.value_or(latency); }
   /// gnss.csv carries the correlations of each fix's errors (dataset.yaml gnss.correlations,
   /// optional, false if absent): full covariances, as RTKLIB's solutions give them.
   bool correlations = false;
@@ -101,12 +110,25 @@ struct DatasetRecord {
 /// simulator's), and top-level `import` (seanav-import's record of a real log: logs/import.h).
 const std::vector<std::string>& DatasetRecordPaths();
 
+/// What carries the sensors (dataset.yaml `platform`, optional): measurement kinds that hold
+/// only for one (the non-holonomic constraint of a wheeled vehicle) refuse the others, and the
+/// stationarity detector's defaults depend on it (solvers/aiding.h).
+enum class Platform {
+  kUnknown,  ///< not stated (absent)
+  kVessel,   ///< a ship or boat: moves with the waves even when moored (the simulator's voyages)
+  kLand,     ///< a wheeled land vehicle (car, truck): no sideways or vertical slip in the body
+};
+/// "unknown", "vessel", "land"; and back (nullopt for other text).
+std::string PlatformName(Platform p);
+std::optional<Platform> PlatformFromName(const std::string& name);
+
 struct DatasetInfo {
   std::string name;
   std::string scenario;  ///< scenario name ("" for a real log)
   std::string description;
   std::string model;  ///< "matched", "realistic", or "real"
   std::string imu_grade;
+  Platform platform = Platform::kUnknown;  ///< what carries the sensors
   std::uint64_t seed = 0;
   EarthModelOptions earth;  ///< the Earth model the data were made in / should be processed in
   double imu_rate_hz = 100.0;

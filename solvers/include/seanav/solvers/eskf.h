@@ -24,6 +24,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -37,6 +38,7 @@
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
 #include "seanav/core/state.h"
+#include "seanav/solvers/aiding.h"
 #include "seanav/solvers/options.h"
 
 namespace seanav {
@@ -62,6 +64,17 @@ struct FilterOptions {
   bool use_position = true;   ///< GNSS position updates
   bool use_velocity = true;   ///< GNSS velocity updates (when the data set has them)
   bool use_lever_arm = true;  ///< false: treat the antenna as at the IMU (the paper has none)
+  /// Stationary updates (ZUPT, ZARU) and the non-holonomic constraint, shared with the smoothers
+  /// (solvers/aiding.h): measurements of their own kinds, scheduled with the data set's.
+  AidingOptions aiding;
+  /// At rest the heading is unobservable, but the EKF, linearized at estimates that move with
+  /// every update, finds information on it that is not there: on a simulated car parked for
+  /// 60 s with a consumer IMU (model-matched), the yaw sigma fell from 10 to 6 deg while the
+  /// error grew to 14 deg rms (NEES 5.8). With this on, every update inside a still window
+  /// (DetectRest) leaves the heading (phi_n's down component) as a consider state: its gain row
+  /// is zero (Schmidt 1966), the covariance updated in Joseph form, so neither the heading nor
+  /// its variance moves on measurements that cannot see it (docs/estimators.md, "At rest").
+  bool hold_heading_at_rest = true;
   /// Joseph-form covariance update (true) or P = (I - K H) P (false, the paper's).
   bool joseph = true;
   /// Chi-square innovation gate probability per update, with the update's dof (0 = no gate).
@@ -77,6 +90,17 @@ struct FilterOptions {
   int reacquire_after = 3;
   double reacquire_span = 10.0;          ///< s: the run's first and last measurement at most
   double reacquire_probability = 0.999;  ///< of the run's consistency test
+  /// s: a run whose first rejection comes at least this long after the kind's last accepted
+  /// measurement follows an outage (a lockout: the INS drifted while the sensor was away) and
+  /// may re-acquire at once. A run inside a stream of measurements that keeps coming is model
+  /// mismatch, not a lockout: it may re-acquire only after it has lasted reacquire_lockout.
+  double reacquire_gap = 3.0;
+  double reacquire_lockout = 10.0;  ///< s
+  /// rad: re-acquisition scales the position and velocity covariance, never the attitude's,
+  /// unless no growth of position and velocity explains the innovation (a kind that sees the
+  /// attitude alone); then the attitude's grows too, to no sigma beyond this (or its own, if
+  /// larger): 5 deg.
+  double reacquire_attitude_sigma = 5.0 * M_PI / 180.0;
   /// Honest noise for errors outside the model (docs/estimators.md, "Honest noise"): the data
   /// set's imu.unmodelled sigmas as process noise and bias prior, and GNSS errors correlated
   /// in time (gnss.correlated) weighted by the information they carry. No effect on a data set
@@ -134,12 +158,17 @@ class ErrorStateFilter {
   /// R_gain (optional, same size as m.R): the covariance the gain and the covariance update use
   /// instead of m.R, where a measurement carries less information than its error variance says
   /// (a correlated error); the gate and the NIS keep m.R.
+  /// may_reacquire: false for measurements of the platform's motion (stationary updates, the
+  /// non-holonomic constraint), which a refused run means was wrong, not locked out.
   Innovation Update(const MeasurementModel& model, const Measurement& m,
-                    const Eigen::MatrixXd* R_gain = nullptr);
+                    const Eigen::MatrixXd* R_gain = nullptr, bool may_reacquire = true);
   /// The context a measurement now sees: C_nw and the Earth rate at the current state, and the
   /// gyro rate and specific force of the last propagated increment with the bias estimate that
   /// was removed from them.
   MeasurementContext Context() const;
+  /// While on, updates leave the heading (phi_n's down component) untouched: its gain row is
+  /// zero and the covariance is updated in Joseph form (FilterOptions::hold_heading_at_rest).
+  void HoldHeading(bool on) { hold_heading_ = on; }
 
   const NominalState& state() const { return x_; }
   const ErrorCovariance& P() const { return P_; }
@@ -148,10 +177,12 @@ class ErrorStateFilter {
   void ResetTransition() {
     Phi_acc_.setIdentity();
     scale_since_reset_ = 1.0;
+    D_since_reset_.setOnes();
   }
-  /// The product of the re-acquisition scalings of the navigation covariance since the last
-  /// ResetTransition (1 if none).
+  /// The product of the re-acquisition scalings of the covariance since the last
+  /// ResetTransition (1 if none), and the diagonal D of the scaling P -> D P D they make.
   double covariance_scale() const { return scale_since_reset_; }
+  const Vector15d& covariance_scaling() const { return D_since_reset_; }
   const EarthModel& earth() const { return ins_.earth(); }
   /// The continuous error dynamics F at the current position and velocity for a specific force
   /// f_n (m/s^2) and attitude C_nb.
@@ -197,8 +228,12 @@ class ErrorStateFilter {
     Eigen::MatrixXd R;
   };
   std::map<std::string, std::vector<Rejected>> runs_;
+  /// Per kind: its last accepted measurement's time, and the first rejection since.
+  std::map<std::string, TimeNs> last_accepted_, run_start_;
   std::vector<std::string> log_;
   double scale_since_reset_ = 1.0;
+  Vector15d D_since_reset_ = Vector15d::Ones();
+  bool hold_heading_ = false;
 
  public:
   /// What the filter did that a user should hear of (re-acquisitions), one line each.
@@ -207,16 +242,21 @@ class ErrorStateFilter {
 
 /// The measurements a data set gives a filter with these options, in time order of validity
 /// (stamp minus latency; stable: a fix's position before its velocity): GNSS position (with the
-/// lever arm unless use_lever_arm is off), velocity (when the data set has it), and every
-/// further series through its registered kind (throws std::invalid_argument for a kind that is
-/// not registered). Each entry's model is owned by `models`. Measurements at or before the
-/// initial time are left out.
+/// lever arm unless use_lever_arm is off), velocity (when the data set has it, at its own
+/// latency), every further series through its registered kind (throws std::invalid_argument for
+/// a kind that is not registered), and the aiding rows of options.aiding (AidingSeries). Each
+/// entry's model is owned by `models`. Measurements at or before the initial time are left out.
 struct ScheduledMeasurement {
   const MeasurementModel* model = nullptr;
   Measurement m;
   /// Empty, or the covariance for the gain (ErrorStateFilter::Update's R_gain): GNSS fixes with
   /// a correlated error under unmodelled_noise.
   Eigen::MatrixXd R_gain;
+  /// Its time lies in a still window (rest windows are still: DetectRest, AidingSeries;
+  /// FilterOptions::hold_heading_at_rest).
+  bool still = false;
+  /// An aiding row (AidingSeries: the platform's motion, not a sensor): never re-acquired.
+  bool aiding = false;
 };
 std::vector<ScheduledMeasurement> ScheduleMeasurements(
     const Dataset& d, const FilterOptions& options, const EarthModel& earth,
@@ -240,6 +280,12 @@ void BindFilterOptions(FilterOptions* o, OptionTable* table);
 /// position-only updates, per-sample first-order propagation, P = (I - K H) P, no gate, no lever
 /// arm). `ins`: dead reckoning with propagated covariance.
 FilterOptions EskfOptions();
+/// `rts`'s filter: eskf's, with hold_heading_at_rest off. The backward pass takes the filter's
+/// gains for Kalman gains; a consider-state update is not one, and the smoother then carries
+/// less of the heading the later motion reveals back into the rest (harbour seed 0: yaw RMS
+/// 0.21 deg with the hold, 0.09 without). The smoothed heading at rest comes from that motion,
+/// not from the filter's spurious information (docs/estimators.md, "At rest").
+FilterOptions RtsFilterOptions();
 FilterOptions PaperEkfOptions();
 FilterOptions InsOptions();
 

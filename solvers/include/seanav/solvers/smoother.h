@@ -31,6 +31,7 @@
 #include "seanav/core/dataset.h"
 #include "seanav/core/estimate.h"
 #include "seanav/core/imu_faults.h"
+#include "seanav/solvers/aiding.h"
 #include "seanav/solvers/options.h"
 
 namespace seanav {
@@ -39,6 +40,9 @@ struct SmootherOptions {
   bool use_position = true;   ///< GNSS position factors
   bool use_velocity = true;   ///< GNSS velocity factors (when the data set has them)
   bool use_lever_arm = true;  ///< false: the antenna taken at the IMU
+  /// Stationary updates and the non-holonomic constraint, as the filter's (solvers/aiding.h):
+  /// factors of their kinds.
+  AidingOptions aiding;
   /// Honest noise, as the filter's (docs/estimators.md): the data set's imu.unmodelled errors as
   /// extra white noise in the preintegration (core's UnmodelledImuNoise at each increment's rate
   /// and force), bias random walk and bias prior, and GNSS errors correlated in time

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "seanav/core/dataset.h"
+#include "seanav/logs/gnss_timing.h"
 #include "seanav/logs/imu_csv.h"
 #include "seanav/logs/rtklib_pos.h"
 
@@ -32,6 +33,7 @@ namespace seanav::logs {
 struct ImportConfig {
   std::string source;  ///< the config file (paths in it are relative to its folder)
   std::string name, description;
+  Platform platform = Platform::kUnknown;  ///< `platform`: what carries the sensors
   /// Folder of the log's files (relative to the config's folder; `seanav-import --log-dir`
   /// overrides it).
   std::string log_dir;
@@ -68,6 +70,11 @@ struct ImportConfig {
   PosOptions pos;
   bool gnss_velocity = true;    ///< use the .pos velocities when the file has them
   double gnss_latency_s = 0.0;  ///< GnssSetup::latency
+  /// `gnss.velocity_latency_s`: the velocities' latency (GnssSetup::velocity_latency), a number
+  /// (s), or `auto`: the positions' latency plus what the .pos itself says of its velocities'
+  /// time of validity (EstimateVelocityLatency, logs/gnss_timing.h). Absent: the positions'.
+  std::optional<double> gnss_velocity_latency_s;
+  bool gnss_velocity_latency_auto = false;
   /// Nominal sigmas for dataset.yaml (each fix keeps its own): the median of the file's if 0.
   Eigen::Vector3d nominal_sigma_pos_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d nominal_sigma_vel_m_s = Eigen::Vector3d::Zero();
@@ -104,6 +111,10 @@ struct ImportReport {
   std::size_t gnss_before_imu = 0, gnss_after_imu = 0;  ///< dropped: outside the IMU's span
   std::size_t gnss_quality_dropped = 0, gnss_floored_pos = 0, gnss_floored_vel = 0;
   std::vector<std::pair<int, std::size_t>> gnss_quality_counts;  ///< every epoch read, by flag
+  /// `velocity_latency_s: auto`: the estimate from the kept fixes, and the latency applied (s).
+  bool velocity_latency_auto = false;
+  VelocityLatencyEstimate velocity_latency;
+  double velocity_latency_applied_s = 0.0;
   double gnss_median_step_s = 0.0;
   /// The mean specific force over the levelling window in body axes (m/s^2) and its norm's
   /// difference from normal gravity there: a mounting check (an upright, level vehicle at rest

@@ -47,6 +47,17 @@ struct PosOptions {
   /// understate real errors (multipath, antenna phase centre).
   double sigma_floor_pos_m = 0.0;
   double sigma_floor_vel_m_s = 0.0;
+  /// Per quality flag (docs/logs.md, "Quality-aware sigmas"): the file's sigmas of an epoch with
+  /// this flag are multiplied by `scale`, then raised to the floors (m, m/s; 0 takes the global
+  /// floor above), the correlations kept. A flag without an entry: scale 1 and the global
+  /// floors. RTKLIB's float and single solutions state sigmas that are too small for what they
+  /// are (the drive log's author scales them by 2 and 5).
+  struct QualitySigma {
+    double scale = 1.0;
+    double floor_pos_m = 0.0;
+    double floor_vel_m_s = 0.0;
+  };
+  std::map<int, QualitySigma> sigma_by_quality;
 };
 
 struct PosEpoch {
