@@ -105,7 +105,7 @@ const std::vector<std::string>& ImuColumns() {
   return c;
 }
 
-std::vector<std::string> GnssColumns(bool with_velocity, bool correlations) {
+std::vector<std::string> GnssColumns(bool with_velocity, bool correlations, bool quality) {
   std::vector<std::string> c = {"t_s",       "lat_deg",   "lon_deg",  "h_m",
                                 "sigma_n_m", "sigma_e_m", "sigma_d_m"};
   if (correlations)
@@ -117,6 +117,7 @@ std::vector<std::string> GnssColumns(bool with_velocity, bool correlations) {
     if (correlations)
       for (const char* x : {"corr_vne", "corr_ved", "corr_vdn"}) c.push_back(x);
   }
+  if (quality) c.push_back("quality");
   return c;
 }
 
@@ -286,6 +287,7 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   if (i.gnss.velocity_latency && *i.gnss.velocity_latency != i.gnss.latency)
     g["velocity_latency_s"] = YamlNumber(*i.gnss.velocity_latency);
   if (i.gnss.correlations) g["correlations"] = true;
+  if (i.gnss.quality) g["quality"] = true;
   if (!i.gnss.correlated_sigma_pos.isZero() || !i.gnss.correlated_sigma_vel.isZero()) {
     YAML::Node c;
     c["sigma_pos_m"] = YamlVec3(i.gnss.correlated_sigma_pos);
@@ -358,7 +360,8 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   }
   {
     const bool corr = i.gnss.correlations;
-    CsvWriter w((fs::path(dir) / "gnss.csv").string(), GnssColumns(i.gnss.velocity, corr));
+    CsvWriter w((fs::path(dir) / "gnss.csv").string(),
+                GnssColumns(i.gnss.velocity, corr, i.gnss.quality));
     for (const GnssFix& f : d.gnss) {
       if (!corr && (!f.corr_pos.isZero() || !f.corr_vel.isZero()))
         throw DataError(dir + ": the GNSS fix at t = " + FormatTime(f.t) +
@@ -373,6 +376,7 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
         if (corr)
           for (int k = 0; k < 3; ++k) w.Number(f.corr_vel(k));
       }
+      if (i.gnss.quality) w.Number(f.quality);
       w.EndRow();
     }
     w.Close();
@@ -472,10 +476,10 @@ Dataset ReadDataset(const std::string& dir) {
   }
   if (!(i.imu_rate_hz > 0.0)) in.Fail(imu, "imu.rate_hz: expected > 0");
   const YAML::Node g = in.Get(y, "gnss", "dataset");
-  in.Keys(
-      g, "gnss",
-      {"file", "rows", "rate_hz", "time_offset_s", "lever_arm_m", "velocity", "sigma_pos_m",
-       "sigma_vel_m_s", "latency_s", "velocity_latency_s", "correlations", "correlated", "errors"});
+  in.Keys(g, "gnss",
+          {"file", "rows", "rate_hz", "time_offset_s", "lever_arm_m", "velocity", "sigma_pos_m",
+           "sigma_vel_m_s", "latency_s", "velocity_latency_s", "correlations", "quality",
+           "correlated", "errors"});
   i.gnss.rate_hz = in.Number(g, "rate_hz", "gnss");
   i.gnss.time_offset = in.Number(g, "time_offset_s", "gnss", 0.0);
   i.gnss.lever_arm_b = in.Vec3(g, "lever_arm_m", "gnss");
@@ -490,6 +494,7 @@ Dataset ReadDataset(const std::string& dir) {
                                                            : Eigen::Vector3d::Zero();
   i.gnss.latency = in.Number(g, "latency_s", "gnss", 0.0);
   i.gnss.correlations = in.Bool(g, "correlations", "gnss", false);
+  i.gnss.quality = in.Bool(g, "quality", "gnss", false);
   if (const YAML::Node c = g["correlated"]) {
     const std::string w = "gnss.correlated";
     in.Keys(c, w, {"sigma_pos_m", "tau_pos_s", "sigma_vel_m_s", "tau_vel_s"});
@@ -574,7 +579,7 @@ Dataset ReadDataset(const std::string& dir) {
   }
   {
     CsvReader r((fs::path(dir) / in.String(g, "file", "gnss")).string(),
-                GnssColumns(i.gnss.velocity, i.gnss.correlations));
+                GnssColumns(i.gnss.velocity, i.gnss.correlations, i.gnss.quality));
     TimeNs prev = 0;
     bool have = false;
     const int c = i.gnss.correlations ? 3 : 0;  // the correlation columns after each sigma triple
@@ -592,6 +597,13 @@ Dataset ReadDataset(const std::string& dir) {
         CheckSigmas(r, 10 + c);
         f.sigma_vel = Read3(r, 10 + c);
         if (c) f.corr_vel = ReadCorrelations(r, 13 + c, f.sigma_vel);
+      }
+      if (i.gnss.quality) {
+        const int col = static_cast<int>(GnssColumns(i.gnss.velocity, i.gnss.correlations).size());
+        const double q = r.Number(col);
+        if (q != std::floor(q) || q < 0.0 || q > 99.0)
+          r.Fail(col, "quality: expected a whole flag in [0, 99] (RTKLIB's Q)");
+        f.quality = static_cast<int>(q);
       }
       d.gnss.push_back(f);
     }

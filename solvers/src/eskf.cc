@@ -60,6 +60,7 @@ std::string FilterOptions::Validate() const {
   if (const std::string e = unmodelled.Validate(); !e.empty()) return "unmodelled errors: " + e;
   if (const std::string e = aiding.Validate(); !e.empty()) return e;
   if (record_for_smoother && !updates) return "record_for_smoother needs updates";
+  if (!(key_interval > 0.0) || key_interval > 60.0) return "key_interval must be in (0, 60] s";
   return {};
 }
 
@@ -153,6 +154,9 @@ void BindFilterOptions(FilterOptions* o, OptionTable* t) {
           "process noise and bias prior for the data set's imu.unmodelled errors, and GNSS "
           "weights for its gnss.correlated errors");
   BindUnmodelledTimes(&o->unmodelled_correlation_time, &o->bias_instability_time, t);
+  t->Number("key_interval", &o->key_interval, "s",
+            "rts: longest step between smoothed states inside a gap of the measurements", 0.0, 60.0,
+            true);
   t->Bool("updates", &o->updates, "measurement updates (false: dead reckoning)");
   t->Bool("dense_output", &o->dense_output,
           "also output the nominal state at every IMU row (estimate_dense.csv)");
@@ -714,6 +718,33 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
   for (const ScheduledMeasurement& m : meas) epochs.push_back(m.m.t);
   std::sort(epochs.begin(), epochs.end());
   epochs.erase(std::unique(epochs.begin(), epochs.end()), epochs.end());
+  // For the smoother, key epochs inside the gaps: no step between record epochs longer than
+  // key_interval (a last step shorter than a quarter of it merged), as the smoothers' states.
+  std::vector<bool> is_key(epochs.size(), false);
+  if (smoother) {
+    const TimeNs key = SecondsToNs(opt.key_interval);
+    const TimeNs t_end = d.imu.empty() ? x0.nav.t : d.imu.back().t;
+    std::vector<TimeNs> all;
+    std::vector<bool> keyed;
+    TimeNs last = x0.nav.t;
+    const auto fill_to = [&](TimeNs to) {
+      while (to - last > key + key / 4) {
+        last += key;
+        all.push_back(last);
+        keyed.push_back(true);
+      }
+    };
+    for (const TimeNs te : epochs) {
+      if (te > t_end) break;
+      fill_to(te);
+      all.push_back(te);
+      keyed.push_back(false);
+      last = te;
+    }
+    fill_to(t_end);
+    epochs = std::move(all);
+    is_key = std::move(keyed);
+  }
 
   Trajectory out;
   for (const auto& m : models) out.innovation_kinds.push_back({m->kind(), m->components()});
@@ -743,6 +774,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
     }
     TimeNs cur = t_prev;
     while (ei < epochs.size() && epochs[ei] <= s.t) {
+      const bool key = is_key[ei];
       const TimeNs te = epochs[ei++];
       if (te > cur) {
         propagate(inc.Part(te - cur));
@@ -750,6 +782,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
       }
       f.FlushCovariance();
       SmootherEpoch se;
+      se.key = key;
       if (smoother) {
         se.predicted = f.state();
         se.P_predicted = f.P();
@@ -779,7 +812,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
         smoother->push_back(se);
         f.ResetTransition();
       }
-      out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P()));
+      if (!key) out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P()));
     }
     if (s.t > cur) propagate(inc.Part(s.t - cur));
     if (gap) f.SetGapNoise(0.0, 0.0);

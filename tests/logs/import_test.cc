@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "seanav/core/csv.h"
 #include "seanav/core/earth.h"
@@ -251,6 +252,50 @@ TEST(Import, QualitySigmasVelocityLatencyAndPlatform) {
   EXPECT_THROW(ReadImportConfig((Dir() / "bad.yaml").string()), DataError);
 }
 
+TEST(Import, RegularStampsTakeTheReadJitterOut) {
+  // A logger that reads a 100 Hz IMU late by 0-3 ms (its counter in whole ms): the stamps
+  // jitter about the IMU's own clock. With imu.stamps: regular every row lands within 0.7 ms of
+  // that clock (the local line through 51 rows averages the jitter out), against up to 3 ms as
+  // logged; the rows' values are untouched.
+  WriteLog();
+  std::ifstream in(Dir() / "imu.csv");
+  std::string line, csv;
+  int k = 0;
+  std::vector<double> clock;  // the IMU's sample times (ms), row by row as kept
+  while (std::getline(in, line)) {
+    const std::size_t comma = line.rfind(',');
+    const int ms = std::stoi(line.substr(comma + 1));
+    if (k > 0 && ms - 5000 == 10 * (k - 1) + 8) {  // the repeated row: keep it as it is
+      csv += line + "\n";
+      continue;
+    }
+    const double late = (k * 7919) % 4;  // 0..3 ms, scrambled
+    csv +=
+        line.substr(0, comma + 1) + std::to_string(5000 + 10 * k + static_cast<int>(late)) + "\n";
+    clock.push_back(5000.0 + 10.0 * k);
+    ++k;
+  }
+  Write("imu.csv", csv);
+  Write("import.yaml", Config("  stamps: regular\n"));
+  ImportReport rep;
+  const Dataset d = ImportLog(ReadImportConfig((Dir() / "import.yaml").string()), &rep);
+  ASSERT_TRUE(rep.regular_used);
+  EXPECT_GT(rep.regular_max_s, 1.4e-3);
+  ASSERT_EQ(d.imu.size() + 1, clock.size());
+  // Relative to the first row (t = 0) and to the mean latency (1.5 ms), which the lines keep.
+  double worst = 0.0;
+  for (std::size_t i = 0; i < d.imu.size(); ++i) {
+    const double ideal = (clock[i + 1] - clock[0]) * 1e-3;
+    worst = std::max(worst, std::abs(NsToSeconds(d.imu[i].t) - ideal));
+  }
+  EXPECT_LT(worst, 0.7e-3);
+  for (std::size_t i = 0; i < d.imu.size(); ++i)
+    EXPECT_NEAR((d.imu[i].w_b - W_b(static_cast<int>(i) + 1)).norm(), 0.0, 1e-15);
+  // Refused: an unknown stamps value, with its line.
+  Write("bad.yaml", Config("  stamps: smooth\n"));
+  EXPECT_THROW(ReadImportConfig((Dir() / "bad.yaml").string()), DataError);
+}
+
 TEST(Import, ConfigErrorsNameTheLine) {
   WriteLog();
   auto error = [](const std::string& text) {
@@ -291,9 +336,14 @@ TEST(Import, SharedDriveLogIfPresent) {
   ImportReport rep;
   const Dataset d = ImportLog(c, &rep);
   // Rows timed by the IMU's counter from the tag's start (19:34:21.854), less the README's
-  // 0.125 s (docs/logs.md, "Timing": that offset is for tick times).
+  // 0.125 s (that offset is for tick times), and put on the local lines of the IMU's own
+  // clock: the logger's read jitter is 3 ms RMS (an independent Python fit of +-25 rows gave
+  // 3.01 ms, at most 10.5 ms), and the first row moves by 4 ms.
   EXPECT_FALSE(rep.arrival_used);
-  EXPECT_EQ(FormatGpst(rep.epoch_gpst).substr(0, 23), "2025-07-08 19:34:21.729");
+  ASSERT_TRUE(rep.regular_used);
+  EXPECT_NEAR(rep.regular_rms_s, 3.0e-3, 0.2e-3);
+  EXPECT_NEAR(rep.regular_max_s, 10.5e-3, 0.5e-3);
+  EXPECT_EQ(FormatGpst(rep.epoch_gpst).substr(0, 23), "2025-07-08 19:34:21.725");
   // The .pos's velocities lag its positions by about half its 0.25 s interval (an independent
   // Python fit of position differences against integrated velocities gave 0.125 s).
   EXPECT_TRUE(rep.velocity_latency_auto);

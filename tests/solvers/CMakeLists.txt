@@ -11,3 +11,5 @@ seanav_add_test(solvers_alignment_test SOURCES alignment_test.cc DEPS seanav::so
 seanav_add_test(solvers_imu_gap_test SOURCES imu_gap_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 # Stationary updates and the non-holonomic constraint on simulated voyages (sea states 0-4, a parked car).
 seanav_add_test(solvers_aiding_test SOURCES aiding_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
+# The smoothers' dense output: continuous, and rts bridging an outage as batch (harbour).
+seanav_add_test(solvers_dense_output_test SOURCES dense_output_test.cc DEPS seanav::solvers seanav::sim seanav::eval)

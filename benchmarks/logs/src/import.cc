@@ -69,6 +69,58 @@ GnssFix FixAt(const std::vector<PosEpoch>& e, GpstNs t) {
   return f;
 }
 
+// The stamps (ns) replaced by local straight lines, sample index against time: for row i, the
+// least-squares line through the rows within `window_s` / 2 of it on either side (by count, at
+// the median step), inside its segment (the rows between gaps longer than 2.5 median steps, as
+// ImuCsvReport counts them). The IMU's clock may drift against the logger's over minutes (the
+// drive log's, by 40 ms from one straight line over its 549 s); over half a second it does not.
+void RegularizeStamps(double window_s, double median_step_s, std::vector<GpstNs>* t,
+                      ImportReport* rep) {
+  const std::size_t n = t->size();
+  if (n < 3 || !(median_step_s > 0.0)) return;
+  const long half = std::max(1L, std::lround(0.5 * window_s / median_step_s));
+  const GpstNs gap = SecondsToNs(2.5 * median_step_s);
+  std::vector<GpstNs> out(n);
+  double sum2 = 0.0, worst = 0.0;
+  std::size_t a = 0;
+  while (a < n) {
+    std::size_t b = a + 1;  // segment [a, b)
+    while (b < n && (*t)[b] - (*t)[b - 1] <= gap) ++b;
+    // Times relative to the segment's first row (s), for the sums' precision.
+    std::vector<double> x(b - a);
+    for (std::size_t i = a; i < b; ++i) x[i - a] = NsToSeconds((*t)[i] - (*t)[a]);
+    const long m = static_cast<long>(b - a);
+    for (long i = 0; i < m; ++i) {
+      const long lo = std::max(0L, i - half), hi = std::min(m - 1, i + half);
+      double sk = 0.0, st = 0.0, skk = 0.0, skt = 0.0;
+      const double cnt = static_cast<double>(hi - lo + 1);
+      for (long k = lo; k <= hi; ++k) {
+        const double kk = static_cast<double>(k - i);
+        sk += kk;
+        st += x[static_cast<std::size_t>(k)];
+        skk += kk * kk;
+        skt += kk * x[static_cast<std::size_t>(k)];
+      }
+      const double den = cnt * skk - sk * sk;
+      // The line's value at k = i (its intercept, index measured from i).
+      const double v = den > 0.0 ? (st * skk - sk * skt) / den : x[static_cast<std::size_t>(i)];
+      out[a + static_cast<std::size_t>(i)] = (*t)[a] + SecondsToNs(v);
+      const double d = x[static_cast<std::size_t>(i)] - v;
+      sum2 += d * d;
+      worst = std::max(worst, std::abs(d));
+    }
+    a = b;
+  }
+  for (std::size_t i = 1; i < n; ++i)
+    if (out[i] <= out[i - 1])
+      throw DataError("imu.stamps regular: the local lines do not increase at row " +
+                      std::to_string(i) + " (stamps too irregular for regular_window_s)");
+  *t = std::move(out);
+  rep->regular_used = true;
+  rep->regular_rms_s = std::sqrt(sum2 / static_cast<double>(n));
+  rep->regular_max_s = worst;
+}
+
 }  // namespace
 
 std::string ImportConfig::Validate() const {
@@ -133,9 +185,9 @@ ImportConfig ReadImportConfig(const std::string& path) {
   c.log_dir = r.String(y, "log_dir", "import", false);
 
   const YAML::Node im = r.Get(y, "imu", "import");
-  r.Keys(
-      im, "imu",
-      {"file", "mapping", "tag", "timing", "start_gpst", "time_offset_s", "noise", "unmodelled"});
+  r.Keys(im, "imu",
+         {"file", "mapping", "tag", "timing", "stamps", "regular_window_s", "start_gpst",
+          "time_offset_s", "noise", "unmodelled"});
   c.imu_file = r.String(im, "file", "imu");
   c.imu_mapping = r.String(im, "mapping", "imu");
   c.imu_tag = r.String(im, "tag", "imu", false);
@@ -156,6 +208,16 @@ ImportConfig ReadImportConfig(const std::string& path) {
     if (c.arrival_timing && c.imu_tag.empty())
       r.Fail(im["timing"], "imu.timing: arrival needs a tag file (imu.tag)");
   }
+  if (im["stamps"]) {
+    const std::string st = r.String(im, "stamps", "imu");
+    if (st == "regular")
+      c.regular_stamps = true;
+    else if (st != "logged")
+      r.Fail(im["stamps"], "imu.stamps: expected logged or regular, got '" + st + "'");
+  }
+  c.regular_window_s = r.Number(im, "regular_window_s", "imu", c.regular_window_s);
+  if (!(c.regular_window_s > 0.0) || c.regular_window_s > 60.0)
+    r.Fail(im["regular_window_s"], "imu.regular_window_s: expected (0, 60] s");
   const YAML::Node n = r.Get(im, "noise", "imu");
   r.Keys(n, "imu.noise", internal::WithImuNoiseKeys({}));
   c.imu_noise = internal::ReadImuNoise(r, n, "imu.noise");
@@ -286,6 +348,13 @@ std::vector<std::string> ImportReport::Lines() const {
                              : "match the file's bytes");
     out.push_back(a.str());
   }
+  if (regular_used) {
+    std::ostringstream a;
+    a.precision(3);
+    a << "regular stamps: the logged stamps lie " << regular_rms_s * 1e3 << " ms (RMS), at most "
+      << regular_max_s * 1e3 << " ms, from the local lines they were replaced by";
+    out.push_back(a.str());
+  }
   out.push_back("data set t = 0 at " + FormatGpst(epoch_gpst));
   std::ostringstream o;
   o << "GNSS epochs: " << gnss_read << " read, " << gnss_kept << " kept; by quality flag:";
@@ -393,6 +462,7 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
         gpst[i] = GpstFromWeekSeconds(mapping.gps_week, imu.rows[i].time_s) + offset;
       break;
   }
+  if (c.regular_stamps) RegularizeStamps(c.regular_window_s, rep.imu.median_step_s, &gpst, &rep);
   const GpstNs epoch = gpst.front();
   rep.epoch_gpst = epoch;
 
@@ -439,6 +509,7 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
     }
     GnssFix f = e.fix;
     f.t = t;
+    f.quality = e.quality;
     if (!velocity) {
       f.has_velocity = false;
       f.v_n.setZero();
@@ -467,6 +538,7 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   gs.lever_arm_b = c.antenna_position_m - c.imu_position_m;
   gs.velocity = velocity;
   gs.correlations = true;
+  gs.quality = true;
   gs.latency = c.gnss_latency_s;
   if (c.gnss_velocity_latency_s) gs.velocity_latency = *c.gnss_velocity_latency_s;
   if (c.gnss_velocity_latency_auto && velocity) {

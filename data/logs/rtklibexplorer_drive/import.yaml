@@ -15,9 +15,16 @@ imu:
   tag: imu_1934.csv.tag
   timing: tick                 # rows by the IMU's own counter from the tag's start
   time_offset_s: -0.125        # the logging delay the README gives, on those tick times
+  stamps: regular              # the logger stamps each row when it reads it: 3 ms RMS of read
+                               # jitter about the IMU's own clock (docs/logs.md, "Stamps")
   noise:
-    gyro_noise_rad_s_sqrt_hz: 6.632251157578452e-05     # 0.0038 deg/s/sqrt(Hz)
-    accel_noise_m_s2_sqrt_hz: 6.864655e-04              # 70 ug/sqrt(Hz)
+    # White noise as the IMU sees it in the car, not on a bench: the Allan deviation at 1 s of
+    # the log's own 33 s parked with the engine running, RMS over the axes (gyros 4.6e-4,
+    # 7.2e-4, 7.8e-5; accelerometers 3.3e-3, 5.4e-3, 3.6e-3), against the README's 0.0038
+    # deg/s/sqrt(Hz) (6.6e-5) and 70 ug/sqrt(Hz) (6.9e-4): engine and road shake a consumer
+    # IMU on a car roof (docs/logs.md, "The drive log: why the filter was not honest").
+    gyro_noise_rad_s_sqrt_hz: 5.0e-4
+    accel_noise_m_s2_sqrt_hz: 4.0e-3
     gyro_bias_rw_rad_s2_sqrt_hz: 6.632251157578452e-07  # 3.8e-5 deg/s^2/sqrt(Hz)
     accel_bias_rw_m_s3_sqrt_hz: 6.864655e-05            # 7 ug/sqrt(s)
     gyro_bias_sigma_rad_s: 0.008726646259971648         # 0.5 deg/s turn-on (consumer MEMS)
@@ -40,9 +47,16 @@ mounting:
   antenna_m: [0, -0.05, -0.65]
 gnss:
   file: gnss_1934_sf.pos
-  quality: [1, 2]              # RTK fixed and float
-  sigma_floor_pos_m: 0.02      # RTKLIB's fixed sigmas (~1 cm) leave out multipath
+  quality: [1, 2, 5]           # RTK fixed, float and single (their sigmas below)
+  # RTKLIB's own sigmas, at least 1 cm: the fixed ones (1 cm) are right for this receiver (the
+  # batch's residuals: 0.6, 0.5, 1.0 cm); its float ones are not: on this log they state 1.4-1.9
+  # cm and lie 24 cm from the fixed solution that follows. The float and single ones scaled as
+  # the log's author does (x2, x5) and floored at what such solutions are worth.
+  sigma_floor_pos_m: 0.01
   sigma_floor_vel_m_s: 0.02
+  sigma_by_quality:
+    2: {scale: 2, floor_pos_m: 0.3, floor_vel_m_s: 0.05}   # RTK float
+    5: {scale: 5, floor_pos_m: 2.0, floor_vel_m_s: 0.2}    # single
   velocity: true
   velocity_latency_s: auto     # the .pos's velocities lag its positions (docs/logs.md)
 initial:

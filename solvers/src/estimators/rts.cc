@@ -1,7 +1,8 @@
 // `rts`: the Rauch-Tung-Striebel smoother over an eskf run (solvers/rts.h), the closed-loop
 // reset accounted for. Its options are the filter's (eskf defaults but hold_heading_at_rest:
-// RtsFilterOptions); dense output re-propagates
-// the mechanization from each smoothed epoch with its smoothed biases (DenseFromStates).
+// RtsFilterOptions). The filter's record holds key epochs every key_interval inside gaps of the
+// measurements, so a gap is smoothed from both sides; the dense output runs the mechanization
+// from each smoothed state (key epochs included) and closes on the next (DenseFromStates).
 #include "seanav/solvers/rts.h"
 
 #include <memory>
@@ -43,9 +44,10 @@ class RtsEstimator : public Estimator {
     t.options = options();
     t.innovations = filt.innovations;
     t.innovation_kinds = filt.innovation_kinds;
-    for (std::size_t k = 0; k < xs.size(); ++k) {
-      t.epochs.push_back(ToEstimate(earth, xs[k], Ps[k]));
-    }
+    // The output epochs are the filter's (the key epochs inside gaps only reach the dense
+    // output, where they make the gap smoothed from both sides).
+    for (std::size_t k = 0; k < xs.size(); ++k)
+      if (!rec[k].key) t.epochs.push_back(ToEstimate(earth, xs[k], Ps[k]));
     if (opt_.dense_output) {
       MechanizationOptions mo = opt_.mechanization;
       mo.earth = ProcessingEarth(d, opt_);

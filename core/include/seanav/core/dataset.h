@@ -45,6 +45,10 @@ struct GnssSetup {
   /// gnss.csv carries the correlations of each fix's errors (dataset.yaml gnss.correlations,
   /// optional, false if absent): full covariances, as RTKLIB's solutions give them.
   bool correlations = false;
+  /// gnss.csv carries each fix's quality flag (dataset.yaml gnss.quality, optional, false if
+  /// absent): RTKLIB's Q, 1 fixed, 2 float, 5 single (GnssFix::quality). The estimators do not
+  /// read it (each fix's sigmas already say what it is worth); scoring may (eval/dropped.h).
+  bool quality = false;
   /// The part of each fix's sigma that is correlated in time, as a first-order Gauss-Markov
   /// error of these sigmas (N, E, D) and correlation times (dataset.yaml gnss.correlated,
   /// optional; zero if absent, when the errors are white). The filter takes a correlated error
@@ -69,6 +73,8 @@ struct GnssFix {
   /// GnssSetup::correlations), and of the velocity errors.
   Eigen::Vector3d corr_pos = Eigen::Vector3d::Zero();
   Eigen::Vector3d corr_vel = Eigen::Vector3d::Zero();
+  /// The solution's quality flag (RTKLIB's Q: 1 fixed, 2 float, 5 single ...), 0 if not known.
+  int quality = 0;
 
   /// The full covariances, NED (m^2, (m/s)^2), from the sigmas and correlations.
   Eigen::Matrix3d PositionCovariance() const;
@@ -192,8 +198,10 @@ Dataset ReadDataset(const std::string& dir);
 /// Column names of the files (the header lines).
 const std::vector<std::string>& ImuColumns();
 /// gnss.csv's columns: with `correlations`, corr_ne, corr_ed, corr_dn after the position sigmas
-/// and corr_vne, corr_ved, corr_vdn after the velocity sigmas.
-std::vector<std::string> GnssColumns(bool with_velocity, bool correlations = false);
+/// and corr_vne, corr_ved, corr_vdn after the velocity sigmas; with `quality`, a last column
+/// `quality` (an integer flag).
+std::vector<std::string> GnssColumns(bool with_velocity, bool correlations = false,
+                                     bool quality = false);
 const std::vector<std::string>& TruthColumns();
 
 }  // namespace seanav

@@ -119,6 +119,11 @@ struct FilterOptions {
   /// Record what the RTS smoother needs (predicted and updated states and covariances and the
   /// transition over each interval).
   bool record_for_smoother = false;
+  /// s: with record_for_smoother, the record also holds a key epoch (no measurement) every
+  /// key_interval inside a gap of the measurements, as the smoothers place their key states:
+  /// the RTS pass then smooths the gap from both sides at those epochs (the output epochs stay
+  /// the measurement epochs; the key epochs reach the dense output).
+  double key_interval = 1.0;
 
   std::string Validate() const;
 };
@@ -126,6 +131,7 @@ struct FilterOptions {
 /// Per-epoch record for the RTS smoother. Epoch k: the state predicted from epoch k-1's
 /// update, its covariance, the transition Phi over (t_{k-1}, t_k], and the update.
 struct SmootherEpoch {
+  bool key = false;  ///< a key epoch inside a gap of the measurements (no update; not output)
   NominalState predicted, updated;
   ErrorCovariance P_predicted = ErrorCovariance::Zero(), P_updated = ErrorCovariance::Zero();
   ErrorCovariance Phi = ErrorCovariance::Identity();  ///< from the updated k-1 to the predicted k

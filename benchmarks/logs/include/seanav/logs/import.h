@@ -50,6 +50,13 @@ struct ImportConfig {
   /// tag's start; `arrival` stamps them as received, as RTKLIB does, and the offset below then
   /// takes off the transport delay.
   bool arrival_timing = false;
+  /// `imu.stamps`: `logged` (default): each row at its stamp; `regular`: each row at the local
+  /// straight line through the stamps of the rows within regular_window_s around it (sample
+  /// index against time; the segments between gaps apart). An IMU samples on its own clock; a
+  /// logger that stamps each row when it reads it adds its read jitter, which integrates a
+  /// vibrating platform's rates into angle and velocity errors (docs/logs.md, "Stamps").
+  bool regular_stamps = false;
+  double regular_window_s = 0.5;
   /// s added to the IMU stamps: t_true = t_stamp + offset (the drive log: -0.125 s on its
   /// arrival times, a logging delay; docs/logs.md).
   double imu_time_offset_s = 0.0;
@@ -107,6 +114,9 @@ struct ImportReport {
   /// smallest and largest, and the stream bytes per file byte rule used ("\r\n" stripped or not).
   double arrival_median_s = 0.0, arrival_min_s = 0.0, arrival_max_s = 0.0;
   bool arrival_used = false, arrival_crlf_added = false;
+  /// With regular stamps: the logged stamps' distance from the local lines (s): RMS and largest.
+  bool regular_used = false;
+  double regular_rms_s = 0.0, regular_max_s = 0.0;
   std::size_t gnss_read = 0, gnss_kept = 0;
   std::size_t gnss_before_imu = 0, gnss_after_imu = 0;  ///< dropped: outside the IMU's span
   std::size_t gnss_quality_dropped = 0, gnss_floored_pos = 0, gnss_floored_vel = 0;
