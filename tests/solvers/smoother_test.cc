@@ -186,11 +186,11 @@ Compared Compare(const std::vector<EstimateEpoch>& a, const std::vector<Estimate
 OptionValues GateOff() { return {{"gate_probability", "0"}}; }
 
 // batch minimizes the same cost rts approximates by linearization: at the 99th percentile of
-// epochs within 0.1 sigma (rts's). The gate is off: its 0.1% false alarms would otherwise
+// epochs within 0.1 sigma (rts's). The gates are off: their 0.1% false alarms would otherwise
 // remove different fixes from each.
 TEST(Smoothers, BatchAgreesWithRts) {
   const Trajectory rts = MakeEstimator("rts", GateOff())->Run(Coastal());
-  const Trajectory batch = MakeEstimator("batch")->Run(Coastal());
+  const Trajectory batch = MakeEstimator("batch", GateOff())->Run(Coastal());
   const Compared c = Compare(batch.epochs, rts.epochs, 0.0, 0.99);
   std::printf(
       "[figure] coastal seed 3, batch vs rts at the 99th percentile of epochs: position "
@@ -437,6 +437,53 @@ TEST(Smoothers, HonestImuNoiseMakesTheRealisticAttitudeCovarianceHonest) {
   EXPECT_GT(nees_without, 6.0);
   EXPECT_LT(nees_with, 3.0);
   EXPECT_GT(nees_with, 0.5);
+}
+
+}  // namespace
+}  // namespace seanav
+
+namespace seanav {
+namespace {
+
+// batch refuses outliers by default (SmootherOptions::gate_probability): on coastal with 3% of
+// its fixes moved 50 m in random directions it is as good as rts (whose filter gates them),
+// where without the gate every outlier pulls the solution; on the clean voyage the gate refuses
+// almost nothing.
+TEST(Smoothers, BatchRefusesOutliersByDefault) {
+  Dataset d = Coastal();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int moved = 0;
+  for (std::size_t k = 20; k < d.gnss.size(); ++k) {
+    if (u(rng) >= 0.03) continue;
+    const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    const Eigen::Vector3d e =
+        earth::GeodeticToEcef(d.gnss[k].pos) +
+        earth::RotationEcefFromNed(d.gnss[k].pos.lat, d.gnss[k].pos.lon) * (50.0 * dir);
+    d.gnss[k].pos = earth::EcefToGeodetic(e);
+    ++moved;
+  }
+  const auto rms = [&](const Trajectory& t) {
+    return eval::Summarize(eval::ComputeErrors(t, d)).norm3d.rms;
+  };
+  BatchReport gated, clean;
+  const double r_rts = rms(MakeEstimator("rts")->Run(d));
+  const double r_gated = rms(RunBatch(d, SmootherOptions{}, &gated));
+  SmootherOptions off;
+  off.gate_probability = 0.0;
+  const double r_off = rms(RunBatch(d, off));
+  (void)RunBatch(Coastal(), SmootherOptions{}, &clean);
+  std::printf(
+      "[figure] coastal seed 3 with %d fixes moved 50 m: 3D RMS rts %.3f m, batch %.3f m "
+      "(%d refused), batch without the gate %.3f m; the clean voyage: %d refused\n",
+      moved, r_rts, r_gated, gated.refused, r_off, clean.refused);
+  EXPECT_GT(moved, 40);
+  EXPECT_LT(r_gated, 1.05 * r_rts);
+  EXPECT_GT(r_off, 1.5 * r_gated);
+  EXPECT_GE(gated.refused, moved);  // every outlier, in position (its velocity is not moved)
+  EXPECT_LT(gated.refused, moved + 20);
+  EXPECT_LT(clean.refused, 20);  // of 3600 measurements
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../chi_square.h"
 #include "../dense_output.h"
 #include "chain.h"
 #include "seanav/factors/measurement_factor.h"
@@ -24,9 +25,10 @@ double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
   return std::chrono::duration<double>(b - a).count();
 }
 
-// The rts estimate at each of its epochs, by time.
+// The rts estimate at each of its epochs, by time, and its covariance in the smoother's tangent.
 std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
-                                    const EarthModel& earth) {
+                                    const EarthModel& earth,
+                                    std::map<TimeNs, Matrix15d>* covariance) {
   const auto text = [](bool b) { return std::string(b ? "true" : "false"); };
   OptionValues values = {{"use_position", text(o.use_position)},
                          {"use_velocity", text(o.use_velocity)},
@@ -39,7 +41,11 @@ std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
   for (const auto& kv : table.Values()) values.push_back(kv);
   const Trajectory rts = MakeEstimator("rts", values)->Run(d);
   std::map<TimeNs, ImuState> out;
-  for (const EstimateEpoch& e : rts.epochs) out[e.t] = ToImuState(earth, FromEstimate(earth, e));
+  for (const EstimateEpoch& e : rts.epochs) {
+    const NominalState x = FromEstimate(earth, e);
+    out[e.t] = ToImuState(earth, x);
+    if (e.has_covariance) (*covariance)[e.t] = FilterCovarianceToTangent(earth, x, e.P);
+  }
   return out;
 }
 
@@ -48,6 +54,9 @@ struct Factor {
   std::unique_ptr<ceres::LossFunction> loss;
   std::size_t node = 0;
   bool two = false;  ///< on node and node + 1: the motion's
+  int meas = -1;     ///< a measurement's: its index in the schedule
+  MeasurementContext ctx;
+  bool active = true;  ///< in the problem (a measurement the gate refused is not)
 };
 
 }  // namespace
@@ -55,11 +64,12 @@ struct Factor {
 Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* report) {
   const auto t0 = std::chrono::steady_clock::now();
   const smoothers::Setup s = smoothers::MakeSetup(d, o);
+  std::map<TimeNs, Matrix15d> start_cov;
   const auto t1 = std::chrono::steady_clock::now();
-  const std::map<TimeNs, ImuState> start = RtsStart(d, o, *s.earth);
+  const std::map<TimeNs, ImuState> start = RtsStart(d, o, *s.earth, &start_cov);
   const auto t2 = std::chrono::steady_clock::now();
   BatchReport rep;
-  Trajectory t = smoothers::BatchOn(s, o, start, &d, &rep);
+  Trajectory t = smoothers::BatchOn(s, o, start, &d, &rep, &start_cov);
   rep.start_seconds = Seconds(t1, t2);
   rep.setup_seconds += Seconds(t0, t1);
   if (report) *report = rep;
@@ -70,7 +80,7 @@ namespace smoothers {
 
 Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
                    const std::map<TimeNs, ImuState>& start, const Dataset* dense,
-                   BatchReport* report) {
+                   BatchReport* report, const std::map<TimeNs, Matrix15d>* start_covariance) {
   if (o.dense_output && !dense) throw std::logic_error("batch: dense output without its data set");
   const auto t_rts = std::chrono::steady_clock::now();
   const EarthModel& earth = *s.earth;
@@ -101,10 +111,11 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
       Measurement m = sm.m;
       m.R = smoothers::FactorCovariance(sm);
       Factor f;
-      f.cost.reset(factors::MeasurementFactor::Create(
-          sm.model, m, MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b)));
+      f.ctx = MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b);
+      f.cost.reset(factors::MeasurementFactor::Create(sm.model, m, f.ctx));
       f.loss = smoothers::MakeLoss(o);
       f.node = k;
+      f.meas = static_cast<int>(i);
       factors.push_back(std::move(f));
     }
   }
@@ -116,63 +127,130 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
     factors.push_back(std::move(f));
   }
 
-  ceres::Problem problem(smoothers::ProblemOptions(false));
+  // The gate (SmootherOptions::gate_probability; docs/smoothers.md, "batch"): a measurement is
+  // refused when it is an outlier against the estimate, y^T (R + H P H^T)^-1 y above the
+  // chi-square quantile with its dof, y = z (-) h at the state, H its tangent Jacobian, R its
+  // own covariance (the filter's gate, which keeps R where the gain takes R_gain). First against
+  // the rts start and its covariance, then against the batch's own solution and marginals; where
+  // that changes what is refused, the batch solves again (at most kGateRounds times).
+  const double gate_p = o.gate_probability;
+  const auto nis_at = [&](const Factor& f, const Matrix15d& P) {
+    const ScheduledMeasurement& sm = s.meas[static_cast<std::size_t>(f.meas)];
+    Eigen::MatrixXd H;
+    const Eigen::VectorXd y = sm.model->Innovation(x[f.node].Get(), f.ctx, sm.m.z, &H);
+    const Eigen::MatrixXd S = sm.m.R + H * P * H.transpose();
+    return y.dot(S.ldlt().solve(y));
+  };
+  const auto gate_of = [&](const Factor& f) {
+    return internal::ChiSquareQuantile(
+        static_cast<int>(s.meas[static_cast<std::size_t>(f.meas)].model->dim()), gate_p);
+  };
+  int refused_start = 0;
+  if (gate_p > 0.0 && start_covariance)
+    for (Factor& f : factors) {
+      if (f.meas < 0) continue;
+      const auto it = start_covariance->find(s.nodes[f.node].t);
+      if (it == start_covariance->end()) continue;
+      f.active = !(nis_at(f, it->second) > gate_of(f));
+      refused_start += !f.active;
+    }
+
   factors::RightQuaternionManifold quaternion;
-  for (StateBlocks& b : x) {
-    problem.AddParameterBlock(b.p, 3);
-    problem.AddParameterBlock(b.q, 4, &quaternion);
-    problem.AddParameterBlock(b.v, 3);
-    problem.AddParameterBlock(b.bg, 3);
-    problem.AddParameterBlock(b.ba, 3);
-  }
   const auto blocks_of = [&](const Factor& f) {
     return smoothers::BlockPointers(&x[f.node], f.two ? &x[f.node + 1] : nullptr);
   };
+  const auto make_problem = [&](int* num_residuals) {
+    auto problem = std::make_unique<ceres::Problem>(smoothers::ProblemOptions(false));
+    for (StateBlocks& b : x) {
+      problem->AddParameterBlock(b.p, 3);
+      problem->AddParameterBlock(b.q, 4, &quaternion);
+      problem->AddParameterBlock(b.v, 3);
+      problem->AddParameterBlock(b.bg, 3);
+      problem->AddParameterBlock(b.ba, 3);
+    }
+    *num_residuals = 0;
+    for (const Factor& f : factors) {
+      if (!f.active) continue;
+      problem->AddResidualBlock(f.cost.get(), f.loss.get(), blocks_of(f));
+      *num_residuals += f.cost->num_residuals();
+    }
+    return problem;
+  };
+  BatchReport rep;
   int num_residuals = 0;
-  for (const Factor& f : factors) {
-    problem.AddResidualBlock(f.cost.get(), f.loss.get(), blocks_of(f));
-    num_residuals += f.cost->num_residuals();
-  }
+  std::unique_ptr<ceres::Problem> problem = make_problem(&num_residuals);
 
   const auto t_setup = std::chrono::steady_clock::now();
   const ceres::Solver::Options so =
       smoothers::SolverOptions(o, ceres::SPARSE_NORMAL_CHOLESKY, o.batch_iterations);
-  BatchReport rep;
-  rep.num_residuals = num_residuals;
   rep.num_tangent_parameters = static_cast<int>(kErrorStateDim * n);
   Trajectory t;
   t.estimator = "batch";
   // Relinearization policy (SmootherOptions): after a solve, every IMU factor whose first
   // state's bias left the thresholds is re-integrated at it, and the problem solved again.
   constexpr int kRounds = 10;
-  for (int round = 0; round < kRounds; ++round) {
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    if (round == 0) rep.initial_cost = summary.initial_cost;
-    rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
-    rep.final_cost = summary.final_cost;
-    rep.usable = summary.IsSolutionUsable();
-    if (!rep.usable) {
-      t.log.push_back("t = " + FormatTime(s.nodes[0].t) + " s: batch solve unusable (" +
-                      summary.message + ")");
-      break;
+  bool first_solve = true;
+  const auto solve = [&] {
+    for (int round = 0; round < kRounds; ++round) {
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, problem.get(), &summary);
+      if (first_solve) rep.initial_cost = summary.initial_cost;
+      first_solve = false;
+      rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      rep.final_cost = summary.final_cost;
+      rep.usable = summary.IsSolutionUsable();
+      if (!rep.usable) {
+        t.log.push_back("t = " + FormatTime(s.nodes[0].t) + " s: batch solve unusable (" +
+                        summary.message + ")");
+        return;
+      }
+      if (round + 1 == kRounds) return;  // the last action is a solve
+      int moved = 0;
+      for (Factor& f : factors)
+        if (f.two && s.motion->Relinearize(f.cost.get(), x[f.node].Get())) ++moved;
+      rep.relinearizations += moved;
+      if (moved == 0) return;
     }
-    if (round + 1 == kRounds) break;  // the last action is a solve
-    int moved = 0;
-    for (Factor& f : factors)
-      if (f.two && s.motion->Relinearize(f.cost.get(), x[f.node].Get())) ++moved;
-    rep.relinearizations += moved;
-    if (moved == 0) break;
+  };
+  // Marginal covariances from the information at the solution (the factors in the problem).
+  const auto marginals = [&] {
+    smoothers::ChainInformation info(n);
+    for (const Factor& f : factors) {
+      if (!f.active) continue;
+      const std::vector<double*> p = blocks_of(f);
+      info.Add(f.node, smoothers::Linearize(*f.cost, f.loss.get(), p.data()));
+    }
+    return smoothers::Marginals(info);
+  };
+  solve();
+  auto t_solved = std::chrono::steady_clock::now();
+  std::vector<Matrix15d> sigma = marginals();
+  constexpr int kGateRounds = 3;
+  int refused_after = 0, readmitted = 0;
+  for (int round = 0; gate_p > 0.0 && rep.usable && round < kGateRounds; ++round) {
+    int changed = 0;
+    for (Factor& f : factors) {
+      if (f.meas < 0) continue;
+      const bool keep = !(nis_at(f, sigma[f.node]) > gate_of(f));
+      if (keep == f.active) continue;
+      ++changed;
+      (keep ? readmitted : refused_after) += 1;
+      f.active = keep;
+    }
+    if (changed == 0) break;
+    problem = make_problem(&num_residuals);
+    solve();
+    t_solved = std::chrono::steady_clock::now();
+    sigma = marginals();
   }
-  const auto t_solved = std::chrono::steady_clock::now();
-
-  // Marginal covariances from the information at the solution.
-  smoothers::ChainInformation info(n);
-  for (const Factor& f : factors) {
-    const std::vector<double*> p = blocks_of(f);
-    info.Add(f.node, smoothers::Linearize(*f.cost, f.loss.get(), p.data()));
-  }
-  const std::vector<Matrix15d> sigma = smoothers::Marginals(info);
+  rep.num_residuals = num_residuals;
+  int measurements = 0, refused = 0;
+  for (const Factor& f : factors)
+    if (f.meas >= 0) {
+      ++measurements;
+      refused += !f.active;
+    }
+  rep.refused = refused;
   std::vector<NominalState> xs(n);
   for (std::size_t k = 0; k < n; ++k) {
     if (!s.nodes[k].key)
@@ -184,6 +262,12 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
   rep.solve_seconds = Seconds(t_setup, t_solved);
   rep.covariance_seconds = Seconds(t_solved, t_cov);
   if (o.dense_output) internal::DenseFromStates(*dense, s.mechanization, xs, &t);
+  if (gate_p > 0.0)
+    t.log.push_back("t = " + FormatTime(s.nodes.back().t) + " s: batch's gate refused " +
+                    std::to_string(refused) + " of " + std::to_string(measurements) +
+                    " measurements (" + std::to_string(refused_start) +
+                    " against the rts start; after its solve " + std::to_string(refused_after) +
+                    " more refused, " + std::to_string(readmitted) + " taken back)");
   t.log.push_back("t = " + FormatTime(s.nodes.back().t) + " s: batch over " + std::to_string(n) +
                   " states, " + std::to_string(rep.iterations) + " iterations, cost " +
                   std::to_string(rep.initial_cost) + " -> " + std::to_string(rep.final_cost) +

@@ -87,10 +87,13 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o);
 Trajectory WindowOn(const Setup& s, const SmootherOptions& o, const Dataset* dense,
                     WindowReport* report);
 /// `start`: initial values by state time; a state without one starts from the motion's
-/// prediction from the state before.
+/// prediction from the state before. `start_covariance` (tangent, by state time; may be null):
+/// the start's uncertainty, against which the gate (o.gate_probability) first tests each
+/// measurement; without it the gate tests only against the batch's own solution.
 Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
                    const std::map<TimeNs, ImuState>& start, const Dataset* dense,
-                   BatchReport* report);
+                   BatchReport* report,
+                   const std::map<TimeNs, Matrix15d>* start_covariance = nullptr);
 /// The bounds from the information at `truth` (one state per node, at its time).
 Trajectory CrlbOn(const Setup& s, const SmootherOptions& o, const std::vector<NominalState>& truth);
 

@@ -72,7 +72,8 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
             "the loss's scale, in whitened residual units (Huber: quadratic up to this norm)", 0.0,
             inf, true);
   t->Number("gate_probability", &o->gate_probability, "",
-            "window: chi-square check of each new measurement against the prediction (0 = none)",
+            "chi-square gate of each measurement (window: against its prediction; batch: "
+            "against the rts start, then its own solution; 0 = none)",
             0.0, 1.0, false, true);
   t->Integer("window_iterations", &o->window_iterations,
              "window: solver iterations per epoch (warm started)", 1, 1000);

@@ -68,8 +68,10 @@ struct SmootherOptions {
   enum class Loss { kNone, kHuber, kCauchy };
   Loss loss = Loss::kNone;
   double loss_scale = 3.0;
-  /// `window`: chi-square check of each new measurement against the window's prediction, with the
-  /// measurement's dof (0 = none). 0.999: 16.27 for 3 dof.
+  /// Chi-square gate of each measurement with its dof (0 = none; 0.999: 16.27 for 3 dof).
+  /// `window`: against the window's prediction. `batch`: against the rts start, then against its
+  /// own solution, the measurement's R plus the state's covariance; a measurement the second
+  /// test clears is taken back, one it refuses left out, and the batch solves again.
   double gate_probability = 0.999;
   /// Solver iterations per epoch (`window`) and for the whole voyage (`batch`). The window
   /// solves all its states again at every epoch, so each state gets one iteration per epoch it
@@ -125,6 +127,7 @@ struct BatchReport {
   int num_residuals = 0;           ///< m
   int num_tangent_parameters = 0;  ///< n (15 per state)
   bool usable = true;              ///< Ceres' IsSolutionUsable
+  int refused = 0;                 ///< measurements the gate left out (gate_probability)
   double start_seconds = 0.0;      ///< wall time of the rts start
   /// The chain (the IMU rows split at the states), the states, preintegration and the problem.
   double setup_seconds = 0.0;
