@@ -1,6 +1,7 @@
 # seanav::bench: benchmark suites, their runs, results.json, reports, shards and baselines
-# (docs/benchmarks.md). Beside the solvers, on top of sim and eval; used by seanav-bench and the
-# tests. Internal: built, not installed (its public headers use nlohmann/json).
+# (docs/benchmarks.md). Beside the solvers, on top of sim, eval and logs (a suite's real logs);
+# used by seanav-bench and the tests. Internal: built, not installed (its public headers use
+# nlohmann/json).
 find_package(nlohmann_json 3.10 REQUIRED)
 
 # The simulator's version: a hash of every source file that can change a simulated data set
@@ -20,6 +21,7 @@ add_custom_command(OUTPUT ${_sim_version_h}
 
 add_library(seanav_bench STATIC
   src/baselines.cc
+  src/real_logs.cc
   src/results.cc
   src/runner.cc
   src/suite.cc
@@ -28,6 +30,6 @@ add_library(seanav::bench ALIAS seanav_bench)
 target_include_directories(seanav_bench PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(seanav_bench
-  PUBLIC seanav::solvers seanav::sim seanav::eval nlohmann_json::nlohmann_json
+  PUBLIC seanav::solvers seanav::sim seanav::eval seanav::logs nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp seanav_yaml_reader Boost::headers)
 target_compile_options(seanav_bench PRIVATE ${SEANAV_WARNINGS})

@@ -11,6 +11,9 @@ Writes OUT/figures/:
   outages.png            largest horizontal error inside each GNSS outage against its length
                          (INS alone left out: it has drifted since the start)
   bound_ratio.png        3D position RMS over the Cramer-Rao bound per estimator (95% intervals)
+  log_<name>.png         a real log: the largest horizontal error in each outage of its schedule
+                         per estimator (against the withheld fixes; INS alone left out), and
+                         each estimator's yaw minus the reference's with every fix
 Needs Debian's python3-matplotlib and python3-numpy (scripts/setup.sh installs them).
 """
 import csv
@@ -300,6 +303,67 @@ def bound_figure(out, aggregate, figs):
     figs.append("bound_ratio.png")
 
 
+def log_figure(out, log, figs):
+    """A real log of the suite: per-outage maxima (log scale) and the yaw against the
+    reference estimator."""
+    if log.get("skipped") or not log.get("estimators"):
+        return
+    name = log["name"]
+    run_dir = os.path.join(out, "runs", "log", name)
+    ests = [e for e in log["estimators"]
+            if e["estimator"] != "ins" and any(o["max_h_m"] is not None for o in e["outages"])]
+    if not ests:
+        return
+    labels = [e["label"] for e in log["estimators"]]
+    fig, (ax, ay) = plt.subplots(2, 1, figsize=(10, 7.5))
+    n_out = len(ests[0]["outages"])
+    width = 0.8 / len(ests)
+    for i, e in enumerate(ests):
+        x = np.arange(n_out) + (i - (len(ests) - 1) / 2) * width
+        y = [o["max_h_m"] if o["max_h_m"] is not None else math.nan for o in e["outages"]]
+        med = e.get("median_max_h_m")
+        ax.bar(x, y, width, color=color(labels, e["label"]),
+               label=f"{e['label']} (median {med:.2f} m)" if med is not None else e["label"])
+    ax.set_yscale("log")
+    ax.set_xticks(range(n_out))
+    ax.set_xticklabels([f"{o['start_s']:.0f}" for o in ests[0]["outages"]], fontsize=8)
+    ax.set_xlabel("outage start (s); each %.0f s long" % ests[0]["outages"][0]["length_s"])
+    ax.set_ylabel("largest horizontal error (m)")
+    ax.grid(True, axis="y", which="both", alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, framealpha=0.8)
+    q = log["schedule"]["score_quality"]
+    ax.set_title(f"{name}: GNSS withheld on the schedule, scored on the withheld fixes"
+                 + (" of quality " + ",".join(str(v) for v in q) if q else ""), fontsize=10)
+    ref = log.get("yaw_reference")
+    path = os.path.join(run_dir, "yaw.csv")
+    if ref and os.path.exists(path):
+        rows = read_csv(path)
+        within = ref["within_deg"]
+        for e in log["estimators"]:
+            if e["estimator"] in ("ins", "paper_ekf"):
+                continue
+            r = [x for x in rows if x["label"] == e["label"]]
+            if not r:
+                continue
+            t, dy = break_gaps(column(r, "t_s"), column(r, "dyaw_deg"))
+            ay.plot(t, dy, lw=0.8, color=color(labels, e["label"]), label=e["label"])
+        ay.axhspan(-within, within, color="0.85", zorder=0)
+        ay.set_ylim(-5 * within, 5 * within)
+        ay.set_xlabel("t (s)")
+        ay.set_ylabel(f"yaw - {ref['label']}'s (deg)")
+        ay.grid(True, alpha=0.3)
+        ay.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, framealpha=0.8)
+        ay.set_title(f"with every fix: yaw against {ref['label']}'s (shaded: within {within:g} "
+                     "deg; INS alone and the paper's EKF left out)", fontsize=10)
+    else:
+        ay.axis("off")
+    fig.tight_layout()
+    fname = f"log_{slug(name)}.png"
+    fig.savefig(os.path.join(out, "figures", fname), dpi=100)
+    plt.close(fig)
+    figs.append(fname)
+
+
 def main():
     if len(sys.argv) != 2 or sys.argv[1] in ("-h", "--help"):
         print(__doc__)
@@ -317,6 +381,8 @@ def main():
         nees_figure(out, g, runs_root, figs)
     outage_figure(out, results["aggregate"], figs)
     bound_figure(out, results["aggregate"], figs)
+    for log in results.get("logs", []):
+        log_figure(out, log, figs)
     print(f"plot_bench.py: wrote {len(figs)} figures to {os.path.join(out, 'figures')}/")
 
 

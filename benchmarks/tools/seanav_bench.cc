@@ -19,6 +19,7 @@
 
 #include "app_common.h"
 #include "seanav/bench/baselines.h"
+#include "seanav/bench/real_logs.h"
 #include "seanav/bench/results.h"
 #include "seanav/bench/runner.h"
 #include "seanav/bench/suite.h"
@@ -203,6 +204,7 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "merge") return Merge(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "compare") return Compare(argc - 1, argv + 1);
   std::string suite_arg, out, shard, cache_dir = DefaultCache(), baselines_dir;
+  std::vector<std::string> log_dir_args;
   int jobs = 0, seeds = 0;
 #ifdef SEANAV_SOURCE_DATA_DIR
   baselines_dir = std::string(SEANAV_SOURCE_DATA_DIR) + "/baselines";
@@ -218,7 +220,10 @@ int main(int argc, char** argv) {
       "each estimator on the same data set, crlb beside them on model-matched data, and writes\n"
       "DIR/results.json (every metric of every run, the suite, versions, options, timing),\n"
       "DIR/runs/<scenario>/<grade>/<model>/seed<N>/<label>.csv (errors over time), report.md and\n"
-      "figures/*.png; prints the comparison table.\n\nOptions");
+      "figures/*.png; prints the comparison table. A suite's real logs (`logs:`, e.g. --suite\n"
+      "drive) are imported, every estimator run with all fixes and with an outage schedule's\n"
+      "fixes withheld, and scored on those (DIR/runs/log/<name>/); an absent log is skipped,\n"
+      "saying so.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
       "suite,s", po::value(&suite_arg)->default_value("default"),
       "suite name (data/suites) or YAML file")(
@@ -233,6 +238,9 @@ int main(int argc, char** argv) {
       "simulated data sets are kept here by a hash of the scenario file, grade, model, seed "
       "and simulator version")("no-cache", "simulate every data set, store nothing")(
       "no-plots", "no figures")("list", "list the suites")(
+      "log-dir", po::value(&log_dir_args)->composing(),
+      "[NAME=]DIR: the folder of the suite's real log NAME (of every log without NAME=), "
+      "instead of the suite's or its import config's log_dir (repeatable)")(
       "update-baselines",
       "run each block's first seed and rewrite data/baselines/<suite>.yaml (say why in the "
       "commit)")("baselines-dir", po::value(&baselines_dir)->default_value(baselines_dir),
@@ -246,6 +254,7 @@ int main(int argc, char** argv) {
   }
   try {
     const std::vector<std::string> scenario_dirs = app::DataDirs("scenarios");
+    const std::vector<std::string> log_dirs = app::DataDirs("logs");
     if (vm.count("list")) {
       for (const std::string& d : app::DataDirs("suites")) {
         if (!fs::is_directory(d)) continue;
@@ -254,24 +263,50 @@ int main(int argc, char** argv) {
           if (f.path().extension() == ".yaml") files.push_back(f.path());
         std::sort(files.begin(), files.end());
         for (const fs::path& f : files) {
-          const Suite s = LoadSuite(f.string(), scenario_dirs);
-          std::printf("%-14s %zu runs  %s\n", s.name.c_str(), ExpandRuns(s, scenario_dirs).size(),
-                      s.description.c_str());
+          const Suite s = LoadSuite(f.string(), scenario_dirs, log_dirs);
+          const std::size_t n = ExpandRuns(s, scenario_dirs).size();
+          std::string what = std::to_string(n) + " runs";
+          if (!s.logs.empty())
+            what = (n ? what + ", " : std::string()) + std::to_string(s.logs.size()) +
+                   (s.logs.size() == 1 ? " real log" : " real logs");
+          std::printf("%-14s %-16s %s\n", s.name.c_str(), what.c_str(), s.description.c_str());
         }
         break;
       }
       return 0;
     }
-    Suite suite = LoadSuite(FindSuite(suite_arg, app::DataDirs("suites")), scenario_dirs);
+    Suite suite = LoadSuite(FindSuite(suite_arg, app::DataDirs("suites")), scenario_dirs, log_dirs);
     if (seeds > 0)
       for (Block& b : suite.blocks) b.seeds = seeds;
+    for (const std::string& a : log_dir_args) {
+      const auto eq = a.find('=');
+      const std::string name = eq == std::string::npos ? "" : a.substr(0, eq);
+      const std::string dir = eq == std::string::npos ? a : a.substr(eq + 1);
+      bool used = false;
+      for (LogEntry& l : suite.logs)
+        if (name.empty() || l.name == name) {
+          l.log_dir = fs::absolute(dir).string();
+          used = true;
+        }
+      if (!used)
+        throw std::invalid_argument("--log-dir " + a + ": the suite has no real log" +
+                                    (name.empty() ? "" : " named '" + name + "'"));
+    }
     const std::vector<Run> all = ExpandRuns(suite, scenario_dirs);
     std::vector<Run> runs = all;
     json shard_json = nullptr;
     const bool update = vm.count("update-baselines") > 0;
+    // The real logs to run: all, none for the baselines (a log that is not ours cannot be a
+    // baseline every clone checks), a share of them in a shard.
+    std::vector<std::size_t> log_runs;
+    for (std::size_t j = 0; j < suite.logs.size(); ++j) log_runs.push_back(j);
     if (update) {
       if (!shard.empty()) throw std::invalid_argument("--update-baselines runs the whole suite");
       runs = BaselineRuns(all, suite);
+      if (!log_runs.empty() && !quiet)
+        std::fprintf(stderr, "%s: the suite's %zu real logs are not baselined (not ours)\n",
+                     kProgram, log_runs.size());
+      log_runs.clear();
     }
     if (!shard.empty()) {
       int i = 0, n = 0;
@@ -279,6 +314,10 @@ int main(int argc, char** argv) {
       if (std::sscanf(shard.c_str(), "%d/%d%c", &i, &n, &rest) != 2)
         throw std::invalid_argument("--shard: expected I/N, e.g. 2/4, got '" + shard + "'");
       runs = ShardRuns(all, i, n);
+      std::vector<std::size_t> mine;
+      for (std::size_t j : log_runs)
+        if (j % static_cast<std::size_t>(n) == static_cast<std::size_t>(i - 1)) mine.push_back(j);
+      log_runs = mine;
       shard_json = {{"index", i}, {"count", n}};
       if (out.empty())
         out = "bench/" + suite.name + "-shard" + std::to_string(i) + "of" + std::to_string(n);
@@ -289,19 +328,24 @@ int main(int argc, char** argv) {
     fs::create_directories(out);
     if (fs::exists(fs::path(out) / "runs")) fs::remove_all(fs::path(out) / "runs");
 
+    const std::size_t n_tasks = runs.size() + log_runs.size();
     const int n_threads = std::max(
         1, std::min<int>(jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency()),
-                         static_cast<int>(std::max<std::size_t>(1, runs.size()))));
+                         static_cast<int>(std::max<std::size_t>(1, n_tasks))));
     if (!quiet)
-      std::fprintf(stderr, "%s: suite %s, %zu runs%s, %d jobs, data set cache %s\n", kProgram,
+      std::fprintf(stderr, "%s: suite %s, %zu runs%s%s, %d jobs, data set cache %s\n", kProgram,
                    suite.name.c_str(), runs.size(),
+                   log_runs.empty() ? ""
+                                    : (" and " + std::to_string(log_runs.size()) + " real log" +
+                                       (log_runs.size() == 1 ? "" : "s"))
+                                          .c_str(),
                    shard.empty()
                        ? ""
                        : (" (shard " + shard + " of " + std::to_string(all.size()) + ")").c_str(),
                    n_threads, cache.dir.empty() ? "off" : cache.dir.c_str());
     // Progress weighs each run by its voyage's length (s): runs differ by 100x in cost.
     std::map<std::string, double> span_of;
-    std::vector<double> weight(runs.size());
+    std::vector<double> weight(n_tasks);
     double total_weight = 0.0;
     for (std::size_t k = 0; k < runs.size(); ++k) {
       auto it = span_of.find(runs[k].scenario_file);
@@ -312,8 +356,14 @@ int main(int argc, char** argv) {
       weight[k] = std::max(1.0, it->second);
       total_weight += weight[k];
     }
+    // A real log runs every estimator twice; its span is known once imported: weigh it as an
+    // hour of voyage.
+    for (std::size_t j = 0; j < log_runs.size(); ++j) {
+      weight[runs.size() + j] = 3600.0;
+      total_weight += 3600.0;
+    }
     double done_weight = 0.0;
-    std::vector<json> records(runs.size());
+    std::vector<json> records(runs.size()), log_records(log_runs.size());
     std::atomic<std::size_t> next{0};
     std::size_t done = 0, running = 0;
     std::mutex mu;
@@ -329,19 +379,19 @@ int main(int argc, char** argv) {
       std::string eta = "?";
       if (done_weight > 0.0) eta = Duration(el / done_weight * (total_weight - done_weight));
       std::fprintf(stderr, "%s%s: %zu of %zu runs done, %zu running, %s elapsed, ETA %s%s",
-                   tty ? "\r" : "", kProgram, done, runs.size(), running, Duration(el).c_str(),
+                   tty ? "\r" : "", kProgram, done, n_tasks, running, Duration(el).c_str(),
                    eta.c_str(), tty ? "   " : "\n");
     };
     // The longest voyages start first, so the last runs do not leave cores idle; the results
     // keep the suite's order whatever the order of execution.
-    std::vector<std::size_t> order(runs.size());
+    std::vector<std::size_t> order(n_tasks);
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return weight[a] > weight[b]; });
     auto worker = [&] {
       for (;;) {
         const std::size_t next_k = next++;
-        if (next_k >= runs.size()) return;
+        if (next_k >= n_tasks) return;
         const std::size_t k = order[next_k];
         {
           std::lock_guard<std::mutex> lock(mu);
@@ -349,11 +399,17 @@ int main(int argc, char** argv) {
           ++running;
           progress(false);
         }
+        const bool is_log = k >= runs.size();
+        const std::string key =
+            is_log ? "log/" + suite.logs[log_runs[k - runs.size()]].name : runs[k].Key();
         try {
-          records[k] = RunOne(suite, runs[k], cache, out);
+          if (is_log)
+            log_records[k - runs.size()] = RunLog(suite, log_runs[k - runs.size()], out);
+          else
+            records[k] = RunOne(suite, runs[k], cache, out);
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(mu);
-          if (first_error.empty()) first_error = runs[k].Key() + ": " + e.what();
+          if (first_error.empty()) first_error = key + ": " + e.what();
         }
         std::lock_guard<std::mutex> lock(mu);
         --running;
@@ -376,6 +432,23 @@ int main(int argc, char** argv) {
           if (!quiet && n_log++ < kLogLines)
             std::fprintf(stderr, "%s %s: %s\n", r["key"].get<std::string>().c_str(),
                          e["label"].get<std::string>().c_str(), l.get<std::string>().c_str());
+    for (const json& r : log_records) {
+      if (!r["skipped"].is_null()) {
+        std::fprintf(stderr, "%s: real log %s skipped: %s\n", kProgram,
+                     r["name"].get<std::string>().c_str(), r["skipped"].get<std::string>().c_str());
+        continue;
+      }
+      for (const json& e : r["estimators"])
+        for (const char* part : {"full", "outages"}) {
+          const json& lines = std::string(part) == "full" ? e["full"]["log"] : e["outage_log"];
+          for (const auto& l : lines)
+            if (!quiet && n_log++ < kLogLines)
+              std::fprintf(stderr, "%s %s (%s): %s\n", r["key"].get<std::string>().c_str(),
+                           e["label"].get<std::string>().c_str(),
+                           std::string(part) == "full" ? "every fix" : "withheld fixes",
+                           l.get<std::string>().c_str());
+        }
+    }
     if (!quiet && n_log > kLogLines)
       std::fprintf(stderr, "... and %zu more estimator log lines (runs[].estimators[].log in %s)\n",
                    n_log - kLogLines, (fs::path(out) / "results.json").c_str());
@@ -392,14 +465,19 @@ int main(int argc, char** argv) {
     results["runs_total"] = update ? runs.size() : all.size();
     results["shard"] = shard_json;
     results["runs"] = records;
+    if (!suite.logs.empty()) {
+      results["logs"] = log_records;
+      results["logs_total"] = update ? 0 : suite.logs.size();
+    }
     results["timing"] = {
         {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()},
         {"cpu_s", ProcessCpuSeconds() - cpu0},
         {"jobs", n_threads}};
     Aggregate(&results);
     WriteJsonFile(results, (fs::path(out) / "results.json").string());
-    std::cout << "suite " << suite.name << ": " << runs.size() << " runs in "
-              << Duration(results["timing"]["wall_s"].get<double>()) << " (" << n_threads
+    std::cout << "suite " << suite.name << ": " << runs.size() << " runs"
+              << (log_runs.empty() ? "" : " and " + std::to_string(log_runs.size()) + " real logs")
+              << " in " << Duration(results["timing"]["wall_s"].get<double>()) << " (" << n_threads
               << " jobs)\n\n"
               << FormatTables(results);
     if (update) {

@@ -21,23 +21,13 @@ namespace {
 // LOG as a name: data/logs/LOG/import.yaml (data/ found as the other programs find it); as a
 // path: that file.
 std::string FindConfig(const std::string& log) {
-  if (fs::exists(log) && fs::is_regular_file(log)) return log;
-  for (const std::string& d : app::DataDirs("logs")) {
-    const fs::path p = fs::path(d) / log / "import.yaml";
-    if (fs::exists(p)) return p.string();
-  }
-  return {};
+  return logs::FindImportConfig(log, app::DataDirs("logs"));
 }
 
 std::string ListLogs() {
   std::string list;
-  for (const std::string& d : app::DataDirs("logs")) {
-    if (!fs::is_directory(d)) continue;
-    for (const auto& e : fs::directory_iterator(d))
-      if (fs::exists(e.path() / "import.yaml"))
-        list += (list.empty() ? "" : ", ") + e.path().filename().string();
-    if (!list.empty()) break;
-  }
+  for (const std::string& n : logs::ListImportConfigs(app::DataDirs("logs")))
+    list += (list.empty() ? "" : ", ") + n;
   return list.empty() ? "(none found)" : list;
 }
 

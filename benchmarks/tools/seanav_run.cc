@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -97,7 +99,7 @@ double EstimateTimeOffset(const Dataset& d, double range) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string name, dataset, out, options_file, drop_arg, point_arg, align_arg;
+  std::string name, dataset, out, options_file, drop_arg, point_arg, align_arg, score_quality_arg;
   double offset_range = 0.0;
   std::vector<std::string> sets;
   po::options_description opts(
@@ -126,6 +128,9 @@ int main(int argc, char** argv) {
       "START:LEN[,START:LEN...] (s on the data set's time base): withhold the GNSS fixes in "
       "these windows from the estimator and score its estimate against them (the dense output "
       "where it has one; dropped.csv with --out)")(
+      "score-quality", po::value(&score_quality_arg),
+      "Q[,Q...]: score only the withheld fixes of these quality flags (RTKLIB's Q, 1 = RTK "
+      "fixed; the data set's gnss.quality column); default: every withheld fix")(
       "point", po::value(&point_arg),
       "FWD,RIGHT,DOWN (m, body axes, from the IMU): write the estimate's positions (and their "
       "covariance) at this point of the vessel instead of the IMU; the metrics printed stay at "
@@ -151,6 +156,19 @@ int main(int argc, char** argv) {
     if (!options_file.empty()) values = app::ReadOptionsFile(options_file, name);
     std::vector<eval::DropWindow> drops;
     if (!drop_arg.empty()) drops = eval::ParseDropWindows(drop_arg);
+    eval::DropScoreOptions score_options;
+    if (!score_quality_arg.empty()) {
+      if (drops.empty()) throw std::invalid_argument("--score-quality needs --drop-gnss");
+      std::stringstream ss(score_quality_arg);
+      for (std::string q; std::getline(ss, q, ',');) {
+        char* end = nullptr;
+        const long v = std::strtol(q.c_str(), &end, 10);
+        if (q.empty() || *end != '\0' || v < 0 || v > 99)
+          throw std::invalid_argument("--score-quality: expected flags Q[,Q...] (0-99), got '" + q +
+                                      "'");
+        score_options.qualities.push_back(static_cast<int>(v));
+      }
+    }
     if (vm.count("dense") || (!drops.empty() && bench::HasOption(name, "dense_output")))
       values.emplace_back("dense_output", "true");
     for (const std::string& s : sets) values.push_back(ParseOptionAssignment(s));
@@ -319,20 +337,26 @@ int main(int argc, char** argv) {
       std::printf("(no estimates to score against the withheld fixes)\n");
     } else if (!drops.empty()) {
       // Scored against the withheld fixes: no truth needed (their own noise is included).
-      const std::vector<eval::DropScore> sc = eval::ScoreDroppedFixes(t, d, dropped, drops);
-      std::string csv = "start_s,length_s,fixes,missing,max_h_m,rms_h_m,max_3d_m,t_max_s\n";
+      const std::vector<eval::DropScore> sc =
+          eval::ScoreDroppedFixes(t, d, dropped, drops, score_options);
+      std::string csv =
+          "start_s,length_s,fixes,unscored,missing,max_h_m,rms_h_m,max_3d_m,t_max_s\n";
       for (const eval::DropScore& x : sc) {
         std::printf(
             "withheld GNSS %8.1f s + %5.1f s: %zu fixes, horizontal error max %.3f m (at %.1f "
-            "s), RMS %.3f m; 3D max %.3f m%s\n",
+            "s), RMS %.3f m; 3D max %.3f m%s%s\n",
             NsToSeconds(x.window.start), NsToSeconds(x.window.length), x.fixes, x.max_horizontal,
             NsToSeconds(x.t_max), x.rms_horizontal, x.max_3d,
             x.missing ? (" (" + std::to_string(x.missing) + " fixes without an estimate)").c_str()
-                      : "");
+                      : "",
+            x.unscored
+                ? (" (" + std::to_string(x.unscored) + " of other qualities not scored)").c_str()
+                : "");
         char row[256];
-        std::snprintf(row, sizeof row, "%.9f,%.9f,%zu,%zu,%.6f,%.6f,%.6f,%.9f\n",
-                      NsToSeconds(x.window.start), NsToSeconds(x.window.length), x.fixes, x.missing,
-                      x.max_horizontal, x.rms_horizontal, x.max_3d, NsToSeconds(x.t_max));
+        std::snprintf(row, sizeof row, "%.9f,%.9f,%zu,%zu,%zu,%.6f,%.6f,%.6f,%.9f\n",
+                      NsToSeconds(x.window.start), NsToSeconds(x.window.length), x.fixes,
+                      x.unscored, x.missing, x.max_horizontal, x.rms_horizontal, x.max_3d,
+                      NsToSeconds(x.t_max));
         csv += row;
       }
       if (!out.empty()) WriteFileAtomically(out + "/dropped.csv", csv);

@@ -600,10 +600,10 @@ Dataset ReadDataset(const std::string& dir) {
       }
       if (i.gnss.quality) {
         const int col = static_cast<int>(GnssColumns(i.gnss.velocity, i.gnss.correlations).size());
-        const double q = r.Number(col);
-        if (q != std::floor(q) || q < 0.0 || q > 99.0)
+        const double flag = r.Number(col);
+        if (flag != std::floor(flag) || flag < 0.0 || flag > 99.0)
           r.Fail(col, "quality: expected a whole flag in [0, 99] (RTKLIB's Q)");
-        f.quality = static_cast<int>(q);
+        f.quality = static_cast<int>(flag);
       }
       d.gnss.push_back(f);
     }

@@ -28,8 +28,9 @@ PARTS = {
     # Readers of real logs into core's data set, beside the simulator; their YAML files (the IMU
     # mapping, the import config) through core's strict reader.
     "logs": ("benchmarks/logs", {"core", "internal", "logs"}, {"Eigen"}, {"Eigen", "yaml-cpp"}),
-    # Suites, results and reports: beside the solvers, on sim and eval (internal, not installed).
-    "bench": ("benchmarks/bench", {"core", "internal", "solvers", "sim", "eval", "bench"},
+    # Suites, results and reports: beside the solvers, on sim, eval and logs (internal, not
+    # installed).
+    "bench": ("benchmarks/bench", {"core", "internal", "solvers", "sim", "eval", "logs", "bench"},
               {"Eigen", "nlohmann"}, {"Eigen", "nlohmann", "yaml-cpp", "boost"}),
     "tools": ("benchmarks/tools", {"core", "factors", "solvers", "sim", "eval", "bench", "logs"},
               None,

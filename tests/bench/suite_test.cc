@@ -39,9 +39,10 @@ std::string LoadError(const std::string& text) {
 
 TEST(Suite, EveryShippedSuiteLoads) {
   for (const auto& f : fs::directory_iterator(std::string(SEANAV_SOURCE_DIR) + "/data/suites")) {
-    const Suite s = LoadSuite(f.path().string(), kScenarios);
+    const Suite s =
+        LoadSuite(f.path().string(), kScenarios, {std::string(SEANAV_SOURCE_DIR) + "/data/logs"});
     EXPECT_EQ(s.name, f.path().stem().string()) << f.path();
-    EXPECT_FALSE(ExpandRuns(s, kScenarios).empty()) << f.path();
+    EXPECT_FALSE(ExpandRuns(s, kScenarios).empty() && s.logs.empty()) << f.path();
   }
 }
 

@@ -27,6 +27,77 @@ TEST(DropWindows, ParseAndRefuse) {
     EXPECT_THROW(ParseDropWindows(bad), std::invalid_argument) << bad;
 }
 
+TEST(DropWindows, ScheduleOnTheFixesSpan) {
+  // The drive log's schedule: first fix at -3.372 s, last at 545.0 s; 40 s in, 15 s every 45 s,
+  // ending by 30 s before the last: starts 36.628 + 45 k while start + 15 <= 515.0, k = 0..10.
+  OutageSchedule s;
+  const std::vector<DropWindow> w = ScheduleDropWindows(s, -3.372, 545.0);
+  ASSERT_EQ(w.size(), 11u);
+  EXPECT_EQ(w.front().start, 36'628'000'000LL);
+  EXPECT_EQ(w.back().start, 486'628'000'000LL);
+  EXPECT_EQ(w.back().length, 15 * kNsPerSecond);
+  // What seanav-run --drop-gnss takes gives the same windows back.
+  const std::vector<DropWindow> back = ParseDropWindows(FormatDropWindows(w));
+  ASSERT_EQ(back.size(), w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    EXPECT_EQ(back[i].start, w[i].start);
+    EXPECT_EQ(back[i].length, w[i].length);
+  }
+  // An outage that would end after last - margin is not laid: 501.628 > 500 here.
+  EXPECT_EQ(ScheduleDropWindows(s, -3.372, 530.0).size(), 10u);
+  OutageSchedule bad = s;
+  bad.spacing_s = 10.0;  // below the length: outages would overlap
+  EXPECT_THROW(ScheduleDropWindows(bad, 0.0, 500.0), std::invalid_argument);
+  bad = s;
+  bad.length_s = 0.0;
+  EXPECT_THROW(ScheduleDropWindows(bad, 0.0, 500.0), std::invalid_argument);
+  EXPECT_THROW(ScheduleDropWindows(s, 0.0, 80.0), std::invalid_argument);  // none fits
+}
+
+// A straight line at constant velocity, its states 10 ms apart, and fixes 4 ms after each state:
+// the estimate between two states is on the line (interpolated), and only the fixes of the
+// scored qualities count.
+TEST(DroppedFixes, InterpolatesBetweenStatesAndScoresTheChosenQualities) {
+  Dataset d;
+  d.info.gnss.lever_arm_b.setZero();
+  d.info.gnss.latency = 0.0;
+  const earth::Geodetic p0{0.7, -1.8, 100.0};
+  const Eigen::Vector3d v_n(3.0, 4.0, 0.0);  // 5 m/s
+  const earth::LocalNed ned(p0);
+  Trajectory t;
+  for (int k = 0; k <= 1000; ++k) {
+    StateEstimate e;
+    e.t = k * 10'000'000LL;
+    e.pos = ned.FromNed(v_n * (k * 0.01));
+    e.v_n = v_n;
+    t.dense.push_back(e);
+    ImuSample s;
+    s.t = e.t;
+    d.imu.push_back(s);
+  }
+  const std::vector<DropWindow> w = ParseDropWindows("2:3");
+  std::vector<GnssFix> fixes;
+  for (int k = 0; k < 100; ++k) {
+    GnssFix f;
+    f.t = 1'004'000'000LL + k * 40'000'000LL;  // 4 ms after a state
+    f.pos = ned.FromNed(v_n * NsToSeconds(f.t));
+    f.quality = (k % 4 == 0) ? 2 : 1;
+    fixes.push_back(f);
+  }
+  const DroppedFixes dropped = DropGnss(fixes, w);
+  ASSERT_EQ(dropped.dropped.size(), 75u);  // 2.0 .. 5.0 s
+  DropScoreOptions only_fixed;
+  only_fixed.qualities = {1};
+  const DropScore s = ScoreDroppedFixes(t, d, dropped, w, only_fixed)[0];
+  EXPECT_EQ(s.unscored + s.fixes, 75u);
+  EXPECT_EQ(s.unscored, 18u);  // k % 4 == 0 among k = 25 .. 99
+  EXPECT_EQ(s.missing, 0u);
+  // On the line: the nearest state, 4 ms before, would be 5 m/s x 4 ms = 2 cm off.
+  EXPECT_LT(s.max_horizontal, 1e-4);
+  const DropScore all = ScoreDroppedFixes(t, d, dropped, w)[0];
+  EXPECT_EQ(all.fixes, 75u);
+}
+
 double Check(const char* scenario) {
   sim::SimulationOptions so;
   so.seed = 3;

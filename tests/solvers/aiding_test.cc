@@ -116,7 +116,9 @@ TEST(Aiding, AtSeaNoWindowUnderWayIsStillInSeaStatesZeroToFour) {
     EXPECT_LT(rest_speed, 4.0 * zupt_sigma) << "sea state " << ss;
     // A flat calm: the moored minute is at rest (most windows; the GNSS speed noise, 0.02 and
     // 0.04 m/s, stays under 0.1 m/s in 3-D nearly always).
-    if (ss == 0) EXPECT_GT(moored_rest, moored * 8 / 10);
+    if (ss == 0) {
+      EXPECT_GT(moored_rest, moored * 8 / 10);
+    }
   }
 }
 

@@ -29,6 +29,14 @@ grep -q "suite 'no_such_suite' not found (suites: ablations, consistency, defaul
 if "$bin/seanav-bench" --shard 5/4 -q 2> err.txt; then fail "shard 5/4 accepted"; fi
 grep -q "expected 1 <= I <= N" err.txt || fail "bad shard: $(cat err.txt)"
 if "$bin/seanav-bench" compare a 2> err.txt; then fail "compare with one input accepted"; fi
+# A real log that is not there is skipped, saying so; the suite still succeeds.
+"$bin/seanav-bench" --list > suites.txt || fail "seanav-bench --list failed"
+grep -q "^drive .*1 real log" suites.txt || fail "--list lacks the drive suite: $(cat suites.txt)"
+"$bin/seanav-bench" --suite drive --log-dir "$work/no_log" --out drv --no-plots > drv.txt \
+  2> drv_err.txt || fail "drive suite without its log failed: $(cat drv_err.txt)"
+grep -q "real log rtklibexplorer_drive skipped: the log is not there" drv_err.txt \
+  || fail "absent log: $(cat drv_err.txt)"
+test -s drv/report.md || fail "drive suite without its log wrote no report"
 
 "$bin/seanav-simulate" --scenario paper_turn --seed 2 --out ds -q > sim.txt
 grep -q "GNSS           180 fixes" sim.txt || fail "simulate summary: $(cat sim.txt)"

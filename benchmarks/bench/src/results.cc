@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <boost/math/distributions/students_t.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -73,6 +74,121 @@ std::string WithSe(const json& stat, const char* format) {
   if (s.n == 0) return "-";
   if (s.n < 2 || !std::isfinite(s.se)) return Fmt(format, s.mean);
   return Fmt(format, s.mean) + " +- " + Fmt(format, s.se);
+}
+
+// ---- Real logs (results["logs"]) ----
+
+// A table as text columns: rendered padded for the terminal or as Markdown for report.md.
+struct Table {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+  std::string Text() const {
+    std::vector<std::size_t> w(head.size(), 0);
+    for (std::size_t c = 0; c < head.size(); ++c) w[c] = head[c].size();
+    for (const auto& r : rows)
+      for (std::size_t c = 0; c < r.size() && c < w.size(); ++c) w[c] = std::max(w[c], r[c].size());
+    std::ostringstream o;
+    for (std::size_t c = 0; c < head.size(); ++c)
+      o << (c ? "  " : "") << Pad(head[c], w[c], c == 0);
+    o << "\n";
+    for (const auto& r : rows) {
+      for (std::size_t c = 0; c < r.size(); ++c) o << (c ? "  " : "") << Pad(r[c], w[c], c == 0);
+      o << "\n";
+    }
+    return o.str();
+  }
+  std::string Markdown() const {
+    std::ostringstream o;
+    o << "|";
+    for (const std::string& h : head) o << " " << h << " |";
+    o << "\n|---|";
+    for (std::size_t c = 1; c < head.size(); ++c) o << "---:|";
+    o << "\n";
+    for (const auto& r : rows) {
+      o << "|";
+      for (const std::string& x : r) o << " " << x << " |";
+      o << "\n";
+    }
+    return o.str();
+  }
+};
+
+std::string LogHeading(const json& L) {
+  std::ostringstream o;
+  o << "real log " << L["name"].get<std::string>();
+  if (!L["skipped"].is_null()) return o.str() + ": skipped, " + L["skipped"].get<std::string>();
+  const json& S = L["schedule"];
+  const json& D = L["dataset"];
+  o << ": " << Fmt("%.0f", Get(D["span_s"])) << " s, " << D["gnss_fixes"].get<std::size_t>()
+    << " fixes (" << D["platform"].get<std::string>() << "); "
+    << L["estimators"][0]["outages"].size() << " outages of " << Fmt("%g", Get(S["length_s"]))
+    << " s every " << Fmt("%g", Get(S["spacing_s"])) << " s from " << Fmt("%g", Get(S["start_s"]))
+    << " s after the first fix to " << Fmt("%g", Get(S["end_margin_s"])) << " s before the last ("
+    << S["withheld"].get<std::size_t>() << " fixes withheld), scored on ";
+  if (S["score_quality"].empty()) {
+    o << "every withheld fix";
+  } else {
+    o << "the withheld fixes of quality";
+    for (const json& q : S["score_quality"]) o << " " << q.get<int>();
+  }
+  return o.str();
+}
+
+// Per outage: the largest horizontal error against the withheld fixes; then median and worst.
+Table LogOutageTable(const json& L) {
+  Table t;
+  t.head = {"estimator"};
+  const json& first = L["estimators"][0]["outages"];
+  for (std::size_t i = 0; i < first.size(); ++i)
+    t.head.push_back(Fmt("%.0f s", Get(first[i]["start_s"])));
+  t.head.push_back("median");
+  t.head.push_back("worst");
+  for (const json& E : L["estimators"]) {
+    std::vector<std::string> r{E["label"].get<std::string>()};
+    for (const json& x : E["outages"]) r.push_back(Fmt("%.2f", Get(x["max_h_m"])));
+    r.push_back(Fmt("%.2f", Get(E["median_max_h_m"])));
+    r.push_back(Fmt("%.2f", Get(E["worst_max_h_m"])));
+    t.rows.push_back(r);
+  }
+  return t;
+}
+
+// With every fix: refusals, re-acquisitions, NIS mean and whiteness per kind, yaw agreement.
+Table LogConsistencyTable(const json& L) {
+  std::vector<std::string> kinds;
+  for (const json& E : L["estimators"])
+    for (const json& k : E["full"]["nis"]) {
+      const std::string n = k["kind"];
+      if (std::find(kinds.begin(), kinds.end(), n) == kinds.end()) kinds.push_back(n);
+    }
+  Table t;
+  t.head = {"estimator", "refused", "re-acq"};
+  for (const std::string& k : kinds) t.head.push_back("NIS " + k + " (white)");
+  const bool yaw = L["yaw_reference"].is_object();
+  if (yaw)
+    t.head.push_back("yaw within " + Fmt("%g", Get(L["yaw_reference"]["within_deg"])) + " deg of " +
+                     L["yaw_reference"]["label"].get<std::string>() + " from " +
+                     Fmt("%g", Get(L["yaw_reference"]["from_s"])) + " s");
+  for (const json& E : L["estimators"]) {
+    const json& F = E["full"];
+    std::vector<std::string> r{E["label"].get<std::string>(),
+                               std::to_string(F["rejected"].get<std::size_t>()),
+                               std::to_string(F["reacquisitions"].get<std::size_t>())};
+    for (const std::string& k : kinds) {
+      std::string cell = "-";
+      for (const json& n : F["nis"])
+        if (n["kind"] == k)
+          cell = Fmt("%.2f", Get(n["mean"])) + " (" + Fmt("%.0f%%", 100.0 * Get(n["white_frac"])) +
+                 ")";
+      r.push_back(cell);
+    }
+    if (yaw)
+      r.push_back(F.contains("yaw_within") && F["yaw_within"].is_number()
+                      ? Fmt("%.1f%%", 100.0 * Get(F["yaw_within"]))
+                      : "-");
+    t.rows.push_back(r);
+  }
+  return t;
 }
 
 }  // namespace
@@ -269,6 +385,18 @@ std::string FormatTables(const json& R) {
     }
     o << "\n";
   }
+  if (R.contains("logs"))
+    for (const json& L : R["logs"]) {
+      o << "== " << LogHeading(L) << "\n";
+      if (!L["skipped"].is_null() || L["estimators"].empty()) {
+        o << "\n";
+        continue;
+      }
+      o << "max horizontal error in each outage (m), by its start (s)\n"
+        << LogOutageTable(L).Text() << "\nwith every fix: gate refusals, re-acquisitions, NIS "
+        << "mean per kind (share of autocorrelation lags inside the white band)\n"
+        << LogConsistencyTable(L).Text() << "\n";
+    }
   // Time, last.
   o << "time per run, mean over seeds (each run single-threaded; x real time = voyage span / "
        "wall)\n"
@@ -283,6 +411,14 @@ std::string FormatTables(const json& R) {
         << Pad(Fmt("%.3f", Get(E["timing"]["cpu_s"]["mean"])), 9) << " "
         << Pad(Fmt("%.0f", Get(E["timing"]["realtime_factor"]["mean"])), 12) << "\n";
     }
+  if (R.contains("logs"))
+    for (const json& L : R["logs"])
+      for (const json& E : L["estimators"])
+        o << Pad(L["key"].get<std::string>(), 36, true) << " "
+          << Pad(E["label"].get<std::string>(), 24, true) << " "
+          << Pad(Fmt("%.3f", Get(E["timing"]["wall_s"])), 9) << " "
+          << Pad(Fmt("%.3f", Get(E["timing"]["cpu_s"])), 9) << " "
+          << Pad(Fmt("%.0f", Get(E["timing"]["realtime_factor"])), 12) << "\n";
   return o.str();
 }
 
@@ -294,8 +430,9 @@ std::string FormatReport(const json& R, const std::vector<std::string>& figures)
     o << S["description"].get<std::string>() << "\n\n";
   o << "Versions: " << R["versions"]["seanav"].get<std::string>() << ", simulator "
     << R["versions"]["simulator"].get<std::string>() << ". Suite file `"
-    << S["file"].get<std::string>() << "`; " << R["runs"].size()
-    << " runs. Every figure is the mean over seeds +- its standard error, or with its 95% "
+    << S["file"].get<std::string>() << "`; " << R["runs"].size() << " simulated runs"
+    << (R.contains("logs") ? ", " + std::to_string(R["logs"].size()) + " real logs" : std::string())
+    << ". Every figure is the mean over seeds +- its standard error, or with its 95% "
        "interval [lo, hi] (Student's t over seeds). Errors are true minus estimate; position "
        "in m, velocity in m/s, attitude in degrees (the angle of the rotation error). NEES is "
        "3 for a consistent 3-dof block; RMS over bound is the 3D position RMS over the "
@@ -363,6 +500,23 @@ std::string FormatReport(const json& R, const std::vector<std::string>& figures)
     }
     o << "\n";
   }
+  if (R.contains("logs"))
+    for (const json& L : R["logs"]) {
+      o << "## Real log " << L["name"].get<std::string>() << "\n\n";
+      std::string h = LogHeading(L);
+      h = h.substr(h.find(':') + 2);
+      h[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(h[0])));
+      o << h << ". Import config `" << L["config"].get<std::string>() << "`.\n\n";
+      if (!L["skipped"].is_null() || L["estimators"].empty()) continue;
+      o << "One log: a case, not a rate. Largest horizontal error in each outage (m), by the "
+           "outage's start (s on the data set's time base), against the withheld fixes (their "
+           "own error included); the smoothers and `window` on their dense output:\n\n"
+        << LogOutageTable(L).Markdown()
+        << "\nWith every fix: updates refused by the gate, re-acquisitions, the NIS mean per "
+           "measurement kind (its dimension if consistent) with the share of autocorrelation "
+           "lags inside the white band:\n\n"
+        << LogConsistencyTable(L).Markdown() << "\n";
+    }
   if (!figures.empty()) {
     o << "## Figures\n\n";
     for (const std::string& f : figures) o << "![" << f << "](figures/" << f << ")\n\n";
@@ -377,6 +531,13 @@ std::string FormatReport(const json& R, const std::vector<std::string>& figures)
         << WithSe(E["timing"]["wall_s"], "%.3f") << " | " << WithSe(E["timing"]["cpu_s"], "%.3f")
         << " | " << Fmt("%.0f", Get(E["timing"]["realtime_factor"]["mean"])) << " |\n";
     }
+  if (R.contains("logs"))
+    for (const json& L : R["logs"])
+      for (const json& E : L["estimators"])
+        o << "| " << L["key"].get<std::string>() << " | " << E["label"].get<std::string>()
+          << " (withheld fixes) | " << Fmt("%.3f", Get(E["timing"]["wall_s"])) << " | "
+          << Fmt("%.3f", Get(E["timing"]["cpu_s"])) << " | "
+          << Fmt("%.0f", Get(E["timing"]["realtime_factor"])) << " |\n";
   if (R.contains("timing") && R["timing"].contains("wall_s"))
     o << "\nWhole suite: " << Fmt("%.1f", Get(R["timing"]["wall_s"])) << " s wall, "
       << Fmt("%.1f", Get(R["timing"]["cpu_s"])) << " s CPU"
@@ -409,7 +570,7 @@ json Merge(const std::vector<json>& shards) {
     throw std::invalid_argument("merge: the first results are not a shard (no --shard I/N)");
   const int count = first["shard"]["count"];
   std::set<int> seen;
-  std::map<std::size_t, json> runs;
+  std::map<std::size_t, json> runs, logs;
   double wall = 0.0, cpu = 0.0;
   for (std::size_t i = 0; i < shards.size(); ++i) {
     const json& s = shards[i];
@@ -428,6 +589,8 @@ json Merge(const std::vector<json>& shards) {
     if (!seen.insert(idx).second)
       throw std::invalid_argument("merge: shard " + std::to_string(idx) + " given twice");
     for (const json& r : s["runs"]) runs[r["index"].get<std::size_t>()] = r;
+    if (s.contains("logs"))
+      for (const json& r : s["logs"]) logs[r["index"].get<std::size_t>()] = r;
     if (s.contains("timing")) {
       wall += s["timing"].value("wall_s", 0.0);
       cpu += s["timing"].value("cpu_s", 0.0);
@@ -444,10 +607,18 @@ json Merge(const std::vector<json>& shards) {
   if (runs.size() != total)
     throw std::invalid_argument("merge: " + std::to_string(runs.size()) + " runs, the suite has " +
                                 std::to_string(total));
+  const std::size_t logs_total = first.value("logs_total", std::size_t{0});
+  if (logs.size() != logs_total)
+    throw std::invalid_argument("merge: " + std::to_string(logs.size()) +
+                                " real logs, the suite has " + std::to_string(logs_total));
   json m = first;
   m["shard"] = nullptr;
   m["runs"] = json::array();
   for (auto& [k, r] : runs) m["runs"].push_back(r);
+  if (logs_total > 0) {
+    m["logs"] = json::array();
+    for (auto& [k, r] : logs) m["logs"].push_back(r);
+  }
   m["timing"] = {{"wall_s", wall}, {"cpu_s", cpu}, {"merged_shards", count}};
   Aggregate(&m);
   return m;

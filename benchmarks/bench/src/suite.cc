@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "seanav/internal/yaml_reader.h"
+#include "seanav/logs/import.h"
 #include "seanav/sim/scenario.h"
 #include "seanav/sim/simulate.h"
 #include "seanav/solvers/estimator.h"
@@ -103,7 +104,8 @@ OptionValues OptionsFor(const Suite& suite, const EstimatorEntry& e) {
   return v;
 }
 
-Suite LoadSuite(const std::string& path, const std::vector<std::string>& scenario_dirs) {
+Suite LoadSuite(const std::string& path, const std::vector<std::string>& scenario_dirs,
+                const std::vector<std::string>& log_dirs) {
   Suite s;
   s.file = path;
   {
@@ -123,7 +125,7 @@ Suite LoadSuite(const std::string& path, const std::vector<std::string>& scenari
   const std::set<std::string> block_keys = {"scenarios",  "grades", "models", "estimators",
                                             "first_seed", "seeds",  "bound"};
   std::set<std::string> top = block_keys;
-  top.insert({"name", "description", "options", "truth_rate_hz", "blocks"});
+  top.insert({"name", "description", "options", "truth_rate_hz", "blocks", "logs"});
   r.Keys(root, "suite", top);
   s.name = r.String(root, "name", "suite");
   s.description = r.String(root, "description", "suite", false);
@@ -158,7 +160,10 @@ Suite LoadSuite(const std::string& path, const std::vector<std::string>& scenari
   defaults.grades = {"industrial"};
   defaults.models = {"matched"};
   defaults = read_block(root, &defaults, "suite");
-  if (root["blocks"]) {
+  // A suite of real logs alone has no simulated block.
+  const bool sim_runs = root["blocks"] || root["scenarios"] || !root["logs"];
+  if (!sim_runs) {
+  } else if (root["blocks"]) {
     const YAML::Node bl = root["blocks"];
     if (!bl.IsSequence() || bl.size() == 0) r.Fail(bl, "blocks: expected a list of mappings");
     for (std::size_t i = 0; i < bl.size(); ++i) {
@@ -203,6 +208,104 @@ Suite LoadSuite(const std::string& path, const std::vector<std::string>& scenari
                where + ": estimator '" + e.label + "': " + ex.what());
       }
       labels_seen.insert(e.name);
+    }
+  }
+  if (root["logs"]) {
+    const YAML::Node lg = root["logs"];
+    if (!lg.IsSequence() || lg.size() == 0) r.Fail(lg, "logs: expected a list of mappings");
+    const fs::path here = fs::path(path).parent_path();
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < lg.size(); ++i) {
+      const YAML::Node n = lg[i];
+      const std::string where = "logs[" + std::to_string(i) + "]";
+      r.Keys(
+          n, where,
+          {"name", "config", "log_dir", "outages", "score_quality", "yaw_reference", "estimators"});
+      LogEntry e;
+      const std::string config = r.String(n, "config", where);
+      std::string file = logs::FindImportConfig(config, log_dirs);
+      if (file.empty() && fs::is_regular_file(here / config)) file = (here / config).string();
+      if (file.empty()) {
+        std::string list;
+        for (const std::string& c : logs::ListImportConfigs(log_dirs))
+          list += (list.empty() ? "" : ", ") + c;
+        r.Fail(n["config"], where + ".config: no import config '" + config +
+                                "' (data/logs/NAME/import.yaml: " +
+                                (list.empty() ? "none found" : list) + "; or a path)");
+      }
+      e.config = file;
+      logs::ImportConfig ic;
+      try {
+        ic = logs::ReadImportConfig(file);
+      } catch (const std::exception& ex) {
+        r.Fail(n["config"], where + ".config: " + ex.what());
+      }
+      e.name = r.String(n, "name", where, false);
+      if (e.name.empty()) e.name = ic.name.empty() ? config : ic.name;
+      if (e.name.find_first_of("/ \t,") != std::string::npos)
+        r.Fail(n, where + ": name '" + e.name + "' must be without '/', ',' or spaces");
+      if (!names.insert(e.name).second) r.Fail(n, where + ": log '" + e.name + "' twice");
+      const std::string dir = r.String(n, "log_dir", where, false);
+      if (!dir.empty()) e.log_dir = fs::path(dir).is_absolute() ? dir : (here / dir).string();
+      if (n["outages"]) {
+        const YAML::Node o = n["outages"];
+        const std::string w = where + ".outages";
+        r.Keys(o, w, {"start_s", "length_s", "spacing_s", "end_margin_s"});
+        e.outages.start_s = r.Number(o, "start_s", w, e.outages.start_s);
+        e.outages.length_s = r.Number(o, "length_s", w, e.outages.length_s);
+        e.outages.spacing_s = r.Number(o, "spacing_s", w, e.outages.spacing_s);
+        e.outages.end_margin_s = r.Number(o, "end_margin_s", w, e.outages.end_margin_s);
+        if (const std::string err = e.outages.Validate(); !err.empty()) r.Fail(o, w + ": " + err);
+      } else {
+        r.Fail(n, where + ": missing 'outages' {start_s, length_s, spacing_s, end_margin_s}");
+      }
+      if (n["score_quality"]) {
+        const YAML::Node q = n["score_quality"];
+        e.score_quality.clear();
+        if (!q.IsSequence())
+          r.Fail(q, where + ".score_quality: expected a list of flags ([] = all)");
+        for (const auto& x : q) {
+          const double v = r.ToNumber(x, where + ".score_quality");
+          if (v != std::floor(v) || v < 0 || v > 9)
+            r.Fail(x, where + ".score_quality: expected integer flags 0-9");
+          e.score_quality.push_back(static_cast<int>(v));
+        }
+      }
+      e.estimators = n["estimators"] ? Estimators(r, n["estimators"], where + ".estimators")
+                                     : defaults.estimators;
+      if (e.estimators.empty()) r.Fail(n, where + ": no estimators (here or at the top level)");
+      std::set<std::string> labels;
+      for (const EstimatorEntry& x : e.estimators) {
+        if (!labels.insert(x.label).second)
+          r.Fail(n, where + ": estimator label '" + x.label + "' twice");
+        try {
+          (void)MakeEstimator(x.name, OptionsFor(s, x));
+        } catch (const std::exception& ex) {
+          r.Fail(n["estimators"] ? n["estimators"] : root["estimators"],
+                 where + ": estimator '" + x.label + "': " + ex.what());
+        }
+        labels_seen.insert(x.name);
+      }
+      if (n["yaw_reference"]) {
+        const YAML::Node y = n["yaw_reference"];
+        const std::string w = where + ".yaw_reference";
+        if (y.IsNull()) {
+          e.yaw_reference.clear();
+        } else {
+          r.Keys(y, w, {"label", "from_s", "within_deg"});
+          e.yaw_reference = r.String(y, "label", w);
+          e.yaw_from_s = r.Number(y, "from_s", w, e.yaw_from_s);
+          e.yaw_within_deg = r.Number(y, "within_deg", w, e.yaw_within_deg);
+          if (!(e.yaw_within_deg > 0.0)) r.Fail(y, w + ".within_deg: expected > 0");
+        }
+      }
+      if (!e.yaw_reference.empty() && !labels.count(e.yaw_reference)) {
+        if (n["yaw_reference"])
+          r.Fail(n["yaw_reference"],
+                 where + ".yaw_reference: no estimator labelled '" + e.yaw_reference + "'");
+        e.yaw_reference.clear();  // the default reference, batch, is not run: no comparison
+      }
+      s.logs.push_back(std::move(e));
     }
   }
   for (const auto& kv : s.options) {

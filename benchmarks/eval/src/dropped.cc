@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -31,6 +32,50 @@ std::vector<DropWindow> ParseDropWindows(const std::string& spec) {
   return w;
 }
 
+std::string OutageSchedule::Validate() const {
+  if (!(std::isfinite(start_s) && std::isfinite(length_s) && std::isfinite(spacing_s) &&
+        std::isfinite(end_margin_s)))
+    return "outage schedule: every figure must be finite";
+  if (!(length_s > 0.0)) return "outage schedule: length_s must be > 0";
+  if (!(spacing_s >= length_s))
+    return "outage schedule: spacing_s (start to start) must be >= length_s";
+  if (start_s < 0.0 || end_margin_s < 0.0)
+    return "outage schedule: start_s and end_margin_s must be >= 0";
+  return "";
+}
+
+std::vector<DropWindow> ScheduleDropWindows(const OutageSchedule& s, double first_fix_s,
+                                            double last_fix_s) {
+  if (const std::string e = s.Validate(); !e.empty()) throw std::invalid_argument(e);
+  std::vector<DropWindow> w;
+  const double end = last_fix_s - s.end_margin_s;
+  for (int k = 0;; ++k) {
+    const double a = first_fix_s + s.start_s + k * s.spacing_s;
+    if (a + s.length_s > end + 1e-9) break;
+    w.push_back({SecondsToNs(a), SecondsToNs(s.length_s)});
+  }
+  if (w.empty()) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "outage schedule: no outage fits between %.3f s (first fix + %.3g s) and %.3f s "
+                  "(last fix - %.3g s)",
+                  first_fix_s + s.start_s, s.start_s, end, s.end_margin_s);
+    throw std::invalid_argument(buf);
+  }
+  return w;
+}
+
+std::string FormatDropWindows(const std::vector<DropWindow>& windows) {
+  std::string out;
+  char buf[64];
+  for (const DropWindow& w : windows) {
+    std::snprintf(buf, sizeof buf, "%s%.3f:%.3f", out.empty() ? "" : ",", NsToSeconds(w.start),
+                  NsToSeconds(w.length));
+    out += buf;
+  }
+  return out;
+}
+
 DroppedFixes DropGnss(const std::vector<GnssFix>& gnss, const std::vector<DropWindow>& windows) {
   DroppedFixes d;
   for (const GnssFix& f : gnss) {
@@ -49,7 +94,8 @@ DroppedFixes DropGnss(const std::vector<GnssFix>& gnss, const std::vector<DropWi
 
 std::vector<DropScore> ScoreDroppedFixes(const Trajectory& t, const Dataset& dataset,
                                          const DroppedFixes& dropped,
-                                         const std::vector<DropWindow>& windows) {
+                                         const std::vector<DropWindow>& windows,
+                                         const DropScoreOptions& options) {
   const EarthModel earth(dataset.info.earth);
   // The states to score: the dense output, else the epochs.
   std::vector<StateEstimate> from_epochs;
@@ -61,6 +107,7 @@ std::vector<DropScore> ScoreDroppedFixes(const Trajectory& t, const Dataset& dat
   if (dataset.imu.size() > 1)
     step = (dataset.imu.back().t - dataset.imu.front().t) /
            static_cast<TimeNs>(dataset.imu.size() - 1);
+  step = std::max<TimeNs>(step, 1);
   const TimeNs latency = SecondsToNs(dataset.info.gnss.latency);
   std::vector<DropScore> out(windows.size());
   std::vector<double> sum2(windows.size(), 0.0);
@@ -71,18 +118,34 @@ std::vector<DropScore> ScoreDroppedFixes(const Trajectory& t, const Dataset& dat
   for (std::size_t k = 0; k < dropped.dropped.size(); ++k) {
     const GnssFix& f = dropped.dropped[k];
     DropScore& s = out[dropped.window[k]];
+    if (!options.qualities.empty() && std::find(options.qualities.begin(), options.qualities.end(),
+                                                f.quality) == options.qualities.end()) {
+      ++s.unscored;
+      continue;
+    }
     const TimeNs at = f.t - latency;
     const auto it = std::lower_bound(states.begin(), states.end(), at,
                                      [](const StateEstimate& e, TimeNs x) { return e.t < x; });
-    const StateEstimate* best = nullptr;
-    if (it != states.end()) best = &*it;
-    if (it != states.begin() && (best == nullptr || at - std::prev(it)->t < best->t - at))
-      best = &*std::prev(it);
-    if (best == nullptr || std::llabs(best->t - at) > std::max<TimeNs>(step, 1)) {
+    const StateEstimate* after = it != states.end() && it->t - at <= step ? &*it : nullptr;
+    const StateEstimate* before =
+        it != states.begin() && at - std::prev(it)->t <= step ? &*std::prev(it) : nullptr;
+    if (after == nullptr && before == nullptr) {
       ++s.missing;
       continue;
     }
-    const NominalState x = FromEstimate(earth, *best);
+    StateEstimate e = after ? *after : *before;
+    if (after && before && after->t > before->t && after->t != at) {
+      // Between two states: linear in position and velocity, slerp in attitude.
+      const double u =
+          static_cast<double>(at - before->t) / static_cast<double>(after->t - before->t);
+      e.t = at;
+      e.pos.lat = before->pos.lat + u * (after->pos.lat - before->pos.lat);
+      e.pos.lon = before->pos.lon + u * (after->pos.lon - before->pos.lon);
+      e.pos.h = before->pos.h + u * (after->pos.h - before->pos.h);
+      e.v_n = before->v_n + u * (after->v_n - before->v_n);
+      e.q_nb = before->q_nb.slerp(u, after->q_nb);
+    }
+    const NominalState x = FromEstimate(earth, e);
     const Eigen::Vector3d y =
         LinearizeGnssPosition(earth, x.nav, dataset.info.gnss.lever_arm_b, f.pos).y;
     const double h = y.head<2>().norm();

@@ -311,6 +311,40 @@ ImportConfig ReadImportConfig(const std::string& path) {
   return c;
 }
 
+std::string FindImportConfig(const std::string& name_or_path,
+                             const std::vector<std::string>& dirs) {
+  namespace fs = std::filesystem;
+  if (fs::is_regular_file(name_or_path)) return name_or_path;
+  for (const std::string& d : dirs) {
+    const fs::path p = fs::path(d) / name_or_path / "import.yaml";
+    if (fs::is_regular_file(p)) return p.string();
+  }
+  return {};
+}
+
+std::vector<std::string> ListImportConfigs(const std::vector<std::string>& dirs) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> v;
+  for (const std::string& d : dirs) {
+    if (!fs::is_directory(d)) continue;
+    for (const auto& e : fs::directory_iterator(d))
+      if (fs::is_regular_file(e.path() / "import.yaml")) v.push_back(e.path().filename().string());
+    if (!v.empty()) break;
+  }
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::vector<std::string> MissingLogFiles(const ImportConfig& c) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> v;
+  if (!fs::is_regular_file(c.ImuPath())) v.push_back("IMU log: " + c.ImuPath());
+  if (!c.TagPath().empty() && !fs::is_regular_file(c.TagPath()))
+    v.push_back("tag file: " + c.TagPath());
+  if (!fs::is_regular_file(c.GnssPath())) v.push_back("GNSS solutions: " + c.GnssPath());
+  return v;
+}
+
 std::string FormatGpst(GpstNs t) {
   const GpstNs day = 86400LL * kNsPerSecond;
   const GpstNs week = 7 * day;
@@ -367,6 +401,9 @@ std::vector<std::string> ImportReport::Lines() const {
   o.str("");
   o << "  raised to the sigma floor: " << gnss_floored_pos << " positions, " << gnss_floored_vel
     << " velocities; median step " << gnss_median_step_s << " s";
+  out.push_back(o.str());
+  o.str("");
+  o << "  the kept epochs span " << gnss_first_s << " .. " << gnss_last_s << " s";
   out.push_back(o.str());
   o.str("");
   if (velocity_latency_auto) {
@@ -495,6 +532,8 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   rep.gnss_floored_vel = pos.floored_vel;
   if (pos.epochs.empty()) throw DataError(c.GnssPath() + ": no GNSS epoch kept");
   const bool velocity = pos.has_velocity && c.gnss_velocity;
+  rep.gnss_first_s = NsToSeconds(pos.epochs.front().gpst - epoch);
+  rep.gnss_last_s = NsToSeconds(pos.epochs.back().gpst - epoch);
   const TimeNs t_last = d.imu.back().t;
   std::vector<double> steps, sn, se, sd, svn, sve, svd;
   for (const PosEpoch& e : pos.epochs) {
@@ -622,6 +661,8 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   em << YAML::Key << "gnss_kept" << YAML::Value << rep.gnss_kept;
   em << YAML::Key << "gnss_quality_dropped" << YAML::Value << rep.gnss_quality_dropped;
   em << YAML::Key << "gnss_outside_imu" << YAML::Value << rep.gnss_before_imu + rep.gnss_after_imu;
+  em << YAML::Key << "gnss_first_s" << YAML::Value << FormatDouble(rep.gnss_first_s);
+  em << YAML::Key << "gnss_last_s" << YAML::Value << FormatDouble(rep.gnss_last_s);
   if (rep.velocity_latency_auto)
     em << YAML::Key << "gnss_velocity_latency" << YAML::Value
        << ("auto: " + rep.velocity_latency.Describe());

@@ -25,7 +25,8 @@ Stat ComputeStat(const std::vector<double>& values);
 /// Stored as results["aggregate"].
 void Aggregate(nlohmann::json* results);
 
-/// The comparison tables as printed (docs/benchmarks.md, "The table"); timing last.
+/// The comparison tables as printed (docs/benchmarks.md, "The table"), then each real log's
+/// (results["logs"], seanav/bench/real_logs.h: per outage, then with every fix); timing last.
 std::string FormatTables(const nlohmann::json& results);
 /// report.md: the suite, the tables with standard errors and intervals, the figures (PNG files
 /// under figures/, linked if they exist) and, last, the "## Time" section (the only part that
@@ -33,7 +34,8 @@ std::string FormatTables(const nlohmann::json& results);
 std::string FormatReport(const nlohmann::json& results, const std::vector<std::string>& figures);
 
 /// Joins the results of the shards of one suite (every shard 1..N once, the same suite text)
-/// into the results of one run: runs in suite order, aggregate recomputed, timing summed.
+/// into the results of one run: runs and real logs in suite order, aggregate recomputed, timing
+/// summed.
 /// Throws std::invalid_argument naming what does not fit.
 nlohmann::json Merge(const std::vector<nlohmann::json>& shards);
 

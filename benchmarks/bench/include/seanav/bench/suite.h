@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "seanav/core/estimate.h"
+#include "seanav/eval/dropped.h"
 
 namespace seanav::bench {
 
@@ -41,6 +42,26 @@ struct Block {
   bool bound = true;
 };
 
+/// A real log of a suite (`logs:`, docs/benchmarks.md, "Real logs"): imported with its import
+/// config (docs/logs.md), every estimator of the entry run on it twice, with every fix (the
+/// consistency figures) and with the fixes of an outage schedule withheld (each outage scored
+/// against the withheld fixes). A log that is not there is skipped, saying so.
+struct LogEntry {
+  std::string name;     ///< unique in the suite; the record's key is "log/<name>"
+  std::string config;   ///< the import config's path
+  std::string log_dir;  ///< the log's folder ("" = the config's log_dir)
+  eval::OutageSchedule outages;
+  /// The withheld fixes scored: these quality flags only (RTKLIB's Q; [1]: RTK-fixed); empty:
+  /// all. The rest are withheld all the same.
+  std::vector<int> score_quality{1};
+  std::vector<EstimatorEntry> estimators;
+  /// Every estimator's yaw (with all fixes) against this label's, at the epochs from
+  /// yaw_from_s on: the share within yaw_within_deg. "" for none.
+  std::string yaw_reference = "batch";
+  double yaw_from_s = 60.0;
+  double yaw_within_deg = 2.0;
+};
+
 struct Suite {
   std::string name;
   std::string description;
@@ -49,15 +70,21 @@ struct Suite {
   /// Options given to every estimator that has them (`options:` at the top level).
   OptionValues options;
   double truth_rate_hz = 10.0;  ///< the simulated truth's rate (Hz; must divide the IMU rate)
-  std::vector<Block> blocks;
+  std::vector<Block> blocks;    ///< simulated runs (none in a suite of real logs alone)
+  std::vector<LogEntry> logs;
 };
 
 /// Reads a suite. Keys (top level; a `blocks:` list of mappings with the keys marked * overrides
 /// them per block): name, description, scenarios*, grades*, models*, estimators*, seeds*,
-/// first_seed*, bound*, options, truth_rate_hz. Every scenario must exist in `scenario_dirs`
-/// (or be a path), every estimator and option must be known, every label unique. Throws
-/// SuiteError naming the file and line.
-Suite LoadSuite(const std::string& path, const std::vector<std::string>& scenario_dirs);
+/// first_seed*, bound*, options, truth_rate_hz, logs. `logs:` is a list of mappings with keys
+/// config (a name in `log_dirs`, data/logs/NAME/import.yaml, or a path relative to the suite),
+/// name, log_dir (relative to the suite), outages {start_s, length_s, spacing_s, end_margin_s},
+/// score_quality, yaw_reference {label, from_s, within_deg} and estimators (default: the
+/// top level's). A suite with `logs:` needs no scenarios. Every scenario must exist in
+/// `scenario_dirs` (or be a path), every import config must read, every estimator and option
+/// must be known, every label unique. Throws SuiteError naming the file and line.
+Suite LoadSuite(const std::string& path, const std::vector<std::string>& scenario_dirs,
+                const std::vector<std::string>& log_dirs = {});
 /// `name_or_path` if it is a file, else dirs[i]/name_or_path.yaml for the first dir that has
 /// it. Throws SuiteError listing the suites found.
 std::string FindSuite(const std::string& name_or_path, const std::vector<std::string>& dirs);

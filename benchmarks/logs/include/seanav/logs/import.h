@@ -104,6 +104,17 @@ struct ImportConfig {
   std::string GnssPath() const;
 };
 
+/// An import config by name, dirs[i]/NAME/import.yaml for the first dir that has it, or by path
+/// (an existing file). "" if neither.
+std::string FindImportConfig(const std::string& name_or_path, const std::vector<std::string>& dirs);
+/// The names of the import configs in the first of `dirs` that has any, sorted.
+std::vector<std::string> ListImportConfigs(const std::vector<std::string>& dirs);
+
+/// The log's own files the config names (IMU, tag, solution file) that do not exist, each as
+/// "what: path"; empty when the log is there. A log that is not ours (docs/logs.md) may be
+/// absent: a benchmark says so and skips it.
+std::vector<std::string> MissingLogFiles(const ImportConfig& config);
+
 /// Reads an import config (strict; every error names the file and line). Throws DataError.
 ImportConfig ReadImportConfig(const std::string& path);
 
@@ -126,6 +137,10 @@ struct ImportReport {
   VelocityLatencyEstimate velocity_latency;
   double velocity_latency_applied_s = 0.0;
   double gnss_median_step_s = 0.0;
+  /// The first and the last GNSS epoch kept from the file (s on the data set's time base, the
+  /// first possibly before t = 0): where a benchmark's outage schedule is laid
+  /// (eval::ScheduleDropWindows), as published schedules count from the solution file's span.
+  double gnss_first_s = 0.0, gnss_last_s = 0.0;
   /// The mean specific force over the levelling window in body axes (m/s^2) and its norm's
   /// difference from normal gravity there: a mounting check (an upright, level vehicle at rest
   /// reads about (0, 0, -g)).
