@@ -5,7 +5,7 @@ seanav_add_library(solvers
     src/aiding.cc
     src/alignment.cc
     src/dense_output.cc
-    src/eskf.cc
+    src/common_options.cc
     src/estimator.cc
     src/estimators/eskf.cc
     src/estimators/filter_estimator.cc
@@ -14,11 +14,18 @@ seanav_add_library(solvers
     src/estimators/paper_ekf.cc
     src/estimators/rts.cc
     src/estimators/smoothers.cc
+    src/filter/filter.cc
+    src/filter/filter_options.cc
+    src/filter/reacquisition.cc
+    src/filter/run_filter.cc
     src/options.cc
+    src/schedule.cc
     src/smoothers/batch.cc
     src/smoothers/chain.cc
     src/smoothers/crlb.cc
     src/smoothers/smoother_options.cc
     src/smoothers/window.cc
-  PUBLIC_DEPS seanav::core seanav::factors
-  PRIVATE_DEPS $<BUILD_INTERFACE:Boost::headers>)
+  PUBLIC_DEPS seanav::core
+  # Private: no public header of solvers includes factors or Ceres, so a program that uses the
+  # filters is compiled without Ceres' headers and flags (static archives still link it).
+  PRIVATE_DEPS seanav::factors $<BUILD_INTERFACE:Boost::headers>)

@@ -135,13 +135,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   s.earth = std::make_unique<EarthModel>(s.earth_options);
   s.mechanization.earth = s.earth_options;
   InitialFromDataset(d, s.earth_options, &s.x0, &s.P0);
-  FilterOptions fo = EskfOptions();
-  fo.use_position = o.use_position;
-  fo.use_velocity = o.use_velocity;
-  fo.use_lever_arm = o.use_lever_arm;
-  fo.aiding = o.aiding;
-  fo.unmodelled_noise = o.unmodelled_noise;
-  s.meas = ScheduleMeasurements(d, fo, *s.earth, &s.models);
+  s.meas = ScheduleMeasurements(d, o, *s.earth, &s.models);
 
   PreintegrationOptions p;
   const ImuNoiseParams& n = d.info.imu_noise;

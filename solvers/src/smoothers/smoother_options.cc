@@ -9,36 +9,21 @@
 namespace seanav {
 
 std::string SmootherOptions::Validate() const {
+  if (const std::string e = ValidateCommon(); !e.empty()) return e;
   const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(key_interval) || key_interval > 60.0) return "key_interval must be in (0, 60] s";
   if (!positive(window)) return "window must be finite and > 0 s";
   if (!positive(loss_scale)) return "loss_scale must be finite and > 0";
-  if (const std::string e = imu_gap.Validate(); !e.empty()) return e;
-  if (!(gate_probability >= 0.0 && gate_probability < 1.0))
-    return "gate_probability must be in [0, 1)";
   if (window_iterations < 1 || batch_iterations < 1) return "iterations must be >= 1";
   if (!(function_tolerance > 0.0 && function_tolerance < 1.0))
     return "function_tolerance must be in (0, 1)";
   if (!(relinearize_gyro_bias > 0.0) || !(relinearize_accel_bias > 0.0))
     return "relinearize thresholds must be > 0";
-  if (!positive(unmodelled_correlation_time)) return "unmodelled_correlation_time must be > 0 s";
-  if (!positive(bias_instability_time)) return "bias_instability_time must be > 0 s";
-  if (const std::string e = aiding.Validate(); !e.empty()) return e;
   return {};
 }
 
 void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
   const double inf = std::numeric_limits<double>::infinity();
-  t->Bool("use_position", &o->use_position, "GNSS position factors");
-  t->Bool("use_velocity", &o->use_velocity, "GNSS velocity factors (when the data set has them)");
-  t->Bool("use_lever_arm", &o->use_lever_arm, "false: the antenna taken at the IMU");
-  BindAidingOptions(&o->aiding, t);
-  t->Bool("unmodelled_noise", &o->unmodelled_noise,
-          "preintegration noise, bias random walk and bias prior for the data set's "
-          "imu.unmodelled errors, and GNSS weights for its gnss.correlated errors");
-  BindUnmodelledTimes(&o->unmodelled_correlation_time, &o->bias_instability_time, t);
-  t->Number("key_interval", &o->key_interval, "s",
-            "longest step between states inside a gap of the measurements", 0.0, 60.0, true);
+  BindCommonOptions(o, t);
   t->Number("window", &o->window, "s",
             "fixed lag: a state leaves the window when the newest is more than this after it", 0.0,
             inf, true);
@@ -67,14 +52,9 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
         }
         return std::string("none");
       });
-  BindImuGap(&o->imu_gap, t);
   t->Number("loss_scale", &o->loss_scale, "sigma",
             "the loss's scale, in whitened residual units (Huber: quadratic up to this norm)", 0.0,
             inf, true);
-  t->Number("gate_probability", &o->gate_probability, "",
-            "chi-square gate of each measurement (window: against its prediction; batch: "
-            "against the rts start, then its own solution; 0 = none)",
-            0.0, 1.0, false, true);
   t->Integer("window_iterations", &o->window_iterations,
              "window: solver iterations per epoch (warm started)", 1, 1000);
   t->Integer("batch_iterations", &o->batch_iterations, "batch: solver iterations", 1, 100000);

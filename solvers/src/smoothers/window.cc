@@ -192,21 +192,21 @@ class Window {
         in.S = H * P_pred * H.transpose() + sm.m.R;
         in.nis = in.y.dot(in.S.ldlt().solve(in.y));
         in.rejected = o_.gate_probability > 0.0 && in.nis > Gate(static_cast<int>(in.y.size()));
-        // Re-acquisition: after kReacquireAfter refused measurements of a kind in a row, the
+        // Re-acquisition: after reacquire_after refused measurements of a kind in a row, the
         // next is taken without the check (the window re-solves its states with it, so a run of
-        // consistent fixes pulls a drifted window back, which a filter cannot do). As the
-        // filter's rule (FilterOptions::reacquire_gap, reacquire_lockout, at their defaults): a
-        // run inside a continuing stream (its first refusal within kReacquireGap of the kind's
-        // last accepted measurement) is model mismatch and must last kReacquireLockout first;
-        // aiding rows (the platform's motion) are never re-acquired.
+        // consistent fixes pulls a drifted window back, which a filter cannot do). When, is the
+        // filter's rule (CommonOptions): a run inside a continuing stream (its first refusal
+        // within reacquire_gap of the kind's last accepted measurement) is model mismatch and
+        // must last reacquire_lockout first; aiding rows (the platform's motion) are never
+        // re-acquired.
         int& run = rejected_run_[in.kind];
         if (in.rejected && run == 0) run_start_[in.kind] = in.t;
         const auto la = last_accepted_.find(in.kind);
         const bool after_outage = la == last_accepted_.end() ||
-                                  run_start_[in.kind] - la->second >= SecondsToNs(kReacquireGap);
+                                  run_start_[in.kind] - la->second >= SecondsToNs(o_.reacquire_gap);
         const bool eligible = !sm.aiding && (after_outage || in.t - run_start_[in.kind] >=
-                                                                 SecondsToNs(kReacquireLockout));
-        if (in.rejected && run >= kReacquireAfter && eligible) {
+                                                                 SecondsToNs(o_.reacquire_lockout));
+        if (in.rejected && o_.reacquire_after > 0 && run >= o_.reacquire_after && eligible) {
           in.rejected = false;
           const double nis_before = in.nis;
           const double scale = Reacquire(sm, H, &in, &P_pred);
@@ -531,11 +531,8 @@ class Window {
   TimeNs first_cautious_ = 0, last_cautious_ = 0;
   Matrix15d newest_info_ = Matrix15d::Identity();
   std::vector<double> gates_;
-  bool relinearized_last_ = false;  ///< IMU factors re-integrated after the last solve
-  static constexpr int kReacquireAfter = 3;
-  static constexpr double kReacquireGap = 3.0;       ///< s
-  static constexpr double kReacquireLockout = 10.0;  ///< s
-  std::map<std::string, int> rejected_run_;          ///< refused measurements in a row, per kind
+  bool relinearized_last_ = false;           ///< IMU factors re-integrated after the last solve
+  std::map<std::string, int> rejected_run_;  ///< refused measurements in a row, per kind
   /// Per kind: the last accepted measurement's time, and the current run's first refusal.
   std::map<std::string, TimeNs> last_accepted_, run_start_;
   TimeNs current_t_ = 0;

@@ -38,12 +38,15 @@
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
 #include "seanav/core/state.h"
-#include "seanav/solvers/aiding.h"
+#include "seanav/solvers/common_options.h"
 #include "seanav/solvers/options.h"
+#include "seanav/solvers/schedule.h"
 
 namespace seanav {
 
-struct FilterOptions {
+/// The filter's options; what it shares with the smoothers is CommonOptions'
+/// (solvers/common_options.h).
+struct FilterOptions : CommonOptions {
   /// Mechanization (its earth field is replaced by the data set's unless force_flat_earth).
   MechanizationOptions mechanization;
   /// Process in flat-Earth NED at the data set's origin whatever the data set says (the paper's
@@ -57,16 +60,6 @@ struct FilterOptions {
   /// Second-order Phi and Van Loan Q (true); false: Phi = I + F dt, Q = Qc dt (the textbook
   /// first-order form the paper uses).
   bool second_order = true;
-  /// IMU gaps (core/imu_faults.h, docs/estimators.md "IMU gaps"): a row longer than
-  /// imu_gap.factor x the data set's interval is propagated in steps of that interval with the
-  /// row's rates held, the coning/sculling history reset, and the gap's extra noise.
-  ImuGapOptions imu_gap;
-  bool use_position = true;   ///< GNSS position updates
-  bool use_velocity = true;   ///< GNSS velocity updates (when the data set has them)
-  bool use_lever_arm = true;  ///< false: treat the antenna as at the IMU (the paper has none)
-  /// Stationary updates (ZUPT, ZARU) and the non-holonomic constraint, shared with the smoothers
-  /// (solvers/aiding.h): measurements of their own kinds, scheduled with the data set's.
-  AidingOptions aiding;
   /// At rest the heading is unobservable, but the EKF, linearized at estimates that move with
   /// every update, finds information on it that is not there: on a simulated car parked for
   /// 60 s with a consumer IMU (model-matched), the yaw sigma fell from 10 to 6 deg while the
@@ -77,53 +70,31 @@ struct FilterOptions {
   bool hold_heading_at_rest = true;
   /// Joseph-form covariance update (true) or P = (I - K H) P (false, the paper's).
   bool joseph = true;
-  /// Chi-square innovation gate probability per update, with the update's dof (0 = no gate).
-  /// 0.999: 16.27 for 3 dof.
-  double gate_probability = 0.999;
-  /// Re-acquisition (docs/estimators.md, "Re-acquisition"): after this many consecutive
-  /// rejected measurements of one kind (0 = never, else >= 3), within reacquire_span, whose
-  /// innovations agree among themselves (a straight line in time fits them, by a chi-square
-  /// test at reacquire_probability with R alone), the navigation covariance (position, velocity,
+  /// Re-acquisition (docs/estimators.md, "Re-acquisition"): after reacquire_after consecutive
+  /// rejected measurements of one kind, within reacquire_span, whose innovations agree among
+  /// themselves (a straight line in time fits them, by a chi-square test at
+  /// reacquire_probability with R alone), the navigation covariance (position, velocity,
   /// attitude) is scaled until the newest innovation is typical (NIS = its dof) and that
-  /// measurement is applied. An isolated outlier never starts it: any accepted measurement of
-  /// the kind ends the run.
-  int reacquire_after = 3;
+  /// measurement is applied; when a run may do so is CommonOptions' (reacquire_gap,
+  /// reacquire_lockout). An isolated outlier never starts it: any accepted measurement of the
+  /// kind ends the run.
   double reacquire_span = 10.0;          ///< s: the run's first and last measurement at most
   double reacquire_probability = 0.999;  ///< of the run's consistency test
-  /// s: a run whose first rejection comes at least this long after the kind's last accepted
-  /// measurement follows an outage (a lockout: the INS drifted while the sensor was away) and
-  /// may re-acquire at once. A run inside a stream of measurements that keeps coming is model
-  /// mismatch, not a lockout: it may re-acquire only after it has lasted reacquire_lockout.
-  double reacquire_gap = 3.0;
-  double reacquire_lockout = 10.0;  ///< s
   /// rad: re-acquisition scales the position and velocity covariance, never the attitude's,
   /// unless no growth of position and velocity explains the innovation (a kind that sees the
   /// attitude alone); then the attitude's grows too, to no sigma beyond this (or its own, if
   /// larger): 5 deg.
   double reacquire_attitude_sigma = 5.0 * M_PI / 180.0;
-  /// Honest noise for errors outside the model (docs/estimators.md, "Honest noise"): the data
-  /// set's imu.unmodelled sigmas as process noise and bias prior, and GNSS errors correlated
-  /// in time (gnss.correlated) weighted by the information they carry. No effect on a data set
-  /// that states none (model-matched).
-  bool unmodelled_noise = true;
-  /// s: scale-factor, misalignment and g-sensitivity errors (constant in a run, proportional to
-  /// the rates and forces) enter as white noise of their variance times this time.
-  double unmodelled_correlation_time = 10.0;
-  /// s: a bias instability B enters as a bias random walk of density B^2 / this time (the walk
-  /// reaches B in it).
-  double bias_instability_time = 100.0;
   /// The unmodelled errors (taken from the data set by RunFilter).
   ImuUnmodelledErrors unmodelled;
   bool updates = true;        ///< false: dead reckoning (the `ins` estimator), covariance only
   bool dense_output = false;  ///< also output the nominal state at every IMU row
   /// Record what the RTS smoother needs (predicted and updated states and covariances and the
-  /// transition over each interval).
+  /// transition over each interval). The record also holds a key epoch (no measurement) every
+  /// key_interval inside a gap of the measurements, as the smoothers place their key states: the
+  /// RTS pass then smooths the gap from both sides at those epochs (the output epochs stay the
+  /// measurement epochs; the key epochs reach the dense output).
   bool record_for_smoother = false;
-  /// s: with record_for_smoother, the record also holds a key epoch (no measurement) every
-  /// key_interval inside a gap of the measurements, as the smoothers place their key states:
-  /// the RTS pass then smooths the gap from both sides at those epochs (the output epochs stay
-  /// the measurement epochs; the key epochs reach the dense output).
-  double key_interval = 1.0;
 
   std::string Validate() const;
 };
@@ -245,28 +216,6 @@ class ErrorStateFilter {
   /// What the filter did that a user should hear of (re-acquisitions), one line each.
   const std::vector<std::string>& log() const { return log_; }
 };
-
-/// The measurements a data set gives a filter with these options, in time order of validity
-/// (stamp minus latency; stable: a fix's position before its velocity): GNSS position (with the
-/// lever arm unless use_lever_arm is off), velocity (when the data set has it, at its own
-/// latency), every further series through its registered kind (throws std::invalid_argument for
-/// a kind that is not registered), and the aiding rows of options.aiding (AidingSeries). Each
-/// entry's model is owned by `models`. Measurements at or before the initial time are left out.
-struct ScheduledMeasurement {
-  const MeasurementModel* model = nullptr;
-  Measurement m;
-  /// Empty, or the covariance for the gain (ErrorStateFilter::Update's R_gain): GNSS fixes with
-  /// a correlated error under unmodelled_noise.
-  Eigen::MatrixXd R_gain;
-  /// Its time lies in a still window (rest windows are still: DetectRest, AidingSeries;
-  /// FilterOptions::hold_heading_at_rest).
-  bool still = false;
-  /// An aiding row (AidingSeries: the platform's motion, not a sensor): never re-acquired.
-  bool aiding = false;
-};
-std::vector<ScheduledMeasurement> ScheduleMeasurements(
-    const Dataset& d, const FilterOptions& options, const EarthModel& earth,
-    std::vector<std::unique_ptr<MeasurementModel>>* models);
 
 /// Runs the filter over a data set: IMU rows in order, measurements at their exact times (a step
 /// is split there; ScheduleMeasurements), output at the initial time and at every measurement

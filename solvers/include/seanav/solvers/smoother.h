@@ -30,36 +30,20 @@
 
 #include "seanav/core/dataset.h"
 #include "seanav/core/estimate.h"
-#include "seanav/core/imu_faults.h"
-#include "seanav/solvers/aiding.h"
+#include "seanav/solvers/common_options.h"
 #include "seanav/solvers/options.h"
 
 namespace seanav {
 
-struct SmootherOptions {
-  bool use_position = true;   ///< GNSS position factors
-  bool use_velocity = true;   ///< GNSS velocity factors (when the data set has them)
-  bool use_lever_arm = true;  ///< false: the antenna taken at the IMU
-  /// Stationary updates and the non-holonomic constraint, as the filter's (solvers/aiding.h):
-  /// factors of their kinds.
-  AidingOptions aiding;
-  /// Honest noise, as the filter's (docs/estimators.md): the data set's imu.unmodelled errors as
-  /// extra white noise in the preintegration (core's UnmodelledImuNoise at each increment's rate
-  /// and force), bias random walk and bias prior, and GNSS errors correlated in time
-  /// (gnss.correlated) weighted by the information they carry. No effect on a data set that
-  /// states none (model-matched).
-  bool unmodelled_noise = true;
-  /// s: as the filter's (FilterOptions): scale, misalignment and g-sensitivity errors as white
-  /// noise of their variance times this; a bias instability B as a bias random walk of density
-  /// B^2 / bias_instability_time.
-  double unmodelled_correlation_time = 10.0;
-  double bias_instability_time = 100.0;
-  /// IMU gaps (core/imu_faults.h, docs/estimators.md "IMU gaps"): a row longer than
-  /// imu_gap.factor x the data set's interval is preintegrated in steps of that interval with
-  /// the row's rates held and the gap's extra noise, as the filter propagates it.
-  ImuGapOptions imu_gap;
-  /// s: longest step between states inside a gap of the measurements (no IMU factor spans more).
-  double key_interval = 1.0;
+/// The smoothers' options; what they share with the filter is CommonOptions'
+/// (solvers/common_options.h). The honest noise (unmodelled_noise) enters the preintegration
+/// (core's UnmodelledImuNoise at each increment's rate and force), the bias random walk and the
+/// bias prior; the re-acquisition rule's when (reacquire_*) is `window`'s. The gate
+/// (gate_probability): `window` tests each measurement against the window's prediction; `batch`
+/// against the rts start, then against its own solution (the measurement's R plus the state's
+/// covariance): a measurement the second test clears is taken back, one it refuses left out, and
+/// the batch solves again.
+struct SmootherOptions : CommonOptions {
   /// s: the fixed-lag window (`window`, and the lag bound of `crlb`): a state leaves when the
   /// newest is more than this after it. 10 s at 1 Hz GNSS holds 11 states.
   double window = 10.0;
@@ -68,11 +52,6 @@ struct SmootherOptions {
   enum class Loss { kNone, kHuber, kCauchy };
   Loss loss = Loss::kNone;
   double loss_scale = 3.0;
-  /// Chi-square gate of each measurement with its dof (0 = none; 0.999: 16.27 for 3 dof).
-  /// `window`: against the window's prediction. `batch`: against the rts start, then against its
-  /// own solution, the measurement's R plus the state's covariance; a measurement the second
-  /// test clears is taken back, one it refuses left out, and the batch solves again.
-  double gate_probability = 0.999;
   /// Solver iterations per epoch (`window`) and for the whole voyage (`batch`). The window
   /// solves all its states again at every epoch, so each state gets one iteration per epoch it
   /// spends there (11 at 10 s and 1 Hz): on coastal one per epoch gave the same lagged estimates

@@ -1,0 +1,89 @@
+// ScheduleMeasurements: what a data set gives every estimator (solvers/schedule.h).
+#include "seanav/solvers/schedule.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "seanav/core/gnss_measurement.h"
+#include "seanav/solvers/aiding.h"
+
+namespace seanav {
+
+std::vector<ScheduledMeasurement> ScheduleMeasurements(
+    const Dataset& d, const CommonOptions& options, const EarthModel& earth,
+    std::vector<std::unique_ptr<MeasurementModel>>* models) {
+  const Eigen::Vector3d lever =
+      options.use_lever_arm ? d.info.gnss.lever_arm_b : Eigen::Vector3d::Zero();
+  models->clear();
+  models->push_back(std::make_unique<GnssPositionModel>(lever));
+  models->push_back(std::make_unique<GnssVelocityModel>(lever));
+  const MeasurementModel* pos = (*models)[0].get();
+  const MeasurementModel* vel = (*models)[1].get();
+  std::vector<ScheduledMeasurement> out;
+  const TimeNs gnss_latency = SecondsToNs(d.info.gnss.latency);
+  const TimeNs velocity_latency = SecondsToNs(d.info.gnss.VelocityLatency());
+  // A correlated error (gnss.correlated: Gauss-Markov, sigma s, time tau) sampled every dt
+  // carries the information of a white error of variance s^2 2 tau / dt: the same spectral
+  // density at low frequency (Maybeck 1979, Sec. 4.11; Brown & Hwang 2012, Sec. 2.9), which is
+  // what a filter averaging over more than tau sees. The gain uses that, the gate the fix's own
+  // covariance.
+  const GnssSetup& gs = d.info.gnss;
+  auto gain_covariance = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& sigma_c,
+                             double tau) -> Eigen::MatrixXd {
+    if (!options.unmodelled_noise || sigma_c.isZero()) return {};
+    const double k = std::max(1.0, 2.0 * tau * gs.rate_hz);
+    return R + Eigen::Matrix3d(sigma_c.cwiseAbs2().asDiagonal()) * (k - 1.0);
+  };
+  for (const GnssFix& fix : d.gnss) {
+    const TimeNs t = fix.t - gnss_latency;        // time of validity
+    const TimeNs t_v = fix.t - velocity_latency;  // the velocity's (GnssSetup::velocity_latency)
+    if (options.use_position && t > d.info.initial.t) {
+      const Eigen::Matrix3d R = fix.PositionCovariance();
+      ScheduledMeasurement s{pos,
+                             {t, GnssFixInWorld(earth, fix.pos), R},
+                             gain_covariance(R, gs.correlated_sigma_pos, gs.correlated_tau_pos)};
+      out.push_back(std::move(s));
+    }
+    if (options.use_velocity && fix.has_velocity && t_v > d.info.initial.t) {
+      const Eigen::Matrix3d R = fix.VelocityCovariance();
+      ScheduledMeasurement s{vel,
+                             {t_v, fix.v_n, R},
+                             gain_covariance(R, gs.correlated_sigma_vel, gs.correlated_tau_vel)};
+      out.push_back(std::move(s));
+    }
+  }
+  // Every further series through its registered kind's model, the aiding rows among them.
+  std::vector<RestWindow> rest;
+  std::vector<MeasurementSeries> series_all = d.series;
+  const std::size_t own = series_all.size();  // the data set's; the aiding rows follow
+  for (MeasurementSeries& s : AidingSeries(d, options.aiding, &rest))
+    series_all.push_back(std::move(s));
+  for (std::size_t si = 0; si < series_all.size(); ++si) {
+    const MeasurementSeries& series = series_all[si];
+    const MeasurementKindInfo* info = FindMeasurementKind(series.kind);
+    if (!info)
+      throw std::invalid_argument("the data set has " + series.kind +
+                                  " measurements but no such kind is registered");
+    models->push_back(info->make(series.params));
+    const MeasurementModel* model = models->back().get();
+    const TimeNs latency = SecondsToNs(series.latency);
+    for (const Measurement& row : series.rows) {
+      Measurement m = row;
+      m.t = row.t - latency;
+      if (m.t <= d.info.initial.t) continue;  // before the start: not used
+      out.push_back({model, std::move(m), {}, false, si >= own});
+    }
+  }
+  std::stable_sort(
+      out.begin(), out.end(),
+      [](const ScheduledMeasurement& a, const ScheduledMeasurement& b) { return a.m.t < b.m.t; });
+  // Mark what lies in a still window (t_start, t_end]; both lists are in time order.
+  std::size_t r = 0;
+  for (ScheduledMeasurement& m : out) {
+    while (r < rest.size() && rest[r].t_end < m.m.t) ++r;
+    m.still = r < rest.size() && m.m.t > rest[r].t_start;
+  }
+  return out;
+}
+
+}  // namespace seanav
