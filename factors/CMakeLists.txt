@@ -1,6 +1,7 @@
 # seanav::factors: Ceres cost functions and manifolds over core's models.
 seanav_add_library(factors
   SOURCES
+    src/first_estimate_cost.cc
     src/imu_factor.cc
     src/marginalization_factor.cc
     src/measurement_factor.cc

@@ -23,6 +23,7 @@ seanav_add_library(solvers
     src/smoothers/batch.cc
     src/smoothers/chain.cc
     src/smoothers/crlb.cc
+    src/smoothers/marginalization.cc
     src/smoothers/smoother_options.cc
     src/smoothers/window.cc
   PUBLIC_DEPS seanav::core

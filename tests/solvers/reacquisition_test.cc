@@ -43,6 +43,7 @@ void Displace(GnssFix* f, const Eigen::Vector3d& dn) {
   f->pos = earth::EcefToGeodetic(e);
 }
 
+// Pointers into t: t must outlive them.
 std::vector<const Innovation*> PositionInnovations(const Trajectory& t) {
   std::vector<const Innovation*> v;
   for (const Innovation& in : t.innovations)
@@ -227,10 +228,11 @@ TEST(Reacquisition, TheWindowTakesTheFourthFixAfterThreeRefusedAndFollowsTheFixe
   EXPECT_NEAR(std::abs(at(200.0).dp_n(0)), 40.0, 2.0);
   EXPECT_LT(std::abs(at(200.0).dp_n(1)), 3.0);
   for (const eval::EpochError& x : e.epochs) ASSERT_TRUE(x.dp_n.allFinite());
-  // Without the outage the window waits ten refused fixes (kReacquireLockout) as the filter.
+  // Without the outage the window waits ten refused fixes (reacquire_lockout) as the filter.
   Dataset c = Harbour();
   const std::size_t jc = MakeLockout(&c, false);
-  const auto pc = PositionInnovations(MakeEstimator("window")->Run(c));
+  const Trajectory tc = MakeEstimator("window")->Run(c);  // kept: pc points into it
+  const auto pc = PositionInnovations(tc);
   for (std::size_t k = jc; k < jc + 10; ++k) EXPECT_TRUE(pc[k]->rejected) << k - jc;
   EXPECT_FALSE(pc[jc + 10]->rejected);
 }

@@ -14,7 +14,6 @@
 //     MarginalizationFactor (Jacobian fixed at this linearization point), and its removal.
 #include <ceres/ceres.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <deque>
@@ -27,6 +26,8 @@
 #include "../chi_square.h"
 #include "../dense_output.h"
 #include "chain.h"
+#include "marginalization.h"
+#include "seanav/factors/first_estimate_cost.h"
 #include "seanav/factors/marginalization_factor.h"
 #include "seanav/factors/measurement_factor.h"
 #include "seanav/factors/prior_factor.h"
@@ -51,63 +52,6 @@ struct Factor {
   std::unique_ptr<ceres::CostFunction> first_estimate;
   ceres::CostFunction* base() const { return inflated ? inflated.get() : cost.get(); }
   const ceres::CostFunction& active() const { return first_estimate ? *first_estimate : *base(); }
-};
-
-// A cost function whose Jacobians with respect to its first five blocks (one state) are those at
-// fixed values x_lin (the state's linearization point in the marginalization prior), its residual
-// and other Jacobians those at the current values: first-estimate Jacobians (Huang, Mourikis and
-// Roumeliotis 2010, "Observability-based rules for designing consistent EKF SLAM estimators";
-// Leutenegger et al. 2015 for the sliding window). The quaternion block's ambient Jacobian is the
-// tangent one at x_lin times MinusJacobian at the current value, so that Ceres' product with
-// PlusJacobian there gives the tangent Jacobian at x_lin back.
-class FirstEstimateCost final : public ceres::CostFunction {
- public:
-  FirstEstimateCost(const ceres::CostFunction* inner, const smoothers::StateBlocks& x_lin)
-      : inner_(inner), x_lin_(x_lin) {
-    set_num_residuals(inner->num_residuals());
-    *mutable_parameter_block_sizes() = inner->parameter_block_sizes();
-  }
-  bool Evaluate(double const* const* p, double* r, double** jac) const override {
-    if (!inner_->Evaluate(p, r, jac)) return false;
-    if (!jac) return true;
-    const int m = num_residuals();
-    const std::size_t nb = parameter_block_sizes().size();
-    std::vector<const double*> q(p, p + nb);
-    smoothers::StateBlocks lin = x_lin_;
-    for (int b = 0; b < 5; ++b) q[static_cast<std::size_t>(b)] = lin.block(b);
-    std::vector<std::vector<double>> j0(5);
-    std::vector<double*> jp(nb, nullptr);
-    for (int b = 0; b < 5; ++b) {
-      if (!jac[b]) continue;
-      j0[static_cast<std::size_t>(b)].resize(
-          static_cast<std::size_t>(m * parameter_block_sizes()[static_cast<std::size_t>(b)]));
-      jp[static_cast<std::size_t>(b)] = j0[static_cast<std::size_t>(b)].data();
-    }
-    std::vector<double> r0(static_cast<std::size_t>(m));
-    if (!inner_->Evaluate(q.data(), r0.data(), jp.data())) return false;
-    static const factors::RightQuaternionManifold kQ;
-    for (int b = 0; b < 5; ++b) {
-      if (!jac[b]) continue;
-      const int size = parameter_block_sizes()[static_cast<std::size_t>(b)];
-      if (b != 1) {
-        std::copy(j0[static_cast<std::size_t>(b)].begin(), j0[static_cast<std::size_t>(b)].end(),
-                  jac[b]);
-        continue;
-      }
-      using Amb = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
-      const Eigen::Map<const Amb> a(j0[1].data(), m, size);
-      Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus;
-      kQ.PlusJacobian(lin.q, plus.data());
-      Eigen::Matrix<double, 3, 4, Eigen::RowMajor> minus;
-      kQ.MinusJacobian(p[1], minus.data());
-      Eigen::Map<Amb>(jac[1], m, size) = (a * plus) * minus;
-    }
-    return true;
-  }
-
- private:
-  const ceres::CostFunction* inner_;
-  smoothers::StateBlocks x_lin_;
 };
 
 // One state in the window, its unary factors (prior or marginalization factor, measurements)
@@ -447,8 +391,8 @@ class Window {
   void MarginalizeFront() {
     constexpr int N = kErrorStateDim;
     Slot& front = win_.front();
-    Eigen::Matrix<double, 2 * N, 2 * N> H = Eigen::Matrix<double, 2 * N, 2 * N>::Zero();
-    Eigen::Matrix<double, 2 * N, 1> g = Eigen::Matrix<double, 2 * N, 1>::Zero();
+    smoothers::PairInformation H = smoothers::PairInformation::Zero();
+    smoothers::PairGradient g = smoothers::PairGradient::Zero();
     {
       const std::vector<double*> p = Blocks(0, false);
       for (const auto& f : front.unary) {
@@ -460,31 +404,7 @@ class Window {
       H += l.J.transpose() * l.J;
       g += l.g;
     }
-    const Matrix15d H00inv = smoothers::InverseSpd(H.topLeftCorner<N, N>(), "marginalization");
-    const Matrix15d H10 = H.bottomLeftCorner<N, N>();
-    Matrix15d Hm = H.bottomRightCorner<N, N>() - H10 * H00inv * H10.transpose();
-    Hm = 0.5 * (Hm + Hm.transpose());
-    const Vector15d gm = g.tail<N>() - H10 * H00inv * g.head<N>();
-    // Square root by eigen-decomposition of the diagonally scaled information (metres and rad/s
-    // differ by 12 orders of magnitude): Hm = D Hs D, D = diag(Hm)^1/2, Hs = V L V^T, so
-    // J = L^1/2 V^T D and r0 = L^-1/2 V^T D^-1 gm; directions below 1e-12 of the largest
-    // eigenvalue of Hs carry no information and are dropped.
-    const Vector15d dm = Hm.diagonal().cwiseMax(1e-300).cwiseSqrt();
-    const Matrix15d Hs = dm.cwiseInverse().asDiagonal() * Hm * dm.cwiseInverse().asDiagonal();
-    const Eigen::SelfAdjointEigenSolver<Matrix15d> eig(Hs);
-    const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-    int kept = 0;
-    for (int i = 0; i < N; ++i) kept += eig.eigenvalues()(i) > floor;
-    Eigen::MatrixXd J(kept, N);
-    Eigen::VectorXd r0(kept);
-    const Vector15d gs = gm.cwiseQuotient(dm);
-    for (int i = 0, row = 0; i < N; ++i) {
-      const double lambda = eig.eigenvalues()(i);
-      if (!(lambda > floor)) continue;
-      J.row(row) = std::sqrt(lambda) * eig.eigenvectors().col(i).transpose() * dm.asDiagonal();
-      r0(row) = eig.eigenvectors().col(i).dot(gs) / std::sqrt(lambda);
-      ++row;
-    }
+    const smoothers::MarginalPrior prior = smoothers::MarginalizeFirst(H, g);
     // Remove the oldest state's factors and blocks.
     for (auto& f : front.unary) problem_->RemoveResidualBlock(f->id);
     problem_->RemoveResidualBlock(front.motion->id);
@@ -499,7 +419,7 @@ class Window {
       blocks[static_cast<std::size_t>(b)].manifold = b == 1 ? &quaternion_ : nullptr;
     }
     auto f = std::make_unique<Factor>();
-    f->cost.reset(factors::MarginalizationFactor::Create(std::move(blocks), r0, J));
+    f->cost.reset(factors::MarginalizationFactor::Create(std::move(blocks), prior.r0, prior.J));
     AddUnary(0, std::move(f));
     if (o_.first_estimate_jacobians) {
       // The new oldest state's other factors: Jacobians of its blocks held at x_lin from now on
@@ -513,7 +433,14 @@ class Window {
         if (h->first_estimate) continue;
         const bool two = h == front_now.motion.get();
         problem_->RemoveResidualBlock(h->id);
-        h->first_estimate = std::make_unique<FirstEstimateCost>(h->base(), front_now.x);
+        std::vector<factors::FirstEstimateCost::Block> held(5);
+        for (int b = 0; b < 5; ++b) {
+          held[static_cast<std::size_t>(b)].x_lin.assign(front_now.x.block(b),
+                                                         front_now.x.block(b) + sizes[b]);
+          held[static_cast<std::size_t>(b)].manifold = b == 1 ? &quaternion_ : nullptr;
+        }
+        h->first_estimate =
+            std::make_unique<factors::FirstEstimateCost>(h->base(), std::move(held));
         h->id = problem_->AddResidualBlock(h->first_estimate.get(), h->loss.get(), Blocks(0, two));
       }
     }
