@@ -149,6 +149,95 @@ TEST(Import, SyntheticLogBecomesALevelBodyFrameDataSet) {
       << back.info.records[0].yaml;
 }
 
+// A car that stands for 2 s, then sets off along a straight line of course `course_deg` at
+// 2 m/s^2 (along its body x, or against it if `backwards`), into imu_go.csv and sol_go.pos; or
+// never moves if `still`.
+void WriteSetOffLog(double course_deg, bool backwards, bool still = false) {
+  const double a = still ? 0.0 : 2.0, t_go = 2.0;
+  const double f_x = backwards ? -a : a;  // body forward specific force while it accelerates
+  std::string csv;
+  char line[200];
+  for (int i = 0; i < 500; ++i) {
+    const double t = 0.01 * i;  // on the data set's base: the first row is t = 0
+    const Eigen::Vector3d w = W_b(i);
+    const double fx = t > t_go ? f_x : 0.0;
+    // sensor = diag(-1, 1, -1) body; the accelerometers in g.
+    std::snprintf(line, sizeof line, "%.17g,0,1,%.17g,%.17g,%.17g,%d\n", -fx / kG, -w.x() / kDeg,
+                  w.y() / kDeg, -w.z() / kDeg, 5000 + 10 * i);
+    csv += line;
+  }
+  Write("imu_go.csv", csv);
+  std::string pos =
+      "% program   : RTKLIB ver.demo5\n"
+      "%  GPST                  latitude(deg) longitude(deg)  height(m)   Q  ns   sdn(m)   "
+      "sde(m)   sdu(m)  sdne(m)  sdeu(m)  sdun(m) age(s)  ratio\n";
+  const earth::Geodetic p0{40.0966268 * kDeg, -105.1474483 * kDeg, 1601.474};
+  const earth::RadiiT<double> rad = earth::Radii(p0.lat);
+  for (int k = 0; k < 23; ++k) {
+    const double sow = 21.499 + 0.25 * k;
+    const double t = sow - 21.729;  // on the data set's base
+    const double dist = t > t_go ? 0.5 * a * (t - t_go) * (t - t_go) : 0.0;
+    const double lat = p0.lat + dist * std::cos(course_deg * kDeg) / (rad.meridian + p0.h);
+    const double lon = p0.lon + dist * std::sin(course_deg * kDeg) /
+                                    ((rad.prime_vertical + p0.h) * std::cos(p0.lat));
+    std::snprintf(line, sizeof line,
+                  "2025/07/08 19:34:%06.3f   %.10f %.10f  1601.4740   1  21   "
+                  "0.0100   0.0100   0.0100   0.0000   0.0000   0.0000   0.00    0.0\n",
+                  sow, lat / kDeg, lon / kDeg);
+    pos += line;
+  }
+  Write("sol_go.pos", pos);
+}
+
+std::string SetOffConfig() {
+  std::string c = Config();
+  c.replace(c.find("imu.csv"), 7, "imu_go.csv");
+  c.replace(c.find("sol.pos"), 7, "sol_go.pos");
+  c.replace(c.find("yaw_deg: 90"), 11, "yaw_deg: first_course");
+  return c;
+}
+
+TEST(Import, FirstCourseGivesTheYawOfTheFirstMetresAndTurnsItForAReversingStart) {
+  Write("map.yaml",
+        "fields: 7\ntime: {column: 7, unit: ms}\naccel: {columns: [1, 2, 3], unit: g}\n"
+        "gyro: {columns: [4, 5, 6], unit: deg/s}\n");
+  Write("import_go.yaml", SetOffConfig());
+  for (const bool backwards : {false, true}) {
+    WriteSetOffLog(30.0, backwards);
+    const ImportConfig c = ReadImportConfig((Dir() / "import_go.yaml").string());
+    EXPECT_TRUE(c.initial_yaw_first_course);
+    ImportReport rep;
+    const Dataset d = ImportLog(c, &rep);
+    ASSERT_TRUE(rep.first_course.used);
+    // 2 m at 2 m/s^2 from 2 s: at 3.41 s, the first fix after it at 3.521 s.
+    EXPECT_NEAR(rep.first_course.t_s, 3.521, 1e-3);
+    EXPECT_NEAR(rep.first_course.course_deg, 30.0, 1e-3);
+    EXPECT_EQ(rep.first_course.backwards, backwards);
+    // The IMU's forward velocity from the last fix within 0.2 m (at 2.271 s, 0.07 m out) to
+    // that fix: 2 m/s^2 x (3.521 - 2.271) s, backwards negative.
+    EXPECT_NEAR(rep.first_course.set_off_s, 2.271, 1e-3);
+    EXPECT_NEAR(rep.first_course.imu_forward_m_s, (backwards ? -2.0 : 2.0) * 1.25, 0.02);
+    const double yaw = backwards ? -150.0 : 30.0;
+    EXPECT_NEAR(rep.first_course.yaw_deg, yaw, 1e-3);
+    const so3::EulerZYX<double> e = so3::EulerFromMatrix(d.info.initial.q_nb.toRotationMatrix());
+    EXPECT_NEAR(e.yaw, yaw * kDeg, 1e-5);
+    const auto lines = rep.Lines();
+    bool said = false;
+    for (const std::string& l : lines)
+      said = said || (l.find("initial yaw") != std::string::npos &&
+                      l.find(backwards ? "backwards" : "forwards") != std::string::npos);
+    EXPECT_TRUE(said);
+  }
+  // A platform that never moves 2 m has no first course: an error that says so.
+  WriteSetOffLog(30.0, false, true);
+  try {
+    ImportLog(ReadImportConfig((Dir() / "import_go.yaml").string()), nullptr);
+    ADD_FAILURE() << "expected a DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("never moves 2"), std::string::npos) << e.what();
+  }
+}
+
 void Put32(std::string* s, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) s->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
 }

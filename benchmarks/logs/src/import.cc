@@ -136,6 +136,8 @@ std::string ImportConfig::Validate() const {
     return "imu.noise: the gyro and accelerometer white noise must be > 0";
   if (const std::string e = imu_unmodelled.Validate(); !e.empty()) return "imu.unmodelled: " + e;
   if (!(level_s > 0.0) || level_s > 600.0) return "initial.level_s: expected (0, 600] s";
+  if (!(course_distance_m >= 0.5) || course_distance_m > 100.0)
+    return "initial.course_distance_m: expected [0.5, 100] m";
   if (!(gnss_latency_s >= 0.0) || gnss_latency_s > 1.0) return "gnss.latency_s: expected [0, 1] s";
   if (gnss_velocity_latency_s &&
       (!(*gnss_velocity_latency_s >= 0.0) || *gnss_velocity_latency_s > 1.0))
@@ -297,9 +299,14 @@ ImportConfig ReadImportConfig(const std::string& path) {
 
   if (const YAML::Node in = y["initial"]) {
     r.Keys(in, "initial",
-           {"yaw_deg", "level_s", "sigma_pos_m", "sigma_vel_m_s", "sigma_att_deg",
-            "sigma_gyro_bias_rad_s", "sigma_accel_bias_m_s2"});
-    c.initial_yaw_deg = r.Number(in, "yaw_deg", "initial", 0.0);
+           {"yaw_deg", "course_distance_m", "level_s", "sigma_pos_m", "sigma_vel_m_s",
+            "sigma_att_deg", "sigma_gyro_bias_rad_s", "sigma_accel_bias_m_s2"});
+    const YAML::Node yaw = in["yaw_deg"];
+    if (yaw && yaw.IsScalar() && yaw.Scalar() == "first_course")
+      c.initial_yaw_first_course = true;
+    else
+      c.initial_yaw_deg = r.Number(in, "yaw_deg", "initial", 0.0);
+    c.course_distance_m = r.Number(in, "course_distance_m", "initial", c.course_distance_m);
     c.level_s = r.Number(in, "level_s", "initial", 1.0);
     c.initial_sigma.pos = r.Vec3(in, "sigma_pos_m", "initial", c.initial_sigma.pos);
     c.initial_sigma.vel = r.Vec3(in, "sigma_vel_m_s", "initial", c.initial_sigma.vel);
@@ -422,7 +429,55 @@ std::vector<std::string> ImportReport::Lines() const {
     << level_f_b.z() << ") m/s^2, |f| - g = " << level_f_b.norm() - level_gravity_m_s2
     << " m/s^2 (upright and level at rest: about (0, 0, -g))";
   out.push_back(o.str());
+  if (first_course.used) {
+    o.str("");
+    o << "initial yaw: " << first_course.yaw_deg << " deg, the course of the first metres from "
+      << first_course.set_off_s << " s to " << first_course.t_s << " s (" << first_course.course_deg
+      << " deg), set off " << (first_course.backwards ? "backwards" : "forwards")
+      << " (the IMU's forward velocity " << first_course.imu_forward_m_s << " m/s)";
+    out.push_back(o.str());
+  }
   return out;
+}
+
+// `initial.yaw_deg: first_course` (ImportConfig): the course of the antenna's first
+// course_distance_m from its position at t = 0 (f0), and whether the platform set off forwards:
+// the forward velocity the IMU gained from the set-off (the last fix within 0.2 m of the start)
+// to that fix, from the forward specific force less its mean at rest (which holds the bias and
+// the gravity of the levelled tilt). Throws DataError if the antenna never moves that far.
+static ImportReport::FirstCourse FirstCourse(const Dataset& d, const GnssFix& f0,
+                                             const Eigen::Vector3d& f_rest, const ImportConfig& c) {
+  const earth::RadiiT<double> rad = earth::Radii(f0.pos.lat);
+  auto ne = [&](const GnssFix& f) {
+    return Eigen::Vector2d(
+        (f.pos.lat - f0.pos.lat) * (rad.meridian + f0.pos.h),
+        (f.pos.lon - f0.pos.lon) * (rad.prime_vertical + f0.pos.h) * std::cos(f0.pos.lat));
+  };
+  ImportReport::FirstCourse out;
+  out.used = true;
+  TimeNs set_off = d.gnss.front().t;
+  for (const GnssFix& f : d.gnss) {
+    if (f.t < 0) continue;
+    const Eigen::Vector2d x = ne(f);
+    if (x.norm() < 0.2) set_off = f.t;
+    if (x.norm() < c.course_distance_m) continue;
+    out.course_deg = std::atan2(x.y(), x.x()) / kDeg;
+    out.t_s = NsToSeconds(f.t);
+    out.set_off_s = NsToSeconds(set_off);
+    double v = 0.0;
+    for (std::size_t i = 1; i < d.imu.size(); ++i) {
+      if (d.imu[i].t <= set_off) continue;
+      if (d.imu[i].t > f.t) break;
+      v += (d.imu[i].f_b.x() - f_rest.x()) * NsToSeconds(d.imu[i].t - d.imu[i - 1].t);
+    }
+    out.imu_forward_m_s = v;
+    out.backwards = v < 0.0;
+    out.yaw_deg = out.course_deg + (out.backwards ? 180.0 : 0.0);
+    if (out.yaw_deg > 180.0) out.yaw_deg -= 360.0;
+    return out;
+  }
+  throw DataError(c.source + ": initial.yaw_deg: first_course: the antenna never moves " +
+                  std::to_string(c.course_distance_m) + " m from where it is at t = 0");
 }
 
 Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
@@ -614,7 +669,12 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   // (Groves 2013, Eq. 5.101-5.102: levelling).
   const double roll = std::atan2(-f_mean.y(), -f_mean.z());
   const double pitch = std::atan2(f_mean.x(), std::hypot(f_mean.y(), f_mean.z()));
-  ini.q_nb = so3::QuatFromEuler(c.initial_yaw_deg * kDeg, pitch, roll);
+  double yaw_deg = c.initial_yaw_deg;
+  if (c.initial_yaw_first_course) {
+    rep.first_course = FirstCourse(d, f0, f_mean, c);
+    yaw_deg = rep.first_course.yaw_deg;
+  }
+  ini.q_nb = so3::QuatFromEuler(yaw_deg * kDeg, pitch, roll);
   // The IMU's position: the antenna's less the lever arm, turned into n.
   const Eigen::Vector3d d_n = ini.q_nb * gs.lever_arm_b;
   const earth::RadiiT<double> rad = earth::Radii(f0.pos.lat);
@@ -666,6 +726,14 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
   if (rep.velocity_latency_auto)
     em << YAML::Key << "gnss_velocity_latency" << YAML::Value
        << ("auto: " + rep.velocity_latency.Describe());
+  if (rep.first_course.used) {
+    const ImportReport::FirstCourse& fc = rep.first_course;
+    em << YAML::Key << "initial_yaw" << YAML::Value
+       << ("first_course: " + FormatDouble(fc.yaw_deg) + " deg, the course from " +
+           FormatDouble(fc.set_off_s) + " s to " + FormatDouble(fc.t_s) + " s, set off " +
+           (fc.backwards ? "backwards" : "forwards") + " (IMU forward velocity " +
+           FormatDouble(fc.imu_forward_m_s) + " m/s)");
+  }
   em << YAML::EndMap;
   DatasetRecord rec;
   rec.path = "import";

@@ -61,7 +61,7 @@ gnss:
   velocity_latency_s: auto     # the .pos's velocities lag its positions (docs/logs.md)
 initial:
   level_s: 10                  # the car is at rest for the first ~37 s
-  yaw_deg: -6                  # the course of the first metres driven (19:34:58 GPST)
+  yaw_deg: first_course       # the course of its first 2 m driven (-4.48 deg; the batch: -5.2 +- 0.9 at rest)
   sigma_pos_m: [0.05, 0.05, 0.1]
   sigma_vel_m_s: [0.05, 0.05, 0.05]
   sigma_att_deg: [2, 2, 10]

@@ -91,6 +91,12 @@ struct ImportConfig {
   // force over `level_s` (the vehicle at rest or moving steadily), yaw as given: a real log has
   // no initial heading. seanav-import can replace it by an alignment (solvers/alignment.h).
   double initial_yaw_deg = 0.0;
+  /// `initial.yaw_deg: first_course`: the yaw is the course of the first `course_distance_m`
+  /// the antenna moves from where it was at t = 0, for a platform that starts at rest and whose
+  /// heading is its course when it sets off (a car; a vessel without drift), turned by 180 deg
+  /// if the IMU says it set off backwards (ImportReport::first_course).
+  bool initial_yaw_first_course = false;
+  double course_distance_m = 2.0;
   double level_s = 1.0;
   InitialSigmas initial_sigma;
   Eigen::Vector3d initial_sigma_b_g = Eigen::Vector3d::Zero();  ///< rad/s (0: the noise prior)
@@ -146,6 +152,17 @@ struct ImportReport {
   /// reads about (0, 0, -g)).
   Eigen::Vector3d level_f_b = Eigen::Vector3d::Zero();
   double level_gravity_m_s2 = 0.0;
+  /// `initial.yaw_deg: first_course`: the course found (deg from north), the time (s) of the
+  /// first fix `course_distance_m` from the start, the time the antenna last was within 0.2 m of
+  /// it (the set-off), and the forward velocity the IMU gained between the two (m/s: the integral
+  /// of the forward specific force less its mean over the levelling window; negative: backwards,
+  /// and the yaw is the course + 180 deg).
+  struct FirstCourse {
+    bool used = false;
+    double course_deg = 0.0, yaw_deg = 0.0;
+    double t_s = 0.0, set_off_s = 0.0, imu_forward_m_s = 0.0;
+    bool backwards = false;
+  } first_course;
   std::vector<std::string> Lines() const;  ///< the report as text
 };
 
