@@ -15,6 +15,7 @@ seanav_add_library(core
     src/noise.cc
     src/preintegration.cc
     src/state.cc
+    src/state_layout.cc
     src/stationarity.cc
     src/trajectory_io.cc
     src/tum.cc
