@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "json_util.h"
 #include "seanav/core/so3.h"
 #include "seanav/eval/consistency.h"
 #include "seanav/eval/dropped.h"
@@ -25,8 +26,6 @@ using nlohmann::json;
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-json Num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 double ThreadCpuSeconds() {
   timespec ts{};
@@ -56,25 +55,7 @@ Timed RunTimed(const EstimatorEntry& e, const OptionValues& o, const Dataset& d)
 // NIS and whiteness per kind, refusals and re-acquisitions: what a real log can say of an
 // estimator's own uncertainty.
 json Consistency(const Trajectory& t) {
-  json j;
-  std::size_t rejected = 0, reacquired = 0;
-  for (const Innovation& in : t.innovations) {
-    rejected += in.rejected;
-    reacquired += in.reacquire_scale > 0.0;
-  }
-  j["rejected"] = rejected;
-  j["reacquisitions"] = reacquired;
-  json nis = json::array();
-  if (!t.innovations.empty())
-    for (const eval::NisKindResult& k : eval::ComputeNis(t.innovations).kinds)
-      nis.push_back({{"kind", k.kind},
-                     {"dof", k.dof},
-                     {"count", k.count},
-                     {"rejected", k.rejected},
-                     {"mean", Num(k.mean_nis)},
-                     {"frac_inside", Num(k.frac_inside)},
-                     {"white_frac", Num(k.whiteness.frac_inside)}});
-  j["nis"] = nis;
+  json j = InnovationSummary(t, true);
   j["log"] = t.log;
   return j;
 }

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "json_util.h"
 #include "seanav/eval/consistency.h"
 
 namespace seanav::bench {
@@ -21,7 +22,6 @@ using nlohmann::json;
 namespace {
 
 double Get(const json& j) { return j.is_number() ? j.get<double>() : NAN; }
-json Num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 json StatJson(const Stat& s) {
   return {
       {"n", s.n}, {"mean", Num(s.mean)}, {"se", Num(s.se)}, {"lo", Num(s.lo)}, {"hi", Num(s.hi)}};

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "json_util.h"
 #include "seanav/bench/sim_version.h"  // generated: SEANAV_SIM_SOURCE_HASH
 #include "seanav/core/csv.h"
 #include "seanav/core/imu_faults.h"
@@ -40,7 +41,6 @@ double ThreadCpuSeconds() {
 }
 
 // A number for results.json: NaN and infinities become null (JSON has no NaN).
-json Num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -145,26 +145,12 @@ json Score(const Dataset& d, const Trajectory& t, const std::string& label, cons
     r["bound"] = bound_kind;
   }
   // Innovations: NIS per kind, gate rejections, re-acquisitions.
-  std::size_t rejected = 0, reacquired = 0;
-  for (const Innovation& in : t.innovations) {
-    rejected += in.rejected;
-    reacquired += in.reacquire_scale > 0.0;
-  }
-  m["rejected"] = rejected;
-  m["reacquisitions"] = reacquired;
-  json nis = json::array();
-  if (!t.innovations.empty())
-    for (const eval::NisKindResult& k : eval::ComputeNis(t.innovations).kinds) {
-      nis.push_back({{"kind", k.kind},
-                     {"dof", k.dof},
-                     {"count", k.count},
-                     {"rejected", k.rejected},
-                     {"mean", Num(k.mean_nis)},
-                     {"frac_inside", Num(k.frac_inside)}});
-      m["nis_" + k.kind] = Num(k.mean_nis);
-    }
+  const json inn = InnovationSummary(t, false);
+  m["rejected"] = inn["rejected"];
+  m["reacquisitions"] = inn["reacquisitions"];
+  for (const json& k : inn["nis"]) m["nis_" + k["kind"].get<std::string>()] = k["mean"];
   r["metrics"] = m;
-  r["nis"] = nis;
+  r["nis"] = inn["nis"];
   // Outages: the largest horizontal error strictly inside each gap (dense output where the
   // estimator has it, else its epochs).
   json outages = json::array();

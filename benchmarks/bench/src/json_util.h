@@ -1,0 +1,39 @@
+// What the bench's runs, real-log runs and reports write into results.json the same way.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <nlohmann/json.hpp>
+
+#include "seanav/core/estimate.h"
+#include "seanav/eval/consistency.h"
+
+namespace seanav::bench {
+
+/// A number, or null where it is not finite (JSON has no NaN or inf).
+inline nlohmann::json Num(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
+/// An estimator's innovations: {"rejected": gate refusals, "reacquisitions": count, "nis": one
+/// {kind, dof, count, rejected, mean, frac_inside[, white_frac]} per kind (eval::ComputeNis)}.
+/// `whiteness`: also the share of autocorrelation lags in the white band (the real logs' check).
+inline nlohmann::json InnovationSummary(const Trajectory& t, bool whiteness) {
+  std::size_t rejected = 0, reacquired = 0;
+  for (const Innovation& in : t.innovations) {
+    rejected += in.rejected;
+    reacquired += in.reacquire_scale > 0.0;
+  }
+  nlohmann::json nis = nlohmann::json::array();
+  if (!t.innovations.empty())
+    for (const eval::NisKindResult& k : eval::ComputeNis(t.innovations).kinds) {
+      nlohmann::json j = {{"kind", k.kind},          {"dof", k.dof},
+                          {"count", k.count},        {"rejected", k.rejected},
+                          {"mean", Num(k.mean_nis)}, {"frac_inside", Num(k.frac_inside)}};
+      if (whiteness) j["white_frac"] = Num(k.whiteness.frac_inside);
+      nis.push_back(j);
+    }
+  return {{"rejected", rejected}, {"reacquisitions", reacquired}, {"nis", nis}};
+}
+
+}  // namespace seanav::bench
