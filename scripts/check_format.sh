@@ -16,15 +16,26 @@ if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
 else
   mapfile -t files < <(find . -path ./build -prune -o \( -name '*.h' -o -name '*.cc' \) -print | sed 's|^\./||' | sort)
 fi
+existing=()
+for f in "${files[@]}"; do [ -f "$f" ] && existing+=("$f"); done
+# One clang-format process per 100 files, not one per file: its start-up was nearly all of the
+# check's time (about 60 s for 230 files in each CI stage; 2 s now).
 bad=()
-for f in "${files[@]}"; do
-  [ -f "$f" ] || continue
+if [ ${#existing[@]} -gt 0 ]; then
   if [ $fix -eq 1 ]; then
-    clang-format -i "$f"
-  elif ! clang-format --dry-run -Werror "$f" >/dev/null 2>&1; then
-    bad+=("$f")
+    printf '%s\0' "${existing[@]}" | xargs -0 -n 100 clang-format -i
+  else
+    rc=0
+    err=$(printf '%s\0' "${existing[@]}" | xargs -0 -n 100 clang-format --dry-run -Werror 2>&1 >/dev/null) || rc=$?
+    # A violation reads "FILE:LINE:COL: error: code should be clang-formatted [...]".
+    mapfile -t bad < <(printf '%s\n' "$err" | sed -n 's/^\(.*\):[0-9]*:[0-9]*: error: .*clang-format.*/\1/p' | sort -u)
+    if [ $rc -ne 0 ] && [ ${#bad[@]} -eq 0 ]; then
+      echo "check_format: clang-format failed (exit $rc) without naming a file:" >&2
+      printf '%s\n' "$err" | head -20 >&2
+      exit 1
+    fi
   fi
-done
+fi
 if [ ${#bad[@]} -gt 0 ]; then
   echo "check_format: ${#bad[@]} of ${#files[@]} files are not clang-format clean:" >&2
   printf '  %s\n' "${bad[@]}" >&2

@@ -50,6 +50,9 @@ set_tests_properties(install.FindPackageConsumer PROPERTIES TIMEOUT 600)
 
 # Every C++ file clang-format clean (.clang-format; fix with scripts/check_format.sh --fix).
 add_test(NAME format.ClangFormat COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh ${PROJECT_SOURCE_DIR})
+# The check itself fails on an unformatted file and names it (tests/scripts/check_format_test.sh).
+add_test(NAME format.CheckFindsAnUnformattedFile
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_format_test.sh ${PROJECT_SOURCE_DIR})
 
 # The command-line programs end to end (help, errors, simulate -> run, seanav-paper figures).
 if(SEANAV_BUILD_BENCHMARKS)
