@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "json_util.h"
+#include "bench_common.h"
 #include "seanav/core/so3.h"
 #include "seanav/eval/consistency.h"
 #include "seanav/eval/dropped.h"
@@ -24,14 +24,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
-
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 struct Timed {
   Trajectory t;

@@ -11,7 +11,7 @@
 #include <set>
 #include <sstream>
 
-#include "json_util.h"
+#include "bench_common.h"
 #include "seanav/eval/consistency.h"
 
 namespace seanav::bench {

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "json_util.h"
+#include "bench_common.h"
 #include "seanav/bench/sim_version.h"  // generated: SEANAV_SIM_SOURCE_HASH
 #include "seanav/core/csv.h"
 #include "seanav/core/imu_faults.h"
@@ -31,16 +31,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
-
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-// A number for results.json: NaN and infinities become null (JSON has no NaN).
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

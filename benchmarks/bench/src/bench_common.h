@@ -1,5 +1,8 @@
-// What the bench's runs, real-log runs and reports write into results.json the same way.
+// What the bench's sources share: the simulated runs (runner.cc), the real logs (real_logs.cc)
+// and the reports (results.cc) write results.json the same way and time runs the same way.
 #pragma once
+
+#include <time.h>
 
 #include <cmath>
 #include <cstddef>
@@ -9,6 +12,15 @@
 #include "seanav/eval/consistency.h"
 
 namespace seanav::bench {
+
+inline constexpr double kRadToDeg = 180.0 / M_PI;
+
+/// CPU seconds of the calling thread (a run is single-threaded; jobs run side by side).
+inline double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 /// A number, or null where it is not finite (JSON has no NaN or inf).
 inline nlohmann::json Num(double x) {
