@@ -151,9 +151,9 @@ TEST(Import, SyntheticLogBecomesALevelBodyFrameDataSet) {
 
 // A car that stands for 2 s, then sets off along a straight line of course `course_deg` at
 // 2 m/s^2 (along its body x, or against it if `backwards`), into imu_go.csv and sol_go.pos; or
-// never moves if `still`.
-void WriteSetOffLog(double course_deg, bool backwards, bool still = false) {
-  const double a = still ? 0.0 : 2.0, t_go = 2.0;
+// never moves if `still`; or, if `cruising`, moves at a constant 3 m/s from before the start.
+void WriteSetOffLog(double course_deg, bool backwards, bool still = false, bool cruising = false) {
+  const double a = still || cruising ? 0.0 : 2.0, t_go = 2.0;
   const double f_x = backwards ? -a : a;  // body forward specific force while it accelerates
   std::string csv;
   char line[200];
@@ -176,7 +176,9 @@ void WriteSetOffLog(double course_deg, bool backwards, bool still = false) {
   for (int k = 0; k < 23; ++k) {
     const double sow = 21.499 + 0.25 * k;
     const double t = sow - 21.729;  // on the data set's base
-    const double dist = t > t_go ? 0.5 * a * (t - t_go) * (t - t_go) : 0.0;
+    const double dist = cruising   ? 3.0 * (t + 1.0)
+                        : t > t_go ? 0.5 * a * (t - t_go) * (t - t_go)
+                                   : 0.0;
     const double lat = p0.lat + dist * std::cos(course_deg * kDeg) / (rad.meridian + p0.h);
     const double lon = p0.lon + dist * std::sin(course_deg * kDeg) /
                                     ((rad.prime_vertical + p0.h) * std::cos(p0.lat));
@@ -213,6 +215,7 @@ TEST(Import, FirstCourseGivesTheYawOfTheFirstMetresAndTurnsItForAReversingStart)
     EXPECT_NEAR(rep.first_course.t_s, 3.521, 1e-3);
     EXPECT_NEAR(rep.first_course.course_deg, 30.0, 1e-3);
     EXPECT_EQ(rep.first_course.backwards, backwards);
+    EXPECT_TRUE(rep.first_course.direction_known);
     // The IMU's forward velocity from the last fix within 0.2 m (at 2.271 s, 0.07 m out) to
     // that fix: 2 m/s^2 x (3.521 - 2.271) s, backwards negative.
     EXPECT_NEAR(rep.first_course.set_off_s, 2.271, 1e-3);
@@ -226,6 +229,21 @@ TEST(Import, FirstCourseGivesTheYawOfTheFirstMetresAndTurnsItForAReversingStart)
     for (const std::string& l : lines)
       said = said || (l.find("initial yaw") != std::string::npos &&
                       l.find(backwards ? "backwards" : "forwards") != std::string::npos);
+    EXPECT_TRUE(said);
+  }
+  // Already moving at a constant speed at the start: the IMU gains nothing, so it cannot tell
+  // the direction; forwards is assumed and said.
+  WriteSetOffLog(30.0, false, false, true);
+  {
+    ImportReport rep;
+    ImportLog(ReadImportConfig((Dir() / "import_go.yaml").string()), &rep);
+    EXPECT_NEAR(rep.first_course.course_deg, 30.0, 1e-3);
+    EXPECT_FALSE(rep.first_course.direction_known);
+    EXPECT_FALSE(rep.first_course.backwards);
+    EXPECT_NEAR(rep.first_course.yaw_deg, 30.0, 1e-3);
+    bool said = false;
+    for (const std::string& l : rep.Lines())
+      said = said || l.find("forwards assumed") != std::string::npos;
     EXPECT_TRUE(said);
   }
   // A platform that never moves 2 m has no first course: an error that says so.

@@ -434,7 +434,9 @@ std::vector<std::string> ImportReport::Lines() const {
     o << "initial yaw: " << first_course.yaw_deg << " deg, the course of the first metres from "
       << first_course.set_off_s << " s to " << first_course.t_s << " s (" << first_course.course_deg
       << " deg), set off " << (first_course.backwards ? "backwards" : "forwards")
-      << " (the IMU's forward velocity " << first_course.imu_forward_m_s << " m/s)";
+      << " (the IMU's forward velocity " << first_course.imu_forward_m_s << " m/s, the mean speed "
+      << first_course.mean_speed_m_s << " m/s"
+      << (first_course.direction_known ? "" : ": too little to tell, forwards assumed") << ")";
     out.push_back(o.str());
   }
   return out;
@@ -456,10 +458,11 @@ static ImportReport::FirstCourse FirstCourse(const Dataset& d, const GnssFix& f0
   ImportReport::FirstCourse out;
   out.used = true;
   TimeNs set_off = d.gnss.front().t;
+  Eigen::Vector2d x_set_off = ne(d.gnss.front());
   for (const GnssFix& f : d.gnss) {
     if (f.t < 0) continue;
     const Eigen::Vector2d x = ne(f);
-    if (x.norm() < 0.2) set_off = f.t;
+    if (x.norm() < 0.2) set_off = f.t, x_set_off = x;
     if (x.norm() < c.course_distance_m) continue;
     out.course_deg = std::atan2(x.y(), x.x()) / kDeg;
     out.t_s = NsToSeconds(f.t);
@@ -471,7 +474,13 @@ static ImportReport::FirstCourse FirstCourse(const Dataset& d, const GnssFix& f0
       v += (d.imu[i].f_b.x() - f_rest.x()) * NsToSeconds(d.imu[i].t - d.imu[i - 1].t);
     }
     out.imu_forward_m_s = v;
-    out.backwards = v < 0.0;
+    // Setting off from rest, the IMU gains the speed reached, about twice the mean speed since
+    // the set-off. A gain below 0.3 of the mean speed tells nothing (the platform was already
+    // moving, or the IMU's noise wins): forwards is assumed, and said.
+    const double dt = NsToSeconds(f.t - set_off);
+    out.mean_speed_m_s = dt > 0.0 ? (x - x_set_off).norm() / dt : 0.0;
+    out.direction_known = out.mean_speed_m_s > 0.0 && std::abs(v) >= 0.3 * out.mean_speed_m_s;
+    out.backwards = out.direction_known && v < 0.0;
     out.yaw_deg = out.course_deg + (out.backwards ? 180.0 : 0.0);
     if (out.yaw_deg > 180.0) out.yaw_deg -= 360.0;
     return out;
@@ -731,8 +740,10 @@ Dataset ImportLog(const ImportConfig& c, ImportReport* report) {
     em << YAML::Key << "initial_yaw" << YAML::Value
        << ("first_course: " + FormatDouble(fc.yaw_deg) + " deg, the course from " +
            FormatDouble(fc.set_off_s) + " s to " + FormatDouble(fc.t_s) + " s, set off " +
-           (fc.backwards ? "backwards" : "forwards") + " (IMU forward velocity " +
-           FormatDouble(fc.imu_forward_m_s) + " m/s)");
+           (fc.backwards ? "backwards" : "forwards") +
+           (fc.direction_known ? "" : " (assumed: the IMU could not tell)") +
+           " (IMU forward velocity " + FormatDouble(fc.imu_forward_m_s) + " m/s, mean speed " +
+           FormatDouble(fc.mean_speed_m_s) + " m/s)");
   }
   em << YAML::EndMap;
   DatasetRecord rec;

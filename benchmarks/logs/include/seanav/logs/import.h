@@ -156,12 +156,14 @@ struct ImportReport {
   /// first fix `course_distance_m` from the start, the time the antenna last was within 0.2 m of
   /// it (the set-off), and the forward velocity the IMU gained between the two (m/s: the integral
   /// of the forward specific force less its mean over the levelling window; negative: backwards,
-  /// and the yaw is the course + 180 deg).
+  /// and the yaw is the course + 180 deg), against the mean speed since the set-off: a gain
+  /// below 0.3 of it tells nothing (already moving at the start, or noise), and forwards is
+  /// assumed (direction_known false).
   struct FirstCourse {
     bool used = false;
     double course_deg = 0.0, yaw_deg = 0.0;
-    double t_s = 0.0, set_off_s = 0.0, imu_forward_m_s = 0.0;
-    bool backwards = false;
+    double t_s = 0.0, set_off_s = 0.0, imu_forward_m_s = 0.0, mean_speed_m_s = 0.0;
+    bool backwards = false, direction_known = false;
   } first_course;
   std::vector<std::string> Lines() const;  ///< the report as text
 };
