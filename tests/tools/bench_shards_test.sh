@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# seanav-bench beyond one machine: a suite run as 4 shards by GNU parallel and merged equals the
+# seanav-bench beyond one machine: a suite run as 3 shards by GNU parallel and merged equals the
 # suite run at once (results.json without its timing, report.md before its "## Time" section,
 # and every per-run CSV). Then compare finds no change between the two.
 # Usage: bench_shards_test.sh BIN_DIR WORK_DIR SUITE_FILE
@@ -13,9 +13,9 @@ rm -rf "$WORK" && mkdir -p "$WORK"
 
 # The GNU parallel one-liner of docs/benchmarks.md: one single-threaded job per shard.
 parallel -j 2 --halt now,fail=1 \
-  "$BIN/seanav-bench" --suite "$SUITE" --shard {}/4 --out "$WORK/shard{}" --no-cache --no-plots -q \
-  ::: 1 2 3 4 >"$WORK/shards.log"
-"$BIN/seanav-bench" merge --out "$WORK/merged" "$WORK"/shard{1,2,3,4} --no-plots -q >"$WORK/merge.txt"
+  "$BIN/seanav-bench" --suite "$SUITE" --shard {}/3 --out "$WORK/shard{}" --no-cache --no-plots -q \
+  ::: 1 2 3 >"$WORK/shards.log"
+"$BIN/seanav-bench" merge --out "$WORK/merged" "$WORK"/shard{1,2,3} --no-plots -q >"$WORK/merge.txt"
 "$BIN/seanav-bench" --suite "$SUITE" --out "$WORK/whole" --jobs 2 --no-cache --no-plots -q >"$WORK/whole.txt"
 
 $PY - "$WORK" <<'PYEOF'
@@ -29,7 +29,7 @@ def strip(j):
     return j
 a = strip(json.load(open(f"{w}/whole/results.json")))
 b = strip(json.load(open(f"{w}/merged/results.json")))
-assert len(a["runs"]) == 8, len(a["runs"])
+assert len(a["runs"]) == 4, len(a["runs"])
 for k in a:
     if a[k] != b.get(k):
         sys.exit(f"results.json differ in '{k}'")
@@ -37,9 +37,10 @@ assert a == b
 ra = open(f"{w}/whole/report.md").read().split("## Time")[0]
 rb = open(f"{w}/merged/report.md").read().split("## Time")[0]
 assert ra == rb, "report.md differs before ## Time"
-shards = [json.load(open(f"{w}/shard{i}/results.json")) for i in range(1, 5)]
-assert sorted(r["index"] for s in shards for r in s["runs"]) == list(range(8))
-print("sharded and merged == one run: results.json (without timing), report.md, 8 runs")
+shards = [json.load(open(f"{w}/shard{i}/results.json")) for i in range(1, 4)]
+assert [len(s["runs"]) for s in shards] == [2, 1, 1], [len(s["runs"]) for s in shards]
+assert sorted(r["index"] for s in shards for r in s["runs"]) == list(range(4))
+print("sharded and merged == one run: results.json (without timing), report.md, 4 runs")
 PYEOF
 diff -r "$WORK/whole/runs" "$WORK/merged/runs"
 # The merged table as printed equals the one run's, timing aside.
