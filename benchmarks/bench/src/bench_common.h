@@ -4,10 +4,17 @@
 
 #include <time.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
 
+#include "seanav/core/dataset.h"
 #include "seanav/core/estimate.h"
 #include "seanav/eval/consistency.h"
 
@@ -20,6 +27,27 @@ inline double ThreadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// A name part no other thread or run of this process picks: the thread's id and the clock, hex.
+inline std::string UniqueSuffix() {
+  std::ostringstream s;
+  s << std::hex << std::hash<std::thread::id>{}(std::this_thread::get_id()) << "."
+    << std::chrono::steady_clock::now().time_since_epoch().count();
+  return s.str();
+}
+
+/// The data set as the estimators see it from its files, as seanav-run would (the files' decimal
+/// text rounds some values in the last digit): written to `dir` and read back. `dir` is removed
+/// if either fails; otherwise it is the caller's.
+inline Dataset ThroughFiles(const Dataset& d, const std::filesystem::path& dir) {
+  try {
+    WriteDataset(d, dir.string());
+    return ReadDataset(dir.string());
+  } catch (...) {
+    std::filesystem::remove_all(dir);
+    throw;
+  }
 }
 
 /// A number, or null where it is not finite (JSON has no NaN or inf).

@@ -107,18 +107,8 @@ json RunLog(const Suite& suite, std::size_t index, const std::string& out_dir) {
   Dataset d;
   {
     const Dataset imported = logs::ImportLog(config, &rep);
-    std::ostringstream name;
-    name << "seanav_bench_log_" << std::hex
-         << std::hash<std::thread::id>{}(std::this_thread::get_id()) << "_"
-         << std::chrono::steady_clock::now().time_since_epoch().count();
-    const fs::path tmp = fs::temp_directory_path() / name.str();
-    try {
-      WriteDataset(imported, tmp.string());
-      d = ReadDataset(tmp.string());
-    } catch (...) {
-      fs::remove_all(tmp);
-      throw;
-    }
+    const fs::path tmp = fs::temp_directory_path() / ("seanav_bench_log_" + UniqueSuffix());
+    d = ThroughFiles(imported, tmp);
     fs::remove_all(tmp);
   }
   r["import"] = rep.Lines();

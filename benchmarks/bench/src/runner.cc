@@ -262,21 +262,10 @@ Dataset RunDataset(const Run& run, double truth_rate_hz, const DatasetCache& cac
   // files' decimal text rounds some values in the last digit, so a run reads the same numbers
   // whether its data set came from the cache or was just simulated. Written beside its place and
   // renamed, so a crash or a parallel writer leaves no partial entry.
-  std::ostringstream tmp_name;
-  tmp_name << hash << ".tmp." << std::hex
-           << std::hash<std::thread::id>{}(std::this_thread::get_id()) << "."
-           << std::chrono::steady_clock::now().time_since_epoch().count();
-  const fs::path tmp =
-      (cache.dir.empty() ? fs::temp_directory_path() : fs::path(cache.dir)) / tmp_name.str();
+  const fs::path tmp = (cache.dir.empty() ? fs::temp_directory_path() : fs::path(cache.dir)) /
+                       (hash + ".tmp." + UniqueSuffix());
   fs::create_directories(tmp);
-  Dataset d;
-  try {
-    WriteDataset(simulated, tmp.string());
-    d = ReadDataset(tmp.string());
-  } catch (...) {
-    fs::remove_all(tmp);
-    throw;
-  }
+  Dataset d = ThroughFiles(simulated, tmp);
   std::error_code ec;
   if (!cache.dir.empty()) fs::rename(tmp, entry, ec);
   if (cache.dir.empty() || ec) fs::remove_all(tmp);  // no cache, or another run stored it first
