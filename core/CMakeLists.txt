@@ -9,6 +9,7 @@ seanav_add_library(core
     src/earth.cc
     src/earth_model.cc
     src/gnss_measurement.cc
+    src/imu_calibration.cc
     src/imu_faults.cc
     src/measurement.cc
     src/mechanization.cc
