@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   po::options_description opts(
       "seanav-paper: the paper's two manoeuvres (paper_straight, paper_turn) with ins, gnss,\n"
       "paper_ekf, eskf and rts on identical simulated data: error table and figures\n\n"
-      "Usage: seanav-paper [--out DIR] [--seed N] [--imu-grade G] [--model matched|realistic]\n"
+      "Usage: seanav-paper [--out DIR] [--seed N] [--imu-grade G] [--model "
+      "matched|realistic|calibration]\n"
       "                    [--no-plots]\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
       "out,o", po::value(&out)->default_value("paper"),
@@ -34,7 +35,8 @@ int main(int argc, char** argv) {
       "seed", po::value(&seed)->default_value(0), "simulation seed (run index)")(
       "imu-grade", po::value(&grade)->default_value("industrial"), "IMU grade of the simulation")(
       "model", po::value(&model)->default_value("matched"),
-      "sensor errors: matched (the estimators' model) or realistic (the paper's error model)")(
+      "sensor errors: matched (the estimators' model), realistic (the paper's error model) or "
+      "calibration (matched plus the terms of the estimators' calibration states)")(
       "no-plots", "do not draw the figures");
   po::variables_map vm;
   if (const int rc = app::ParseCommandLine("seanav-paper", argc, argv, opts, &vm); rc >= 0)

@@ -109,7 +109,8 @@ int main(int argc, char** argv) {
       "                  [--point FWD,RIGHT,DOWN]\n"
       "       seanav-run --list\n\n"
       "Writes DIR/estimate.csv (epochs with 1-sigma), innovations.csv, errors.csv (if the data\n"
-      "set has a truth), options.yaml (every option used) and, with --dense, estimate_dense.csv;\n"
+      "set has a truth), options.yaml (every option used), calibration.csv (with calibration\n"
+      "blocks: each epoch's estimates and 1-sigma) and, with --dense, estimate_dense.csv;\n"
       "`window` also writes estimate_online.csv (its newest state at each epoch) and `crlb`\n"
       "writes bound.csv (the smoothing, filtering and lag bounds' sigmas) instead of estimates;\n"
       "estimate.tum and truth.tum: the epochs and the truth as TUM files for evo (local level\n"
@@ -257,6 +258,27 @@ int main(int argc, char** argv) {
           "re-acquisitions%s\n",
           t.innovations.size(), rejected, n_re, re.empty() ? "" : (" (" + re + ")").c_str());
     }
+    // The calibration estimates at the last epoch, with the simulator's drawn values where the
+    // data set records them.
+    if (t.layout.dim() > kErrorStateDim && !t.epochs.empty() &&
+        t.epochs.back().calibration.size() == t.layout.dim() - kErrorStateDim) {
+      const EstimateEpoch& last = t.epochs.back();
+      Eigen::VectorXd truth;
+      const sim::Provenance prov = sim::ReadProvenance(d.info);
+      if (prov.has_realistic_imu) truth = sim::DrawnCalibration(prov.drawn, t.layout);
+      std::printf("calibration at t = %s s (estimate +- 1-sigma%s)\n", FormatTime(last.t).c_str(),
+                  truth.size() ? "; the simulator's drawn value, and the error in sigmas" : "");
+      const std::vector<std::string> cols = CalibrationColumns(t.layout);
+      for (std::size_t i = 0; i < cols.size(); ++i) {
+        const Eigen::Index k = static_cast<Eigen::Index>(i);
+        const double sig = std::sqrt(std::max(0.0, last.calibration_P(k, k)));
+        std::printf("  %-40s %+12.4e +- %10.3e", cols[i].c_str(), last.calibration(k), sig);
+        if (truth.size())
+          std::printf("   drawn %+12.4e  (%+.2f)", truth(k),
+                      sig > 0 ? (truth(k) - last.calibration(k)) / sig : 0.0);
+        std::printf("\n");
+      }
+    }
     if (!out.empty()) {
       std::filesystem::create_directories(out);
       // What is written may be at another point of the body than the IMU (--point).
@@ -271,6 +293,7 @@ int main(int argc, char** argv) {
       if (!w.dense.empty()) WriteDenseCsv(out + "/estimate_dense.csv", w);
       if (!w.online.empty()) WriteEstimateCsv(out + "/estimate_online.csv", w, w.online);
       if (!w.bounds.empty()) WriteBoundCsv(out + "/bound.csv", w);
+      if (w.layout.dim() > kErrorStateDim) WriteCalibrationCsv(out + "/calibration.csv", w);
       if (!w.epochs.empty()) {
         // TUM files for evo, in the local level frame at the data set's initial position.
         const earth::Geodetic& origin = d.info.initial.pos;

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   po::options_description opts(
       "seanav-simulate: simulate a voyage's IMU, GNSS and truth into a data set folder\n\n"
       "Usage: seanav-simulate --scenario NAME|FILE --out DIR [--imu-grade G] [--seed N]\n"
-      "                       [--model matched|realistic] [--truth-rate HZ] [--quiet]\n\n"
+      "                       [--model matched|realistic|calibration] [--truth-rate HZ] "
+      "[--quiet]\n\n"
       "NAME is looked up as data/scenarios/NAME.yaml (see --list). The same scenario, grade and\n"
       "seed give the same files on every machine.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
@@ -38,8 +39,9 @@ int main(int argc, char** argv) {
       "seed", po::value(&seed)->default_value(0),
       "run index; with the scenario name it seeds every random stream")(
       "model", po::value(&model)->default_value("matched"),
-      "sensor errors: matched (exactly the estimators' model) or realistic (the paper's error "
-      "model, GNSS errors; docs/sensors.md)")(
+      "sensor errors: matched (exactly the estimators' model), realistic (the paper's error "
+      "model, GNSS errors) or calibration (matched plus the scale, cross-axis and "
+      "g-sensitivity terms the estimators' calibration states model; docs/sensors.md)")(
       "truth-rate", po::value(&truth_rate)->default_value(10.0),
       "truth.csv rate (Hz), dividing the IMU rate; 0 = IMU rate")(
       "no-initial-error",

@@ -32,8 +32,8 @@ Eigen::Matrix3d MisalignmentInverse(const Eigen::Matrix3d& N) {
 }  // namespace
 
 bool HasImuCalibration(const StateLayout& layout) {
-  for (const char* b :
-       {"gyro_scale", "accel_scale", "gyro_misalignment", "accel_misalignment", "gyro_g_sensitivity"})
+  for (const char* b : {"gyro_scale", "accel_scale", "gyro_misalignment", "accel_misalignment",
+                        "gyro_g_sensitivity"})
     if (layout.Has(b)) return true;
   return false;
 }
@@ -95,7 +95,8 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> ImuCorrectionJacobian(
   };
   accel_columns(kBa, Eigen::Matrix3d::Identity() * dt);
   if (layout.Has("accel_scale"))
-    accel_columns(layout.Offset("accel_scale"), Eigen::Matrix3d(Da_inv.cwiseProduct(u).asDiagonal()));
+    accel_columns(layout.Offset("accel_scale"),
+                  Eigen::Matrix3d(Da_inv.cwiseProduct(u).asDiagonal()));
   if (layout.Has("accel_misalignment"))
     accel_columns(layout.Offset("accel_misalignment"), OffDiagonalJacobian(dv_c));
   // Rows 0-2 from the gyro's own terms.

@@ -1,6 +1,8 @@
 #include "seanav/core/state.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
@@ -189,6 +191,21 @@ EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const E
   static_cast<StateEstimate&>(e) = ToEstimate(earth, x);
   e.P = P;
   e.has_covariance = true;
+  return e;
+}
+
+EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const Eigen::MatrixXd& P,
+                         const Eigen::VectorXd& calibration) {
+  const Eigen::Index nc = calibration.size();
+  if (P.rows() != kErrorStateDim + nc || P.cols() != P.rows())
+    throw std::invalid_argument("ToEstimate: a covariance of " + std::to_string(P.rows()) + "x" +
+                                std::to_string(P.cols()) + " for 15 + " + std::to_string(nc) +
+                                " elements");
+  EstimateEpoch e = ToEstimate(earth, x, ErrorCovariance(P.topLeftCorner<15, 15>()));
+  if (nc > 0) {
+    e.calibration = calibration;
+    e.calibration_P = P.bottomRightCorner(nc, nc);
+  }
   return e;
 }
 

@@ -101,6 +101,47 @@ void WriteEstimateCsv(const std::string& path, const Trajectory& t) {
   WriteEstimateCsv(path, t, t.epochs);
 }
 
+std::vector<std::string> CalibrationColumns(const StateLayout& layout) {
+  std::vector<std::string> cols;
+  for (const std::string& name : layout.CalibrationNames()) {
+    const CalibrationBlockInfo* info = FindCalibrationBlock(name);
+    std::string unit = info->unit;
+    if (unit == "1") unit = "";
+    if (unit == "(rad/s)/(m/s^2)") unit = "rad_s_per_m_s2";
+    std::string elements = info->elements;
+    std::size_t start = 0;
+    while (start <= elements.size()) {
+      std::size_t end = elements.find(',', start);
+      if (end == std::string::npos) end = elements.size();
+      std::string e = elements.substr(start, end - start);
+      e.erase(0, e.find_first_not_of(' '));
+      cols.push_back(name + "_" + e + (unit.empty() ? "" : "_" + unit));
+      start = end + 1;
+    }
+  }
+  return cols;
+}
+
+void WriteCalibrationCsv(const std::string& path, const Trajectory& t) {
+  const std::vector<std::string> names = CalibrationColumns(t.layout);
+  if (names.empty())
+    throw std::invalid_argument("calibration.csv: the " + t.estimator +
+                                " trajectory has no calibration blocks");
+  std::vector<std::string> cols = {"t_s"};
+  for (const std::string& c : names) cols.push_back(c);
+  for (const std::string& c : names) cols.push_back("sigma_" + c);
+  Writer w(path, cols);
+  const Eigen::Index nc = static_cast<Eigen::Index>(names.size());
+  for (const EstimateEpoch& e : t.epochs) {
+    if (e.calibration.size() != nc) continue;  // an epoch without the blocks (none so far)
+    w.Field(FormatTime(e.t));
+    for (Eigen::Index i = 0; i < nc; ++i) w.Num(e.calibration(i));
+    for (Eigen::Index i = 0; i < nc; ++i) w.Num(std::sqrt(std::max(0.0, e.calibration_P(i, i))));
+    w.End();
+  }
+  w.Close();
+}
+
 void WriteBoundCsv(const std::string& path, const Trajectory& t) {
   std::vector<std::string> cols = {"t_s"};
   for (const char* b : {"S_", "F_", "L_"})

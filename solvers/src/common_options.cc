@@ -2,7 +2,12 @@
 #include "seanav/solvers/common_options.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "seanav/core/error_state.h"
 
 namespace seanav {
 
@@ -12,6 +17,14 @@ std::string CommonOptions::ValidateCommon() const {
   if (!positive(unmodelled_correlation_time)) return "unmodelled_correlation_time must be > 0 s";
   if (!positive(bias_instability_time)) return "bias_instability_time must be > 0 s";
   if (const std::string e = imu_gap.Validate(); !e.empty()) return e;
+  try {
+    (void)LayoutOf(*this);
+  } catch (const std::invalid_argument& e) {
+    return std::string("calibration: ") + e.what();
+  }
+  if (!(calibration_tau > 0.0)) return "calibration_tau must be > 0 s (inf: random constants)";
+  if (const std::string e = calibration_prior.Validate(); !e.empty())
+    return "calibration_prior: " + e;
   if (!positive(key_interval) || key_interval > 60.0) return "key_interval must be in (0, 60] s";
   if (!(gate_probability >= 0.0) || !(gate_probability < 1.0))
     return "gate_probability must be in [0, 1)";
@@ -21,6 +34,29 @@ std::string CommonOptions::ValidateCommon() const {
   if (!(reacquire_lockout >= 0.0) || !std::isfinite(reacquire_lockout))
     return "reacquire_lockout must be >= 0 s";
   return {};
+}
+
+StateLayout LayoutOf(const CommonOptions& o) { return StateLayout(o.calibration); }
+
+Eigen::VectorXd CalibrationPrior(const StateLayout& layout, const ImuUnmodelledErrors& dataset,
+                                 const CommonOptions& o) {
+  Eigen::VectorXd sigma(layout.dim() - kErrorStateDim);
+  for (const std::string& name : layout.CalibrationNames()) {
+    std::vector<double> s = CalibrationPriorSigma(name, o.calibration_prior);
+    if (s.empty()) s = CalibrationPriorSigma(name, dataset);
+    if (s.empty()) {
+      const bool imu = name != "lever_arm" && name != "time_offset";
+      throw std::invalid_argument(
+          "calibration block '" + name + "' has no prior: " +
+          (imu ? "the data set's imu.unmodelled states no " + name +
+                     " and the option calibration_prior_" + name + " is 0"
+               : std::string("its prior is not yet an option (only the IMU blocks are "
+                             "estimated so far)")));
+    }
+    const int off = layout.Offset(name) - kErrorStateDim;
+    for (std::size_t i = 0; i < s.size(); ++i) sigma(off + static_cast<int>(i)) = s[i];
+  }
+  return sigma;
 }
 
 void BindCommonOptions(CommonOptions* o, OptionTable* t) {
@@ -35,6 +71,65 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
           "imu.unmodelled errors, and GNSS weights for its gnss.correlated errors");
   BindUnmodelledTimes(&o->unmodelled_correlation_time, &o->bias_instability_time, t);
   BindImuGap(&o->imu_gap, t);
+  t->Custom(
+      {"calibration", "list", "", "comma-separated names of core/state_layout.h's blocks, or empty",
+       "calibration blocks estimated beside the 15 (gyro_scale, accel_scale, "
+       "gyro_misalignment, accel_misalignment, gyro_g_sensitivity); empty: none",
+       ""},
+      [o](const std::string& text) {
+        std::vector<std::string> names;
+        std::stringstream ss(text);
+        for (std::string item; std::getline(ss, item, ',');) {
+          const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+          if (b == std::string::npos) continue;
+          names.push_back(item.substr(b, e - b + 1));
+        }
+        try {
+          (void)StateLayout(names);
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(
+              "option 'calibration': expected comma-separated block names, got '" + text +
+              "': " + e.what());
+        }
+        o->calibration = names;
+      },
+      [o] {
+        std::string s;
+        for (const std::string& n : o->calibration) s += (s.empty() ? "" : ",") + n;
+        return s;
+      });
+  t->Custom(
+      {"calibration_tau", "number", "s", "> 0 or inf",
+       "calibration elements as Gauss-Markov processes of this correlation time (inf: "
+       "random constants)",
+       ""},
+      [o](const std::string& text) {
+        const char* b = text.c_str();
+        char* end = nullptr;
+        const double x =
+            text == "inf" ? std::numeric_limits<double>::infinity() : std::strtod(b, &end);
+        if (text != "inf" &&
+            (text.empty() || end != b + text.size() || !(x > 0.0) || !std::isfinite(x)))
+          throw std::invalid_argument(
+              "option 'calibration_tau': expected a number > 0 (s) or inf, got '" + text + "'");
+        o->calibration_tau = x;
+      },
+      [o] {
+        return std::isinf(o->calibration_tau) ? std::string("inf")
+                                              : OptionNumberText(o->calibration_tau);
+      });
+  t->Number("calibration_prior_gyro_scale", &o->calibration_prior.gyro_scale, "",
+            "prior sigma of each gyro scale-factor error (0: the data set's imu.unmodelled)", 0.0,
+            inf);
+  t->Number("calibration_prior_accel_scale", &o->calibration_prior.accel_scale, "",
+            "prior sigma of each accelerometer scale-factor error (0: the data set's)", 0.0, inf);
+  t->Number("calibration_prior_gyro_misalignment", &o->calibration_prior.gyro_misalignment, "rad",
+            "prior sigma of each gyro cross-axis term (0: the data set's)", 0.0, inf);
+  t->Number("calibration_prior_accel_misalignment", &o->calibration_prior.accel_misalignment, "rad",
+            "prior sigma of each accelerometer cross-axis term (0: the data set's)", 0.0, inf);
+  t->Number("calibration_prior_gyro_g_sensitivity", &o->calibration_prior.gyro_g_sensitivity,
+            "(rad/s)/(m/s^2)", "prior sigma of each gyro g-sensitivity term (0: the data set's)",
+            0.0, inf);
   t->Number("key_interval", &o->key_interval, "s",
             "longest step between states (rts: smoothed epochs) inside a gap of the measurements",
             0.0, 60.0, true);

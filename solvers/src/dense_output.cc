@@ -7,7 +7,8 @@
 namespace seanav::internal {
 
 void DenseFromStates(const Dataset& d, const MechanizationOptions& mo,
-                     const std::vector<NominalState>& xs, Trajectory* t) {
+                     const std::vector<NominalState>& xs, Trajectory* t,
+                     const std::vector<ImuCalibration>* calibration) {
   if (xs.empty()) return;
   const EarthModel earth(mo.earth);
   std::size_t k = 0;
@@ -45,8 +46,16 @@ void DenseFromStates(const Dataset& d, const MechanizationOptions& mo,
   auto step = [&](const ImuIncrement& part) {
     for (const ImuIncrement& p : SplitImuGap(part, nominal, ImuGapOptions{})) {
       ImuIncrement c = p;
-      c.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
-      c.dv -= xs[k].b_a * NsToSeconds(p.dt);
+      if (calibration) {
+        ImuBias b;
+        b.gyro = xs[k].b_g;
+        b.accel = xs[k].b_a;
+        CorrectImuIncrement((*calibration)[k], b, NsToSeconds(p.dt), p.dtheta, p.dv, &c.dtheta,
+                            &c.dv);
+      } else {
+        c.dtheta -= xs[k].b_g * NsToSeconds(p.dt);
+        c.dv -= xs[k].b_a * NsToSeconds(p.dt);
+      }
       ins.Step(c);
     }
   };

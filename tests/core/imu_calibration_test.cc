@@ -113,8 +113,8 @@ TEST(ImuCalibration, TheJacobianMatchesCentralDifferences) {
 TEST(ImuCalibration, TermsComeFromTheirNamedBlocks) {
   const StateLayout layout({"accel_misalignment", "gyro_g_sensitivity"});
   Eigen::VectorXd cal = Eigen::VectorXd::Zero(layout.dim() - 15);
-  cal(0) = 1.0;  // accel xy
-  cal(5) = 2.0;  // accel zy
+  cal(0) = 1.0;      // accel xy
+  cal(5) = 2.0;      // accel zy
   cal(6 + 5) = 3.0;  // S_g yz
   const ImuCalibration c = ImuCalibrationFrom(layout, cal);
   EXPECT_EQ(c.accel_misalignment(0, 1), 1.0);

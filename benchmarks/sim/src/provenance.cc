@@ -2,9 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <stdexcept>
 #include <string>
 
 #include "seanav/core/csv.h"
+#include "seanav/core/error_state.h"
 #include "seanav/core/imu_faults.h"
 #include "seanav/internal/yaml_reader.h"
 
@@ -204,6 +206,29 @@ Provenance ReadProvenance(const DatasetInfo& info) {
     }
   }
   return p;
+}
+
+Eigen::VectorXd DrawnCalibration(const DrawnImuErrors& drawn, const StateLayout& layout) {
+  Eigen::VectorXd c(layout.dim() - kErrorStateDim);
+  static const int row[6] = {0, 0, 1, 1, 2, 2}, col[6] = {1, 2, 0, 2, 0, 1};
+  for (const std::string& name : layout.CalibrationNames()) {
+    const int o = layout.Offset(name) - kErrorStateDim;
+    if (name == "gyro_scale") {
+      c.segment<3>(o) = drawn.gyro_scale;
+    } else if (name == "accel_scale") {
+      c.segment<3>(o) = drawn.accel_scale;
+    } else if (name == "gyro_misalignment" || name == "accel_misalignment") {
+      const Eigen::Matrix3d& N =
+          name == "gyro_misalignment" ? drawn.gyro_misalignment : drawn.accel_misalignment;
+      for (int e = 0; e < 6; ++e) c(o + e) = N(row[e], col[e]);
+    } else if (name == "gyro_g_sensitivity") {
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) c(o + 3 * i + j) = drawn.gyro_g_sensitivity(i, j);
+    } else {
+      throw std::invalid_argument("the simulator draws no " + name);
+    }
+  }
+  return c;
 }
 
 }  // namespace seanav::sim

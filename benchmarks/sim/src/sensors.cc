@@ -323,6 +323,41 @@ std::string GnssErrorParams::Validate() const {
   return {};
 }
 
+CalibrationImuErrors::CalibrationImuErrors(const ImuNoiseParams& base, const RealisticImuParams& r,
+                                           double dt, std::uint64_t seed)
+    : p_(base), dt_(dt), rng_(seed) {
+  if (const std::string e = base.Validate(); !e.empty())
+    throw std::invalid_argument("IMU noise parameters: " + e);
+  if (const std::string e = r.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (!(dt > 0.0)) throw std::invalid_argument("IMU interval must be > 0 s");
+  // Draw order is part of the data set's definition: keep it.
+  b_g_ = p_.gyro_bias_sigma * rng_.Normal3();
+  b_a_ = p_.accel_bias_sigma * rng_.Normal3();
+  gyro_scale = r.gyro_scale_sigma * rng_.Normal3();
+  accel_scale = r.accel_scale_sigma * rng_.Normal3();
+  gyro_misalignment = OffDiagonal(r.gyro_misalignment_sigma, &rng_);
+  accel_misalignment = OffDiagonal(r.accel_misalignment_sigma, &rng_);
+  gyro_g_sensitivity =
+      r.gyro_g_sensitivity_sigma * Eigen::Matrix3d::NullaryExpr([&] { return rng_.Normal(); });
+}
+
+ImuSample CalibrationImuErrors::Apply(const ImuSample& perfect) {
+  const double sq = std::sqrt(dt_);
+  b_g_ += (p_.gyro_bias_rw * sq) * rng_.Normal3();
+  b_a_ += (p_.accel_bias_rw * sq) * rng_.Normal3();
+  const Eigen::Vector3d& f = perfect.f_b;
+  const Eigen::Vector3d& w = perfect.w_b;
+  const Eigen::Vector3d v_g = (p_.gyro_noise / sq) * rng_.Normal3();
+  const Eigen::Vector3d v_a = (p_.accel_noise / sq) * rng_.Normal3();
+  ImuSample m = perfect;
+  const Eigen::Vector3d one = Eigen::Vector3d::Ones();
+  m.f_b = (one + accel_scale).cwiseProduct(f + accel_misalignment * f + b_a_) + v_a;
+  m.w_b =
+      (one + gyro_scale).cwiseProduct(w + gyro_misalignment * w + gyro_g_sensitivity * f + b_g_) +
+      v_g;
+  return m;
+}
+
 MatchedImuErrors::MatchedImuErrors(const ImuNoiseParams& p, double dt, std::uint64_t seed)
     : p_(p), dt_(dt), rng_(seed) {
   const std::string err = p.Validate();

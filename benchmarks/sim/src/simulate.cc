@@ -13,8 +13,8 @@
 namespace seanav::sim {
 
 std::string SimulationOptions::Validate() const {
-  if (model != "matched" && model != "realistic")
-    return "model must be 'matched' or 'realistic' (got '" + model + "')";
+  if (model != "matched" && model != "realistic" && model != "calibration")
+    return "model must be 'matched', 'realistic' or 'calibration' (got '" + model + "')";
   if (!(truth_rate_hz >= 0.0) || !std::isfinite(truth_rate_hz)) return "truth rate must be >= 0 Hz";
   return {};
 }
@@ -138,12 +138,35 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     info.gnss.correlated_sigma_vel = ge.gm_sigma_vel;
     info.gnss.correlated_tau_vel = ge.gm_sigma_vel.isZero() ? 0.0 : ge.gm_tau_vel;
   }
+  // Calibration mode: the matched errors plus the terms the estimators' calibration states
+  // model, as they model them; the data set states those terms' sigmas (the estimators' priors,
+  // or their honest noise where not estimated).
+  const bool calibration = opt.model == "calibration";
+  RealisticImuParams cal_params;
+  if (calibration) {
+    const RealisticImuParams& r = grade.realistic;
+    cal_params.gyro_scale_sigma = r.gyro_scale_sigma;
+    cal_params.accel_scale_sigma = r.accel_scale_sigma;
+    cal_params.gyro_misalignment_sigma = r.gyro_misalignment_sigma;
+    cal_params.accel_misalignment_sigma = r.accel_misalignment_sigma;
+    cal_params.gyro_g_sensitivity_sigma = r.gyro_g_sensitivity_sigma;
+    ImuUnmodelledErrors& u = info.imu_unmodelled;
+    u.gyro_scale = r.gyro_scale_sigma;
+    u.accel_scale = r.accel_scale_sigma;
+    u.gyro_misalignment = r.gyro_misalignment_sigma;
+    u.accel_misalignment = r.accel_misalignment_sigma;
+    u.gyro_g_sensitivity = r.gyro_g_sensitivity_sigma;
+  }
   const std::uint64_t imu_seed = StreamSeed(sc.StreamKey(), opt.seed, kStreamImu);
   std::unique_ptr<MatchedImuErrors> matched;
   std::unique_ptr<RealisticImuErrors> real;
+  std::unique_ptr<CalibrationImuErrors> cal;
   if (realistic) {
     real = std::make_unique<RealisticImuErrors>(grade.matched, grade.realistic, NsToSeconds(dt),
                                                 imu_seed);
+  } else if (calibration) {
+    cal = std::make_unique<CalibrationImuErrors>(grade.matched, cal_params, NsToSeconds(dt),
+                                                 imu_seed);
   } else {
     matched = std::make_unique<MatchedImuErrors>(grade.matched, NsToSeconds(dt), imu_seed);
   }
@@ -161,16 +184,26 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     prov.drawn.accel_vertical_coupling = real->accel_vertical_coupling;
     prov.drawn.gyro_g_sensitivity = real->gyro_g_sensitivity;
   }
+  if (cal) {
+    prov.has_realistic_imu = true;
+    prov.imu = cal_params;
+    prov.drawn.gyro_scale = cal->gyro_scale;
+    prov.drawn.accel_scale = cal->accel_scale;
+    prov.drawn.gyro_misalignment = cal->gyro_misalignment;
+    prov.drawn.accel_misalignment = cal->accel_misalignment;
+    prov.drawn.accel_vertical_coupling.setZero();
+    prov.drawn.gyro_g_sensitivity = cal->gyro_g_sensitivity;
+  }
   if (realistic) prov.imu_faults = sc.imu_faults;
   RecordProvenance(prov, &info);
   auto apply = [&](const ImuSample& perfect) {
-    return real ? real->Apply(perfect) : matched->Apply(perfect);
+    return real ? real->Apply(perfect) : cal ? cal->Apply(perfect) : matched->Apply(perfect);
   };
   auto gyro_bias = [&]() -> Eigen::Vector3d {
-    return real ? real->gyro_bias() : matched->gyro_bias();
+    return real ? real->gyro_bias() : cal ? cal->gyro_bias() : matched->gyro_bias();
   };
   auto accel_bias = [&]() -> Eigen::Vector3d {
-    return real ? real->accel_bias() : matched->accel_bias();
+    return real ? real->accel_bias() : cal ? cal->accel_bias() : matched->accel_bias();
   };
   Rng gnss_rng(StreamSeed(sc.StreamKey(), opt.seed, kStreamGnss));
   Rng outlier_rng(StreamSeed(sc.StreamKey(), opt.seed, kStreamGnssOutliers));

@@ -14,15 +14,23 @@ namespace seanav {
 namespace {
 
 using Mat15 = ErrorCovariance;
-using Vec15 = Eigen::Matrix<double, 15, 1>;
+using MatX = Eigen::MatrixXd;
+using VecX = Eigen::VectorXd;
 
-void Symmetrize(Mat15* P) { *P = 0.5 * (*P + P->transpose()).eval(); }
+void Symmetrize(MatX* P) { *P = 0.5 * (*P + P->transpose()).eval(); }
 
 }  // namespace
 
 ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthModelOptions& earth,
-                                   const NominalState& initial, const ErrorCovariance& P0)
+                                   const NominalState& initial, const Eigen::MatrixXd& P0,
+                                   const Eigen::VectorXd& calibration_sigma)
     : opt_(options),
+      layout_([&] {
+        if (const std::string e = options.Validate(); !e.empty())
+          throw std::invalid_argument("filter options: " + e);
+        return LayoutOf(options);
+      }()),
+      n_(layout_.dim()),
       ins_(
           [&] {
             MechanizationOptions m = options.mechanization;
@@ -32,15 +40,39 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
           initial.nav),
       x_(initial),
       P_(P0) {
-  if (const std::string e = opt_.Validate(); !e.empty())
-    throw std::invalid_argument("filter options: " + e);
   const ImuNoiseParams& n = opt_.noise;
   if (const std::string e = n.Validate(); !e.empty())
     throw std::invalid_argument("filter noise: " + e);
+  const int nc = n_ - kErrorStateDim;
+  if (P_.rows() != n_ || P_.cols() != n_)
+    throw std::invalid_argument("filter: P0 is " + std::to_string(P_.rows()) + "x" +
+                                std::to_string(P_.cols()) + ", the state (" + layout_.Describe() +
+                                ") has " + std::to_string(n_));
+  if (calibration_sigma.size() != nc)
+    throw std::invalid_argument("filter: " + std::to_string(calibration_sigma.size()) +
+                                " calibration prior sigmas for " + std::to_string(nc) +
+                                " calibration elements");
+  calibration_ = VecX::Zero(nc);
+  imu_calibration_ = HasImuCalibration(layout_);
+  if (imu_calibration_) acc_B_ = MatX::Zero(6, n_ - kBg);
+  Phi_acc_ = MatX::Identity(n_, n_);
+  D_since_reset_ = VecX::Ones(n_);
+  Qc_ = MatX::Zero(n_, n_);
+  Qc_gap_ = MatX::Zero(n_, n_);
+  // Gauss-Markov calibration elements: x' = -x / tau + w, Qc = 2 sigma^2 / tau keeps sigma.
+  calibration_decay_ = VecX::Zero(nc);
+  if (nc > 0 && std::isfinite(opt_.calibration_tau)) {
+    calibration_decay_.setConstant(1.0 / opt_.calibration_tau);
+    for (int i = 0; i < nc; ++i)
+      Qc_(kErrorStateDim + i, kErrorStateDim + i) =
+          2.0 * calibration_sigma(i) * calibration_sigma(i) / opt_.calibration_tau;
+  }
   Qc_.block<3, 3>(kVel, kVel).diagonal().setConstant(n.accel_noise * n.accel_noise);
   Qc_.block<3, 3>(kAtt, kAtt).diagonal().setConstant(n.gyro_noise * n.gyro_noise);
   Qc_.block<3, 3>(kBg, kBg).diagonal().setConstant(n.gyro_bias_rw * n.gyro_bias_rw);
   Qc_.block<3, 3>(kBa, kBa).diagonal().setConstant(n.accel_bias_rw * n.accel_bias_rw);
+  // What is estimated is no longer honest noise.
+  opt_.unmodelled = WithoutEstimated(opt_.unmodelled, layout_);
   unmodelled_ = opt_.unmodelled_noise && !opt_.unmodelled.IsZero();
   if (unmodelled_) {
     const ImuUnmodelledErrors& u = opt_.unmodelled;
@@ -119,10 +151,30 @@ void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
   ImuIncrement c = inc;
   const double dt = NsToSeconds(inc.dt);
   if (acc_T_ == 0.0) C_start_ = x_.nav.q_nb.toRotationMatrix();
-  c.dtheta -= x_.b_g * dt;
-  c.dv -= x_.b_a * dt;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  if (imu_calibration_) {
+    ImuBias b;
+    b.gyro = x_.b_g;
+    b.accel = x_.b_a;
+    CorrectImuIncrement(cal_, b, dt, inc.dtheta, inc.dv, &c.dtheta, &c.dv);
+    J = ImuCorrectionJacobian(layout_, cal_, dt, inc.dtheta, inc.dv, c.dtheta, c.dv);
+    last_rate_jacobian_ = J.rightCols(n_ - kBg) / dt;
+  } else {
+    c.dtheta -= x_.b_g * dt;
+    c.dv -= x_.b_a * dt;
+  }
+  const Eigen::Matrix3d C_before =
+      imu_calibration_ ? x_.nav.q_nb.toRotationMatrix() : Eigen::Matrix3d::Identity();
   ins_.Step(c);
   x_.nav = ins_.state();
+  if (imu_calibration_) {
+    // The row's errors enter phi_n and dv_n through C_nb at the row's middle (the mean of its
+    // ends, to second order).
+    const Eigen::Matrix3d C_mid = 0.5 * (C_before + x_.nav.q_nb.toRotationMatrix());
+    const int m = n_ - kBg;
+    acc_B_.topRows<3>().noalias() += C_mid * J.topRightCorner(3, m);
+    acc_B_.bottomRows<3>().noalias() += C_mid * J.bottomRightCorner(3, m);
+  }
   last_w_ib_b_ = c.dtheta / dt;
   last_f_b_ = c.dv / dt;
   last_bias_.gyro = x_.b_g;
@@ -142,26 +194,39 @@ void ErrorStateFilter::FlushCovariance() {
   // The biases enter through C_nb, which turns during the sub-interval: use its mean (to second
   // order the average of the ends); the specific force is the sub-interval's mean.
   const Eigen::Matrix3d C_mean = 0.5 * (C_start_ + x_.nav.q_nb.toRotationMatrix());
-  const Mat15 F = ErrorDynamics(acc_dv_n_ / T, C_mean);
-  const Mat15 FT = F * T;
-  Mat15 Phi = Mat15::Identity() + FT;
-  Mat15 Qc_unmodelled;
+  MatX F = MatX::Zero(n_, n_);
+  F.topLeftCorner<15, 15>() = ErrorDynamics(acc_dv_n_ / T, C_mean);
+  if (imu_calibration_) {
+    // The bias and calibration columns of the attitude and velocity rows, from the correction's
+    // Jacobian at each row (acc_B_) in place of -C_mean.
+    const int m = n_ - kBg;
+    F.block(kAtt, kBg, 3, m) = acc_B_.topRows<3>() / T;
+    F.block(kVel, kBg, 3, m) = acc_B_.bottomRows<3>() / T;
+    acc_B_.setZero();
+  }
+  for (int i = 0; i < calibration_decay_.size(); ++i)
+    F(kErrorStateDim + i, kErrorStateDim + i) = -calibration_decay_(i);
+  const MatX FT = F * T;
+  MatX Phi = MatX::Identity(n_, n_) + FT;
+  MatX Qc_unmodelled;
   if (unmodelled_) {
-    Qc_unmodelled = Qc_ + UnmodelledNoise(acc_dtheta_b_ / T, acc_dv_b_ / T, C_mean);
+    Qc_unmodelled = Qc_;
+    Qc_unmodelled.topLeftCorner<15, 15>() +=
+        UnmodelledNoise(acc_dtheta_b_ / T, acc_dv_b_ / T, C_mean);
     acc_dtheta_b_.setZero();
     acc_dv_b_.setZero();
   }
-  Mat15 Qc_sum;
-  const Mat15* Qc_ptr = unmodelled_ ? &Qc_unmodelled : &Qc_;
+  MatX Qc_sum;
+  const MatX* Qc_ptr = unmodelled_ ? &Qc_unmodelled : &Qc_;
   if (!Qc_gap_.isZero()) {
     Qc_sum = *Qc_ptr + Qc_gap_;
     Qc_ptr = &Qc_sum;
   }
-  const Mat15& Qc = *Qc_ptr;
-  Mat15 Qd;
+  const MatX& Qc = *Qc_ptr;
+  MatX Qd;
   if (opt_.second_order) {
     Phi.noalias() += 0.5 * FT * FT;
-    const Mat15 FQ = F * Qc;
+    const MatX FQ = F * Qc;
     Qd = Qc * T + (FQ + FQ.transpose()) * (0.5 * T * T) + FQ * F.transpose() * (T * T * T / 3.0);
   } else {
     Qd = Qc * T;
@@ -175,7 +240,7 @@ void ErrorStateFilter::FlushCovariance() {
 
 void ErrorStateFilter::SetGapNoise(double gyro_q, double accel_q) {
   FlushCovariance();
-  Qc_gap_.setZero();
+  Qc_gap_.setZero(n_, n_);
   Qc_gap_.block<3, 3>(kAtt, kAtt).diagonal().setConstant(gyro_q);
   Qc_gap_.block<3, 3>(kVel, kVel).diagonal().setConstant(accel_q);
   ins_.ResetHistory();
@@ -205,8 +270,22 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
   Innovation in;
   in.t = x_.nav.t;
   in.kind = model.kind();
-  Eigen::MatrixXd H;
-  const Eigen::VectorXd y = model.FilterInnovation(earth(), x_, Context(), m.z, &H);
+  Eigen::MatrixXd H15;
+  const Eigen::VectorXd y = model.FilterInnovation(earth(), x_, Context(), m.z, &H15);
+  // The models see the 15 navigation and bias elements; their bias columns are their
+  // dependence on the context's corrected rates (w = w_meas - b_g, f = f_meas - b_a: the rates'
+  // Jacobians are -I). With IMU calibration the rates depend on the terms as the correction's
+  // Jacobian says (last_rate_jacobian_), so those columns become H_w dw/dx + H_f df/dx with
+  // H_w = -H_bg, H_f = -H_ba: a lever-arm velocity sees a gyro g-sensitivity as it sees the
+  // gyro bias (without it the two, indistinguishable while f is constant, were told apart by
+  // the velocity fixes alone: 5 sigma errors in S_xz on a simulated voyage).
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, n_);
+  H.leftCols<15>() = H15;
+  if (imu_calibration_ && last_rate_jacobian_.size() > 0) {
+    const Eigen::MatrixXd H_w = -H15.middleCols<3>(kBg), H_f = -H15.middleCols<3>(kBa);
+    H.rightCols(n_ - kBg) =
+        H_w * last_rate_jacobian_.topRows<3>() + H_f * last_rate_jacobian_.bottomRows<3>();
+  }
   Apply(y, H, m.R, R_gain, true, &in);
   if (opt_.reacquire_after > 0 && may_reacquire) {
     if (in.rejected) {
@@ -256,11 +335,12 @@ void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::Matr
                                   bool gate_it, Innovation* in) {
   using VecM = Eigen::Matrix<double, M, 1>;
   using MatM = Eigen::Matrix<double, M, M>;
-  using MatMx15 = Eigen::Matrix<double, M, 15>;
+  using MatMxN = Eigen::Matrix<double, M, Eigen::Dynamic>;
+  using MatNxM = Eigen::Matrix<double, Eigen::Dynamic, M>;
   const VecM y = y_in;
-  const MatMx15 H = H_in;
+  const MatMxN H = H_in;
   const MatM R = R_in;
-  const Eigen::Matrix<double, 15, M> PHt = P_ * H.transpose();
+  const MatNxM PHt = P_ * H.transpose();
   const MatM S = H * PHt + R;
   // Element by element: GCC 12 warns (-Warray-bounds, a false positive) on Eigen's vectorized
   // copy of a 1x1 fixed matrix into a dynamic one.
@@ -281,7 +361,7 @@ void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::Matr
     return;
   }
   // K = P H^T (H P H^T + R)^-1, with R_gain for R if given (the gate above kept R).
-  Eigen::Matrix<double, 15, M> K;
+  MatNxM K;
   MatM Rg = R;
   if (R_gain_in) {
     Rg = *R_gain_in;
@@ -294,26 +374,40 @@ void ErrorStateFilter::UpdateWith(const Eigen::VectorXd& y_in, const Eigen::Matr
     K = llt.solve(PHt.transpose()).transpose();
   }
   if (hold_heading_) K.row(kAtt + 2).setZero();  // a consider state (Schmidt): Joseph below
-  const Vec15 dx = K * y;
+  const VecX dx = K * y;
   if (opt_.joseph || hold_heading_) {
     // P = (I - K H) P (I - K H)^T + K R K^T: stays symmetric positive semi-definite.
-    const Mat15 IKH = Mat15::Identity() - K * H;
+    const MatX IKH = MatX::Identity(n_, n_) - K * H;
     P_ = IKH * P_ * IKH.transpose() + K * Rg * K.transpose();
   } else {
-    P_ = (Mat15::Identity() - K * H) * P_;
+    P_ = (MatX::Identity(n_, n_) - K * H) * P_;
   }
   Symmetrize(&P_);
   Inject(dx);
 }
 
-void ErrorStateFilter::Inject(const Vec15& dx) {
-  x_ = Retract(earth(), x_, dx);
+void ErrorStateFilter::SetCalibration(const VecX& calibration) {
+  if (calibration.size() != calibration_.size())
+    throw std::invalid_argument("filter: " + std::to_string(calibration.size()) +
+                                " calibration estimates for a state with " +
+                                std::to_string(calibration_.size()) + " (" + layout_.Describe() +
+                                ")");
+  calibration_ = calibration;
+  if (imu_calibration_) cal_ = ImuCalibrationFrom(layout_, calibration_);
+}
+
+void ErrorStateFilter::Inject(const VecX& dx) {
+  x_ = Retract(earth(), x_, dx.head<15>());
+  if (n_ > kErrorStateDim) {
+    calibration_ += dx.tail(n_ - kErrorStateDim);
+    if (imu_calibration_) cal_ = ImuCalibrationFrom(layout_, calibration_);
+  }
   // Reset: after the injection C_est' = Exp(dphi) C_est, the error about the new estimate is
   // phi' = Log(Exp(phi) Exp(-dphi)) = phi - dphi + [dphi/2]x phi + ... (BCH), so the attitude
   // block of the reset Jacobian is G = I + [dphi/2]x. Sola 2017 ("Quaternion kinematics for the
   // error-state Kalman filter", Sec. 7.2) derives I - [dtheta/2]x for the local (right-side)
   // error; ours sits on the left (docs/conventions.md), hence the plus sign.
-  Mat15 G = Mat15::Identity();
+  MatX G = MatX::Identity(n_, n_);
   G.block<3, 3>(kAtt, kAtt) += 0.5 * so3::Hat(Eigen::Vector3d(dx.segment<3>(kAtt)));
   P_ = G * P_ * G.transpose();
   ins_.SetState(x_.nav);

@@ -11,13 +11,11 @@
 namespace seanav {
 namespace {
 
-using Mat15 = ErrorCovariance;
-using Vec15 = Eigen::Matrix<double, 15, 1>;
-
 // Re-acquisition scales the covariance: P -> D P D with D = sqrt(s) on position and velocity,
-// sqrt(min(s, attitude_cap)) on the attitude, and 1 on the biases. This is D's diagonal.
-Vec15 NavigationScale(double s, double attitude_cap) {
-  Vec15 d = Vec15::Ones();
+// sqrt(min(s, attitude_cap)) on the attitude, and 1 on the biases and calibration blocks. This
+// is D's diagonal, for a state of n elements.
+Eigen::VectorXd NavigationScale(int n, double s, double attitude_cap) {
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
   d.head<6>().setConstant(std::sqrt(s));
   d.segment<3>(kAtt).setConstant(std::sqrt(std::min(s, attitude_cap)));
   return d;
@@ -94,7 +92,7 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
       max_att_var > 0.0 ? std::max(1.0, att_sigma * att_sigma / max_att_var) : 1.0;
   double attitude_cap = 1.0;
   auto nis_at = [&](double scale) {
-    const Eigen::MatrixXd HD = H * NavigationScale(scale, attitude_cap).asDiagonal();
+    const Eigen::MatrixXd HD = H * NavigationScale(n_, scale, attitude_cap).asDiagonal();
     const Eigen::MatrixXd S = HD * P_ * HD.transpose() + R;
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     return y.dot(llt.solve(y));
@@ -115,7 +113,7 @@ void ErrorStateFilter::Reacquire(const Eigen::VectorXd& y, const Eigen::MatrixXd
     (nis_at(std::exp(mid)) > dim ? lo : hi) = mid;
   }
   const double scale = std::exp(hi);
-  const Vec15 d = NavigationScale(scale, attitude_cap);
+  const Eigen::VectorXd d = NavigationScale(n_, scale, attitude_cap);
   const double att_scale = std::min(scale, attitude_cap);
   P_ = d.asDiagonal() * P_ * d.asDiagonal();
   D_since_reset_ = d.cwiseProduct(D_since_reset_);

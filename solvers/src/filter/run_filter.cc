@@ -33,13 +33,23 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
   NominalState x0;
   ErrorCovariance P0;
   InitialFromDataset(d, earth, &x0, &P0);
-  if (opt.unmodelled_noise && !opt.unmodelled.IsZero()) {
+  if (const std::string e = opt.Validate(); !e.empty())
+    throw std::invalid_argument("filter options: " + e);
+  const StateLayout layout = LayoutOf(opt);
+  // The estimated calibration terms are states, no longer honest noise nor a bias prior.
+  const ImuUnmodelledErrors unmodelled = WithoutEstimated(opt.unmodelled, layout);
+  if (opt.unmodelled_noise && !unmodelled.IsZero()) {
     // The unmodelled errors' part that is constant while the vessel is level is a bias: it
     // widens the bias prior.
     const double g = std::abs(EarthModel(earth).Gravity(x0.nav.pos_llh_or_ned)(2));
-    UnmodelledBiasPrior(opt.unmodelled, g, &P0);
+    UnmodelledBiasPrior(unmodelled, g, &P0);
   }
-  ErrorStateFilter f(opt, earth, x0, P0);
+  const Eigen::VectorXd calibration_sigma = CalibrationPrior(layout, d.info.imu_unmodelled, opt);
+  Eigen::MatrixXd P0_full = Eigen::MatrixXd::Zero(layout.dim(), layout.dim());
+  P0_full.topLeftCorner<15, 15>() = P0;
+  P0_full.bottomRightCorner(calibration_sigma.size(), calibration_sigma.size()) =
+      calibration_sigma.cwiseAbs2().asDiagonal();
+  ErrorStateFilter f(opt, earth, x0, P0_full, calibration_sigma);
 
   std::vector<std::unique_ptr<MeasurementModel>> models;
   const std::vector<ScheduledMeasurement> meas = ScheduleMeasurements(d, opt, f.earth(), &models);
@@ -81,14 +91,17 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
   }
 
   Trajectory out;
+  out.layout = layout;
   for (const auto& m : models) out.innovation_kinds.push_back({m->kind(), m->components()});
-  out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P()));
+  out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P(), f.calibration()));
   if (opt.dense_output) out.dense.push_back(ToEstimate(f.earth(), f.state()));
   if (smoother) {
     smoother->clear();
     SmootherEpoch s;
     s.predicted = s.updated = f.state();
+    s.calibration_predicted = s.calibration_updated = f.calibration();
     s.P_predicted = s.P_updated = f.P();
+    s.Phi = Eigen::MatrixXd::Identity(layout.dim(), layout.dim());
     smoother->push_back(s);
   }
   std::size_t ei = 0, mi = 0;
@@ -119,6 +132,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
       se.key = key;
       if (smoother) {
         se.predicted = f.state();
+        se.calibration_predicted = f.calibration();
         se.P_predicted = f.P();
         se.Phi = f.transition();
       }
@@ -137,16 +151,17 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
         // not), P- - Phi P+ Phi^T is indefinite (the bias block unscaled, its cross terms
         // scaled), and the backward pass gave negative variances (docs/estimators.md).
         if (f.covariance_scale() != 1.0) {
-          const Vector15d& D = f.covariance_scaling();
+          const Eigen::VectorXd& D = f.covariance_scaling();
           se.P_predicted = D.asDiagonal() * se.P_predicted * D.asDiagonal();
           se.Phi = D.asDiagonal() * se.Phi;
         }
         se.updated = f.state();
+        se.calibration_updated = f.calibration();
         se.P_updated = f.P();
         smoother->push_back(se);
         f.ResetTransition();
       }
-      if (!key) out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P()));
+      if (!key) out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P(), f.calibration()));
     }
     if (s.t > cur) propagate(inc.Part(s.t - cur));
     if (gap) f.SetGapNoise(0.0, 0.0);

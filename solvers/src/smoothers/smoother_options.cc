@@ -10,6 +10,9 @@ namespace seanav {
 
 std::string SmootherOptions::Validate() const {
   if (const std::string e = ValidateCommon(); !e.empty()) return e;
+  if (!calibration.empty())
+    return "calibration: the smoothers (window, batch, crlb) do not estimate calibration blocks "
+           "yet; the filters (eskf, rts) do";
   const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
   if (!positive(window)) return "window must be finite and > 0 s";
   if (!positive(loss_scale)) return "loss_scale must be finite and > 0";

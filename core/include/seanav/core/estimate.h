@@ -12,6 +12,7 @@
 
 #include "seanav/core/earth.h"
 #include "seanav/core/error_state.h"
+#include "seanav/core/state_layout.h"
 #include "seanav/core/time.h"
 
 namespace seanav {
@@ -35,6 +36,11 @@ struct EstimateEpoch : StateEstimate {
   /// blocks of present parts are meaningful.
   ErrorCovariance P = ErrorCovariance::Zero();
   bool has_covariance = false;
+  /// The calibration estimates (the trajectory's layout: its elements after the 15, in state
+  /// order, units as core/state_layout.h states), empty if the estimator estimated none, and
+  /// their covariance (the cross terms with the 15 are not kept).
+  Eigen::VectorXd calibration;
+  Eigen::MatrixXd calibration_P;
 };
 
 /// One measurement update as the filter saw it, of any kind (core/measurement.h).
@@ -73,6 +79,9 @@ using OptionValues = std::vector<std::pair<std::string, std::string>>;
 
 struct Trajectory {
   std::string estimator;
+  /// The error state the estimator ran with: the 15, then the calibration blocks whose
+  /// estimates each epoch's `calibration` holds.
+  StateLayout layout;
   bool has_velocity = true;
   bool has_attitude = true;
   bool has_biases = true;

@@ -121,6 +121,11 @@ Matrix15d TangentCovarianceToFilter(const EarthModel& earth, const NominalState&
 StateEstimate ToEstimate(const EarthModel& earth, const NominalState& x);
 /// The same with its error-state covariance (filter convention).
 EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const ErrorCovariance& P);
+/// The same for a state with calibration blocks: P is the whole state's covariance (its
+/// top-left 15 x 15 becomes EstimateEpoch::P, the calibration block calibration_P) and
+/// `calibration` the estimates of the elements after the 15 (P.rows() - 15 of them).
+EstimateEpoch ToEstimate(const EarthModel& earth, const NominalState& x, const Eigen::MatrixXd& P,
+                         const Eigen::VectorXd& calibration);
 /// The inverse: an estimator's output as a nominal state (position in the model's coordinates).
 NominalState FromEstimate(const EarthModel& earth, const StateEstimate& e);
 

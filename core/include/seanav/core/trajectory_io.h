@@ -34,6 +34,15 @@ void WriteEstimateCsv(const std::string& path, const Trajectory& t,
 /// error-state order with estimate.csv's names and units: S_sigma_n_m ... S_sigma_ba_z_m_s2,
 /// F_..., L_... (attitude in deg).
 void WriteBoundCsv(const std::string& path, const Trajectory& t);
+/// The column names of the calibration elements of `layout` (those after the 15), block then
+/// element with the unit: gyro_scale_x, gyro_misalignment_xy_rad,
+/// gyro_g_sensitivity_xx_rad_s_per_m_s2, lever_arm_forward_m, time_offset_dt_s.
+std::vector<std::string> CalibrationColumns(const StateLayout& layout);
+/// calibration.csv, for a trajectory whose layout has calibration blocks: t_s, each element's
+/// estimate (CalibrationColumns) at each epoch, then its 1-sigma (sigma_ and the same name).
+/// Throws std::invalid_argument for a trajectory without blocks, DataError if the file cannot
+/// be written.
+void WriteCalibrationCsv(const std::string& path, const Trajectory& t);
 /// estimate_dense.csv: the dense output, same columns without the sigmas.
 void WriteDenseCsv(const std::string& path, const Trajectory& t);
 /// innovations.csv, one row per innovation component (any measurement kind):

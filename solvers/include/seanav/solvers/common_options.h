@@ -6,9 +6,14 @@
 // either: the filter and the smoothers cannot drift apart on what they see.
 #pragma once
 
+#include <Eigen/Core>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "seanav/core/imu_faults.h"
+#include "seanav/core/noise.h"
+#include "seanav/core/state_layout.h"
 #include "seanav/solvers/aiding.h"
 #include "seanav/solvers/options.h"
 
@@ -41,6 +46,19 @@ struct CommonOptions {
   /// row's rates held, the coning/sculling history reset, and the gap's extra noise.
   ImuGapOptions imu_gap;
 
+  // --- Calibration states (docs/conventions.md, "Calibration blocks"; docs/estimators.md,
+  // "Calibration states").
+  /// The calibration blocks estimated beside the 15 navigation and bias elements, by name
+  /// (core/state_layout.h), in any order; empty: none. An estimated term leaves the honest noise.
+  std::vector<std::string> calibration;
+  /// s: each calibration element is a first-order Gauss-Markov process of this correlation time,
+  /// its steady-state sigma the prior's; +inf (the default): a random constant.
+  double calibration_tau = std::numeric_limits<double>::infinity();
+  /// Prior 1-sigma of the IMU blocks where the data set records none (imu.unmodelled); 0: the
+  /// data set's. Only gyro_scale, accel_scale, gyro_misalignment, accel_misalignment and
+  /// gyro_g_sensitivity are read.
+  ImuUnmodelledErrors calibration_prior;
+
   // --- Key states and the gate.
   /// s: inside a gap of the measurements, a key epoch every key_interval: the smoothers' states,
   /// and the epochs at which rts smooths the gap from both sides.
@@ -66,6 +84,17 @@ struct CommonOptions {
   /// The first problem found, or empty.
   std::string ValidateCommon() const;
 };
+
+/// The layout of the state `o` asks for (the 15, then o.calibration's blocks). Throws
+/// std::invalid_argument for a name that is not a block.
+StateLayout LayoutOf(const CommonOptions& o);
+
+/// The prior 1-sigma of each calibration element of `layout` (layout.dim() - 15 of them, in
+/// state order): o.calibration_prior's where set (> 0), else the data set's unmodelled errors'
+/// (CalibrationPriorSigma). Throws std::invalid_argument naming the block, and where its prior
+/// can be given, for a block that has neither.
+Eigen::VectorXd CalibrationPrior(const StateLayout& layout, const ImuUnmodelledErrors& dataset,
+                                 const CommonOptions& o);
 
 /// Binds every field of CommonOptions to `table`, in the order above (seanav-run --set, --list).
 void BindCommonOptions(CommonOptions* o, OptionTable* table);

@@ -16,6 +16,17 @@
 // [v]x d w_en/dv, F_vp = [v]x d(2 w_ie + w_en)/dp + the vertical gravity gradient 2 g / R.
 // In flat-Earth mode all rate and gradient terms vanish.
 //
+// Calibration states (FilterOptions::calibration; docs/estimators.md, "Calibration states"): the
+// error state is then the 15 followed by the blocks of core/state_layout.h, the IMU's rows are
+// corrected by core/imu_calibration.h's model with the current estimates, and the blocks'
+// columns of F are that model's first-order Jacobian rotated into n,
+//   phi' += C_nb d(w_c) / d(cal),   dv' += C_nb d(f_c) / d(cal),
+// accumulated at the IMU rate over each covariance sub-interval (so the turn of C_nb and the
+// motion inside it are taken, not their means); the bias columns then come from the same
+// Jacobian (-C_nb M^-1 rather than -C_nb). A block is a random constant or a Gauss-Markov
+// process (F = -1 / tau, Qc = 2 sigma^2 / tau on its elements); its error is true minus
+// estimate and the injection adds it. With no block the filter is the 15-state one.
+//
 // Covariance propagation runs over sub-intervals of at most `covariance_interval` (default
 // 0.1 s) with the mean specific force of the sub-interval, Phi = I + F T + (F T)^2 / 2 and
 // Q = Qc T + (F Qc + Qc F^T) T^2/2 + F Qc F^T T^3/3 (second-order Van Loan expansion); the IMU
@@ -33,11 +44,13 @@
 #include "seanav/core/dataset.h"
 #include "seanav/core/estimate.h"
 #include "seanav/core/gnss_measurement.h"
+#include "seanav/core/imu_calibration.h"
 #include "seanav/core/imu_faults.h"
 #include "seanav/core/measurement.h"
 #include "seanav/core/mechanization.h"
 #include "seanav/core/noise.h"
 #include "seanav/core/state.h"
+#include "seanav/core/state_layout.h"
 #include "seanav/solvers/common_options.h"
 #include "seanav/solvers/options.h"
 #include "seanav/solvers/schedule.h"
@@ -101,21 +114,28 @@ struct FilterOptions : CommonOptions {
 
 /// Per-epoch record for the RTS smoother. Epoch k: the state predicted from epoch k-1's
 /// update, its covariance, the transition Phi over (t_{k-1}, t_k], and the update.
+/// The matrices are of the filter's state (its layout's dim; 15 without calibration blocks), the
+/// calibration vectors its calibration elements (empty without).
 struct SmootherEpoch {
   bool key = false;  ///< a key epoch inside a gap of the measurements (no update; not output)
   NominalState predicted, updated;
-  ErrorCovariance P_predicted = ErrorCovariance::Zero(), P_updated = ErrorCovariance::Zero();
-  ErrorCovariance Phi = ErrorCovariance::Identity();  ///< from the updated k-1 to the predicted k
+  Eigen::VectorXd calibration_predicted, calibration_updated;
+  Eigen::MatrixXd P_predicted, P_updated;
+  Eigen::MatrixXd Phi;  ///< from the updated k-1 to the predicted k
 };
 
 /// The filter, usable as a stream: Propagate each IMU increment, Update with each measurement
 /// at its time of validity (the caller splits the IMU step there, as RunFilter does).
 class ErrorStateFilter {
  public:
-  /// `earth`: the Earth model of the processing. Throws std::invalid_argument for invalid
-  /// options.
+  /// `earth`: the Earth model of the processing. P0: the covariance of the state's layout
+  /// (LayoutOf(options): 15 x 15 without calibration blocks); `calibration_sigma`: the prior
+  /// 1-sigma of each calibration element (the Gauss-Markov processes' steady state; ignored for
+  /// random constants), empty without blocks. The calibration estimates start at zero. Throws
+  /// std::invalid_argument for invalid options or sizes.
   ErrorStateFilter(const FilterOptions& options, const EarthModelOptions& earth,
-                   const NominalState& initial, const ErrorCovariance& P0);
+                   const NominalState& initial, const Eigen::MatrixXd& P0,
+                   const Eigen::VectorXd& calibration_sigma = Eigen::VectorXd());
 
   /// Propagates over one increment (raw, not bias-corrected).
   void Propagate(const ImuIncrement& inc);
@@ -148,9 +168,18 @@ class ErrorStateFilter {
   void HoldHeading(bool on) { hold_heading_ = on; }
 
   const NominalState& state() const { return x_; }
-  const ErrorCovariance& P() const { return P_; }
+  /// The error state's layout: the 15, then the calibration blocks.
+  const StateLayout& layout() const { return layout_; }
+  /// The calibration estimates (layout().dim() - 15 elements, in state order).
+  const Eigen::VectorXd& calibration() const { return calibration_; }
+  /// Sets them (a calibration known from an earlier run, say); the covariance is left as it is.
+  /// Throws std::invalid_argument for a vector of the wrong size.
+  void SetCalibration(const Eigen::VectorXd& calibration);
+  /// The covariance of the whole error state (layout().dim() square); its top-left 15 x 15 is
+  /// the navigation and bias block.
+  const Eigen::MatrixXd& P() const { return P_; }
   /// Transition accumulated since the last call to ResetTransition (for the smoother).
-  const ErrorCovariance& transition() const { return Phi_acc_; }
+  const Eigen::MatrixXd& transition() const { return Phi_acc_; }
   void ResetTransition() {
     Phi_acc_.setIdentity();
     scale_since_reset_ = 1.0;
@@ -159,7 +188,7 @@ class ErrorStateFilter {
   /// The product of the re-acquisition scalings of the covariance since the last
   /// ResetTransition (1 if none), and the diagonal D of the scaling P -> D P D they make.
   double covariance_scale() const { return scale_since_reset_; }
-  const Vector15d& covariance_scaling() const { return D_since_reset_; }
+  const Eigen::VectorXd& covariance_scaling() const { return D_since_reset_; }
   const EarthModel& earth() const { return ins_.earth(); }
   /// The continuous error dynamics F at the current position and velocity for a specific force
   /// f_n (m/s^2) and attitude C_nb.
@@ -179,14 +208,27 @@ class ErrorStateFilter {
   Matrix15d UnmodelledNoise(const Eigen::Vector3d& w_b, const Eigen::Vector3d& f_b,
                             const Eigen::Matrix3d& C_nb) const;
   double Gate(int dof);
-  void Inject(const Vector15d& dx);
+  void Inject(const Eigen::VectorXd& dx);
 
   FilterOptions opt_;
+  StateLayout layout_;
+  int n_ = kErrorStateDim;  ///< layout_.dim()
   Strapdown ins_;
   NominalState x_;
-  ErrorCovariance P_, Phi_acc_ = ErrorCovariance::Identity();
-  Matrix15d Qc_ = Matrix15d::Zero();
-  Matrix15d Qc_gap_ = Matrix15d::Zero();  ///< an IMU gap's extra noise (SetGapNoise)
+  Eigen::VectorXd calibration_;        ///< the calibration estimates (n_ - 15)
+  bool imu_calibration_ = false;       ///< an IMU block is estimated: rows corrected by cal_
+  ImuCalibration cal_;                 ///< calibration_'s IMU terms
+  Eigen::VectorXd calibration_decay_;  ///< per calibration element: 1 / tau (0: a constant)
+  Eigen::MatrixXd P_, Phi_acc_;
+  Eigen::MatrixXd Qc_;
+  Eigen::MatrixXd Qc_gap_;  ///< an IMU gap's extra noise (SetGapNoise)
+  /// With IMU blocks: the integral over the sub-interval of [C_nb 0; 0 C_nb] times the
+  /// correction's Jacobian (ImuCorrectionJacobian), columns from kBg on: F's att and vel rows
+  /// there are this over the sub-interval's length.
+  Eigen::MatrixXd acc_B_;
+  /// With IMU blocks: d[w_c; f_c] / d(state) of the last propagated row (columns from kBg on),
+  /// for the models whose innovations depend on the context's rates.
+  Eigen::MatrixXd last_rate_jacobian_;
   // The last propagated increment's rates, bias-corrected with last_bias_ (rad/s, m/s^2).
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();
@@ -209,7 +251,7 @@ class ErrorStateFilter {
   std::map<std::string, TimeNs> last_accepted_, run_start_;
   std::vector<std::string> log_;
   double scale_since_reset_ = 1.0;
-  Vector15d D_since_reset_ = Vector15d::Ones();
+  Eigen::VectorXd D_since_reset_;
   bool hold_heading_ = false;
 
  public:

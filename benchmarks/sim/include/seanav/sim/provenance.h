@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "seanav/core/dataset.h"
+#include "seanav/core/state_layout.h"
 #include "seanav/sim/sensors.h"
 
 namespace seanav::sim {
@@ -34,6 +35,13 @@ struct Provenance {
   GnssErrorParams gnss;                  ///< GNSS errors and outages
   std::vector<ImuFaultSpec> imu_faults;  ///< injected IMU faults (`imu_faults`; empty: none)
 };
+
+/// The drawn errors as the calibration elements of `layout` (its elements after the 15, in
+/// state order, core/imu_calibration.h's convention): the truth the estimators' calibration
+/// states estimate in `--model calibration`. (In realistic mode the model differs: the noise
+/// inside the scale factor, k_c, and the gyro cross-axis terms drawn but not applied.) Throws
+/// std::invalid_argument for lever_arm or time_offset, which the simulator does not draw.
+Eigen::VectorXd DrawnCalibration(const DrawnImuErrors& drawn, const StateLayout& layout);
 
 /// Puts the provenance into info->records (replacing earlier records). `gnss.errors` is written
 /// only when it has something in it (non-zero Gauss-Markov sigmas, outliers, latency or outages).

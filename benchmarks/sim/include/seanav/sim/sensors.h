@@ -124,6 +124,30 @@ class RealisticImuErrors {
   Eigen::Vector3d q_res_theta_ = Eigen::Vector3d::Zero(), q_res_v_ = Eigen::Vector3d::Zero();
 };
 
+/// The errors the estimators' calibration states model, exactly as they model them
+/// (core/imu_calibration.h; `--model calibration`, docs/sensors.md): the matched noise and bias
+/// random walk, and the scale factors, cross-axis terms (gyro and accelerometer) and gyro
+/// g-sensitivity drawn once per run from the realistic grade's sigmas,
+///   f_meas = D_a (M_a f + b_a) + v_a,   w_meas = D_g (M_g w + S_g f + b_g) + v_g.
+class CalibrationImuErrors {
+ public:
+  CalibrationImuErrors(const ImuNoiseParams& base, const RealisticImuParams& r, double dt,
+                       std::uint64_t seed);
+  ImuSample Apply(const ImuSample& perfect);
+  const Eigen::Vector3d& gyro_bias() const { return b_g_; }   ///< rad/s, of the last row
+  const Eigen::Vector3d& accel_bias() const { return b_a_; }  ///< m/s^2, of the last row
+  // The constant errors drawn for this run.
+  Eigen::Vector3d gyro_scale, accel_scale;                ///< dK (dimensionless)
+  Eigen::Matrix3d gyro_misalignment, accel_misalignment;  ///< N (off-diagonal, rad)
+  Eigen::Matrix3d gyro_g_sensitivity;                     ///< S_g ((rad/s)/(m/s^2))
+
+ private:
+  ImuNoiseParams p_;
+  double dt_;
+  Rng rng_;
+  Eigen::Vector3d b_g_, b_a_;
+};
+
 ImuGrade ImuGradePreset(const std::string& name);
 std::vector<std::string> ImuGradeNames();
 

@@ -17,7 +17,8 @@ namespace seanav::sim {
 struct SimulationOptions {
   std::string imu_grade = "industrial";  ///< ImuGradeNames()
   std::string model =
-      "matched";           ///< "matched" (the estimators' model) or "realistic" (docs/sensors.md)
+      "matched";           ///< "matched" (the estimators' model), "realistic" or "calibration" (the
+                           ///< model of the estimators' calibration states; docs/sensors.md)
   std::uint64_t seed = 0;  ///< run index: with the scenario name it seeds every stream
   /// Rate of truth.csv rows (Hz); must divide the IMU rate. 0 = the IMU rate.
   double truth_rate_hz = 10.0;
