@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
@@ -135,15 +136,40 @@ std::string PreintegrationOptions::Validate() const {
   else if (!(accel_bias_reintegration_threshold > 0.0))
     err << "accel_bias_reintegration_threshold must be > 0 (m/s^2; infinity disables "
            "re-integration)";
+  else if (const Eigen::Index m = calibration.dim() - kErrorStateDim;
+           calibration_reintegration_threshold.size() != 0 &&
+           calibration_reintegration_threshold.size() != m)
+    err << "calibration_reintegration_threshold has " << calibration_reintegration_threshold.size()
+        << " elements for " << m << " calibration elements";
+  else if (calibration_reintegration_threshold.size() != 0 &&
+           !(calibration_reintegration_threshold.array() > 0.0).all())
+    err << "calibration_reintegration_threshold must be > 0";
   return err.str();
 }
 
 DeltaRvp PreintegratedDeltas::Corrected(const ImuBias& b) const {
+  // With calibration the rotation also depends on b_a (through S_g f): the general form.
+  if (calibration.size() > 0) return Corrected(b, calibration);
   const Vector3d dbg = b.gyro - bias.gyro, dba = b.accel - bias.accel;
   DeltaRvp out;
   out.dR = dR * so3::Exp(Vector3d(J_bias.block<3, 3>(0, 0) * dbg));
   out.dv = dv + J_bias.block<3, 3>(3, 0) * dbg + J_bias.block<3, 3>(3, 3) * dba;
   out.dp = dp + J_bias.block<3, 3>(6, 0) * dbg + J_bias.block<3, 3>(6, 3) * dba;
+  return out;
+}
+
+DeltaRvp PreintegratedDeltas::Corrected(const ImuBias& b, const Eigen::VectorXd& c) const {
+  if (c.size() != calibration.size())
+    throw std::invalid_argument("PreintegratedDeltas::Corrected: " + std::to_string(c.size()) +
+                                " calibration elements for " + std::to_string(calibration.size()));
+  const Vector3d dbg = b.gyro - bias.gyro, dba = b.accel - bias.accel;
+  const Eigen::VectorXd dc = c - calibration;
+  const Eigen::Matrix<double, 9, 1> t =
+      J_bias.leftCols<3>() * dbg + J_bias.rightCols<3>() * dba + J_calibration * dc;
+  DeltaRvp out;
+  out.dR = dR * so3::Exp(Vector3d(t.head<3>()));
+  out.dv = dv + t.segment<3>(3);
+  out.dp = dp + t.tail<3>();
   return out;
 }
 
@@ -153,12 +179,22 @@ Preintegrator::Preintegrator(const PreintegrationOptions& options, const ImuBias
     throw std::invalid_argument("PreintegrationOptions: " + e);
   }
   if (flat()) flat_g_ = EarthModel(options.earth).Gravity(Vector3d::Zero());
-  Reset(bias);
+  n_cal_ = options.calibration.dim() - kErrorStateDim;
+  imu_cal_ = HasImuCalibration(options.calibration);
+  Reset(bias, Eigen::VectorXd::Zero(n_cal_));
 }
 
-void Preintegrator::Reset(const ImuBias& bias) {
+void Preintegrator::Reset(const ImuBias& bias) { Reset(bias, Eigen::VectorXd::Zero(n_cal_)); }
+
+void Preintegrator::Reset(const ImuBias& bias, const Eigen::VectorXd& calibration) {
+  if (calibration.size() != n_cal_)
+    throw std::invalid_argument("Preintegrator: " + std::to_string(calibration.size()) +
+                                " calibration elements for " + std::to_string(n_cal_) + " (" +
+                                options_.calibration.Describe() + ")");
   d_ = PreintegratedDeltas();
   d_.bias = bias;
+  d_.calibration = calibration;
+  d_.J_calibration = Eigen::Matrix<double, 9, Eigen::Dynamic>::Zero(9, n_cal_);
   cov_.setZero();
   incs_.clear();
   extra_.clear();
@@ -200,9 +236,17 @@ void Preintegrator::Restep(PreintegratedDeltas* d, Matrix9d* cov) const {
     Step(incs_[i], d, cov, extra_.empty() ? nullptr : &extra_[i]);
 }
 
-void Preintegrator::Relinearize(const ImuBias& bias) {
+void Preintegrator::Relinearize(const ImuBias& bias) { Relinearize(bias, d_.calibration); }
+
+void Preintegrator::Relinearize(const ImuBias& bias, const Eigen::VectorXd& calibration) {
+  if (calibration.size() != n_cal_)
+    throw std::invalid_argument(
+        "Preintegrator::Relinearize: " + std::to_string(calibration.size()) +
+        " calibration elements for " + std::to_string(n_cal_));
   PreintegratedDeltas d;
   d.bias = bias;
+  d.calibration = calibration;
+  d.J_calibration = Eigen::Matrix<double, 9, Eigen::Dynamic>::Zero(9, n_cal_);
   Matrix9d cov = Matrix9d::Zero();
   Restep(&d, &cov);
   d_ = d;
@@ -210,14 +254,27 @@ void Preintegrator::Relinearize(const ImuBias& bias) {
 }
 
 PreintegratedDeltas Preintegrator::Linearization(const ImuBias& b, bool* reintegrated) const {
-  const bool far = (b.gyro - d_.bias.gyro).lpNorm<Eigen::Infinity>() >
-                       options_.gyro_bias_reintegration_threshold ||
-                   (b.accel - d_.bias.accel).lpNorm<Eigen::Infinity>() >
-                       options_.accel_bias_reintegration_threshold;
+  return Linearization(b, d_.calibration, reintegrated);
+}
+
+PreintegratedDeltas Preintegrator::Linearization(const ImuBias& b, const Eigen::VectorXd& c,
+                                                 bool* reintegrated) const {
+  if (c.size() != n_cal_)
+    throw std::invalid_argument("Preintegrator::Linearization: " + std::to_string(c.size()) +
+                                " calibration elements for " + std::to_string(n_cal_));
+  bool far = (b.gyro - d_.bias.gyro).lpNorm<Eigen::Infinity>() >
+                 options_.gyro_bias_reintegration_threshold ||
+             (b.accel - d_.bias.accel).lpNorm<Eigen::Infinity>() >
+                 options_.accel_bias_reintegration_threshold;
+  const Eigen::VectorXd& th = options_.calibration_reintegration_threshold;
+  if (n_cal_ > 0 && th.size() == n_cal_)
+    far = far || ((c - d_.calibration).cwiseAbs().array() > th.array()).any();
   if (reintegrated) *reintegrated = far;
   if (!far) return d_;
   PreintegratedDeltas d;
   d.bias = b;
+  d.calibration = c;
+  d.J_calibration = Eigen::Matrix<double, 9, Eigen::Dynamic>::Zero(9, n_cal_);
   Matrix9d cov = Matrix9d::Zero();
   Restep(&d, &cov);
   return d;
@@ -232,8 +289,18 @@ PreintegratedDeltas Preintegrator::Linearization(const ImuBias& b, bool* reinteg
 void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix9d* cov,
                          const Extra* extra) const {
   const double tau = NsToSeconds(inc.dt);
-  const Vector3d a = inc.dtheta - d->bias.gyro * tau;
-  const Vector3d u = inc.dv - d->bias.accel * tau;
+  Vector3d a, u;
+  // With IMU calibration: the corrected increments and their Jacobian in the biases and the
+  // calibration (6 rows [a; u], the state's columns; core/imu_calibration.h).
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Jc;
+  if (imu_cal_) {
+    const ImuCalibration cal = ImuCalibrationFrom(options_.calibration, d->calibration);
+    CorrectImuIncrement(cal, d->bias, tau, inc.dtheta, inc.dv, &a, &u);
+    Jc = ImuCorrectionJacobian(options_.calibration, cal, tau, inc.dtheta, inc.dv, a, u);
+  } else {
+    a = inc.dtheta - d->bias.gyro * tau;
+    u = inc.dv - d->bias.accel * tau;
+  }
   const KernelScalars k = KernelCoefficients(a.squaredNorm());
   const Matrix3d K = so3::Hat(a);
   const Matrix3d K2 = K * K;
@@ -317,8 +384,20 @@ void Preintegrator::Step(const ImuIncrement& inc, PreintegratedDeltas* d, Matrix
   J.topRows<3>() = A * J0;
   J.middleRows<3>(3) += B * J0;
   J.bottomRows<3>() += C * J0 + tau * J1;
-  J.leftCols<3>() -= tau * Ba;
-  J.rightCols<3>() -= tau * Bu;
+  if (imu_cal_) {
+    // With calibration, a and u depend on the biases and the terms as Jc says:
+    // J' = F J + Ba da/dx + Bu du/dx, for the bias columns and the calibration's alike.
+    J.noalias() += Ba * Jc.block<3, 6>(0, kBg) + Bu * Jc.block<3, 6>(3, kBg);
+    Eigen::Matrix<double, 9, Eigen::Dynamic>& Jk = d->J_calibration;
+    const Eigen::MatrixXd K0 = Jk.topRows<3>(), K1 = Jk.middleRows<3>(3);
+    Jk.topRows<3>() = A * K0;
+    Jk.middleRows<3>(3) += B * K0;
+    Jk.bottomRows<3>() += C * K0 + tau * K1;
+    Jk.noalias() += Ba * Jc.topRightCorner(3, n_cal_) + Bu * Jc.bottomRightCorner(3, n_cal_);
+  } else {
+    J.leftCols<3>() -= tau * Ba;
+    J.rightCols<3>() -= tau * Bu;
+  }
 
   d->dp += d->dv * tau + R * G2u;
   d->dv += R * Jlu;
@@ -403,6 +482,17 @@ Vector3d GravitationAt(const Preintegrator& pim, const Vector3d& r, Matrix3d* gr
 
 Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& deltas,
                       const ImuState& s_i, const ImuState& s_j, ImuResidualJacobians* jacobians) {
+  return ImuResidual(pim, deltas, s_i, s_j, deltas.calibration, jacobians, nullptr);
+}
+
+Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& deltas,
+                      const ImuState& s_i, const ImuState& s_j, const Eigen::VectorXd& c,
+                      ImuResidualJacobians* jacobians,
+                      Eigen::Matrix<double, 15, Eigen::Dynamic>* J_calibration) {
+  if (c.size() != deltas.calibration.size())
+    throw std::invalid_argument("ImuResidual: " + std::to_string(c.size()) +
+                                " calibration elements for " +
+                                std::to_string(deltas.calibration.size()));
   const double T = NsToSeconds(deltas.dt);
   const EarthRotation er = EarthRotationOver(Rotating(pim), T);
   const Vector3d& w = er.w;
@@ -422,12 +512,21 @@ Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& delta
   const Vector3d P = dr - (s_i.v_w + w.cross(s_i.p_w)) * T - Gp;
 
   const Vector3d dbg = s_i.bias.gyro - deltas.bias.gyro, dba = s_i.bias.accel - deltas.bias.accel;
-  const Vector3d phi_b = deltas.J_bias.block<3, 3>(0, 0) * dbg;
-  const Matrix3d dR = deltas.dR * so3::Exp(phi_b);
-  const Vector3d dv =
+  Vector3d phi_b = deltas.J_bias.block<3, 3>(0, 0) * dbg;
+  Vector3d dv =
       deltas.dv + deltas.J_bias.block<3, 3>(3, 0) * dbg + deltas.J_bias.block<3, 3>(3, 3) * dba;
-  const Vector3d dp =
+  Vector3d dp =
       deltas.dp + deltas.J_bias.block<3, 3>(6, 0) * dbg + deltas.J_bias.block<3, 3>(6, 3) * dba;
+  const bool has_cal = c.size() > 0;
+  if (has_cal) {
+    // The calibration's first-order correction from its linearization point, and the rotation's
+    // dependence on b_a (through S_g f; exactly zero without calibration).
+    const Eigen::Matrix<double, 9, 1> t = deltas.J_calibration * (c - deltas.calibration);
+    phi_b += deltas.J_bias.block<3, 3>(0, 3) * dba + t.head<3>();
+    dv += t.segment<3>(3);
+    dp += t.tail<3>();
+  }
+  const Matrix3d dR = deltas.dR * so3::Exp(phi_b);
 
   const Matrix3d X = dR.transpose() * Rit * er.E * Rj;
   const Vector3d rR = so3::Log(X);
@@ -449,8 +548,9 @@ Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& delta
     Ji.setZero();
     Jj.setZero();
     Ji.block<3, 3>(0, 3) = -Jri * Rj.transpose() * er.E.transpose() * Ri;
-    Ji.block<3, 3>(0, 9) =
-        -Jri * X.transpose() * so3::RightJacobian(phi_b) * deltas.J_bias.block<3, 3>(0, 0);
+    const Matrix3d dRot = -Jri * X.transpose() * so3::RightJacobian(phi_b);
+    Ji.block<3, 3>(0, 9) = dRot * deltas.J_bias.block<3, 3>(0, 0);
+    if (has_cal) Ji.block<3, 3>(0, 12) = dRot * deltas.J_bias.block<3, 3>(0, 3);
     Ji.block<3, 3>(3, 0) = Rit * (-W - T * er.G2 * dGi);
     Ji.block<3, 3>(3, 3) = so3::Hat(RtV);
     Ji.block<3, 3>(3, 6) = -Rit;
@@ -469,6 +569,17 @@ Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& delta
     Jj.block<3, 3>(6, 0) = Rit * (er.E - T * T * (er.G2 - er.G3) * dGj);
     Jj.block<3, 3>(9, 9) = I;
     Jj.block<3, 3>(12, 12) = I;
+    if (J_calibration) {
+      const Eigen::Index m = c.size();
+      *J_calibration = Eigen::Matrix<double, 15, Eigen::Dynamic>::Zero(15, m);
+      if (has_cal) {
+        J_calibration->topRows<3>() = dRot * deltas.J_calibration.topRows<3>();
+        J_calibration->middleRows<3>(3) = -deltas.J_calibration.middleRows<3>(3);
+        J_calibration->middleRows<3>(6) = -deltas.J_calibration.bottomRows<3>();
+      }
+    }
+  } else if (J_calibration) {
+    throw std::invalid_argument("ImuResidual: J_calibration needs the state Jacobians too");
   }
   return res;
 }

@@ -2,6 +2,8 @@
 
 #include <Eigen/Cholesky>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "seanav/factors/so3_manifold.h"
 #include "state_blocks.h"
@@ -32,19 +34,42 @@ void WriteStateJacobians(const Matrix15d& J, const double* q, double** out) {
 
 }  // namespace
 
-ImuFactor* ImuFactor::Create(const Preintegrator& pim) { return new ImuFactor(pim); }
-
-ImuFactor::ImuFactor(const Preintegrator& pim) : pim_(pim) {
-  // Sigma = C C^T (C lower) gives S = C^-1 with S^T S = Sigma^-1: no explicit inverse.
+// Sigma = C C^T (C lower) gives S = C^-1 with S^T S = Sigma^-1: no explicit inverse.
+Matrix15d SqrtInformation(const Preintegrator& pim, const char* who) {
   const Eigen::LLT<Matrix15d> llt(pim.ResidualCovariance());
   if (pim.increments().empty() || llt.info() != Eigen::Success) {
     throw std::invalid_argument(
-        "ImuFactor::Create: residual covariance not positive definite (no increments, or a zero "
-        "noise or bias random-walk density)");
+        std::string(who) +
+        "::Create: residual covariance not positive definite (no increments, or a zero noise or "
+        "bias random-walk density)");
   }
-  sqrt_info_ = llt.matrixL().solve(Matrix15d::Identity());
-  sqrt_info_.bottomLeftCorner<6, 9>().setZero();  // exactly zero already; Evaluate relies on it
+  Matrix15d S = llt.matrixL().solve(Matrix15d::Identity());
+  S.bottomLeftCorner<6, 9>().setZero();  // exactly zero already; Evaluate relies on it
+  return S;
 }
+
+// S J, with S lower triangular and block diagonal between [rot, vel, pos] and the biases (the
+// covariance is): two triangular products.
+Matrix15d Whiten(const Matrix15d& S, const Matrix15d& Jt) {
+  Matrix15d W;
+  W.topRows<9>().noalias() =
+      S.topLeftCorner<9, 9>().triangularView<Eigen::Lower>() * Jt.topRows<9>();
+  W.bottomRows<6>().noalias() =
+      S.bottomRightCorner<6, 6>().triangularView<Eigen::Lower>() * Jt.bottomRows<6>();
+  return W;
+}
+Eigen::MatrixXd Whiten(const Matrix15d& S, const Eigen::MatrixXd& Jt) {
+  Eigen::MatrixXd W(15, Jt.cols());
+  W.topRows(9).noalias() = S.topLeftCorner<9, 9>().triangularView<Eigen::Lower>() * Jt.topRows(9);
+  W.bottomRows(6).noalias() =
+      S.bottomRightCorner<6, 6>().triangularView<Eigen::Lower>() * Jt.bottomRows(6);
+  return W;
+}
+
+ImuFactor* ImuFactor::Create(const Preintegrator& pim) { return new ImuFactor(pim); }
+
+ImuFactor::ImuFactor(const Preintegrator& pim)
+    : pim_(pim), sqrt_info_(SqrtInformation(pim, "ImuFactor")) {}
 
 bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
                          double** jacobians) const {
@@ -57,18 +82,48 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
   Eigen::Map<Vector15d> res(residuals);
   res = sqrt_info_.triangularView<Eigen::Lower>() * r;
   if (want_jac) {
-    // S is lower triangular and block diagonal between [rot, vel, pos] and the biases (the
-    // covariance is), so S J takes two triangular products.
-    auto whiten = [this](const Matrix15d& Jt) {
-      Matrix15d W;
-      W.topRows<9>().noalias() =
-          sqrt_info_.topLeftCorner<9, 9>().triangularView<Eigen::Lower>() * Jt.topRows<9>();
-      W.bottomRows<6>().noalias() =
-          sqrt_info_.bottomRightCorner<6, 6>().triangularView<Eigen::Lower>() * Jt.bottomRows<6>();
-      return W;
-    };
-    WriteStateJacobians(whiten(J.J_i), parameters[1], jacobians);
-    WriteStateJacobians(whiten(J.J_j), parameters[6], jacobians + 5);
+    WriteStateJacobians(Whiten(sqrt_info_, J.J_i), parameters[1], jacobians);
+    WriteStateJacobians(Whiten(sqrt_info_, J.J_j), parameters[6], jacobians + 5);
+  }
+  return true;
+}
+
+ImuCalibrationFactor* ImuCalibrationFactor::Create(const Preintegrator& pim) {
+  return new ImuCalibrationFactor(pim);
+}
+
+ImuCalibrationFactor::ImuCalibrationFactor(const Preintegrator& pim)
+    : pim_(pim), sqrt_info_(SqrtInformation(pim, "ImuCalibrationFactor")) {
+  if (pim.calibration_size() == 0)
+    throw std::invalid_argument(
+        "ImuCalibrationFactor::Create: the preintegration has no calibration elements (use "
+        "ImuFactor)");
+  set_num_residuals(15);
+  std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
+  *sizes = {3, 4, 3, 3, 3, 3, 4, 3, 3, 3, pim.calibration_size()};
+}
+
+bool ImuCalibrationFactor::Evaluate(double const* const* parameters, double* residuals,
+                                    double** jacobians) const {
+  const ImuState si = internal::StateFromBlocks(parameters),
+                 sj = internal::StateFromBlocks(parameters + 5);
+  const int m = pim_.calibration_size();
+  const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(parameters[10], m);
+  const bool want_jac = jacobians != nullptr;
+  ImuResidualJacobians J;
+  Eigen::Matrix<double, 15, Eigen::Dynamic> Jc;
+  const Vector15d r = ImuResidual(pim_, pim_.deltas(), si, sj, c, want_jac ? &J : nullptr,
+                                  want_jac ? &Jc : nullptr);
+  Eigen::Map<Vector15d> res(residuals);
+  res = sqrt_info_.triangularView<Eigen::Lower>() * r;
+  if (want_jac) {
+    WriteStateJacobians(Whiten(sqrt_info_, J.J_i), parameters[1], jacobians);
+    WriteStateJacobians(Whiten(sqrt_info_, J.J_j), parameters[6], jacobians + 5);
+    if (jacobians[10]) {
+      Eigen::Map<Eigen::Matrix<double, 15, Eigen::Dynamic, Eigen::RowMajor>> out(jacobians[10], 15,
+                                                                                 m);
+      out = Whiten(sqrt_info_, Eigen::MatrixXd(Jc));
+    }
   }
   return true;
 }

@@ -8,6 +8,7 @@ seanav_add_test(core_earth_model_test SOURCES earth_model_test.cc DEPS seanav::c
 seanav_add_test(core_dataset_test SOURCES dataset_test.cc DEPS seanav::core seanav::sim)
 seanav_add_test(core_gnss_measurement_test SOURCES gnss_measurement_test.cc DEPS seanav::core Ceres::ceres)
 seanav_add_test(core_preintegration_test SOURCES preintegration_test.cc DEPS seanav::core)
+seanav_add_test(core_preintegration_calibration_test SOURCES preintegration_calibration_test.cc DEPS seanav::core)
 # Core's preintegration on the simulator's wave motion.
 seanav_add_test(core_preintegration_waves_test SOURCES preintegration_waves_test.cc DEPS seanav::core seanav::sim)
 seanav_add_test(core_state_test SOURCES state_test.cc DEPS seanav::core)

@@ -154,5 +154,59 @@ TEST(ImuFactor, SolveRecoversThePrediction) {
   EXPECT_LE(summary.iterations.size(), 8u) << summary.BriefReport();
 }
 
+// The factor with a calibration block: every block's Jacobian (the calibration's included)
+// against GradientChecker, at a calibration away from the preintegration's linearization point,
+// full and flat Earth.
+void CheckCalibrationGradients(PreintegrationOptions o, std::uint64_t seed) {
+  o.gravity_gradient = GravityGradient::kNumerical;
+  o.calibration = StateLayout({"gyro_scale", "accel_scale", "gyro_misalignment",
+                               "accel_misalignment", "gyro_g_sensitivity"});
+  const int m = o.calibration.dim() - 15;
+  test::Random rng(seed);
+  RightQuaternionManifold qm;
+  const std::vector<const ceres::Manifold*> manifolds = {
+      nullptr, &qm, nullptr, nullptr, nullptr, nullptr, &qm, nullptr, nullptr, nullptr, nullptr};
+  for (int trial = 0; trial < 5; ++trial) {
+    Preintegrator pim(o);
+    Eigen::VectorXd lin(m);
+    for (int i = 0; i < m; ++i) lin(i) = rng.Uniform(-3e-3, 3e-3);
+    ImuBias b;
+    b.gyro = rng.UniformVec3(-0.005, 0.005);
+    b.accel = rng.UniformVec3(-0.1, 0.1);
+    pim.Reset(b, lin);
+    const Preintegrator plain = test_util::OneSecond(PreintegrationOptions{});
+    for (const ImuIncrement& inc : plain.increments()) pim.Integrate(inc);
+    std::unique_ptr<ImuCalibrationFactor> f(ImuCalibrationFactor::Create(pim));
+    ImuState si = test_util::RandomState(&rng);
+    if (o.earth.flat_earth) si.p_w = rng.UniformVec3(-500, 500);
+    ImuState sj = PredictState(pim, si);
+    sj.p_w += rng.UniformVec3(-2, 2);
+    sj.v_w += rng.UniformVec3(-0.5, 0.5);
+    StateBlocks bi(si), bj(sj);
+    std::vector<double*> p = bi.Pointers();
+    for (double* x : bj.Pointers()) p.push_back(x);
+    Eigen::VectorXd c = lin;
+    for (int i = 0; i < m; ++i) c(i) += rng.Uniform(-1e-3, 1e-3);
+    p.push_back(c.data());
+    ceres::NumericDiffOptions nd;
+    ceres::GradientChecker checker(f.get(), &manifolds, nd);
+    EXPECT_TRUE(test_util::ProbeOk(checker, p.data(), 1e-6)) << "trial " << trial;
+  }
+}
+
+TEST(ImuCalibrationFactor, GradientCheckerEcef) { CheckCalibrationGradients({}, 21); }
+// Seed 12 as ImuFactor's flat check: at seed 22's second state the checker's differences in
+// the ambient quaternion coordinates were 1e-5 off for ImuFactor and this factor alike, while
+// central differences in the tangent agreed with the analytic block to 1e-12.
+TEST(ImuCalibrationFactor, GradientCheckerFlatEarth) {
+  PreintegrationOptions o;
+  o.earth.flat_earth = true;
+  CheckCalibrationGradients(o, 12);
+}
+TEST(ImuCalibrationFactor, RefusesAPreintegrationWithoutCalibration) {
+  EXPECT_THROW(ImuCalibrationFactor::Create(test_util::OneSecond(PreintegrationOptions{})),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace seanav::factors

@@ -28,7 +28,9 @@
 #include "seanav/core/earth_model.h"
 #include "seanav/core/error_state.h"
 #include "seanav/core/imu.h"
+#include "seanav/core/imu_calibration.h"
 #include "seanav/core/state.h"
+#include "seanav/core/state_layout.h"
 #include "seanav/core/time.h"
 
 namespace seanav {
@@ -72,6 +74,15 @@ struct PreintegrationOptions {
   /// per second of interval), and the Earth's turn of g is lost (|w_ie x g| T^2 / 2, 2.5e-4 m/s
   /// for 1 s at 45 deg); docs/preintegration.md, "Ablation: no Earth rotation".
   bool earth_rotation = true;
+  /// Calibration states (docs/conventions.md, "Calibration blocks"): the increments are corrected
+  /// by core/imu_calibration.h's model at the calibration's linearization point, and the deltas
+  /// carry first-order Jacobians in its elements (layout.dim() - 15 of them, state order) as in
+  /// the biases. The default, the 15 alone, is the plain bias correction; blocks that are no IMU
+  /// term (lever_arm, time_offset) get zero columns.
+  StateLayout calibration;
+  /// Per calibration element: the change from the linearization point beyond which
+  /// Linearization re-integrates (in the element's unit); empty: never.
+  Eigen::VectorXd calibration_reintegration_threshold;
 
   /// Empty if valid, else what is wrong.
   std::string Validate() const;
@@ -95,20 +106,31 @@ struct PreintegratedDeltas {
   Eigen::Vector3d dp = Eigen::Vector3d::Zero();      ///< m, in b(i), gravity-free
   /// Rows [dphi (right tangent of dR), dv, dp], columns [b_g, b_a].
   Matrix96d J_bias = Matrix96d::Zero();
+  /// The calibration's linearization point (PreintegrationOptions::calibration's elements after
+  /// the 15; empty without) and the deltas' Jacobian in it: rows as J_bias, a column per element.
+  Eigen::VectorXd calibration;
+  Eigen::Matrix<double, 9, Eigen::Dynamic> J_calibration;
 
   /// First-order correction to the bias b (the bias update of Forster et al. 2017):
-  /// dR Exp(J_R_bg db_g), dv + J_v_bg db_g + J_v_ba db_a, dp likewise.
+  /// dR Exp(J_R_bg db_g), dv + J_v_bg db_g + J_v_ba db_a, dp likewise; the calibration at its
+  /// linearization point.
   DeltaRvp Corrected(const ImuBias& b) const;
+  /// The same to the bias b and the calibration c (J_calibration dc added to each tangent).
+  DeltaRvp Corrected(const ImuBias& b, const Eigen::VectorXd& c) const;
 };
 
 /// Accumulates IMU increments between two states.
 class Preintegrator {
  public:
-  /// Throws std::invalid_argument if the options are invalid.
+  /// Throws std::invalid_argument if the options are invalid. The calibration's linearization
+  /// point starts at zero.
   explicit Preintegrator(const PreintegrationOptions& options, const ImuBias& bias = {});
 
   /// Forgets all increments; starts again at a new bias linearization point.
   void Reset(const ImuBias& bias);
+  /// The same with a calibration linearization point (calibration_size() elements). Throws
+  /// std::invalid_argument for the wrong size.
+  void Reset(const ImuBias& bias, const Eigen::VectorXd& calibration);
   /// Adds one interval of raw (not bias-corrected) increments. Throws std::invalid_argument
   /// for dt <= 0.
   void Integrate(const ImuIncrement& inc);
@@ -119,6 +141,8 @@ class Preintegrator {
                  const Eigen::Vector3d& accel_q);
   /// Re-integrates the stored increments at a new bias linearization point (covariance too).
   void Relinearize(const ImuBias& bias);
+  /// The same at a new bias and calibration linearization point.
+  void Relinearize(const ImuBias& bias, const Eigen::VectorXd& calibration);
 
   /// The deltas to correct to the bias estimate b: the stored ones when b is within the
   /// re-integration thresholds of their linearization point, else the stored increments
@@ -129,6 +153,12 @@ class Preintegrator {
   DeltaRvp Corrected(const ImuBias& b, bool* reintegrated = nullptr) const {
     return Linearization(b, reintegrated).Corrected(b);
   }
+  /// Linearization for a bias and a calibration estimate: re-integrated at (b, c) when either
+  /// is beyond its thresholds.
+  PreintegratedDeltas Linearization(const ImuBias& b, const Eigen::VectorXd& c,
+                                    bool* reintegrated = nullptr) const;
+  /// Calibration elements (PreintegrationOptions::calibration.dim() - 15).
+  int calibration_size() const { return n_cal_; }
 
   const PreintegratedDeltas& deltas() const { return d_; }
   /// Covariance of [dphi, dv, dp] (rad, m/s, m) from the white-noise densities.
@@ -153,6 +183,8 @@ class Preintegrator {
   Matrix9d cov_ = Matrix9d::Zero();
   std::vector<ImuIncrement> incs_;
   std::vector<Extra> extra_;  ///< per increment once any has extra noise, else empty
+  int n_cal_ = 0;             ///< calibration elements
+  bool imu_cal_ = false;      ///< an IMU block among them: corrected by core/imu_calibration.h
   Eigen::Vector3d flat_g_ = Eigen::Vector3d::Zero();
 };
 
@@ -178,6 +210,14 @@ struct ImuResidualJacobians {
 Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& deltas,
                       const ImuState& s_i, const ImuState& s_j,
                       ImuResidualJacobians* jacobians = nullptr);
+
+/// The same with calibration states: the deltas corrected to first order to s_i's bias and the
+/// calibration estimate c (pim.calibration_size() elements), and, if J_calibration is given, the
+/// residual's Jacobian in c (15 rows, a column per element; zero in the bias-change rows).
+Vector15d ImuResidual(const Preintegrator& pim, const PreintegratedDeltas& deltas,
+                      const ImuState& s_i, const ImuState& s_j, const Eigen::VectorXd& c,
+                      ImuResidualJacobians* jacobians,
+                      Eigen::Matrix<double, 15, Eigen::Dynamic>* J_calibration);
 
 /// Convenience: ImuResidual with pim.Linearization(s_i.bias).
 Vector15d ImuResidual(const Preintegrator& pim, const ImuState& s_i, const ImuState& s_j,

@@ -10,6 +10,7 @@
 // marginalization keep only the blocks it needs; the cost is ten pointers per factor.
 #pragma once
 
+#include <ceres/cost_function.h>
 #include <ceres/sized_cost_function.h>
 
 #include "seanav/core/preintegration.h"
@@ -38,6 +39,32 @@ class ImuFactor final : public ceres::SizedCostFunction<15, 3, 4, 3, 3, 3, 3, 4,
 
  private:
   explicit ImuFactor(const Preintegrator& pim);
+  Preintegrator pim_;
+  Matrix15d sqrt_info_;
+};
+
+/// The IMU factor with calibration states (PreintegrationOptions::calibration): the ten blocks
+/// of ImuFactor, then one block of the calibration elements (pim.calibration_size(), in state
+/// order; the smoothers' static or window-wide calibration), which the residual is first order
+/// in from the preintegration's linearization point, as in the biases. Analytic Jacobians
+/// (ImuResidual's).
+class ImuCalibrationFactor final : public ceres::CostFunction {
+ public:
+  /// Throws std::invalid_argument as ImuFactor::Create does, or if the preintegration has no
+  /// calibration elements.
+  static ImuCalibrationFactor* Create(const Preintegrator& pim);
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+  /// Re-integrates at a new bias and calibration linearization point (the whitening is kept).
+  void Relinearize(const ImuBias& bias, const Eigen::VectorXd& calibration) {
+    pim_.Relinearize(bias, calibration);
+  }
+  const Preintegrator& preintegrator() const { return pim_; }
+
+ private:
+  explicit ImuCalibrationFactor(const Preintegrator& pim);
   Preintegrator pim_;
   Matrix15d sqrt_info_;
 };
