@@ -22,6 +22,7 @@
 #include "seanav/core/earth.h"
 #include "seanav/eval/errors.h"
 #include "seanav/eval/outages.h"
+#include "seanav/sim/provenance.h"
 #include "seanav/sim/scenario.h"
 #include "seanav/sim/simulate.h"
 #include "seanav/solvers/estimator.h"
@@ -47,6 +48,11 @@ struct RunFigures {
   std::vector<TimeNs> times;
   std::vector<double> err2_pos, err2_yaw;
   double nees[6] = {0, 0, 0, 0, 0, 0};  ///< ... and yaw alone (phi_d, 1 dof)
+  /// Calibration states against the simulator's drawn terms, at the last epoch, per block (in
+  /// state order): the mean over its elements of (error / sigma)^2, and its NEES (block dof).
+  std::vector<std::string> cal_blocks;
+  std::vector<int> cal_dof;
+  std::vector<double> cal_z2, cal_nees;
 };
 
 // A run's Cramer-Rao bounds per epoch (crlb): the 3D position variance and the yaw variance of
@@ -88,6 +94,27 @@ RunFigures Score(const Dataset& d, const Trajectory& t, const std::string& model
       }
   }
   for (int i = 0; i < 6; ++i) f.nees[i] = n_nees[i] ? f.nees[i] / n_nees[i] : NAN;
+  // Calibration estimates at the last epoch against the drawn terms (what the simulator records
+  // of them; in the calibration model they are the estimators' exact truth).
+  if (t.layout.dim() > kErrorStateDim && !t.epochs.empty()) {
+    const sim::Provenance prov = sim::ReadProvenance(d.info);
+    const EstimateEpoch& last = t.epochs.back();
+    if (prov.has_realistic_imu && last.calibration.size() == t.layout.dim() - kErrorStateDim) {
+      const Eigen::VectorXd truth = sim::DrawnCalibration(prov.drawn, t.layout);
+      const Eigen::VectorXd err = truth - last.calibration;
+      for (const std::string& name : t.layout.CalibrationNames()) {
+        const int o = t.layout.Offset(name) - kErrorStateDim, n = t.layout.Size(name);
+        const Eigen::VectorXd eb = err.segment(o, n);
+        const Eigen::MatrixXd P = last.calibration_P.block(o, o, n, n);
+        double z2 = 0.0;
+        for (int i = 0; i < n; ++i) z2 += eb(i) * eb(i) / P(i, i);
+        f.cal_blocks.push_back(name);
+        f.cal_dof.push_back(n);
+        f.cal_z2.push_back(z2 / n);
+        f.cal_nees.push_back(eb.dot(P.ldlt().solve(eb)));
+      }
+    }
+  }
   // Which fixes are outliers.
   std::map<TimeNs, bool> outlier;
   const TimeNs latency = SecondsToNs(d.info.gnss.latency);
@@ -219,12 +246,14 @@ int main(int argc, char** argv) {
       "position fix after it. Then the mean over seeds with its standard error, the mean NEES of\n"
       "each 3-dof block, with --bound each estimator's RMS over the Cramer-Rao bound, and, with\n"
       "two models, the per-seed ratio of the second's RMS to the first's. `window` is scored\n"
-      "twice: its lagged estimates and its online ones (window/online).\n\nOptions");
+      "twice: its lagged estimates and its online ones (window/online). Estimators with\n"
+      "calibration states (--set calibration=...) on data that record the drawn terms are\n"
+      "scored on them too: error over sigma and NEES per block at the last epoch.\n\nOptions");
   opts.add_options()("help,h", "print this help")("version", "print the version")(
       "scenario", po::value(&scenario_arg), "scenario name (data/scenarios) or YAML file")(
       "grade", po::value(&grade)->default_value("industrial"), "IMU grade")(
       "model", po::value(&models_arg)->default_value("matched"),
-      "sensor models, comma-separated: matched, realistic")(
+      "sensor models, comma-separated: matched, realistic, calibration")(
       "estimator", po::value(&estimators_arg)->default_value("eskf"),
       "estimators, comma-separated (seanav-run --list), each NAME or "
       "NAME:KEY=VALUE[:KEY=VALUE...] with its own options (eskf:reacquire_after=0)")(
@@ -457,6 +486,44 @@ int main(int argc, char** argv) {
         }
         std::printf("\n");
       }
+    // Calibration states, where any estimator estimated them on data that record the truth.
+    bool any_cal = false;
+    for (const auto& rs : results)
+      for (const RunFigures& f : rs) any_cal = any_cal || !f.cal_blocks.empty();
+    if (any_cal) {
+      std::printf(
+          "\ncalibration states at the last epoch against the simulator's drawn terms, over "
+          "seeds (mean +- standard error): RMS of each element's error over its sigma (1 if "
+          "consistent) and the block's NEES (its dof if consistent)\n");
+      std::printf("%-12s %-24s %-20s %4s %18s %20s\n", "model", "estimator", "block", "dof",
+                  "rms err/sigma", "NEES");
+      for (const std::string& m : models)
+        for (const std::string& e : estimators) {
+          std::map<std::string, std::vector<double>> z2, nees;
+          std::map<std::string, int> dof;
+          std::vector<std::string> order;
+          for (const auto& rs : results)
+            for (const RunFigures& f : rs) {
+              if (f.model != m || f.estimator != e) continue;
+              for (std::size_t b = 0; b < f.cal_blocks.size(); ++b) {
+                const std::string& name = f.cal_blocks[b];
+                if (!dof.count(name)) order.push_back(name);
+                dof[name] = f.cal_dof[b];
+                z2[name].push_back(f.cal_z2[b]);
+                nees[name].push_back(f.cal_nees[b]);
+              }
+            }
+          for (const std::string& name : order) {
+            // RMS = sqrt(mean z^2); its standard error from the per-seed means by the delta
+            // method, se(sqrt(x)) = se(x) / (2 sqrt(x)).
+            const MeanSe a = Stat(z2[name]), b = Stat(nees[name]);
+            const double rms = std::sqrt(a.mean);
+            std::printf("%-12s %-24s %-20s %4d %9.3f +- %-6.3f %10.2f +- %-6.2f\n", m.c_str(),
+                        e.c_str(), name.c_str(), dof[name], rms, rms > 0 ? a.se / (2.0 * rms) : 0.0,
+                        b.mean, b.se);
+          }
+        }
+    }
     if (models.size() == 2) {
       std::printf("\nper-seed ratio of rms3d, %s / %s (mean +- standard error)\n",
                   models[1].c_str(), models[0].c_str());

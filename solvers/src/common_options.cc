@@ -1,6 +1,7 @@
 // CommonOptions: validation and the option table shared by the filters and the smoothers.
 #include "seanav/solvers/common_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -72,24 +73,36 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
   BindUnmodelledTimes(&o->unmodelled_correlation_time, &o->bias_instability_time, t);
   BindImuGap(&o->imu_gap, t);
   t->Custom(
-      {"calibration", "list", "", "comma-separated names of core/state_layout.h's blocks, or empty",
+      {"calibration", "list", "",
+       "names of core/state_layout.h's blocks, separated by ',' or '+' ('imu': the five IMU "
+       "blocks), or empty",
        "calibration blocks estimated beside the 15 (gyro_scale, accel_scale, "
        "gyro_misalignment, accel_misalignment, gyro_g_sensitivity); empty: none",
        ""},
       [o](const std::string& text) {
+        // Names separated by ',' or '+' (seanav-mc's estimator specs split on commas); "imu"
+        // stands for the five IMU blocks.
         std::vector<std::string> names;
-        std::stringstream ss(text);
+        std::string list = text;
+        std::replace(list.begin(), list.end(), '+', ',');
+        std::stringstream ss(list);
         for (std::string item; std::getline(ss, item, ',');) {
           const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
           if (b == std::string::npos) continue;
-          names.push_back(item.substr(b, e - b + 1));
+          const std::string name = item.substr(b, e - b + 1);
+          if (name == "imu") {
+            for (const char* n : {"gyro_scale", "accel_scale", "gyro_misalignment",
+                                  "accel_misalignment", "gyro_g_sensitivity"})
+              names.push_back(n);
+          } else {
+            names.push_back(name);
+          }
         }
         try {
           (void)StateLayout(names);
         } catch (const std::invalid_argument& e) {
-          throw std::invalid_argument(
-              "option 'calibration': expected comma-separated block names, got '" + text +
-              "': " + e.what());
+          throw std::invalid_argument("option 'calibration': expected block names, got '" + text +
+                                      "': " + e.what());
         }
         o->calibration = names;
       },

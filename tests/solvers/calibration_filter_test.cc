@@ -223,6 +223,22 @@ TEST(CalibrationFilter, ChecksSizesAndNames) {
   EXPECT_EQ(ok.layout().Offset("gyro_scale"), 15);
   EXPECT_EQ(ok.calibration(), VecX::Zero(3));
   EXPECT_THROW(ok.SetCalibration(VecX::Zero(2)), std::invalid_argument);
+  // The option's text: ',' or '+' between names, "imu" for the five IMU blocks.
+  {
+    FilterOptions o;
+    OptionTable table;
+    BindFilterOptions(&o, &table);
+    table.Set("calibration", "imu");
+    EXPECT_EQ(o.calibration, kImuBlocks);
+    table.Set("calibration", "gyro_scale+accel_scale");
+    EXPECT_EQ(o.calibration, (std::vector<std::string>{"gyro_scale", "accel_scale"}));
+    table.Set("calibration", "");
+    EXPECT_TRUE(o.calibration.empty());
+    EXPECT_THROW(table.Set("calibration", "gyro_scale,gyro_scale"), std::invalid_argument);
+    EXPECT_THROW(table.Set("calibration_tau", "0"), std::invalid_argument);
+    table.Set("calibration_tau", "inf");
+    EXPECT_TRUE(std::isinf(o.calibration_tau));
+  }
   fo.calibration = {"gyro_scales"};
   EXPECT_NE(fo.Validate().find("not a calibration block"), std::string::npos) << fo.Validate();
   fo.calibration = {"lever_arm"};
