@@ -158,6 +158,10 @@ void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
     b.accel = x_.b_a;
     CorrectImuIncrement(cal_, b, dt, inc.dtheta, inc.dv, &c.dtheta, &c.dv);
     J = ImuCorrectionJacobian(layout_, cal_, dt, inc.dtheta, inc.dv, c.dtheta, c.dv);
+    // The updates map their bias columns with the row BEFORE the last one: the last row's
+    // rate is in the lever-arm prediction, and its noise in H too would correlate with y's.
+    prev_rate_jacobian_ =
+        last_rate_jacobian_.size() ? last_rate_jacobian_ : J.rightCols(n_ - kBg) / dt;
     last_rate_jacobian_ = J.rightCols(n_ - kBg) / dt;
   } else {
     c.dtheta -= x_.b_g * dt;
@@ -284,7 +288,7 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
   if (imu_calibration_ && last_rate_jacobian_.size() > 0) {
     const Eigen::MatrixXd H_w = -H15.middleCols<3>(kBg), H_f = -H15.middleCols<3>(kBa);
     H.rightCols(n_ - kBg) =
-        H_w * last_rate_jacobian_.topRows<3>() + H_f * last_rate_jacobian_.bottomRows<3>();
+        H_w * prev_rate_jacobian_.topRows<3>() + H_f * prev_rate_jacobian_.bottomRows<3>();
   }
   Apply(y, H, m.R, R_gain, true, &in);
   if (opt_.reacquire_after > 0 && may_reacquire) {

@@ -228,7 +228,7 @@ class ErrorStateFilter {
   Eigen::MatrixXd acc_B_;
   /// With IMU blocks: d[w_c; f_c] / d(state) of the last propagated row (columns from kBg on),
   /// for the models whose innovations depend on the context's rates.
-  Eigen::MatrixXd last_rate_jacobian_;
+  Eigen::MatrixXd last_rate_jacobian_, prev_rate_jacobian_;
   // The last propagated increment's rates, bias-corrected with last_bias_ (rad/s, m/s^2).
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();
