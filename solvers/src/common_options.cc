@@ -73,11 +73,10 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
   BindUnmodelledTimes(&o->unmodelled_correlation_time, &o->bias_instability_time, t);
   BindImuGap(&o->imu_gap, t);
   t->Custom(
-      {"calibration", "list", "",
-       "names of core/state_layout.h's blocks, separated by ',' or '+' ('imu': the five IMU "
-       "blocks), or empty",
+      {"calibration", "list", "", "block names, ',' or '+' between",
        "calibration blocks estimated beside the 15 (gyro_scale, accel_scale, "
-       "gyro_misalignment, accel_misalignment, gyro_g_sensitivity); empty: none",
+       "gyro_misalignment, accel_misalignment, gyro_g_sensitivity; 'imu': those five); empty: "
+       "none",
        ""},
       [o](const std::string& text) {
         // Names separated by ',' or '+' (seanav-mc's estimator specs split on commas); "imu"
