@@ -30,6 +30,21 @@ Truth MakeTruth(const Scenario& sc) {
 
 namespace {
 
+// What a datasheet tells the estimators of the errors outside their model: the sigmas of `r`,
+// not the values drawn for a run (those stay in the simulator's record).
+ImuUnmodelledErrors StatedErrors(const RealisticImuParams& r) {
+  ImuUnmodelledErrors u;
+  u.gyro_scale = r.gyro_scale_sigma;
+  u.accel_scale = r.accel_scale_sigma;
+  u.gyro_misalignment = r.gyro_misalignment_sigma;
+  u.accel_misalignment = r.accel_misalignment_sigma;
+  u.accel_vertical_coupling = r.accel_vertical_coupling_sigma;
+  u.gyro_g_sensitivity = r.gyro_g_sensitivity_sigma;
+  u.gyro_bias_instability = r.gyro_bias_instability;
+  u.accel_bias_instability = r.accel_bias_instability;
+  return u;
+}
+
 TimeNs ImuInterval(const Scenario& sc) {
   return static_cast<TimeNs>(std::llround(1e9 / sc.imu_rate_hz));
 }
@@ -119,18 +134,7 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
   // One IMU error model per mode, behind the same two calls.
   const bool realistic = opt.model == "realistic";
   if (realistic) {
-    // What a datasheet would tell the estimators of the errors outside their model: the
-    // sigmas, not the values drawn for this run (those stay in the simulator's record).
-    const RealisticImuParams& r = grade.realistic;
-    ImuUnmodelledErrors& u = info.imu_unmodelled;
-    u.gyro_scale = r.gyro_scale_sigma;
-    u.accel_scale = r.accel_scale_sigma;
-    u.gyro_misalignment = r.gyro_misalignment_sigma;
-    u.accel_misalignment = r.accel_misalignment_sigma;
-    u.accel_vertical_coupling = r.accel_vertical_coupling_sigma;
-    u.gyro_g_sensitivity = r.gyro_g_sensitivity_sigma;
-    u.gyro_bias_instability = r.gyro_bias_instability;
-    u.accel_bias_instability = r.accel_bias_instability;
+    info.imu_unmodelled = StatedErrors(grade.realistic);
     // And the receiver's: the correlated part of each fix's sigma.
     const GnssErrorParams& ge = sc.gnss_errors;
     info.gnss.correlated_sigma_pos = ge.gm_sigma_pos;
@@ -150,12 +154,7 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
     cal_params.gyro_misalignment_sigma = r.gyro_misalignment_sigma;
     cal_params.accel_misalignment_sigma = r.accel_misalignment_sigma;
     cal_params.gyro_g_sensitivity_sigma = r.gyro_g_sensitivity_sigma;
-    ImuUnmodelledErrors& u = info.imu_unmodelled;
-    u.gyro_scale = r.gyro_scale_sigma;
-    u.accel_scale = r.accel_scale_sigma;
-    u.gyro_misalignment = r.gyro_misalignment_sigma;
-    u.accel_misalignment = r.accel_misalignment_sigma;
-    u.gyro_g_sensitivity = r.gyro_g_sensitivity_sigma;
+    info.imu_unmodelled = StatedErrors(cal_params);
   }
   const std::uint64_t imu_seed = StreamSeed(sc.StreamKey(), opt.seed, kStreamImu);
   std::unique_ptr<MatchedImuErrors> matched;

@@ -285,7 +285,7 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
   // the velocity fixes alone: 5 sigma errors in S_xz on a simulated voyage).
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, n_);
   H.leftCols<15>() = H15;
-  if (imu_calibration_ && last_rate_jacobian_.size() > 0) {
+  if (imu_calibration_ && prev_rate_jacobian_.size() > 0) {
     const Eigen::MatrixXd H_w = -H15.middleCols<3>(kBg), H_f = -H15.middleCols<3>(kBa);
     H.rightCols(n_ - kBg) =
         H_w * prev_rate_jacobian_.topRows<3>() + H_f * prev_rate_jacobian_.bottomRows<3>();
