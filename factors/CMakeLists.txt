@@ -1,6 +1,7 @@
 # seanav::factors: Ceres cost functions and manifolds over core's models.
 seanav_add_library(factors
   SOURCES
+    src/calibrated_measurement_factor.cc
     src/first_estimate_cost.cc
     src/imu_factor.cc
     src/marginalization_factor.cc

@@ -35,10 +35,15 @@ MeasurementFactor::MeasurementFactor(const MeasurementModel* model, const Measur
 
 bool MeasurementFactor::Evaluate(double const* const* p, double* residuals,
                                  double** jacobians) const {
+  return EvaluateAt(context_, p, residuals, jacobians);
+}
+
+bool MeasurementFactor::EvaluateAt(const MeasurementContext& context, double const* const* p,
+                                   double* residuals, double** jacobians) const {
   const ImuState s = internal::StateFromBlocks(p);
   const int n = model_->dim();
   Eigen::MatrixXd H;
-  const Eigen::VectorXd y = model_->Innovation(s, context_, z_, jacobians ? &H : nullptr);
+  const Eigen::VectorXd y = model_->Innovation(s, context, z_, jacobians ? &H : nullptr);
   Eigen::Map<Eigen::VectorXd>(residuals, n) = -(W_ * y);
   if (!jacobians) return true;
   const Eigen::MatrixXd J = W_ * H;  // dr/dd, n x 15, tangent order

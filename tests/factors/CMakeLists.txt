@@ -5,3 +5,4 @@ seanav_add_test(factors_marginalization_factor_test SOURCES marginalization_fact
 seanav_add_test(factors_gnss_factors_test SOURCES gnss_factors_test.cc DEPS seanav::factors)
 seanav_add_test(factors_measurement_factor_test SOURCES measurement_factor_test.cc DEPS seanav::factors)
 seanav_add_test(factors_first_estimate_cost_test SOURCES first_estimate_cost_test.cc DEPS seanav::factors)
+seanav_add_test(factors_calibrated_measurement_factor_test SOURCES calibrated_measurement_factor_test.cc DEPS seanav::factors)

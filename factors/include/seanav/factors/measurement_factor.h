@@ -32,6 +32,10 @@ class MeasurementFactor final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
+  /// Evaluate with another context (the same kind, measurement and whitening): a wrapper that
+  /// corrects the context's rates per evaluation (CalibratedMeasurementFactor).
+  bool EvaluateAt(const MeasurementContext& context, double const* const* parameters,
+                  double* residuals, double** jacobians) const;
 
   const MeasurementModel& model() const { return *model_; }
   /// L^-1 with R = L L^T (lower triangular).

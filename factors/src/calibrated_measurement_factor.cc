@@ -1,0 +1,77 @@
+#include "seanav/factors/calibrated_measurement_factor.h"
+
+#include <stdexcept>
+#include <utility>
+
+namespace seanav::factors {
+namespace {
+
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+MeasurementContext Corrected(const MeasurementContext& raw, const ImuCalibration& cal,
+                             const ImuBias& b) {
+  MeasurementContext ctx = raw;
+  // Rates as one second's increments: the correction is linear in dt.
+  CorrectImuIncrement(cal, b, 1.0, raw.w_ib_b, raw.f_b, &ctx.w_ib_b, &ctx.f_b);
+  ctx.bias_removed = b;
+  return ctx;
+}
+
+}  // namespace
+
+MeasurementContext CalibratedContext(const MeasurementContext& raw, const StateLayout& layout,
+                                     const ImuBias& b, const Eigen::VectorXd& c) {
+  return Corrected(raw, ImuCalibrationFrom(layout, c), b);
+}
+
+CalibratedMeasurementFactor* CalibratedMeasurementFactor::Create(
+    const MeasurementModel* model, const Measurement& m, const MeasurementContext& context,
+    const StateLayout& layout, const Eigen::Vector3d& w_jac_b, const Eigen::Vector3d& f_jac_b) {
+  if (layout.dim() <= kErrorStateDim)
+    throw std::invalid_argument("CalibratedMeasurementFactor: the layout has no calibration");
+  std::unique_ptr<MeasurementFactor> inner(MeasurementFactor::Create(model, m, context));
+  return new CalibratedMeasurementFactor(std::move(inner), context, layout, w_jac_b, f_jac_b);
+}
+
+CalibratedMeasurementFactor::CalibratedMeasurementFactor(std::unique_ptr<MeasurementFactor> inner,
+                                                         const MeasurementContext& context,
+                                                         const StateLayout& layout,
+                                                         const Eigen::Vector3d& w_jac_b,
+                                                         const Eigen::Vector3d& f_jac_b)
+    : inner_(std::move(inner)),
+      raw_(context),
+      layout_(layout),
+      w_jac_b_(w_jac_b),
+      f_jac_b_(f_jac_b) {
+  set_num_residuals(inner_->num_residuals());
+  *mutable_parameter_block_sizes() = {3, 4, 3, 3, 3, layout_.dim() - kErrorStateDim};
+}
+
+bool CalibratedMeasurementFactor::Evaluate(double const* const* p, double* residuals,
+                                           double** jacobians) const {
+  const int nc = layout_.dim() - kErrorStateDim;
+  ImuBias b;
+  b.gyro = Eigen::Map<const Eigen::Vector3d>(p[3]);
+  b.accel = Eigen::Map<const Eigen::Vector3d>(p[4]);
+  const ImuCalibration cal =
+      ImuCalibrationFrom(layout_, Eigen::Map<const Eigen::VectorXd>(p[5], nc));
+  const MeasurementContext ctx = Corrected(raw_, cal, b);
+  if (!jacobians) return inner_->EvaluateAt(ctx, p, residuals, nullptr);
+  const int n = num_residuals();
+  RowMajor J_bg(n, 3), J_ba(n, 3);
+  double* inner_jac[5] = {jacobians[0], jacobians[1], jacobians[2], J_bg.data(), J_ba.data()};
+  if (!inner_->EvaluateAt(ctx, p, residuals, inner_jac)) return false;
+  // d[w; f]/d[b_g, b_a, c] at the row before (its raw rates corrected at this b and c).
+  Eigen::Vector3d w_c, f_c;
+  CorrectImuIncrement(cal, b, 1.0, w_jac_b_, f_jac_b_, &w_c, &f_c);
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> D =
+      ImuCorrectionJacobian(layout_, cal, 1.0, w_jac_b_, f_jac_b_, w_c, f_c)
+          .rightCols(layout_.dim() - kBg);  // the layout's order: b_g, b_a, c
+  const RowMajor J = -J_bg * D.topRows<3>() - J_ba * D.bottomRows<3>();  // n x (6 + nc)
+  if (jacobians[3]) Eigen::Map<RowMajor>(jacobians[3], n, 3) = J.leftCols<3>();
+  if (jacobians[4]) Eigen::Map<RowMajor>(jacobians[4], n, 3) = J.middleCols<3>(3);
+  if (jacobians[5]) Eigen::Map<RowMajor>(jacobians[5], n, nc) = J.rightCols(nc);
+  return true;
+}
+
+}  // namespace seanav::factors
