@@ -64,6 +64,16 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
     if (!info)
       throw std::invalid_argument("the data set has " + series.kind +
                                   " measurements but no such kind is registered");
+    // The zero angular rate predicts the raw gyro reading as b_g + the Earth rate: it has no
+    // place yet for the gyro's calibration terms (the g-sensitivity alone, S_g g, is a bias at
+    // rest), so a state that estimates them cannot take it.
+    if (series.kind == "zero_angular_rate" && !series.rows.empty())
+      for (const std::string& b : options.calibration)
+        if (b.rfind("gyro_", 0) == 0)
+          throw std::invalid_argument(
+              "the zero angular rate updates (" + std::to_string(series.rows.size()) +
+              " rest windows) do not model the gyro calibration block '" + b +
+              "' yet: set zero_angular_rate=false, or leave the gyro blocks out");
     models->push_back(info->make(series.params));
     const MeasurementModel* model = models->back().get();
     const TimeNs latency = SecondsToNs(series.latency);

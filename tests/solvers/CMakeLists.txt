@@ -1,5 +1,6 @@
 seanav_add_test(solvers_eskf_test SOURCES eskf_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_calibration_filter_test SOURCES calibration_filter_test.cc DEPS seanav::solvers seanav::sim)
+seanav_add_test(solvers_calibration_batch_test SOURCES calibration_batch_test.cc DEPS seanav::solvers seanav::sim)
 seanav_add_test(solvers_rts_test SOURCES rts_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 seanav_add_test(solvers_acceptance_test SOURCES acceptance_test.cc DEPS seanav::solvers seanav::sim seanav::eval LABELS acceptance)
 seanav_add_test(solvers_measurement_kind_test SOURCES measurement_kind_test.cc DEPS seanav::solvers seanav::sim seanav::eval)

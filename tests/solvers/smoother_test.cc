@@ -106,6 +106,54 @@ TEST(SmootherChain, RecursionsEqualDenseInverses) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// The bordered information of a chain with static calibration elements (batch's): the state
+// marginals, the calibration's and the cross-covariances against the dense inverse.
+TEST(SmootherChain, BorderedRecursionEqualsTheDenseInverse) {
+  std::mt19937 rng(8);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const std::size_t n = 10;
+  const int m = 7;
+  ChainInformation info = RandomChain(n, &rng);
+  const ChainInformation plain = info;
+  info.Resize(n, m);
+  info.unary = plain.unary;
+  info.a = plain.a;
+  info.c = plain.c;
+  info.e = plain.e;
+  // Each link's factor also reads the calibration: J = [J_k J_k+1 J_c], 15 rows.
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(15 * n + m, 15 * n + m);
+  h.topLeftCorner(15 * n, 15 * n) = Dense(plain, n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    Eigen::MatrixXd J(15, 30 + m);
+    for (int i = 0; i < J.size(); ++i) J.data()[i] = 0.3 * g(rng);
+    smoothers::Linearized l;
+    l.r = smoothers::ResidualVector::Zero(15);
+    l.J = J.leftCols(30);
+    l.g = smoothers::FactorGradient::Zero(30);
+    l.Jc = J.rightCols(m);
+    l.gc = Eigen::VectorXd::Zero(m);
+    info.Add(k, l);
+    Eigen::MatrixXd Jfull = Eigen::MatrixXd::Zero(15, 15 * n + m);
+    Jfull.middleCols(15 * k, 30) = J.leftCols(30);
+    Jfull.rightCols(m) = J.rightCols(m);
+    h += Jfull.transpose() * Jfull;
+  }
+  info.AddCalibration(Eigen::MatrixXd::Identity(m, m));
+  h.bottomRightCorner(m, m) += Eigen::MatrixXd::Identity(m, m);
+  const Eigen::MatrixXd full = h.inverse();
+  smoothers::CalibrationMarginals cal;
+  const std::vector<Matrix15d> sigma = smoothers::Marginals(info, &cal);
+  double worst = RelativeError(cal.P, full.bottomRightCorner(m, m));
+  for (std::size_t k = 0; k < n; ++k) {
+    worst = std::max(worst, RelativeError(sigma[k], full.block<15, 15>(15 * k, 15 * k)));
+    worst = std::max(worst, RelativeError(cal.cross[k], full.block(15 * k, 15 * n, 15, m)));
+  }
+  std::printf("[figure] bordered chain recursion vs dense inverse, 10 states + 7: %.1e\n", worst);
+  EXPECT_LT(worst, 1e-9);
+  // The border changes the states' marginals (else the test above would prove nothing).
+  EXPECT_GT(RelativeError(smoothers::Marginals(plain)[3], sigma[3]), 1e-3);
+}
+
 // A residual r(x) = x - z in 3-D with a robust loss: Linearize's J^T J must be the Gauss-Newton
 // Hessian of 1/2 rho(|r|^2), J_raw^T (rho' I + 2 rho'' r r^T) J_raw, where positive.
 class Offset final : public ceres::CostFunction {

@@ -1,5 +1,6 @@
 // `batch`: the whole voyage as one problem (docs/smoothers.md).
 #include <ceres/ceres.h>
+#include <ceres/normal_prior.h>
 
 #include <chrono>
 #include <map>
@@ -10,6 +11,7 @@
 #include "../chi_square.h"
 #include "../dense_output.h"
 #include "chain.h"
+#include "seanav/factors/calibrated_measurement_factor.h"
 #include "seanav/factors/measurement_factor.h"
 #include "seanav/factors/prior_factor.h"
 #include "seanav/factors/so3_manifold.h"
@@ -25,10 +27,13 @@ double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
   return std::chrono::duration<double>(b - a).count();
 }
 
-// The rts estimate at each of its epochs, by time, and its covariance in the smoother's tangent.
+// The rts estimate at each of its epochs, by time, and its covariance in the smoother's tangent;
+// with calibration blocks, rts estimates them too and *calibration is its last epoch's estimate
+// (a random constant's smoothed estimate is the same at every epoch).
 std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
                                     const EarthModel& earth,
-                                    std::map<TimeNs, Matrix15d>* covariance) {
+                                    std::map<TimeNs, Matrix15d>* covariance,
+                                    Eigen::VectorXd* calibration) {
   const auto text = [](bool b) { return std::string(b ? "true" : "false"); };
   OptionValues values = {{"use_position", text(o.use_position)},
                          {"use_velocity", text(o.use_velocity)},
@@ -39,7 +44,16 @@ std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
   OptionTable table;
   BindAidingOptions(&aiding, &table);
   for (const auto& kv : table.Values()) values.push_back(kv);
+  if (!o.calibration.empty()) {
+    // The same blocks and priors (the calibration options of CommonOptions).
+    CommonOptions common = o;
+    OptionTable ct;
+    BindCommonOptions(&common, &ct);
+    for (const auto& kv : ct.Values())
+      if (kv.first.rfind("calibration", 0) == 0) values.push_back(kv);
+  }
   const Trajectory rts = MakeEstimator("rts", values)->Run(d);
+  if (!o.calibration.empty() && !rts.epochs.empty()) *calibration = rts.epochs.back().calibration;
   std::map<TimeNs, ImuState> out;
   for (const EstimateEpoch& e : rts.epochs) {
     const NominalState x = FromEstimate(earth, e);
@@ -65,11 +79,13 @@ Trajectory RunBatch(const Dataset& d, const SmootherOptions& o, BatchReport* rep
   const auto t0 = std::chrono::steady_clock::now();
   const smoothers::Setup s = smoothers::MakeSetup(d, o);
   std::map<TimeNs, Matrix15d> start_cov;
+  Eigen::VectorXd start_cal;
   const auto t1 = std::chrono::steady_clock::now();
-  const std::map<TimeNs, ImuState> start = RtsStart(d, o, *s.earth, &start_cov);
+  const std::map<TimeNs, ImuState> start = RtsStart(d, o, *s.earth, &start_cov, &start_cal);
   const auto t2 = std::chrono::steady_clock::now();
   BatchReport rep;
-  Trajectory t = smoothers::BatchOn(s, o, start, &d, &rep, &start_cov);
+  Trajectory t = smoothers::BatchOn(s, o, start, &d, &rep, &start_cov,
+                                    start_cal.size() ? &start_cal : nullptr);
   rep.start_seconds = Seconds(t1, t2);
   rep.setup_seconds += Seconds(t0, t1);
   if (report) *report = rep;
@@ -80,11 +96,20 @@ namespace smoothers {
 
 Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
                    const std::map<TimeNs, ImuState>& start, const Dataset* dense,
-                   BatchReport* report, const std::map<TimeNs, Matrix15d>* start_covariance) {
+                   BatchReport* report, const std::map<TimeNs, Matrix15d>* start_covariance,
+                   const Eigen::VectorXd* start_calibration) {
   if (o.dense_output && !dense) throw std::logic_error("batch: dense output without its data set");
   const auto t_rts = std::chrono::steady_clock::now();
   const EarthModel& earth = *s.earth;
   const std::size_t n = s.nodes.size();
+  // The static calibration (Setup::layout's elements after the 15): one parameter block for the
+  // voyage, read by every IMU factor, from the start's estimate (else zero) with a zero-mean
+  // prior of the setup's sigmas.
+  const int m = s.motion->calibration_size();
+  if (m != s.layout.dim() - kErrorStateDim || s.calibration_sigma.size() != m)
+    throw std::logic_error("batch: the setup's calibration does not match its motion");
+  Eigen::VectorXd cal = Eigen::VectorXd::Zero(m);
+  if (start_calibration && start_calibration->size() == m) cal = *start_calibration;
 
   // Initial values: the start where it has the state, the motion's prediction from the state
   // before elsewhere.
@@ -98,7 +123,8 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
     if (k > 0) {
       ImuState predicted;
       Factor f;
-      f.cost = s.motion->Factor(k - 1, x[k - 1].Get(), &predicted);
+      f.cost = m > 0 ? s.motion->CalibratedFactor(k - 1, x[k - 1].Get(), cal, &predicted)
+                     : s.motion->Factor(k - 1, x[k - 1].Get(), &predicted);
       const auto it = start.find(s.nodes[k].t);
       x[k].Set(it != start.end() ? it->second : predicted);
       f.node = k - 1;
@@ -108,11 +134,16 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
     const ImuState sk = x[k].Get();
     for (std::size_t i : s.nodes[k].measurements) {
       const ScheduledMeasurement& sm = s.meas[i];
-      Measurement m = sm.m;
-      m.R = smoothers::FactorCovariance(sm);
+      Measurement z = sm.m;
+      z.R = smoothers::FactorCovariance(sm);
       Factor f;
       f.ctx = MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b);
-      f.cost.reset(factors::MeasurementFactor::Create(sm.model, m, f.ctx));
+      if (m > 0) {
+        f.cost.reset(factors::CalibratedMeasurementFactor::Create(
+            sm.model, z, f.ctx, s.layout, s.nodes[k].w_ib_b_before, s.nodes[k].f_b_before));
+      } else {
+        f.cost.reset(factors::MeasurementFactor::Create(sm.model, z, f.ctx));
+      }
       f.loss = smoothers::MakeLoss(o);
       f.node = k;
       f.meas = static_cast<int>(i);
@@ -126,6 +157,11 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
     f.node = 0;
     factors.push_back(std::move(f));
   }
+  // The calibration's prior: A (c - 0), A = diag(1 / sigma).
+  const Eigen::MatrixXd cal_sqrt_info = s.calibration_sigma.cwiseInverse().asDiagonal();
+  std::unique_ptr<ceres::CostFunction> cal_prior;
+  if (m > 0)
+    cal_prior = std::make_unique<ceres::NormalPrior>(cal_sqrt_info, Eigen::VectorXd::Zero(m));
 
   // The gate (SmootherOptions::gate_probability; docs/smoothers.md, "batch"): a measurement is
   // refused when it is an outlier against the estimate, y^T (R + H P H^T)^-1 y above the
@@ -137,7 +173,9 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
   const auto nis_at = [&](const Factor& f, const Matrix15d& P) {
     const ScheduledMeasurement& sm = s.meas[static_cast<std::size_t>(f.meas)];
     Eigen::MatrixXd H;
-    const Eigen::VectorXd y = sm.model->Innovation(x[f.node].Get(), f.ctx, sm.m.z, &H);
+    const ImuState xk = x[f.node].Get();
+    const Eigen::VectorXd y = sm.model->Innovation(
+        xk, m > 0 ? factors::CalibratedContext(f.ctx, s.layout, xk.bias, cal) : f.ctx, sm.m.z, &H);
     const Eigen::MatrixXd S = sm.m.R + H * P * H.transpose();
     return y.dot(S.ldlt().solve(y));
   };
@@ -157,7 +195,9 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
 
   factors::RightQuaternionManifold quaternion;
   const auto blocks_of = [&](const Factor& f) {
-    return smoothers::BlockPointers(&x[f.node], f.two ? &x[f.node + 1] : nullptr);
+    std::vector<double*> p = smoothers::BlockPointers(&x[f.node], f.two ? &x[f.node + 1] : nullptr);
+    if (m > 0 && (f.two || f.meas >= 0)) p.push_back(cal.data());  // not the state prior
+    return p;
   };
   const auto make_problem = [&](int* num_residuals) {
     auto problem = std::make_unique<ceres::Problem>(smoothers::ProblemOptions(false));
@@ -169,6 +209,11 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
       problem->AddParameterBlock(b.ba, 3);
     }
     *num_residuals = 0;
+    if (m > 0) {
+      problem->AddParameterBlock(cal.data(), m);
+      problem->AddResidualBlock(cal_prior.get(), nullptr, cal.data());
+      *num_residuals += m;
+    }
     for (const Factor& f : factors) {
       if (!f.active) continue;
       problem->AddResidualBlock(f.cost.get(), f.loss.get(), blocks_of(f));
@@ -183,7 +228,7 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
   const auto t_setup = std::chrono::steady_clock::now();
   const ceres::Solver::Options so =
       smoothers::SolverOptions(o, ceres::SPARSE_NORMAL_CHOLESKY, o.batch_iterations);
-  rep.num_tangent_parameters = static_cast<int>(kErrorStateDim * n);
+  rep.num_tangent_parameters = static_cast<int>(kErrorStateDim * n) + m;
   Trajectory t;
   t.estimator = "batch";
   // Relinearization policy (SmootherOptions): after a solve, every IMU factor whose first
@@ -207,20 +252,24 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
       if (round + 1 == kRounds) return;  // the last action is a solve
       int moved = 0;
       for (Factor& f : factors)
-        if (f.two && s.motion->Relinearize(f.cost.get(), x[f.node].Get())) ++moved;
+        if (f.two && (m > 0 ? s.motion->RelinearizeCalibrated(f.cost.get(), x[f.node].Get(), cal)
+                            : s.motion->Relinearize(f.cost.get(), x[f.node].Get())))
+          ++moved;
       rep.relinearizations += moved;
       if (moved == 0) return;
     }
   };
   // Marginal covariances from the information at the solution (the factors in the problem).
+  smoothers::CalibrationMarginals cal_marginals;
   const auto marginals = [&] {
-    smoothers::ChainInformation info(n);
+    smoothers::ChainInformation info(n, m);
     for (const Factor& f : factors) {
       if (!f.active) continue;
       const std::vector<double*> p = blocks_of(f);
       info.Add(f.node, smoothers::Linearize(*f.cost, f.loss.get(), p.data()));
     }
-    return smoothers::Marginals(info);
+    if (m > 0) info.AddCalibration(cal_sqrt_info.transpose() * cal_sqrt_info);
+    return smoothers::Marginals(info, &cal_marginals);
   };
   solve();
   auto t_solved = std::chrono::steady_clock::now();
@@ -252,16 +301,33 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
     }
   rep.refused = refused;
   std::vector<NominalState> xs(n);
+  t.layout = s.layout;
   for (std::size_t k = 0; k < n; ++k) {
-    if (!s.nodes[k].key)
-      t.epochs.push_back(smoothers::Output(earth, x[k].Get(), s.nodes[k].t, sigma[k]));
     xs[k] = ToNominalState(earth, x[k].Get(), s.nodes[k].t);
+    if (s.nodes[k].key) continue;
+    if (m == 0) {
+      t.epochs.push_back(smoothers::Output(earth, x[k].Get(), s.nodes[k].t, sigma[k]));
+      continue;
+    }
+    // The whole state's covariance in the filter's convention: the states' block mapped as
+    // Output maps it, the cross-covariance by the same Jacobian, the calibration's as it is.
+    Eigen::MatrixXd P(kErrorStateDim + m, kErrorStateDim + m);
+    P.topLeftCorner<kErrorStateDim, kErrorStateDim>() =
+        TangentCovarianceToFilter(earth, xs[k], sigma[k]);
+    const Eigen::MatrixXd cross = FilterFromTangentJacobian(earth, xs[k]) * cal_marginals.cross[k];
+    P.topRightCorner(kErrorStateDim, m) = cross;
+    P.bottomLeftCorner(m, kErrorStateDim) = cross.transpose();
+    P.bottomRightCorner(m, m) = cal_marginals.P;
+    t.epochs.push_back(ToEstimate(earth, xs[k], P, cal));
   }
   const auto t_cov = std::chrono::steady_clock::now();
   rep.setup_seconds = Seconds(t_rts, t_setup);
   rep.solve_seconds = Seconds(t_setup, t_solved);
   rep.covariance_seconds = Seconds(t_solved, t_cov);
-  if (o.dense_output) internal::DenseFromStates(*dense, s.mechanization, xs, &t);
+  if (o.dense_output) {
+    const std::vector<ImuCalibration> per_state(m > 0 ? n : 0, ImuCalibrationFrom(s.layout, cal));
+    internal::DenseFromStates(*dense, s.mechanization, xs, &t, m > 0 ? &per_state : nullptr);
+  }
   if (gate_p > 0.0)
     t.log.push_back("t = " + FormatTime(s.nodes.back().t) + " s: batch's gate refused " +
                     std::to_string(refused) + " of " + std::to_string(measurements) +

@@ -43,26 +43,63 @@ class RowScaledCost final : public ceres::CostFunction {
   double w_;
 };
 
-// The IMU between the states: ImuFactors over their increments (MakeSetup).
+// The IMU between the states: ImuFactors over their increments (MakeSetup), or
+// ImuCalibrationFactors when the preintegration has calibration elements.
 class ImuMotion final : public Motion {
  public:
-  /// `unmodelled`: the data set's, or zero for none.
+  /// `unmodelled`: the data set's, or zero for none (without the estimated terms).
   /// `gap_q`: per increment of `imu`, an IMU gap's extra noise (ImuGapNoise; 0, 0 outside).
+  /// `calibration_threshold`: per calibration element, the move from a factor's linearization
+  /// point beyond which it is re-integrated.
   ImuMotion(PreintegrationOptions p, std::vector<std::vector<ImuIncrement>> imu,
             std::vector<std::vector<Eigen::Vector2d>> gap_q, const SmootherOptions& o,
-            const ImuBias& initial_bias, const ImuUnmodelledErrors& unmodelled)
+            const ImuBias& initial_bias, const ImuUnmodelledErrors& unmodelled,
+            Eigen::VectorXd calibration_threshold)
       : p_(std::move(p)),
         imu_(std::move(imu)),
         gap_q_(std::move(gap_q)),
         o_(o),
         initial_bias_(initial_bias),
         unmodelled_(unmodelled),
-        earth_(p_.earth) {}
+        earth_(p_.earth),
+        n_cal_(p_.calibration.dim() - kErrorStateDim),
+        calibration_threshold_(std::move(calibration_threshold)) {}
 
   std::unique_ptr<ceres::CostFunction> Factor(std::size_t k, const ImuState& x_k,
                                               ImuState* predicted) const override {
+    if (n_cal_ > 0) throw std::logic_error("ImuMotion: a calibrated chain's factor needs c");
+    return Make(k, x_k, nullptr, predicted);
+  }
+  std::unique_ptr<ceres::CostFunction> CalibratedFactor(std::size_t k, const ImuState& x_k,
+                                                        const Eigen::VectorXd& c,
+                                                        ImuState* predicted) const override {
+    if (n_cal_ == 0) return Motion::CalibratedFactor(k, x_k, c, predicted);
+    if (c.size() != n_cal_) throw std::logic_error("ImuMotion: calibration of the wrong size");
+    return Make(k, x_k, &c, predicted);
+  }
+  int calibration_size() const override { return n_cal_; }
+
+  bool RelinearizeCalibrated(ceres::CostFunction* f, const ImuState& x_k,
+                             const Eigen::VectorXd& c) const override {
+    if (n_cal_ == 0) return Relinearize(f, x_k);
+    auto* imu = static_cast<factors::ImuCalibrationFactor*>(f);  // made by CalibratedFactor
+    const PreintegratedDeltas& lin = imu->preintegrator().deltas();
+    const bool bias_moved =
+        (x_k.bias.gyro - lin.bias.gyro).lpNorm<Eigen::Infinity>() > o_.relinearize_gyro_bias ||
+        (x_k.bias.accel - lin.bias.accel).lpNorm<Eigen::Infinity>() > o_.relinearize_accel_bias;
+    const bool cal_moved =
+        ((c - lin.calibration).cwiseAbs().array() > calibration_threshold_.array()).any();
+    if (!bias_moved && !cal_moved) return false;
+    imu->Relinearize(x_k.bias, c);
+    return true;
+  }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> Make(std::size_t k, const ImuState& x_k,
+                                            const Eigen::VectorXd* c, ImuState* predicted) const {
     const ImuBias bias = o_.imu_bias_at_initial ? initial_bias_ : x_k.bias;
     Preintegrator pim(p_, bias);
+    if (c) pim.Reset(bias, *c);
     const std::vector<Eigen::Vector2d>& gq = gap_q_.at(k);
     const auto gap = [&](std::size_t j) {
       return std::make_pair(Eigen::Vector3d::Constant(gq[j](0)).eval(),
@@ -97,9 +134,11 @@ class ImuMotion final : public Motion {
       }
     }
     if (predicted) *predicted = PredictState(pim, x_k);
+    if (c) return std::unique_ptr<ceres::CostFunction>(factors::ImuCalibrationFactor::Create(pim));
     return std::unique_ptr<ceres::CostFunction>(factors::ImuFactor::Create(pim));
   }
 
+ public:
   // The IMU residual's rotation, velocity and position rows (imu_residual) are whitened apart
   // from its bias rows (ResidualCovariance is block-diagonal, so is its Cholesky factor):
   // scaling them by 1/sqrt(s) multiplies the preintegrated covariance by s.
@@ -123,9 +162,26 @@ class ImuMotion final : public Motion {
   ImuBias initial_bias_;
   ImuUnmodelledErrors unmodelled_;
   EarthModel earth_;
+  int n_cal_ = 0;
+  Eigen::VectorXd calibration_threshold_;
 };
 
 }  // namespace
+
+std::unique_ptr<ceres::CostFunction> Motion::CalibratedFactor(std::size_t k, const ImuState& x_k,
+                                                              const Eigen::VectorXd& c,
+                                                              ImuState* predicted) const {
+  if (c.size() != calibration_size())
+    throw std::logic_error("Motion: calibration of the wrong size");
+  return Factor(k, x_k, predicted);
+}
+
+bool Motion::RelinearizeCalibrated(ceres::CostFunction* f, const ImuState& x_k,
+                                   const Eigen::VectorXd& c) const {
+  if (c.size() != calibration_size())
+    throw std::logic_error("Motion: calibration of the wrong size");
+  return Relinearize(f, x_k);
+}
 
 Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   if (const std::string e = o.Validate(); !e.empty()) throw std::invalid_argument("options: " + e);
@@ -146,8 +202,12 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   // Honest noise for the unmodelled IMU errors, as the filter's (RunFilter, ErrorStateFilter):
   // the instabilities as bias random walks, the bias-like part widening the bias prior, the rest
   // per increment in the preintegration (ImuMotion).
-  const ImuUnmodelledErrors unmodelled =
-      o.unmodelled_noise ? d.info.imu_unmodelled : ImuUnmodelledErrors{};
+  // Static calibration blocks (batch's): states of the chain, no longer honest noise.
+  s.layout = LayoutOf(o);
+  s.calibration_sigma = CalibrationPrior(s.layout, d.info.imu_unmodelled, o);
+  const ImuUnmodelledErrors unmodelled = o.unmodelled_noise
+                                             ? WithoutEstimated(d.info.imu_unmodelled, s.layout)
+                                             : ImuUnmodelledErrors{};
   if (!unmodelled.IsZero()) {
     const double T = o.bias_instability_time;
     p.gyro_bias_rw_density =
@@ -161,6 +221,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   }
   p.earth = s.earth_options;
   p.earth_rotation = o.earth_rotation;
+  p.calibration = s.layout;
   if (const std::string e = p.Validate(); !e.empty())
     throw std::invalid_argument("the data set's IMU noise: " + e);
 
@@ -215,8 +276,9 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   };
   std::size_t next = 1;  // the next state to reach
   TimeNs t_prev = t0;
-  s.nodes[0].w_ib_b = d.imu.front().w_b;
-  s.nodes[0].f_b = d.imu.front().f_b;
+  s.nodes[0].w_ib_b = s.nodes[0].w_ib_b_before = d.imu.front().w_b;
+  s.nodes[0].f_b = s.nodes[0].f_b_before = d.imu.front().f_b;
+  const ImuSample* before = &d.imu.front();
   for (const ImuSample& row : d.imu) {
     if (row.t <= t_prev) continue;  // rows before the start
     const ImuIncrement inc = ImuIncrement::FromSample(row, t_prev);
@@ -233,17 +295,21 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
       }
       s.nodes[next].w_ib_b = row.w_b;
       s.nodes[next].f_b = row.f_b;
+      s.nodes[next].w_ib_b_before = before->w_b;
+      s.nodes[next].f_b_before = before->f_b;
       ++next;
     }
     if (row.t > cur && next < times.size()) add(next - 1, inc.Part(row.t - cur));
     t_prev = row.t;
+    before = &row;
   }
   for (std::size_t j = 0; j < imu.size(); ++j)
     if (imu[j].empty())
       throw std::invalid_argument("no IMU rows between the states at t = " + FormatTime(times[j]) +
                                   " s and " + FormatTime(times[j + 1]) + " s");
   s.motion = std::make_unique<ImuMotion>(std::move(p), std::move(imu), std::move(gap_q), o,
-                                         ImuBias{s.x0.b_g, s.x0.b_a}, unmodelled);
+                                         ImuBias{s.x0.b_g, s.x0.b_a}, unmodelled,
+                                         o.relinearize_calibration * s.calibration_sigma);
   return s;
 }
 
@@ -284,20 +350,28 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
                                             tangent::kBg, tangent::kBa};
   const int m = f.num_residuals();
   const std::vector<int32_t>& sizes = f.parameter_block_sizes();
-  const int nb = static_cast<int>(sizes.size());
-  if (nb != 5 && nb != 10)
-    throw std::logic_error("a smoother factor reads 5 or 10 parameter blocks");
+  const int nb_all = static_cast<int>(sizes.size());
+  if (nb_all != 5 && nb_all != 6 && nb_all != 10 && nb_all != 11)
+    throw std::logic_error("a smoother factor reads 5, 6, 10 or 11 parameter blocks");
   if (m > kMaxResiduals) throw std::logic_error("a smoother factor has more than 15 residuals");
+  const bool calibrated = nb_all % 5 == 1;          // then the last block is the calibration
+  const int nb = calibrated ? nb_all - 1 : nb_all;  // the states' blocks
   RowMajor jac[10];
-  double* jp[10];
+  double* jp[11];
   for (int i = 0; i < nb; ++i) {
     jac[i].resize(m, sizes[static_cast<std::size_t>(i)]);
     jp[i] = jac[i].data();
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac_c;
+  if (calibrated) {
+    jac_c.resize(m, sizes[static_cast<std::size_t>(nb)]);
+    jp[nb] = jac_c.data();
   }
   Linearized l;
   l.r.resize(m);
   if (!f.Evaluate(params, l.r.data(), jp) || !l.r.allFinite())
     throw std::runtime_error("a factor could not be evaluated (non-finite residual)");
+  Eigen::MatrixXd Jc = jac_c;  // the calibration block is Euclidean: its tangent is itself
   FactorJacobian J = FactorJacobian::Zero(m, kErrorStateDim * (nb / 5));
   for (int i = 0; i < nb; ++i) {
     const int col = kErrorStateDim * (i / 5) + kTangentOffset[i % 5];
@@ -312,13 +386,16 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
   }
   const double sq = l.r.squaredNorm();
   l.g = J.transpose() * l.r;
+  if (Jc.size()) l.gc = Jc.transpose() * l.r;
   if (loss == nullptr) {
     l.J = std::move(J);
+    l.Jc = std::move(Jc);
     return l;
   }
   double rho[3];
   loss->Evaluate(sq, rho);
   l.g *= rho[1];
+  if (Jc.size()) l.gc *= rho[1];
   // The Gauss-Newton Hessian of 1/2 rho(|r|^2): J^T (rho' I + 2 rho'' r r^T) J. Along r the
   // curvature rho' + 2 rho'' |r|^2 turns negative deep in a redescending loss (Cauchy beyond
   // |r| = 1): there the residual carries no information, so it is clamped at 0.
@@ -328,23 +405,39 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
     const Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 2 * kErrorStateDim> uJ =
         u.transpose() * J;
     l.J = std::sqrt(rho[1]) * (J - u * uJ) + std::sqrt(along) * (u * uJ);
+    if (Jc.size()) {
+      const Eigen::RowVectorXd uJc = u.transpose() * Jc;
+      l.Jc = std::sqrt(rho[1]) * (Jc - u * uJc) + std::sqrt(along) * (u * uJc);
+    }
   } else {
     l.J = std::sqrt(rho[1]) * J;
+    if (Jc.size()) l.Jc = std::sqrt(rho[1]) * Jc;
   }
   return l;
 }
 
-void ChainInformation::Resize(std::size_t n) {
+void ChainInformation::Resize(std::size_t n, int m) {
   unary.assign(n, Matrix15d::Zero());
   g.assign(n, Vector15d::Zero());
-  const std::size_t m = n > 0 ? n - 1 : 0;
-  a.assign(m, Matrix15d::Zero());
-  c.assign(m, Matrix15d::Zero());
-  e.assign(m, Matrix15d::Zero());
+  const std::size_t links = n > 0 ? n - 1 : 0;
+  a.assign(links, Matrix15d::Zero());
+  c.assign(links, Matrix15d::Zero());
+  e.assign(links, Matrix15d::Zero());
+  b.assign(m > 0 ? n : 0, Border::Zero(kErrorStateDim, m));
+  cc = Eigen::MatrixXd::Zero(m, m);
+  gc = Eigen::VectorXd::Zero(m);
 }
 
 void ChainInformation::Add(std::size_t k, const Linearized& l) {
   constexpr int N = kErrorStateDim;
+  if (l.Jc.cols() > 0 && l.Jc.cols() != calibration_size())
+    throw std::logic_error("a factor's calibration columns do not match the chain's");
+  if (l.Jc.cols() > 0) {
+    cc.noalias() += l.Jc.transpose() * l.Jc;
+    gc += l.gc;
+    b[k].noalias() += l.J.leftCols<N>().transpose() * l.Jc;
+    if (l.J.cols() == 2 * N) b[k + 1].noalias() += l.J.rightCols<N>().transpose() * l.Jc;
+  }
   if (l.J.cols() == N) {
     unary[k].noalias() += l.J.transpose() * l.J;
     g[k] += l.g;
@@ -401,13 +494,20 @@ int& FlooredInversions() {
   return n;
 }
 
-std::vector<Matrix15d> Marginals(const ChainInformation& info) {
+std::vector<Matrix15d> Marginals(const ChainInformation& info, CalibrationMarginals* calibration) {
   const std::size_t n = info.size();
+  const int m = info.calibration_size();
   std::vector<Matrix15d> s_inv(n), sigma(n);
+  using Border = ChainInformation::Border;
+  std::vector<Border> y(m > 0 ? n : 0);  // forward: Y_k, then X_k = (T^-1 B)_k
   for (std::size_t k = 0; k < n; ++k) {
     Matrix15d s = info.Diagonal(k);
     if (k > 0) s -= info.c[k - 1].transpose() * s_inv[k - 1] * info.c[k - 1];
     s_inv[k] = InverseSpd(s, "marginal covariances");
+    if (m > 0) {
+      y[k] = info.b[k];
+      if (k > 0) y[k].noalias() -= info.c[k - 1].transpose() * (s_inv[k - 1] * y[k - 1]);
+    }
   }
   if (n == 0) return sigma;
   sigma[n - 1] = s_inv[n - 1];
@@ -415,6 +515,41 @@ std::vector<Matrix15d> Marginals(const ChainInformation& info) {
     const Matrix15d t = s_inv[k] * info.c[k];
     sigma[k] = s_inv[k] + t * sigma[k + 1] * t.transpose();
     sigma[k] = 0.5 * (sigma[k] + sigma[k].transpose());
+  }
+  if (m == 0) {
+    if (calibration) *calibration = {};
+    return sigma;
+  }
+  y[n - 1] = s_inv[n - 1] * y[n - 1];
+  for (std::size_t k = n - 1; k-- > 0;) y[k] = s_inv[k] * (y[k] - info.c[k] * y[k + 1]);
+  // The Schur complement of T, scaled to a unit diagonal before inversion (scale factors next
+  // to metres).
+  Eigen::MatrixXd schur = info.cc;
+  for (std::size_t k = 0; k < n; ++k) schur.noalias() -= info.b[k].transpose() * y[k];
+  schur = 0.5 * (schur + schur.transpose());
+  const Eigen::VectorXd d = schur.diagonal();
+  if (!schur.allFinite() || (d.array() <= 0.0).any())
+    throw std::runtime_error(
+        "marginal covariances: the calibration's information is not positive "
+        "definite");
+  const Eigen::VectorXd sc = d.cwiseSqrt().cwiseInverse();
+  const Eigen::LLT<Eigen::MatrixXd> llt(sc.asDiagonal() * schur * sc.asDiagonal());
+  if (llt.info() != Eigen::Success)
+    throw std::runtime_error(
+        "marginal covariances: the calibration's information is not positive "
+        "definite");
+  Eigen::MatrixXd P =
+      sc.asDiagonal() * llt.solve(Eigen::MatrixXd::Identity(m, m)) * sc.asDiagonal();
+  P = 0.5 * (P + P.transpose());
+  std::vector<Border> cross(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    cross[k] = -y[k] * P;
+    sigma[k].noalias() -= cross[k] * y[k].transpose();  // + X_k P X_k^T
+    sigma[k] = 0.5 * (sigma[k] + sigma[k].transpose());
+  }
+  if (calibration) {
+    calibration->P = std::move(P);
+    calibration->cross = std::move(cross);
   }
   return sigma;
 }

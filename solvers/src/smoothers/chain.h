@@ -17,6 +17,7 @@
 #include "seanav/core/measurement.h"
 #include "seanav/core/mechanization.h"
 #include "seanav/core/state.h"
+#include "seanav/core/state_layout.h"
 #include "seanav/factors/imu_factor.h"
 #include "seanav/solvers/eskf.h"
 #include "seanav/solvers/smoother.h"
@@ -34,6 +35,10 @@ struct Node {
   /// context's auxiliary inputs; a smoother removes no bias from them).
   Eigen::Vector3d w_ib_b = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_b = Eigen::Vector3d::Zero();
+  /// The same of the row before (the first row's at the start): where a calibrated measurement
+  /// factor takes its rates' Jacobian (factors::CalibratedMeasurementFactor).
+  Eigen::Vector3d w_ib_b_before = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_b_before = Eigen::Vector3d::Zero();
 };
 
 /// What links consecutive states: every smoother asks it for the factor between states k and
@@ -59,6 +64,19 @@ class Motion {
                                                         double /*s*/) const {
     return nullptr;
   }
+  /// Calibration elements the factors read (Setup::layout's after the 15); 0: none, and the
+  /// factors are Factor's ten blocks.
+  virtual int calibration_size() const { return 0; }
+  /// With calibration elements: the factor (the ten blocks, then one of calibration_size()
+  /// elements: factors::ImuCalibrationFactor) made at x_k and the calibration c, and the state
+  /// k + 1 it predicts from them. Without, Factor's. Throws std::logic_error for a c of the wrong
+  /// size.
+  virtual std::unique_ptr<ceres::CostFunction> CalibratedFactor(std::size_t k, const ImuState& x_k,
+                                                                const Eigen::VectorXd& c,
+                                                                ImuState* predicted) const;
+  /// Relinearize's with the calibration estimate c (calibration_size() elements).
+  virtual bool RelinearizeCalibrated(ceres::CostFunction* f, const ImuState& x_k,
+                                     const Eigen::VectorXd& c) const;
 };
 
 /// Everything a smoother derives from the data set before solving.
@@ -74,6 +92,11 @@ struct Setup {
   /// out those at or before the initial time.
   std::vector<Node> nodes;
   std::unique_ptr<Motion> motion;  ///< between consecutive nodes
+  /// The state the options ask for (LayoutOf): the 15, then static calibration blocks (one
+  /// parameter block of their elements for the whole chain, `batch`'s), read by the motion's
+  /// factors; calibration_sigma their prior 1-sigma (CalibrationPrior), zero mean.
+  StateLayout layout;
+  Eigen::VectorXd calibration_sigma;
 };
 
 /// The chain of a data set, its motion the IMU: ImuFactors over the increments between the
@@ -90,10 +113,13 @@ Trajectory WindowOn(const Setup& s, const SmootherOptions& o, const Dataset* den
 /// prediction from the state before. `start_covariance` (tangent, by state time; may be null):
 /// the start's uncertainty, against which the gate (o.gate_probability) first tests each
 /// measurement; without it the gate tests only against the batch's own solution.
+/// `start_calibration`: the calibration's initial value (Setup::layout's elements after the 15),
+/// else zero.
 Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
                    const std::map<TimeNs, ImuState>& start, const Dataset* dense,
                    BatchReport* report,
-                   const std::map<TimeNs, Matrix15d>* start_covariance = nullptr);
+                   const std::map<TimeNs, Matrix15d>* start_covariance = nullptr,
+                   const Eigen::VectorXd* start_calibration = nullptr);
 /// The bounds from the information at `truth` (one state per node, at its time).
 Trajectory CrlbOn(const Setup& s, const SmootherOptions& o, const std::vector<NominalState>& truth);
 
@@ -125,23 +151,39 @@ struct Linearized {
   ResidualVector r;  ///< the factor's whitened residual
   FactorJacobian J;  ///< corrected: J^T J is the information
   FactorGradient g;  ///< the gradient of 1/2 rho(|r|^2) on the tangents: rho' J_raw^T r
+  /// A factor that also reads the chain's calibration block (an 11th parameter block after two
+  /// states): its Jacobian columns, corrected as J, and gradient; empty otherwise.
+  Eigen::MatrixXd Jc;
+  Eigen::VectorXd gc;
 };
-/// `params` the 5 or 10 blocks (one or two states). Throws std::runtime_error if the cost
-/// function fails, std::logic_error for more than kMaxResiduals residuals.
+/// `params` the 5 or 10 blocks (one or two states), or 6 or 11 (one or two states and the
+/// calibration block). Throws std::runtime_error if the cost function fails, std::logic_error for
+/// more than kMaxResiduals residuals.
 Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* loss,
                      double const* const* params);
 
 /// The information (Gauss-Newton Hessian) and gradient of a chain's factors, block-tridiagonal:
 /// unary[k] from factors on state k alone; a[k], c[k], e[k] the (k,k), (k,k+1) and (k+1,k+1)
 /// blocks of the factors between k and k + 1; g the gradient J^T r per state.
+///
+/// With m static calibration elements the information is bordered (an arrowhead): b[k] the
+/// (k, c) block (15 x m) and cc the (c, c) block (m x m), gc the calibration's gradient.
 struct ChainInformation {
+  using Border = Eigen::Matrix<double, kErrorStateDim, Eigen::Dynamic>;
   std::vector<Matrix15d> unary, a, c, e;
   std::vector<Vector15d> g;
-  explicit ChainInformation(std::size_t n = 0) { Resize(n); }
-  void Resize(std::size_t n);
+  std::vector<Border> b;
+  Eigen::MatrixXd cc;
+  Eigen::VectorXd gc;
+  explicit ChainInformation(std::size_t n = 0, int m = 0) { Resize(n, m); }
+  void Resize(std::size_t n, int m = 0);
   std::size_t size() const { return unary.size(); }
-  /// Adds a linearized factor on state k (15 columns) or on k and k + 1 (30 columns).
+  int calibration_size() const { return static_cast<int>(cc.rows()); }
+  /// Adds a linearized factor on state k (15 columns) or on k and k + 1 (30 columns), with the
+  /// calibration's columns if it has them.
   void Add(std::size_t k, const Linearized& l);
+  /// Adds a prior's information on the calibration alone.
+  void AddCalibration(const Eigen::MatrixXd& information) { cc += information; }
   /// The diagonal block of the whole information at k.
   Matrix15d Diagonal(std::size_t k) const;
 };
@@ -152,7 +194,18 @@ struct ChainInformation {
 /// LDL^T of the information and Takahashi's recursion for its inverse; Rauch, Tung and Striebel
 /// 1965 in information form). Linear in the number of states. Throws std::runtime_error if a
 /// pivot is not positive definite.
-std::vector<Matrix15d> Marginals(const ChainInformation& info);
+///
+/// With calibration elements (the bordered information [T B; B^T C], T the chain's), the
+/// states' marginals gain X_k Sigma_cc X_k^T, where X = T^-1 B (by the same factorization:
+/// Y_k = B_k - C_{k-1}^T S_{k-1}^-1 Y_{k-1} forward, X_k = S_k^-1 (Y_k - C_k X_{k+1}) backward)
+/// and Sigma_cc = (C - B^T X)^-1 the calibration's marginal (the block inverse by the Schur
+/// complement of T); cov(x_k, c) = -X_k Sigma_cc. Linear in the states, O(m^2) per state.
+struct CalibrationMarginals {
+  Eigen::MatrixXd P;                            ///< m x m
+  std::vector<ChainInformation::Border> cross;  ///< per state: cov(x_k, c), 15 x m
+};
+std::vector<Matrix15d> Marginals(const ChainInformation& info,
+                                 CalibrationMarginals* calibration = nullptr);
 /// The filtering information of every state (its information given the factors up to it):
 /// J_0 = U_0, J_{k+1} = U_{k+1} + e_k - c_k^T (J_k + a_k)^-1 c_k (Tichavsky et al. 1998, Eq. 21
 /// with D11 = a_k, D12 = c_k, D22 = e_k + U_{k+1}).

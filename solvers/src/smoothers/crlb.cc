@@ -56,6 +56,8 @@ namespace smoothers {
 
 Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
                   const std::vector<NominalState>& truth) {
+  if (s.motion->calibration_size() > 0)
+    throw std::invalid_argument("crlb has no calibration blocks yet");
   const EarthModel& earth = *s.earth;
   const std::size_t n = s.nodes.size();
   if (truth.size() != n)

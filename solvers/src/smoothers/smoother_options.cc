@@ -10,16 +10,24 @@ namespace seanav {
 
 std::string SmootherOptions::Validate() const {
   if (const std::string e = ValidateCommon(); !e.empty()) return e;
-  if (!calibration.empty())
-    return "calibration: the smoothers (window, batch, crlb) do not estimate calibration blocks "
-           "yet; the filters (eskf, rts) do";
+  if (!calibration.empty()) {
+    for (const char* b : {"lever_arm", "time_offset"})
+      for (const std::string& c : calibration)
+        if (c == b)
+          return "calibration: the smoothers do not estimate '" + c +
+                 "' yet (the IMU blocks only, in batch)";
+    if (!CalibrationProcess{calibration_tau}.IsConstant())
+      return "calibration_tau: the smoothers' calibration blocks are random constants over the "
+             "voyage; leave calibration_tau at inf";
+  }
   const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
   if (!positive(window)) return "window must be finite and > 0 s";
   if (!positive(loss_scale)) return "loss_scale must be finite and > 0";
   if (window_iterations < 1 || batch_iterations < 1) return "iterations must be >= 1";
   if (!(function_tolerance > 0.0 && function_tolerance < 1.0))
     return "function_tolerance must be in (0, 1)";
-  if (!(relinearize_gyro_bias > 0.0) || !(relinearize_accel_bias > 0.0))
+  if (!(relinearize_gyro_bias > 0.0) || !(relinearize_accel_bias > 0.0) ||
+      !(relinearize_calibration > 0.0))
     return "relinearize thresholds must be > 0";
   return {};
 }
@@ -98,6 +106,10 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
             inf, true);
   t->Number("relinearize_accel_bias", &o->relinearize_accel_bias, "m/s^2",
             "re-integrate an IMU factor when its first state's accel bias moved more than this",
+            0.0, inf, true);
+  t->Number("relinearize_calibration", &o->relinearize_calibration, "prior sigma",
+            "batch: re-integrate an IMU factor when a calibration element moved more than this "
+            "fraction of its prior sigma",
             0.0, inf, true);
   t->Bool("imu_bias_at_initial", &o->imu_bias_at_initial,
           "integrate every IMU factor at the initial bias estimate (else at its state's estimate)");

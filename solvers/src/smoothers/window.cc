@@ -471,6 +471,8 @@ namespace smoothers {
 
 Trajectory WindowOn(const Setup& s, const SmootherOptions& o, const Dataset* dense,
                     WindowReport* report) {
+  if (s.motion->calibration_size() > 0)
+    throw std::invalid_argument("window does not estimate calibration blocks yet (batch does)");
   FlooredInversions() = 0;
   Window w(dense, s, o);
   try {

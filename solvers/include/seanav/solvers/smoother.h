@@ -12,7 +12,9 @@
 //
 //  - `batch`: one problem over the whole voyage, started from the `rts` solution and solved by
 //    Levenberg-Marquardt with sparse normal Cholesky. Marginal covariances of every state from
-//    the block-tridiagonal information at the solution (RunBatch).
+//    the block-tridiagonal information at the solution (RunBatch). With IMU calibration blocks
+//    (CommonOptions::calibration) one static parameter block of their elements for the voyage,
+//    read by every IMU and measurement factor; the information is then bordered by it.
 //  - `window`: the fixed-lag smoother. Each epoch adds a state predicted by the IMU, checks each
 //    new measurement against the window's prediction (chi-square), solves a few iterations warm
 //    started, and when the window spans more than `window` seconds marginalizes the oldest state
@@ -72,6 +74,11 @@ struct SmootherOptions : CommonOptions {
   /// own re-integration thresholds.
   double relinearize_gyro_bias = 1e-3;   ///< rad/s
   double relinearize_accel_bias = 5e-2;  ///< m/s^2
+  /// The same for the calibration elements (`batch`'s static blocks), as a fraction of each
+  /// element's prior sigma. The increments' dependence on a scale factor or misalignment is
+  /// nearly linear (second order is the term squared, 1e-6 for 1000 ppm), so half a prior sigma
+  /// leaves the first-order correction far below the noise.
+  double relinearize_calibration = 0.5;
   /// Where an IMU factor is first integrated (and its whitening computed, which re-integration
   /// keeps): at its first state's bias estimate when it is made (the rts solution for batch, the
   /// window's estimate for window), or at the data set's initial bias estimate for every factor

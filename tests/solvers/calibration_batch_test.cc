@@ -1,0 +1,100 @@
+// batch with static calibration blocks: against rts on the same data (the same problem, solved
+// by a filter and a smoother: their posterior sigmas of each term must agree), against the
+// simulator's drawn terms, and the options it refuses. Fixed seed; lines "[figure]" are quoted in
+// the closing notes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "seanav/sim/provenance.h"
+#include "seanav/sim/simulate.h"
+#include "seanav/solvers/estimator.h"
+#include "seanav/solvers/smoother.h"
+
+namespace seanav {
+namespace {
+
+// The harbour voyage (14 min: moored, manoeuvring, transit) at consumer grade, with the
+// calibration terms drawn (model calibration). Its rest windows' zero-rate updates are off: they
+// do not model the gyro terms yet.
+const Dataset& Harbour() {
+  static const Dataset d = [] {
+    sim::SimulationOptions so;
+    so.imu_grade = "consumer";
+    so.model = "calibration";
+    so.seed = 1;
+    return sim::Simulate(
+        sim::LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/harbour.yaml"), so);
+  }();
+  return d;
+}
+
+const OptionValues kCalibration = {{"calibration", "imu"}, {"zero_angular_rate", "false"}};
+
+TEST(CalibrationBatch, AgreesWithRtsAndRecoversTheDrawnTerms) {
+  const Dataset& d = Harbour();
+  const Trajectory batch = MakeEstimator("batch", kCalibration)->Run(d);
+  const Trajectory rts = MakeEstimator("rts", kCalibration)->Run(d);
+  ASSERT_EQ(batch.layout, rts.layout);
+  const EstimateEpoch& b = batch.epochs.back();
+  const EstimateEpoch& r = rts.epochs.back();
+  const Eigen::VectorXd truth =
+      sim::DrawnCalibration(sim::ReadProvenance(d.info).drawn, batch.layout);
+  ASSERT_EQ(b.calibration.size(), truth.size());
+  ASSERT_EQ(r.calibration.size(), truth.size());
+  // Every epoch carries the one static estimate.
+  EXPECT_EQ(batch.epochs.front().calibration, b.calibration);
+  double lo = 1e9, hi = 0.0, apart = 0.0, sum = 0.0, worst = 0.0;
+  for (Eigen::Index k = 0; k < truth.size(); ++k) {
+    const double sb = std::sqrt(b.calibration_P(k, k)), sr = std::sqrt(r.calibration_P(k, k));
+    lo = std::min(lo, sb / sr);
+    hi = std::max(hi, sb / sr);
+    apart = std::max(apart, std::abs(b.calibration(k) - r.calibration(k)) / sb);
+    const double z = (truth(k) - b.calibration(k)) / sb;
+    sum += z * z;
+    worst = std::max(worst, std::abs(z));
+  }
+  const double rms = std::sqrt(sum / double(truth.size()));
+  std::printf(
+      "[figure] harbour consumer, 27 IMU terms: batch/rts sigma %.3f-%.3f, estimates %.2f "
+      "sigma apart at most; batch error/sigma RMS %.2f, worst %.2f\n",
+      lo, hi, apart, rms, worst);
+  // The same information: the sigmas within the two linearizations' difference.
+  EXPECT_GT(lo, 0.85);
+  EXPECT_LT(hi, 1.2);
+  EXPECT_LT(apart, 0.5);
+  // Some terms are learnt (else agreement would be the prior's, proving little): the posterior
+  // below 60% of the prior for at least one.
+  const Eigen::VectorXd prior = CalibrationPrior(batch.layout, d.info.imu_unmodelled, {});
+  double best = 1.0;
+  for (Eigen::Index k = 0; k < truth.size(); ++k)
+    best = std::min(best, std::sqrt(b.calibration_P(k, k)) / prior(k));
+  EXPECT_LT(best, 0.6);
+  EXPECT_LT(rms, 1.5);
+  EXPECT_GT(rms, 0.5);  // sigmas not inflated either
+  EXPECT_LT(worst, 4.0);
+  EXPECT_EQ(b.calibration_P.rows(), truth.size());
+}
+
+TEST(CalibrationBatch, RefusesWhatItDoesNotEstimate) {
+  EXPECT_THROW(MakeEstimator("window", {{"calibration", "gyro_scale"}}), std::invalid_argument);
+  EXPECT_THROW(MakeEstimator("crlb", {{"calibration", "gyro_scale"}}), std::invalid_argument);
+  EXPECT_THROW(MakeEstimator("batch", {{"calibration", "lever_arm"}}), std::invalid_argument);
+  EXPECT_THROW(MakeEstimator("batch", {{"calibration", "gyro_scale"}, {"calibration_tau", "600"}}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(MakeEstimator("batch", {{"calibration", "imu"}}));
+  // The zero-rate updates at rest do not model the gyro terms: refused with what to do.
+  try {
+    MakeEstimator("batch", {{"calibration", "gyro_g_sensitivity"}})->Run(Harbour());
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("zero_angular_rate=false"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace seanav
