@@ -263,7 +263,8 @@ int main(int argc, char** argv) {
       "set", po::value(&sets)->composing(),
       "KEY=VALUE: an option of every estimator that has it (repeatable)")(
       "bound",
-      "also run crlb on the model-matched runs and print each estimator's RMS over its bound "
+      "also run crlb on the model-matched runs (on calibration runs with every IMU block: the "
+      "augmented bound) and print each estimator's RMS over its bound "
       "(batch, rts: smoothing; window: lag; filters and window/online: filtering), with the "
       "bound averaged over the seeds, and the mean NEES of every 3-dof block")(
       "quiet,q", "no progress on stderr");
@@ -341,6 +342,13 @@ int main(int argc, char** argv) {
           const Dataset d = Simulate(sc, so);
           if (with_bound && work[k].model == "matched")
             bounds[k] = BoundOf(MakeEstimator("crlb", OptionsFor(crlb_spec, options))->Run(d));
+          // The calibration model draws exactly the IMU blocks: its bound is the augmented
+          // state's (crlb with every IMU block).
+          if (with_bound && work[k].model == "calibration") {
+            OptionValues augmented = options;
+            augmented.push_back({"calibration", "imu"});
+            bounds[k] = BoundOf(MakeEstimator("crlb", OptionsFor(crlb_spec, augmented))->Run(d));
+          }
           for (const EstimatorSpec& e : specs) {
             const Trajectory t = MakeEstimator(e.name, OptionsFor(e, options))->Run(d);
             results[k].push_back(Score(d, t, work[k].model, e.label));
@@ -412,13 +420,17 @@ int main(int argc, char** argv) {
             m.c_str(), e.c_str(), a.mean, a.se, b.mean, b.se, c.mean, c.se,
             out ? 100.0 * acc / out : 0.0, acc, out, reacq, worst);
       }
-    if (with_bound) {
+    // Per model with a bound: matched (the 15's) and calibration (the augmented state's).
+    for (const std::string& bound_model : {std::string("matched"), std::string("calibration")}) {
+      if (!with_bound) break;
+      if (std::find(models.begin(), models.end(), bound_model) == models.end()) continue;
       // The bound averaged over the seeds (each seed's true biases differ), per epoch, then
       // over the epochs; each seed's RMS over it; mean, standard error and 95% interval.
       std::map<TimeNs, std::array<double, 6>> sum;
       std::size_t n_bound = 0;
-      for (const RunBound& b : bounds) {
-        if (b.times.empty()) continue;
+      for (std::size_t k = 0; k < bounds.size(); ++k) {
+        const RunBound& b = bounds[k];
+        if (b.times.empty() || work[k].model != bound_model) continue;
         ++n_bound;
         for (std::size_t i = 0; i < b.times.size(); ++i) {
           std::array<double, 6>& a = sum[b.times[i]];
@@ -429,9 +441,10 @@ int main(int argc, char** argv) {
         }
       }
       std::printf(
-          "\nRMS over the Cramer-Rao bound (matched runs, bound averaged over %zu seeds; "
+          "\nRMS over the Cramer-Rao bound (%s runs%s, bound averaged over %zu seeds; "
           "mean +- standard error [95%% interval])\n",
-          n_bound);
+          bound_model.c_str(),
+          bound_model == "calibration" ? ": the augmented state's, every IMU block" : "", n_bound);
       std::printf("%-24s %5s %32s %32s %8s\n", "estimator", "bound", "3D position per seed",
                   "yaw per seed", "pooled");
       const char* bound_names[3] = {"S", "F", "L"};
@@ -441,7 +454,7 @@ int main(int argc, char** argv) {
         double pooled_e = 0.0, pooled_b = 0.0;  // all seeds' squared errors over the bound's
         for (const auto& rs : results)
           for (const RunFigures& f : rs) {
-            if (f.model != "matched" || f.estimator != e) continue;
+            if (f.model != bound_model || f.estimator != e) continue;
             double ep = 0.0, ey = 0.0, bp = 0.0, by = 0.0;
             std::size_t n = 0;
             for (std::size_t i = 0; i < f.times.size(); ++i) {

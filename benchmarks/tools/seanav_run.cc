@@ -28,6 +28,7 @@
 #include "seanav/sim/provenance.h"
 #include "seanav/solvers/alignment.h"
 #include "seanav/solvers/estimator.h"
+#include "seanav/solvers/smoother.h"
 
 namespace po = boost::program_options;
 using namespace seanav;
@@ -328,6 +329,28 @@ int main(int argc, char** argv) {
         const Vector15d m = mean[i] / static_cast<double>(t.bounds.size());
         std::printf("  %-34s %7.3f %7.3f %7.3f %9.4f\n", names[i], m(kPos), m(kPos + 1),
                     m(kPos + 2), m(kAtt + 2) * 180.0 / M_PI);
+      }
+      // Calibration blocks: what the voyage can tell of each term (the bounds at the last epoch,
+      // S the whole voyage's) against its prior.
+      const BoundEpoch& last = t.bounds.back();
+      const std::vector<std::string> cols = CalibrationColumns(t.layout);
+      if (!cols.empty() &&
+          last.calibration_smoothing.size() == static_cast<Eigen::Index>(cols.size())) {
+        SmootherOptions so;
+        OptionTable table;
+        BindSmootherOptions(&so, &table);
+        table.Set(t.options);
+        const Eigen::VectorXd prior = CalibrationPrior(t.layout, d.info.imu_unmodelled, so);
+        std::printf(
+            "\ncalibration bound at t = %s s (1-sigma)        prior        S        F   "
+            "     L   S/prior\n",
+            FormatTime(last.t).c_str());
+        for (std::size_t i = 0; i < cols.size(); ++i) {
+          const Eigen::Index k = static_cast<Eigen::Index>(i);
+          std::printf("  %-40s %9.3e %9.3e %9.3e %9.3e %6.3f\n", cols[i].c_str(), prior(k),
+                      last.calibration_smoothing(k), last.calibration_filtering(k),
+                      last.calibration_lag(k), last.calibration_smoothing(k) / prior(k));
+        }
       }
     } else if (!d.truth.empty()) {
       const eval::ErrorSeries e = eval::ComputeErrors(t, d);

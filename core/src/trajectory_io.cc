@@ -146,12 +146,24 @@ void WriteBoundCsv(const std::string& path, const Trajectory& t) {
   std::vector<std::string> cols = {"t_s"};
   for (const char* b : {"S_", "F_", "L_"})
     for (const std::string& c : SigmaColumns()) cols.push_back(b + c);
+  // With calibration blocks, each element's three bounds after the navigation's.
+  const std::vector<std::string> cal = CalibrationColumns(t.layout);
+  for (const char* b : {"S_sigma_", "F_sigma_", "L_sigma_"})
+    for (const std::string& c : cal) cols.push_back(b + c);
   Writer w(path, cols);
+  const Eigen::Index nc = static_cast<Eigen::Index>(cal.size());
   for (const BoundEpoch& e : t.bounds) {
     w.Field(FormatTime(e.t));
     for (const Vector15d* s : {&e.smoothing, &e.filtering, &e.lag})
       for (int i = 0; i < kErrorStateDim; ++i)
         w.Num((*s)(i) * (i >= kAtt && i < kAtt + 3 ? kRadToDeg : 1.0));
+    for (const Eigen::VectorXd* s :
+         {&e.calibration_smoothing, &e.calibration_filtering, &e.calibration_lag}) {
+      if (s->size() != nc)
+        throw std::invalid_argument(
+            "bound.csv: an epoch's calibration bounds do not fit the layout");
+      for (Eigen::Index i = 0; i < nc; ++i) w.Num((*s)(i));
+    }
     w.End();
   }
   w.Close();

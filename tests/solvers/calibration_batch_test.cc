@@ -1,7 +1,7 @@
 // batch with static calibration blocks: against rts on the same data (the same problem, solved
 // by a filter and a smoother: their posterior sigmas of each term must agree), against the
-// simulator's drawn terms, and the options it refuses. Fixed seed; lines "[figure]" are quoted in
-// the closing notes.
+// simulator's drawn terms and against crlb's augmented bound, and the options it refuses. Fixed
+// seed; lines "[figure]" are quoted in the closing notes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -80,9 +80,43 @@ TEST(CalibrationBatch, AgreesWithRtsAndRecoversTheDrawnTerms) {
   EXPECT_EQ(b.calibration_P.rows(), truth.size());
 }
 
+// crlb with the blocks: the information of the same factors at the truth (the calibration's
+// Jacobians at zero), so batch's posterior sigmas at its solution sit next to the bound's S, and
+// each bound is below the prior, S below F, F at the last epoch equal to S.
+TEST(CalibrationBatch, TheAugmentedBoundIsBatchsSigmas) {
+  const Dataset& d = Harbour();
+  const Trajectory bound = MakeEstimator("crlb", kCalibration)->Run(d);
+  const Trajectory batch = MakeEstimator("batch", kCalibration)->Run(d);
+  ASSERT_EQ(bound.layout, batch.layout);
+  const BoundEpoch& last = bound.bounds.back();
+  const Eigen::VectorXd prior = CalibrationPrior(bound.layout, d.info.imu_unmodelled, {});
+  const Eigen::Index nc = prior.size();
+  ASSERT_EQ(last.calibration_smoothing.size(), nc);
+  double lo = 1e9, hi = 0.0;
+  for (Eigen::Index k = 0; k < nc; ++k) {
+    const double sb = std::sqrt(batch.epochs.back().calibration_P(k, k));
+    lo = std::min(lo, sb / last.calibration_smoothing(k));
+    hi = std::max(hi, sb / last.calibration_smoothing(k));
+    EXPECT_LE(last.calibration_smoothing(k), prior(k) * (1 + 1e-9));
+    EXPECT_NEAR(last.calibration_filtering(k), last.calibration_smoothing(k),
+                1e-6 * last.calibration_smoothing(k));
+    // Earlier, the filtering bound knows less than the smoothing bound.
+    const BoundEpoch& mid = bound.bounds[bound.bounds.size() / 2];
+    EXPECT_GE(mid.calibration_filtering(k), mid.calibration_smoothing(k) * (1 - 1e-9));
+    EXPECT_GE(mid.calibration_lag(k), mid.calibration_smoothing(k) * (1 - 1e-9));
+    EXPECT_LE(mid.calibration_lag(k), mid.calibration_filtering(k) * (1 + 1e-9));
+  }
+  std::printf(
+      "[figure] harbour consumer: batch's calibration sigmas over the augmented bound's "
+      "S: %.3f-%.3f\n",
+      lo, hi);
+  EXPECT_GT(lo, 0.9);
+  EXPECT_LT(hi, 1.1);
+}
+
 TEST(CalibrationBatch, RefusesWhatItDoesNotEstimate) {
   EXPECT_THROW(MakeEstimator("window", {{"calibration", "gyro_scale"}}), std::invalid_argument);
-  EXPECT_THROW(MakeEstimator("crlb", {{"calibration", "gyro_scale"}}), std::invalid_argument);
+  EXPECT_NO_THROW(MakeEstimator("crlb", {{"calibration", "gyro_scale"}}));
   EXPECT_THROW(MakeEstimator("batch", {{"calibration", "lever_arm"}}), std::invalid_argument);
   EXPECT_THROW(MakeEstimator("batch", {{"calibration", "gyro_scale"}, {"calibration_tau", "600"}}),
                std::invalid_argument);

@@ -106,52 +106,96 @@ TEST(SmootherChain, RecursionsEqualDenseInverses) {
   EXPECT_LT(worst, 1e-9);
 }
 
-// The bordered information of a chain with static calibration elements (batch's): the state
-// marginals, the calibration's and the cross-covariances against the dense inverse.
-TEST(SmootherChain, BorderedRecursionEqualsTheDenseInverse) {
+// The bordered information of a chain with static calibration elements (batch's, crlb's): the
+// state marginals, the calibration's and the cross-covariances, the augmented filtering and lag
+// informations, against dense inverses.
+TEST(SmootherChain, BorderedRecursionsEqualTheDenseInverses) {
   std::mt19937 rng(8);
   std::normal_distribution<double> g(0.0, 1.0);
   const std::size_t n = 10;
   const int m = 7;
-  ChainInformation info = RandomChain(n, &rng);
-  const ChainInformation plain = info;
-  info.Resize(n, m);
+  const ChainInformation plain = RandomChain(n, &rng);
+  ChainInformation info(n, m, true);
   info.unary = plain.unary;
   info.a = plain.a;
   info.c = plain.c;
   info.e = plain.e;
-  // Each link's factor also reads the calibration: J = [J_k J_k+1 J_c], 15 rows.
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(15 * n + m, 15 * n + m);
-  h.topLeftCorner(15 * n, 15 * n) = Dense(plain, n - 1);
-  for (std::size_t k = 0; k + 1 < n; ++k) {
-    Eigen::MatrixXd J(15, 30 + m);
-    for (int i = 0; i < J.size(); ++i) J.data()[i] = 0.3 * g(rng);
+  // Each link's factor also reads the calibration, J = [J_k J_k+1 J_c] (15 rows), and every
+  // second state has a unary factor that does too, J = [J_k J_c] (6 rows).
+  std::vector<Eigen::MatrixXd> link(n - 1), unary(n);
+  const auto add = [&](std::size_t k, const Eigen::MatrixXd& J, int state_cols) {
     smoothers::Linearized l;
-    l.r = smoothers::ResidualVector::Zero(15);
-    l.J = J.leftCols(30);
-    l.g = smoothers::FactorGradient::Zero(30);
+    l.r = smoothers::ResidualVector::Zero(J.rows());
+    l.J = J.leftCols(state_cols);
+    l.g = smoothers::FactorGradient::Zero(state_cols);
     l.Jc = J.rightCols(m);
     l.gc = Eigen::VectorXd::Zero(m);
     info.Add(k, l);
-    Eigen::MatrixXd Jfull = Eigen::MatrixXd::Zero(15, 15 * n + m);
-    Jfull.middleCols(15 * k, 30) = J.leftCols(30);
-    Jfull.rightCols(m) = J.rightCols(m);
-    h += Jfull.transpose() * Jfull;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k + 1 < n) {
+      link[k].resize(15, 30 + m);
+      for (int i = 0; i < link[k].size(); ++i) link[k].data()[i] = 0.3 * g(rng);
+      add(k, link[k], 30);
+    }
+    if (k % 2 == 1) {
+      unary[k].resize(6, 15 + m);
+      for (int i = 0; i < unary[k].size(); ++i) unary[k].data()[i] = 0.3 * g(rng);
+      add(k, unary[k], 15);
+    }
   }
   info.AddCalibration(Eigen::MatrixXd::Identity(m, m));
-  h.bottomRightCorner(m, m) += Eigen::MatrixXd::Identity(m, m);
-  const Eigen::MatrixXd full = h.inverse();
+  // The dense information of states 0..last and c from the factors among them.
+  const auto dense = [&](std::size_t last) {
+    const int ns = static_cast<int>(15 * (last + 1));
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(ns + m, ns + m);
+    h.topLeftCorner(ns, ns) = Dense(plain, last);
+    h.bottomRightCorner(m, m) += Eigen::MatrixXd::Identity(m, m);
+    for (std::size_t k = 0; k <= last; ++k) {
+      if (k + 1 <= last) {
+        Eigen::MatrixXd J = Eigen::MatrixXd::Zero(15, ns + m);
+        J.middleCols(15 * k, 30) = link[k].leftCols(30);
+        J.rightCols(m) = link[k].rightCols(m);
+        h += J.transpose() * J;
+      }
+      if (unary[k].size()) {
+        Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, ns + m);
+        J.middleCols(15 * k, 15) = unary[k].leftCols(15);
+        J.rightCols(m) = unary[k].rightCols(m);
+        h += J.transpose() * J;
+      }
+    }
+    return h;
+  };
+  // The marginal of (x_k, c) in a dense covariance of states 0..last and c.
+  const auto joint = [&](const Eigen::MatrixXd& P, std::size_t k) {
+    const Eigen::Index ns = P.rows() - m;
+    Eigen::MatrixXd out(15 + m, 15 + m);
+    out.topLeftCorner(15, 15) = P.block(15 * k, 15 * k, 15, 15);
+    out.topRightCorner(15, m) = P.block(15 * k, ns, 15, m);
+    out.bottomLeftCorner(m, 15) = P.block(ns, 15 * k, m, 15);
+    out.bottomRightCorner(m, m) = P.bottomRightCorner(m, m);
+    return out;
+  };
+  const Eigen::MatrixXd full = dense(n - 1).inverse();
   smoothers::CalibrationMarginals cal;
   const std::vector<Matrix15d> sigma = smoothers::Marginals(info, &cal);
+  const std::vector<Eigen::MatrixXd> filtering = smoothers::AugmentedFilteringInformation(info);
   double worst = RelativeError(cal.P, full.bottomRightCorner(m, m));
   for (std::size_t k = 0; k < n; ++k) {
     worst = std::max(worst, RelativeError(sigma[k], full.block<15, 15>(15 * k, 15 * k)));
     worst = std::max(worst, RelativeError(cal.cross[k], full.block(15 * k, 15 * n, 15, m)));
+    worst = std::max(worst, RelativeError(filtering[k].inverse(), joint(dense(k).inverse(), k)));
+    const std::size_t last = std::min(n - 1, k + 3);
+    worst = std::max(
+        worst, RelativeError(smoothers::AugmentedLagInformation(info, filtering, k, last).inverse(),
+                             joint(dense(last).inverse(), k)));
   }
-  std::printf("[figure] bordered chain recursion vs dense inverse, 10 states + 7: %.1e\n", worst);
+  std::printf("[figure] bordered chain recursions vs dense inverses, 10 states + 7: %.1e\n", worst);
   EXPECT_LT(worst, 1e-9);
   // The border changes the states' marginals (else the test above would prove nothing).
   EXPECT_GT(RelativeError(smoothers::Marginals(plain)[3], sigma[3]), 1e-3);
+  EXPECT_THROW(smoothers::AugmentedFilteringInformation(plain), std::logic_error);
 }
 
 // A residual r(x) = x - z in 3-D with a robust loss: Linearize's J^T J must be the Gauss-Newton

@@ -416,7 +416,7 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
   return l;
 }
 
-void ChainInformation::Resize(std::size_t n, int m) {
+void ChainInformation::Resize(std::size_t n, int m, bool ordered) {
   unary.assign(n, Matrix15d::Zero());
   g.assign(n, Vector15d::Zero());
   const std::size_t links = n > 0 ? n - 1 : 0;
@@ -426,6 +426,8 @@ void ChainInformation::Resize(std::size_t n, int m) {
   b.assign(m > 0 ? n : 0, Border::Zero(kErrorStateDim, m));
   cc = Eigen::MatrixXd::Zero(m, m);
   gc = Eigen::VectorXd::Zero(m);
+  b_link.assign(ordered && m > 0 ? n : 0, Border::Zero(kErrorStateDim, m));
+  cc_own.assign(ordered && m > 0 ? n : 0, Eigen::MatrixXd::Zero(m, m));
 }
 
 void ChainInformation::Add(std::size_t k, const Linearized& l) {
@@ -433,10 +435,17 @@ void ChainInformation::Add(std::size_t k, const Linearized& l) {
   if (l.Jc.cols() > 0 && l.Jc.cols() != calibration_size())
     throw std::logic_error("a factor's calibration columns do not match the chain's");
   if (l.Jc.cols() > 0) {
-    cc.noalias() += l.Jc.transpose() * l.Jc;
+    const Eigen::MatrixXd h_cc = l.Jc.transpose() * l.Jc;
+    cc += h_cc;
     gc += l.gc;
-    b[k].noalias() += l.J.leftCols<N>().transpose() * l.Jc;
-    if (l.J.cols() == 2 * N) b[k + 1].noalias() += l.J.rightCols<N>().transpose() * l.Jc;
+    const Border first = l.J.leftCols<N>().transpose() * l.Jc;
+    b[k] += first;
+    const bool link = l.J.cols() == 2 * N;
+    if (link) b[k + 1].noalias() += l.J.rightCols<N>().transpose() * l.Jc;
+    if (ordered()) {
+      if (link) b_link[k] += first;
+      cc_own[link ? k + 1 : k] += h_cc;
+    }
   }
   if (l.J.cols() == N) {
     unary[k].noalias() += l.J.transpose() * l.J;
@@ -578,6 +587,98 @@ Matrix15d LagInformation(const ChainInformation& info, const std::vector<Matrix1
   const Matrix15d inv = InverseSpd(r, "lag information");
   Matrix15d out = filtering[k] + info.a[k] - info.c[k] * inv * info.c[k].transpose();
   return 0.5 * (out + out.transpose());
+}
+
+Eigen::MatrixXd InverseSpdX(const Eigen::MatrixXd& m, const char* what) {
+  const Eigen::VectorXd d = m.diagonal();
+  if (!m.allFinite() || (d.array() <= 0.0).any())
+    throw std::runtime_error(std::string(what) + ": the information is not positive definite");
+  const Eigen::VectorXd s = d.cwiseSqrt().cwiseInverse();
+  const Eigen::LLT<Eigen::MatrixXd> llt(s.asDiagonal() * (0.5 * (m + m.transpose())) *
+                                        s.asDiagonal());
+  if (llt.info() != Eigen::Success)
+    throw std::runtime_error(std::string(what) + ": the information is not positive definite");
+  const Eigen::MatrixXd inv =
+      s.asDiagonal() * llt.solve(Eigen::MatrixXd::Identity(m.rows(), m.cols())) * s.asDiagonal();
+  return 0.5 * (inv + inv.transpose());
+}
+
+namespace {
+
+void CheckAugmented(const ChainInformation& info) {
+  if (info.calibration_size() == 0 || !info.ordered())
+    throw std::logic_error("augmented recursions need an ordered information with calibration");
+}
+
+// [[xx, xc], [xc^T, cc]] as one (15 + m) square matrix.
+Eigen::MatrixXd Joint(const Matrix15d& xx, const ChainInformation::Border& xc,
+                      const Eigen::MatrixXd& cc) {
+  const int m = static_cast<int>(cc.rows());
+  Eigen::MatrixXd j(kErrorStateDim + m, kErrorStateDim + m);
+  j.topLeftCorner<kErrorStateDim, kErrorStateDim>() = xx;
+  j.topRightCorner(kErrorStateDim, m) = xc;
+  j.bottomLeftCorner(m, kErrorStateDim) = xc.transpose();
+  j.bottomRightCorner(m, m) = cc;
+  return j;
+}
+
+}  // namespace
+
+std::vector<Eigen::MatrixXd> AugmentedFilteringInformation(const ChainInformation& info) {
+  CheckAugmented(info);
+  constexpr int N = kErrorStateDim;
+  const std::size_t n = info.size();
+  std::vector<Eigen::MatrixXd> j(n);
+  if (n == 0) return j;
+  // b[k] - b_link[k]: from the factors whose last state is k.
+  const auto own = [&](std::size_t i) -> ChainInformation::Border {
+    return info.b[i] - info.b_link[i];
+  };
+  j[0] = Joint(info.unary[0], own(0), info.cc_own[0]);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    // The joint of (x_k, x_{k+1}, c): x_k's block and its couplings, then eliminate x_k.
+    const Matrix15d m11 = j[k].topLeftCorner<N, N>() + info.a[k];
+    Eigen::MatrixXd m1(N, j[k].cols());  // x_k against [x_{k+1}; c]
+    m1.leftCols<N>() = info.c[k];
+    m1.rightCols(j[k].cols() - N) = j[k].topRightCorner(N, j[k].cols() - N) + info.b_link[k];
+    Eigen::MatrixXd q =
+        Joint(info.unary[k + 1] + info.e[k], own(k + 1),
+              j[k].bottomRightCorner(j[k].rows() - N, j[k].cols() - N) + info.cc_own[k + 1]);
+    q.noalias() -= m1.transpose() * (InverseSpd(m11, "filtering information") * m1);
+    j[k + 1] = 0.5 * (q + q.transpose());
+  }
+  return j;
+}
+
+Eigen::MatrixXd AugmentedLagInformation(const ChainInformation& info,
+                                        const std::vector<Eigen::MatrixXd>& filtering,
+                                        std::size_t k, std::size_t n) {
+  CheckAugmented(info);
+  constexpr int N = kErrorStateDim;
+  if (n <= k) return filtering[k];
+  const int m = info.calibration_size();
+  const auto own = [&](std::size_t i) -> ChainInformation::Border {
+    return info.b[i] - info.b_link[i];
+  };
+  // r over [x_j; c]: the factors whose last state is in j..n, with the link j's part on x_j
+  // (none at n).
+  Eigen::MatrixXd r = Joint(info.unary[n] + info.e[n - 1], own(n), info.cc_own[n]);
+  // Adds to `base` (over [x_j; c]) the factors after j through r (over [x_{j+1}; c]) and the
+  // link between: x_{j+1} eliminated.
+  const auto fold = [&](std::size_t j, Eigen::MatrixXd base) {
+    base.topLeftCorner<N, N>() += info.a[j];
+    base.topRightCorner(N, m) += info.b_link[j];
+    base.bottomLeftCorner(m, N) += info.b_link[j].transpose();
+    base.bottomRightCorner(m, m) += r.bottomRightCorner(m, m);
+    Eigen::MatrixXd g(N + m, N);  // [x_j; c] against x_{j+1}
+    g.topRows<N>() = info.c[j];
+    g.bottomRows(m) = r.bottomLeftCorner(m, N);
+    base.noalias() -= g * (InverseSpd(r.topLeftCorner<N, N>(), "lag information") * g.transpose());
+    return Eigen::MatrixXd(0.5 * (base + base.transpose()));
+  };
+  for (std::size_t j = n - 1; j > k; --j)
+    r = fold(j, Joint(info.unary[j] + info.e[j - 1], own(j), info.cc_own[j]));
+  return fold(k, filtering[k]);
 }
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const SmootherOptions& o) {

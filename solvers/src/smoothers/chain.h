@@ -168,6 +168,10 @@ Linearized Linearize(const ceres::CostFunction& f, const ceres::LossFunction* lo
 ///
 /// With m static calibration elements the information is bordered (an arrowhead): b[k] the
 /// (k, c) block (15 x m) and cc the (c, c) block (m x m), gc the calibration's gradient.
+/// `ordered` (crlb's filtering and lag bounds) also keeps who gave them: b_link[k] the part of
+/// b[k] from the factor between k and k + 1, and cc_own[k] the part of cc from the factors whose
+/// last state is k (a unary one on k, the one between k - 1 and k; a prior on the calibration
+/// alone counts at 0): m x m per state.
 struct ChainInformation {
   using Border = Eigen::Matrix<double, kErrorStateDim, Eigen::Dynamic>;
   std::vector<Matrix15d> unary, a, c, e;
@@ -175,15 +179,23 @@ struct ChainInformation {
   std::vector<Border> b;
   Eigen::MatrixXd cc;
   Eigen::VectorXd gc;
-  explicit ChainInformation(std::size_t n = 0, int m = 0) { Resize(n, m); }
-  void Resize(std::size_t n, int m = 0);
+  std::vector<Border> b_link;
+  std::vector<Eigen::MatrixXd> cc_own;
+  explicit ChainInformation(std::size_t n = 0, int m = 0, bool ordered = false) {
+    Resize(n, m, ordered);
+  }
+  void Resize(std::size_t n, int m = 0, bool ordered = false);
   std::size_t size() const { return unary.size(); }
   int calibration_size() const { return static_cast<int>(cc.rows()); }
+  bool ordered() const { return !cc_own.empty(); }
   /// Adds a linearized factor on state k (15 columns) or on k and k + 1 (30 columns), with the
   /// calibration's columns if it has them.
   void Add(std::size_t k, const Linearized& l);
   /// Adds a prior's information on the calibration alone.
-  void AddCalibration(const Eigen::MatrixXd& information) { cc += information; }
+  void AddCalibration(const Eigen::MatrixXd& information) {
+    cc += information;
+    if (ordered()) cc_own[0] += information;
+  }
   /// The diagonal block of the whole information at k.
   Matrix15d Diagonal(std::size_t k) const;
 };
@@ -214,6 +226,21 @@ std::vector<Matrix15d> FilteringInformation(const ChainInformation& info);
 /// information): the chain k..n with J_k + a_k at k, eliminated backwards from n.
 Matrix15d LagInformation(const ChainInformation& info, const std::vector<Matrix15d>& filtering,
                          std::size_t k, std::size_t n);
+
+/// With calibration elements (an `ordered` ChainInformation): the filtering information of
+/// [x_k; c] (15 + m square) given the factors up to state k. The recursion of
+/// FilteringInformation with the calibration carried along: at each link the joint information
+/// of (x_k, x_{k+1}, c), x_k eliminated (its Schur complement). Throws std::logic_error for an
+/// information that is not ordered or has no calibration.
+std::vector<Eigen::MatrixXd> AugmentedFilteringInformation(const ChainInformation& info);
+/// The information of [x_k; c] given the factors up to state n >= k, from the augmented
+/// filtering information: the states k + 1..n eliminated backwards from n.
+Eigen::MatrixXd AugmentedLagInformation(const ChainInformation& info,
+                                        const std::vector<Eigen::MatrixXd>& filtering,
+                                        std::size_t k, std::size_t n);
+/// InverseSpd for any size (scaled to a unit diagonal; throws std::runtime_error if the scaled
+/// matrix is not positive definite).
+Eigen::MatrixXd InverseSpdX(const Eigen::MatrixXd& m, const char* what);
 
 /// Inverse of a symmetric positive definite matrix, after scaling it to a unit diagonal. A
 /// matrix positive semidefinite to rounding only has its scaled eigenvalues floored at 1e-12 of

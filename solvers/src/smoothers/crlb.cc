@@ -9,6 +9,11 @@
 //  - F (filtering): the forward recursion J_{k+1} = D22 - D21 (J_k + D11)^-1 D12;
 //  - L (lag): the information of state k given the factors up to the first state more than
 //    `window` seconds after it (what `window` has used when state k leaves it).
+// With calibration blocks (batch's static ones) the information is bordered by them and the
+// three bounds are those of [x_k; c] (AugmentedFilteringInformation, AugmentedLagInformation).
+// Their Jacobians are taken at the calibration's prior mean, zero: no data set records the true
+// terms where a solver may read them (the simulator's draws are its provenance), and the
+// information's dependence on them is of their own relative size (1e-4 to 1e-2).
 // The bound holds for the model: on model-matched data. Each seed's true biases differ, so
 // Monte Carlo averages it over the seeds.
 #include <map>
@@ -16,6 +21,7 @@
 #include <vector>
 
 #include "chain.h"
+#include "seanav/factors/calibrated_measurement_factor.h"
 #include "seanav/factors/measurement_factor.h"
 #include "seanav/factors/prior_factor.h"
 
@@ -56,9 +62,9 @@ namespace smoothers {
 
 Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
                   const std::vector<NominalState>& truth) {
-  if (s.motion->calibration_size() > 0)
-    throw std::invalid_argument("crlb has no calibration blocks yet");
   const EarthModel& earth = *s.earth;
+  const int nc = s.motion->calibration_size();
+  Eigen::VectorXd cal = Eigen::VectorXd::Zero(nc);  // the prior mean (file comment)
   const std::size_t n = s.nodes.size();
   if (truth.size() != n)
     throw std::invalid_argument("crlb: " + std::to_string(truth.size()) + " true states for " +
@@ -68,7 +74,16 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
   const auto blocks = [&](std::size_t k, bool two) {
     return BlockPointers(&x[k], two ? &x[k + 1] : nullptr);
   };
-  ChainInformation info(n);
+  const auto with_cal = [&](std::vector<double*> p) {
+    p.push_back(cal.data());
+    return p;
+  };
+  ChainInformation info(n, nc, nc > 0);
+  if (nc > 0) {
+    if (s.calibration_sigma.size() != nc)
+      throw std::logic_error("crlb: the setup's calibration does not match its motion");
+    info.AddCalibration(s.calibration_sigma.cwiseAbs2().cwiseInverse().asDiagonal());
+  }
   {
     // The prior's information, P0^-1 mapped to the tangent, at the true initial state.
     std::unique_ptr<ceres::CostFunction> prior(
@@ -82,22 +97,35 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
       const ScheduledMeasurement& sm = s.meas[i];
       Measurement m = sm.m;
       m.R = FactorCovariance(sm);
-      std::unique_ptr<ceres::CostFunction> f(factors::MeasurementFactor::Create(
-          sm.model, m, MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b)));
-      const std::vector<double*> p = blocks(k, false);
+      const MeasurementContext ctx = MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b);
+      std::unique_ptr<ceres::CostFunction> f;
+      if (nc > 0) {
+        f.reset(factors::CalibratedMeasurementFactor::Create(
+            sm.model, m, ctx, s.layout, s.nodes[k].w_ib_b_before, s.nodes[k].f_b_before));
+      } else {
+        f.reset(factors::MeasurementFactor::Create(sm.model, m, ctx));
+      }
+      const std::vector<double*> p = nc > 0 ? with_cal(blocks(k, false)) : blocks(k, false);
       info.Add(k, Linearize(*f, nullptr, p.data()));
     }
     if (k + 1 < n) {
-      const std::unique_ptr<ceres::CostFunction> f = s.motion->Factor(k, sk, nullptr);
-      const std::vector<double*> p = blocks(k, true);
+      const std::unique_ptr<ceres::CostFunction> f =
+          nc > 0 ? s.motion->CalibratedFactor(k, sk, cal, nullptr)
+                 : s.motion->Factor(k, sk, nullptr);
+      const std::vector<double*> p = nc > 0 ? with_cal(blocks(k, true)) : blocks(k, true);
       info.Add(k, Linearize(*f, nullptr, p.data()));
     }
   }
-  const std::vector<Matrix15d> smoothing = Marginals(info);
-  const std::vector<Matrix15d> filtering = FilteringInformation(info);
+  CalibrationMarginals cal_smoothing;
+  const std::vector<Matrix15d> smoothing = Marginals(info, &cal_smoothing);
+  const std::vector<Matrix15d> filtering =
+      nc > 0 ? std::vector<Matrix15d>{} : FilteringInformation(info);
+  const std::vector<Eigen::MatrixXd> filtering_aug =
+      nc > 0 ? AugmentedFilteringInformation(info) : std::vector<Eigen::MatrixXd>{};
   const TimeNs lag = SecondsToNs(o.window);
   Trajectory t;
   t.estimator = "crlb";
+  t.layout = s.layout;
   std::size_t last = 0;  // the first state more than `window` after state k (or the last state)
   for (std::size_t k = 0; k < n; ++k) {
     while (last + 1 < n && s.nodes[last].t - s.nodes[k].t <= lag) ++last;
@@ -111,8 +139,20 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
     BoundEpoch b;
     b.t = s.nodes[k].t;
     b.smoothing = sigma(smoothing[k]);
-    b.filtering = sigma(InverseSpd(filtering[k], "crlb filtering bound"));
-    b.lag = sigma(InverseSpd(LagInformation(info, filtering, k, last), "crlb lag bound"));
+    if (nc == 0) {
+      b.filtering = sigma(InverseSpd(filtering[k], "crlb filtering bound"));
+      b.lag = sigma(InverseSpd(LagInformation(info, filtering, k, last), "crlb lag bound"));
+    } else {
+      const auto split = [&](const Eigen::MatrixXd& P, Vector15d* nav, Eigen::VectorXd* c) {
+        *nav = sigma(P.topLeftCorner<kErrorStateDim, kErrorStateDim>());
+        *c = P.diagonal().tail(nc).cwiseMax(0.0).cwiseSqrt();
+      };
+      split(InverseSpdX(filtering_aug[k], "crlb filtering bound"), &b.filtering,
+            &b.calibration_filtering);
+      split(InverseSpdX(AugmentedLagInformation(info, filtering_aug, k, last), "crlb lag bound"),
+            &b.lag, &b.calibration_lag);
+      b.calibration_smoothing = cal_smoothing.P.diagonal().cwiseMax(0.0).cwiseSqrt();
+    }
     t.bounds.push_back(b);
   }
   return t;

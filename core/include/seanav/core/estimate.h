@@ -72,6 +72,9 @@ struct BoundEpoch {
   Vector15d smoothing = Vector15d::Zero();  ///< S: given every measurement of the voyage
   Vector15d filtering = Vector15d::Zero();  ///< F: given the measurements up to t
   Vector15d lag = Vector15d::Zero();        ///< L: given the measurements up to a fixed lag after t
+  /// With calibration blocks (the trajectory's layout): the same three bounds' 1-sigma of each
+  /// calibration element, in state order; empty without.
+  Eigen::VectorXd calibration_smoothing, calibration_filtering, calibration_lag;
 };
 
 /// Named values as text, in order: {key, value} (estimator options as given or as used).
