@@ -35,7 +35,7 @@ const Dataset& Harbour() {
 
 const OptionValues kCalibration = {{"calibration", "imu"}, {"zero_angular_rate", "false"}};
 
-TEST(CalibrationBatch, AgreesWithRtsAndRecoversTheDrawnTerms) {
+TEST(CalibrationBatch, AgreesWithRtsAndTheBoundAndRecoversTheDrawnTerms) {
   const Dataset& d = Harbour();
   const Trajectory batch = MakeEstimator("batch", kCalibration)->Run(d);
   const Trajectory rts = MakeEstimator("rts", kCalibration)->Run(d);
@@ -78,25 +78,20 @@ TEST(CalibrationBatch, AgreesWithRtsAndRecoversTheDrawnTerms) {
   EXPECT_GT(rms, 0.5);  // sigmas not inflated either
   EXPECT_LT(worst, 4.0);
   EXPECT_EQ(b.calibration_P.rows(), truth.size());
-}
 
-// crlb with the blocks: the information of the same factors at the truth (the calibration's
-// Jacobians at zero), so batch's posterior sigmas at its solution sit next to the bound's S, and
-// each bound is below the prior, S below F, F at the last epoch equal to S.
-TEST(CalibrationBatch, TheAugmentedBoundIsBatchsSigmas) {
-  const Dataset& d = Harbour();
+  // crlb with the blocks: the information of the same factors at the truth (the calibration's
+  // Jacobians at zero), so batch's posterior sigmas at its solution sit next to the bound's S;
+  // each bound below the prior, S below L below F, F at the last epoch equal to S.
   const Trajectory bound = MakeEstimator("crlb", kCalibration)->Run(d);
-  const Trajectory batch = MakeEstimator("batch", kCalibration)->Run(d);
   ASSERT_EQ(bound.layout, batch.layout);
   const BoundEpoch& last = bound.bounds.back();
-  const Eigen::VectorXd prior = CalibrationPrior(bound.layout, d.info.imu_unmodelled, {});
   const Eigen::Index nc = prior.size();
   ASSERT_EQ(last.calibration_smoothing.size(), nc);
-  double lo = 1e9, hi = 0.0;
+  double blo = 1e9, bhi = 0.0;
   for (Eigen::Index k = 0; k < nc; ++k) {
     const double sb = std::sqrt(batch.epochs.back().calibration_P(k, k));
-    lo = std::min(lo, sb / last.calibration_smoothing(k));
-    hi = std::max(hi, sb / last.calibration_smoothing(k));
+    blo = std::min(blo, sb / last.calibration_smoothing(k));
+    bhi = std::max(bhi, sb / last.calibration_smoothing(k));
     EXPECT_LE(last.calibration_smoothing(k), prior(k) * (1 + 1e-9));
     EXPECT_NEAR(last.calibration_filtering(k), last.calibration_smoothing(k),
                 1e-6 * last.calibration_smoothing(k));
@@ -109,9 +104,9 @@ TEST(CalibrationBatch, TheAugmentedBoundIsBatchsSigmas) {
   std::printf(
       "[figure] harbour consumer: batch's calibration sigmas over the augmented bound's "
       "S: %.3f-%.3f\n",
-      lo, hi);
-  EXPECT_GT(lo, 0.9);
-  EXPECT_LT(hi, 1.1);
+      blo, bhi);
+  EXPECT_GT(blo, 0.9);
+  EXPECT_LT(bhi, 1.1);
 }
 
 TEST(CalibrationBatch, RefusesWhatItDoesNotEstimate) {
