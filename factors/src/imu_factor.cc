@@ -36,7 +36,21 @@ void WriteStateJacobians(const Matrix15d& J, const double* q, double** out) {
 
 // Sigma = C C^T (C lower) gives S = C^-1 with S^T S = Sigma^-1: no explicit inverse.
 Matrix15d SqrtInformation(const Preintegrator& pim, const char* who) {
-  const Eigen::LLT<Matrix15d> llt(pim.ResidualCovariance());
+  Matrix15d cov = pim.ResidualCovariance();
+  if (pim.increments().size() == 1) {
+    // One row: its noise moves the velocity by n tau and the position by n tau^2 / 2 (the row's
+    // mean force held), perfectly correlated, so the covariance is singular up to rounding (a
+    // 1.3 ms interval on the drive log failed the Cholesky). A white noise of density N acting
+    // inside the row gives the position var(int_0^tau int_0^s n) = N^2 tau^3 / 3, N^2 tau^3 / 12
+    // beyond the held force's N^2 tau^3 / 4, with the same covariance N^2 tau^2 / 2 with the
+    // velocity: that difference is added here, where it is needed. Longer intervals are
+    // positive definite and keep the model as it is.
+    const double tau = NsToSeconds(pim.increments().front().dt);
+    const double N = pim.options().accel_noise_density;
+    cov.block<3, 3>(imu_residual::kPos, imu_residual::kPos).diagonal().array() +=
+        N * N * tau * tau * tau / 12.0;
+  }
+  const Eigen::LLT<Matrix15d> llt(cov);
   if (pim.increments().empty() || llt.info() != Eigen::Success) {
     throw std::invalid_argument(
         std::string(who) +

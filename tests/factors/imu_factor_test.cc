@@ -110,6 +110,51 @@ TEST(ImuFactor, CreateRejectsSingularCovariance) {
   EXPECT_THROW(ImuFactor::Create(Preintegrator(PreintegrationOptions{})), std::invalid_argument);
 }
 
+// One row: its held force makes the position noise exactly tau/2 of the velocity's, a singular
+// covariance that failed Cholesky on a 1.3 ms interval of the drive log. The factor takes the
+// white noise's continuous-time position variance instead, the double integral
+// var(int_0^tau int_0^s n) = N^2 tau^3 / 3 (closed form), with cov(v, p) = N^2 tau^2 / 2 as
+// before; longer intervals keep the model as it is.
+TEST(ImuFactor, ASingleRowTakesTheWhiteNoisesPositionVariance) {
+  PreintegrationOptions o;
+  o.earth.flat_earth = true;
+  o.gyro_noise_density = 5e-4;
+  o.accel_noise_density = 4e-3;
+  for (const TimeNs dt : {TimeNs{1292308}, TimeNs{10000000}}) {
+    Preintegrator pim(o);
+    ImuIncrement inc;
+    inc.dt = dt;
+    // No rate and no force: the gyro noise does not reach the velocity through a turned force.
+    pim.Integrate(inc);
+    std::unique_ptr<ImuFactor> f;
+    ASSERT_NO_THROW(f.reset(ImuFactor::Create(pim))) << dt;
+    const Matrix15d S = f->sqrt_information();
+    const Matrix15d cov = (S.transpose() * S).inverse();
+    const double tau = NsToSeconds(dt), N2 = o.accel_noise_density * o.accel_noise_density;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(cov(imu_residual::kPos + i, imu_residual::kPos + i), N2 * tau * tau * tau / 3,
+                  1e-6 * N2 * tau * tau * tau)
+          << dt;
+      EXPECT_NEAR(cov(imu_residual::kVel + i, imu_residual::kPos + i), N2 * tau * tau / 2,
+                  1e-6 * N2 * tau * tau)
+          << dt;
+      EXPECT_NEAR(cov(imu_residual::kVel + i, imu_residual::kVel + i), N2 * tau, 1e-6 * N2 * tau)
+          << dt;
+    }
+  }
+  // Two rows keep the preintegration's covariance, bit for bit.
+  Preintegrator two(o);
+  ImuIncrement inc;
+  inc.dt = 5000000;
+  inc.dv = Eigen::Vector3d(0, 0, -9.8) * 0.005;
+  two.Integrate(inc);
+  two.Integrate(inc);
+  std::unique_ptr<ImuFactor> f(ImuFactor::Create(two));
+  const Eigen::LLT<Matrix15d> llt(two.ResidualCovariance());
+  EXPECT_EQ(f->sqrt_information(), Matrix15d(llt.matrixL().solve(Matrix15d::Identity())).eval())
+      << "(up to the zeroed off-diagonal block)";
+}
+
 // State i held by a tight prior, state j started 20 m, 0.1 rad and 1 m/s away: Gauss-Newton on
 // the IMU factor must land on PredictState (zero residual).
 TEST(ImuFactor, SolveRecoversThePrediction) {
