@@ -12,6 +12,7 @@ seanav_add_library(core
     src/imu_calibration.cc
     src/imu_faults.cc
     src/measurement.cc
+    src/measurement_calibration.cc
     src/mechanization.cc
     src/noise.cc
     src/preintegration.cc

@@ -46,6 +46,19 @@ Eigen::VectorXd MeasurementModel::FilterInnovation(const EarthModel& earth, cons
   return y;
 }
 
+Eigen::VectorXd MeasurementModel::InnovationWithLeverArm(const ImuState& s,
+                                                         const MeasurementContext& c,
+                                                         const Eigen::VectorXd& z,
+                                                         const Eigen::Vector3d&,
+                                                         Eigen::MatrixXd* H) const {
+  if (!H) return Innovation(s, c, z, nullptr);
+  Eigen::MatrixXd H15;
+  const Eigen::VectorXd y = Innovation(s, c, z, &H15);
+  H->setZero(H15.rows(), kErrorStateDim + 3);
+  H->leftCols<kErrorStateDim>() = H15;
+  return y;
+}
+
 namespace {
 
 Eigen::Vector3d LeverArm(const std::string& kind, const MeasurementParams& p) {

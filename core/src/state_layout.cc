@@ -23,10 +23,11 @@ const std::vector<CalibrationBlockInfo>& CalibrationBlocks() {
       {"gyro_g_sensitivity", 9, "(rad/s)/(m/s^2)", "xx, xy, xz, yx, yy, yz, zx, zy, zz",
        "gyro g-sensitivity: the paper's S, row-major"},
       {"lever_arm", 3, "m", "forward, right, down",
-       "GNSS antenna from the IMU, in the body frame (b: FRD)"},
+       "correction to the GNSS antenna's lever arm the data set records, in the body frame "
+       "(b: FRD)"},
       {"time_offset", 1, "s", "dt",
-       "IMU-GNSS time offset: added to the IMU's stamps to put them on the GNSS's time (as a "
-       "log config's imu.time_offset_s)"},
+       "correction to the IMU-GNSS time offset the data set applied: added to the IMU's stamps "
+       "to put them on the sensors' time (as a log config's imu.time_offset_s)"},
   };
   return blocks;
 }

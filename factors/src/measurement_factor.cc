@@ -46,7 +46,13 @@ bool MeasurementFactor::EvaluateAt(const MeasurementContext& context, double con
   const Eigen::VectorXd y = model_->Innovation(s, context, z_, jacobians ? &H : nullptr);
   Eigen::Map<Eigen::VectorXd>(residuals, n) = -(W_ * y);
   if (!jacobians) return true;
-  const Eigen::MatrixXd J = W_ * H;  // dr/dd, n x 15, tangent order
+  WriteStateJacobians(W_ * H, p, jacobians);  // dr/dd, n x 15, tangent order
+  return true;
+}
+
+void MeasurementFactor::WriteStateJacobians(const Eigen::MatrixXd& J, double const* const* p,
+                                            double** jacobians) {
+  const int n = static_cast<int>(J.rows());
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   auto put = [&](int block, int col, int size) {
     if (jacobians[block]) Eigen::Map<RowMajor>(jacobians[block], n, size) = J.middleCols(col, size);
@@ -61,7 +67,6 @@ bool MeasurementFactor::EvaluateAt(const MeasurementContext& context, double con
     const Eigen::Map<const Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> M(minus);
     Eigen::Map<RowMajor>(jacobians[1], n, 4) = J.middleCols(tangent::kAtt, 3) * M;
   }
-  return true;
 }
 
 }  // namespace seanav::factors

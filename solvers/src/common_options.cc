@@ -43,16 +43,18 @@ Eigen::VectorXd CalibrationPrior(const StateLayout& layout, const ImuUnmodelledE
                                  const CommonOptions& o) {
   Eigen::VectorXd sigma(layout.dim() - kErrorStateDim);
   for (const std::string& name : layout.CalibrationNames()) {
-    std::vector<double> s = CalibrationPriorSigma(name, o.calibration_prior);
-    if (s.empty()) s = CalibrationPriorSigma(name, dataset);
-    if (s.empty()) {
-      const bool imu = name != "lever_arm" && name != "time_offset";
-      throw std::invalid_argument(
-          "calibration block '" + name + "' has no prior: " +
-          (imu ? "the data set's imu.unmodelled states no " + name +
-                     " and the option calibration_prior_" + name + " is 0"
-               : std::string("its prior is not yet an option (only the IMU blocks are "
-                             "estimated so far)")));
+    std::vector<double> s;
+    if (name == "lever_arm") {
+      s.assign(3, o.calibration_prior_lever_arm);
+    } else if (name == "time_offset") {
+      s.assign(1, o.calibration_prior_time_offset);
+    } else {
+      s = CalibrationPriorSigma(name, o.calibration_prior);
+      if (s.empty()) s = CalibrationPriorSigma(name, dataset);
+      if (s.empty())
+        throw std::invalid_argument("calibration block '" + name +
+                                    "' has no prior: the data set's imu.unmodelled states no " +
+                                    name + " and the option calibration_prior_" + name + " is 0");
     }
     const int off = layout.Offset(name) - kErrorStateDim;
     for (std::size_t i = 0; i < s.size(); ++i) sigma(off + static_cast<int>(i)) = s[i];
@@ -75,8 +77,8 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
   t->Custom(
       {"calibration", "list", "", "block names, ',' or '+' between",
        "calibration blocks estimated beside the 15 (gyro_scale, accel_scale, "
-       "gyro_misalignment, accel_misalignment, gyro_g_sensitivity; 'imu': those five); empty: "
-       "none",
+       "gyro_misalignment, accel_misalignment, gyro_g_sensitivity; 'imu': those five; "
+       "lever_arm, time_offset: corrections to the data set's); empty: none",
        ""},
       [o](const std::string& text) {
         // Names separated by ',' or '+' (seanav-mc's estimator specs split on commas); "imu"
@@ -142,6 +144,14 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
   t->Number("calibration_prior_gyro_g_sensitivity", &o->calibration_prior.gyro_g_sensitivity,
             "(rad/s)/(m/s^2)", "prior sigma of each gyro g-sensitivity term (0: the data set's)",
             0.0, inf);
+  t->Number("calibration_prior_lever_arm", &o->calibration_prior_lever_arm, "m",
+            "prior sigma of each element of the lever_arm block (a correction to the data set's "
+            "gnss lever arm)",
+            0.0, inf, true);
+  t->Number("calibration_prior_time_offset", &o->calibration_prior_time_offset, "s",
+            "prior sigma of the time_offset block (a correction to the IMU-GNSS offset the data "
+            "set applied)",
+            0.0, inf, true);
   t->Number("key_interval", &o->key_interval, "s",
             "longest step between states (rts: smoothed epochs) inside a gap of the measurements",
             0.0, 60.0, true);

@@ -24,3 +24,5 @@ seanav_add_test(core_stationarity_test SOURCES stationarity_test.cc DEPS seanav:
 seanav_add_test(core_state_layout_test SOURCES state_layout_test.cc DEPS seanav::core)
 seanav_add_test(core_imu_calibration_test SOURCES imu_calibration_test.cc DEPS seanav::core)
 seanav_add_test(core_calibration_csv_test SOURCES calibration_csv_test.cc DEPS seanav::core)
+seanav_add_test(core_measurement_calibration_test SOURCES measurement_calibration_test.cc
+  DEPS seanav::core)

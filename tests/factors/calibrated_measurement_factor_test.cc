@@ -135,6 +135,70 @@ TEST(CalibratedMeasurementFactor, JacobiansMatchCentralDifferencesAndTheGradient
   }
 }
 
+// With the lever arm and the time offset too (core/measurement_calibration.h): at a zero time
+// offset estimate (where its first-order term leaves nothing out of the Jacobian) every column,
+// the time offset's among them, against central differences; given mean rates, the regressors
+// (the time offset's column, a rate-reading kind's lever arm columns) read them and nothing else
+// changes.
+TEST(CalibratedMeasurementFactor, LeverArmAndTimeOffsetColumnsMatchCentralDifferences) {
+  test::Random rng(63);
+  EarthModelOptions eo;
+  eo.origin = earth::Geodetic{0.7, -0.2, 10.0};
+  const EarthModel earth(eo);
+  const StateLayout layout({"gyro_scale", "gyro_g_sensitivity", "lever_arm", "time_offset"});
+  const int nc = layout.dim() - kErrorStateDim;
+  const int lo = layout.Offset("lever_arm"), to = layout.Offset("time_offset");
+  for (const std::string kind : {"gnss_velocity", "gnss_position"}) {
+    const std::unique_ptr<MeasurementModel> model =
+        FindMeasurementKind(kind)->make({{"lever_arm_m", {1.0, -0.5, -8.0}}});
+    for (int trial = 0; trial < 3; ++trial) {
+      const ImuState x = test_util::RandomState(&rng);
+      Eigen::VectorXd c = Eigen::VectorXd::Zero(nc);
+      c.head(3) = rng.UniformVec3(-3e-3, 3e-3);
+      c.segment<3>(lo - kErrorStateDim) = rng.UniformVec3(-0.3, 0.3);
+      const Eigen::Vector3d w = rng.UniformVec3(-0.5, 0.5);
+      const Eigen::Vector3d f = rng.UniformVec3(-2, 2) + Eigen::Vector3d(0, 0, -9.8);
+      const Eigen::Vector3d w_mean = w + rng.UniformVec3(-0.1, 0.1);
+      const Eigen::Vector3d f_mean = f + rng.UniformVec3(-1, 1);
+      const MeasurementContext ctx = MakeContext(earth, x, w, f);
+      Measurement m;
+      m.z = -model->Innovation(x, ctx, Eigen::VectorXd::Zero(3), nullptr) +
+            Eigen::VectorXd::Constant(3, 0.05);
+      m.R = 0.04 * Eigen::Matrix3d::Identity();
+      // Without mean rates the regressors read the row's: the exact derivative.
+      std::unique_ptr<ceres::CostFunction> cf(
+          CalibratedMeasurementFactor::Create(model.get(), m, ctx, layout, w, f, true));
+      const Eigen::MatrixXd Jn =
+          test::NumericalJacobian([&](const Eigen::VectorXd& d) { return Residual(*cf, x, c, d); },
+                                  15 + nc, kind == "gnss_position" ? 1e-3 : 1e-6);
+      const Eigen::MatrixXd Ja = AnalyticJacobian(*cf, x, c);
+      const double tol = kind == "gnss_position" ? 5e-6 : 1e-7;
+      EXPECT_TRUE(test::MatricesNear(Ja, Jn, tol, tol)) << kind << " trial " << trial;
+      const int ct = 15 + to - kErrorStateDim, cl = 15 + lo - kErrorStateDim;
+      EXPECT_GT(Ja.col(ct).norm(), 0.1) << kind;
+      EXPECT_GT(Ja.middleCols(cl, 3).norm(), 1.0) << kind;
+      // With the mean rates: the time offset's column changes, and the lever arm's of a kind that
+      // reads the rates (the velocity's w x l); nothing else, and not the residual.
+      std::unique_ptr<ceres::CostFunction> mean(CalibratedMeasurementFactor::Create(
+          model.get(), m, ctx, layout, w, f, true, &w_mean, &f_mean));
+      const Eigen::MatrixXd Jm = AnalyticJacobian(*mean, x, c);
+      EXPECT_GT((Jm.col(ct) - Ja.col(ct)).norm(), 1e-3) << kind;
+      EXPECT_EQ(Jm.leftCols(cl), Ja.leftCols(cl));
+      if (kind == "gnss_position") {
+        EXPECT_EQ(Jm.middleCols(cl, 3), Ja.middleCols(cl, 3));
+      } else {
+        EXPECT_GT((Jm.middleCols(cl, 3) - Ja.middleCols(cl, 3)).norm(), 1e-3);
+      }
+      EXPECT_EQ(Residual(*mean, x, c, Eigen::VectorXd::Zero(15 + nc)),
+                Residual(*cf, x, c, Eigen::VectorXd::Zero(15 + nc)));
+      // Off the sensor's clock (an aiding row) the time offset's column is zero.
+      std::unique_ptr<ceres::CostFunction> off(
+          CalibratedMeasurementFactor::Create(model.get(), m, ctx, layout, w, f, false));
+      EXPECT_EQ(AnalyticJacobian(*off, x, c).col(15 + to - kErrorStateDim).norm(), 0.0);
+    }
+  }
+}
+
 TEST(CalibratedMeasurementFactor, WithZeroTermsIsTheMeasurementFactor) {
   test::Random rng(62);
   EarthModelOptions eo;

@@ -17,3 +17,5 @@ seanav_add_test(solvers_imu_gap_test SOURCES imu_gap_test.cc DEPS seanav::solver
 seanav_add_test(solvers_aiding_test SOURCES aiding_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
 # The smoothers' dense output: continuous, and rts bridging an outage as batch (harbour).
 seanav_add_test(solvers_dense_output_test SOURCES dense_output_test.cc DEPS seanav::solvers seanav::sim seanav::eval)
+seanav_add_test(solvers_measurement_calibration_test SOURCES measurement_calibration_test.cc
+  DEPS seanav::solvers seanav::sim)

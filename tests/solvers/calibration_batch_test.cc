@@ -46,6 +46,12 @@ TEST(CalibrationBatch, AgreesWithRtsAndTheBoundAndRecoversTheDrawnTerms) {
       sim::DrawnCalibration(sim::ReadProvenance(d.info).drawn, batch.layout);
   ASSERT_EQ(b.calibration.size(), truth.size());
   ASSERT_EQ(r.calibration.size(), truth.size());
+  // The covariances are read below at (k, k): square, of the calibration's size (a batch that
+  // returned only the state's 15 would fail here rather than read outside).
+  ASSERT_EQ(b.calibration_P.rows(), truth.size());
+  ASSERT_EQ(b.calibration_P.cols(), truth.size());
+  ASSERT_EQ(r.calibration_P.rows(), truth.size());
+  ASSERT_EQ(r.calibration_P.cols(), truth.size());
   // Every epoch carries the one static estimate.
   EXPECT_EQ(batch.epochs.front().calibration, b.calibration);
   double lo = 1e9, hi = 0.0, apart = 0.0, sum = 0.0, worst = 0.0;
@@ -77,7 +83,6 @@ TEST(CalibrationBatch, AgreesWithRtsAndTheBoundAndRecoversTheDrawnTerms) {
   EXPECT_LT(rms, 1.5);
   EXPECT_GT(rms, 0.5);  // sigmas not inflated either
   EXPECT_LT(worst, 4.0);
-  EXPECT_EQ(b.calibration_P.rows(), truth.size());
 
   // crlb with the blocks: the information of the same factors at the truth (the calibration's
   // Jacobians at zero), so batch's posterior sigmas at its solution sit next to the bound's S;
@@ -112,7 +117,8 @@ TEST(CalibrationBatch, AgreesWithRtsAndTheBoundAndRecoversTheDrawnTerms) {
 TEST(CalibrationBatch, RefusesWhatItDoesNotEstimate) {
   EXPECT_THROW(MakeEstimator("window", {{"calibration", "gyro_scale"}}), std::invalid_argument);
   EXPECT_NO_THROW(MakeEstimator("crlb", {{"calibration", "gyro_scale"}}));
-  EXPECT_THROW(MakeEstimator("batch", {{"calibration", "lever_arm"}}), std::invalid_argument);
+  EXPECT_THROW(MakeEstimator("window", {{"calibration", "lever_arm"}}), std::invalid_argument);
+  EXPECT_NO_THROW(MakeEstimator("batch", {{"calibration", "lever_arm,time_offset"}}));
   EXPECT_THROW(MakeEstimator("batch", {{"calibration", "gyro_scale"}, {"calibration_tau", "600"}}),
                std::invalid_argument);
   EXPECT_NO_THROW(MakeEstimator("batch", {{"calibration", "imu"}}));

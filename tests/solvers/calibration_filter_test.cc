@@ -241,8 +241,22 @@ TEST(CalibrationFilter, ChecksSizesAndNames) {
   }
   fo.calibration = {"gyro_scales"};
   EXPECT_NE(fo.Validate().find("not a calibration block"), std::string::npos) << fo.Validate();
-  fo.calibration = {"lever_arm"};
-  EXPECT_NE(fo.Validate().find("not estimated yet"), std::string::npos) << fo.Validate();
+  fo.calibration = {"lever_arm", "time_offset"};
+  EXPECT_EQ(fo.Validate(), "");
+  // Their priors are options (no data set records them); 0 is not a prior.
+  {
+    CommonOptions co;
+    co.calibration = {"lever_arm", "time_offset"};
+    const Eigen::VectorXd sigma = CalibrationPrior(LayoutOf(co), {}, co);
+    ASSERT_EQ(sigma.size(), 4);
+    EXPECT_EQ(sigma(0), co.calibration_prior_lever_arm);
+    EXPECT_EQ(sigma(3), co.calibration_prior_time_offset);
+    OptionTable table;
+    BindCommonOptions(&co, &table);
+    EXPECT_THROW(table.Set("calibration_prior_time_offset", "0"), std::invalid_argument);
+    table.Set("calibration_prior_lever_arm", "0.05");
+    EXPECT_EQ(co.calibration_prior_lever_arm, 0.05);
+  }
 }
 
 }  // namespace

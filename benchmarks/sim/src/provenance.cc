@@ -224,6 +224,10 @@ Eigen::VectorXd DrawnCalibration(const DrawnImuErrors& drawn, const StateLayout&
     } else if (name == "gyro_g_sensitivity") {
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) c(o + 3 * i + j) = drawn.gyro_g_sensitivity(i, j);
+    } else if (name == "lever_arm" || name == "time_offset") {
+      // Corrections to what the data set records: the simulator records the true lever arm and
+      // stamps every sensor on the IMU's clock, so the truth is zero.
+      c.segment(o, layout.Size(name)).setZero();
     } else {
       throw std::invalid_argument("the simulator draws no " + name);
     }

@@ -7,6 +7,7 @@
 
 #include "../chi_square.h"
 #include "seanav/core/earth.h"
+#include "seanav/core/measurement_calibration.h"
 #include "seanav/core/so3.h"
 #include "seanav/solvers/eskf.h"
 
@@ -54,6 +55,7 @@ ErrorStateFilter::ErrorStateFilter(const FilterOptions& options, const EarthMode
                                 " calibration elements");
   calibration_ = VecX::Zero(nc);
   imu_calibration_ = HasImuCalibration(layout_);
+  measurement_calibration_ = HasMeasurementCalibration(layout_);
   if (imu_calibration_) acc_B_ = MatX::Zero(6, n_ - kBg);
   Phi_acc_ = MatX::Identity(n_, n_);
   D_since_reset_ = VecX::Ones(n_);
@@ -183,6 +185,20 @@ void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
   last_f_b_ = c.dv / dt;
   last_bias_.gyro = x_.b_g;
   last_bias_.accel = x_.b_a;
+  if (measurement_calibration_) {
+    rate_rows_.push_back({c.dtheta, c.dv, dt});
+    rate_dtheta_ += c.dtheta;
+    rate_dv_ += c.dv;
+    rate_dt_ += dt;
+    // The last row and the kStateRateSpan of rows before it.
+    while (rate_rows_.size() > 2 &&
+           rate_dt_ - rate_rows_.front().dt - rate_rows_.back().dt >= kStateRateSpan - 1e-9) {
+      rate_dtheta_ -= rate_rows_.front().dtheta;
+      rate_dv_ -= rate_rows_.front().dv;
+      rate_dt_ -= rate_rows_.front().dt;
+      rate_rows_.pop_front();
+    }
+  }
   acc_T_ += dt;
   acc_dv_n_ += ins_.last_dv_n();
   if (unmodelled_) {
@@ -255,7 +271,8 @@ MeasurementContext ErrorStateFilter::Context() const {
 }
 
 Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measurement& m,
-                                    const Eigen::MatrixXd* R_gain, bool may_reacquire) {
+                                    const Eigen::MatrixXd* R_gain, bool may_reacquire,
+                                    bool on_sensor_clock) {
   if (m.t != x_.nav.t)
     throw std::invalid_argument("filter: a " + model.kind() +
                                 " measurement at t = " + FormatTime(m.t) +
@@ -274,8 +291,33 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
   Innovation in;
   in.t = x_.nav.t;
   in.kind = model.kind();
-  Eigen::MatrixXd H15;
-  const Eigen::VectorXd y = model.FilterInnovation(earth(), x_, Context(), m.z, &H15);
+  Eigen::MatrixXd H15, H_meas;
+  Eigen::VectorXd y;
+  if (measurement_calibration_) {
+    // The lever arm's and the time offset's columns (core/measurement_calibration.h), with the
+    // navigation columns from the tangent Jacobian mapped to the filter's error: the kinds' own
+    // analytic filter Jacobians know neither block.
+    Eigen::MatrixXd H_tangent;
+    // The mean over the rows before the last (whose rates are in the prediction: independent
+    // noise), or the last row's alone at the start.
+    RateMean mean;
+    if (rate_rows_.size() > 1) {
+      const RateRow& last = rate_rows_.back();
+      const double T = rate_dt_ - last.dt;
+      mean.w_ib_b = (rate_dtheta_ - last.dtheta) / T;
+      mean.f_b = (rate_dv_ - last.dv) / T;
+    } else {
+      mean.w_ib_b = last_w_ib_b_;
+      mean.f_b = last_f_b_;
+    }
+    mean.bias_removed = last_bias_;
+    y = CalibratedInnovation(model, earth(), ToImuState(earth(), x_), Context(), m.z, layout_,
+                             calibration_, on_sensor_clock, &H_tangent, &mean);
+    H15 = H_tangent.leftCols<15>() * TangentFromFilterJacobian(earth(), x_);
+    H_meas = H_tangent.rightCols(n_ - kErrorStateDim);
+  } else {
+    y = model.FilterInnovation(earth(), x_, Context(), m.z, &H15);
+  }
   // The models see the 15 navigation and bias elements; their bias columns are their
   // dependence on the context's corrected rates (w = w_meas - b_g, f = f_meas - b_a: the rates'
   // Jacobians are -I). With IMU calibration the rates depend on the terms as the correction's
@@ -290,6 +332,7 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
     H.rightCols(n_ - kBg) =
         H_w * prev_rate_jacobian_.topRows<3>() + H_f * prev_rate_jacobian_.bottomRows<3>();
   }
+  if (measurement_calibration_) H.rightCols(n_ - kErrorStateDim) += H_meas;
   Apply(y, H, m.R, R_gain, true, &in);
   if (opt_.reacquire_after > 0 && may_reacquire) {
     if (in.rejected) {

@@ -12,11 +12,6 @@ namespace seanav {
 std::string FilterOptions::Validate() const {
   if (const std::string e = ValidateCommon(); !e.empty()) return e;
   if (const std::string e = mechanization.Validate(); !e.empty()) return e;
-  for (const std::string& b : calibration)
-    if (b == "lever_arm" || b == "time_offset")
-      return "calibration: the filter estimates the IMU blocks (gyro_scale, accel_scale, "
-             "gyro_misalignment, accel_misalignment, gyro_g_sensitivity); " +
-             b + " is not estimated yet";
   if (!noise_from_dataset)
     if (const std::string e = noise.Validate(); !e.empty()) return e;
   if (!(covariance_interval >= 0.0) || covariance_interval > 1.0)

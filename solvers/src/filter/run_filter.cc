@@ -141,7 +141,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
         f.HoldHeading(opt.hold_heading_at_rest && meas[mi].still);
         out.innovations.push_back(f.Update(*meas[mi].model, meas[mi].m,
                                            meas[mi].R_gain.size() ? &meas[mi].R_gain : nullptr,
-                                           !meas[mi].aiding));
+                                           !meas[mi].aiding, !meas[mi].aiding));
         f.HoldHeading(false);
       }
       if (smoother) {

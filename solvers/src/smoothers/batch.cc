@@ -140,7 +140,8 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
       f.ctx = MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b);
       if (m > 0) {
         f.cost.reset(factors::CalibratedMeasurementFactor::Create(
-            sm.model, z, f.ctx, s.layout, s.nodes[k].w_ib_b_before, s.nodes[k].f_b_before));
+            sm.model, z, f.ctx, s.layout, s.nodes[k].w_ib_b_before, s.nodes[k].f_b_before,
+            !sm.aiding, &s.nodes[k].w_ib_b_mean, &s.nodes[k].f_b_mean));
       } else {
         f.cost.reset(factors::MeasurementFactor::Create(sm.model, z, f.ctx));
       }

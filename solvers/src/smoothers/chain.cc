@@ -4,11 +4,14 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "seanav/core/imu_faults.h"
+#include "seanav/core/measurement_calibration.h"
 #include "seanav/core/noise.h"
 #include "seanav/core/preintegration.h"
 #include "seanav/factors/imu_factor.h"
@@ -84,9 +87,7 @@ class ImuMotion final : public Motion {
     if (n_cal_ == 0) return Relinearize(f, x_k);
     auto* imu = static_cast<factors::ImuCalibrationFactor*>(f);  // made by CalibratedFactor
     const PreintegratedDeltas& lin = imu->preintegrator().deltas();
-    const bool bias_moved =
-        (x_k.bias.gyro - lin.bias.gyro).lpNorm<Eigen::Infinity>() > o_.relinearize_gyro_bias ||
-        (x_k.bias.accel - lin.bias.accel).lpNorm<Eigen::Infinity>() > o_.relinearize_accel_bias;
+    const bool bias_moved = BiasMoved(lin.bias, x_k.bias, o_);
     const bool cal_moved =
         ((c - lin.calibration).cwiseAbs().array() > calibration_threshold_.array()).any();
     if (!bias_moved && !cal_moved) return false;
@@ -149,7 +150,7 @@ class ImuMotion final : public Motion {
 
   bool Relinearize(ceres::CostFunction* f, const ImuState& x_k) const override {
     auto* imu = static_cast<factors::ImuFactor*>(f);  // made by Factor
-    if (!BiasMoved(*imu, x_k.bias, o_)) return false;
+    if (!BiasMoved(imu->preintegrator().deltas().bias, x_k.bias, o_)) return false;
     imu->Relinearize(x_k.bias);
     return true;
   }
@@ -278,7 +279,19 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   TimeNs t_prev = t0;
   s.nodes[0].w_ib_b = s.nodes[0].w_ib_b_before = d.imu.front().w_b;
   s.nodes[0].f_b = s.nodes[0].f_b_before = d.imu.front().f_b;
+  s.nodes[0].w_ib_b_mean = d.imu.front().w_b;
+  s.nodes[0].f_b_mean = d.imu.front().f_b;
   const ImuSample* before = &d.imu.front();
+  // The rows of the kStateRateSpan before the current one (their increments and dt), for the
+  // nodes' mean rates: apart from the row whose rates are in the prediction, so that their noise
+  // is independent of the residual's.
+  struct Recent {
+    Eigen::Vector3d dtheta, dv;
+    double dt;
+  };
+  std::deque<Recent> recent;
+  Eigen::Vector3d recent_dtheta = Eigen::Vector3d::Zero(), recent_dv = Eigen::Vector3d::Zero();
+  double recent_dt = 0.0;
   for (const ImuSample& row : d.imu) {
     if (row.t <= t_prev) continue;  // rows before the start
     const ImuIncrement inc = ImuIncrement::FromSample(row, t_prev);
@@ -297,7 +310,23 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
       s.nodes[next].f_b = row.f_b;
       s.nodes[next].w_ib_b_before = before->w_b;
       s.nodes[next].f_b_before = before->f_b;
+      s.nodes[next].w_ib_b_mean =
+          recent.empty() ? row.w_b : Eigen::Vector3d(recent_dtheta / recent_dt);
+      s.nodes[next].f_b_mean = recent.empty() ? row.f_b : Eigen::Vector3d(recent_dv / recent_dt);
       ++next;
+    }
+    {  // this row joins the window of the rows before the next nodes'
+      const double dt = NsToSeconds(inc.dt);
+      recent.push_back({row.w_b * dt, row.f_b * dt, dt});
+      recent_dtheta += recent.back().dtheta;
+      recent_dv += recent.back().dv;
+      recent_dt += dt;
+      while (recent.size() > 1 && recent_dt - recent.front().dt >= kStateRateSpan - 1e-9) {
+        recent_dtheta -= recent.front().dtheta;
+        recent_dv -= recent.front().dv;
+        recent_dt -= recent.front().dt;
+        recent.pop_front();
+      }
     }
     if (row.t > cur && next < times.size()) add(next - 1, inc.Part(row.t - cur));
     t_prev = row.t;
@@ -307,9 +336,16 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
     if (imu[j].empty())
       throw std::invalid_argument("no IMU rows between the states at t = " + FormatTime(times[j]) +
                                   " s and " + FormatTime(times[j + 1]) + " s");
-  s.motion = std::make_unique<ImuMotion>(std::move(p), std::move(imu), std::move(gap_q), o,
-                                         ImuBias{s.x0.b_g, s.x0.b_a}, unmodelled,
-                                         o.relinearize_calibration * s.calibration_sigma);
+  // The lever arm and the time offset do not enter the preintegration: never re-integrate for
+  // them.
+  Eigen::VectorXd threshold = o.relinearize_calibration * s.calibration_sigma;
+  for (const char* b : {"lever_arm", "time_offset"})
+    if (s.layout.Has(b))
+      threshold.segment(s.layout.Offset(b) - kErrorStateDim, s.layout.Size(b))
+          .setConstant(std::numeric_limits<double>::infinity());
+  s.motion =
+      std::make_unique<ImuMotion>(std::move(p), std::move(imu), std::move(gap_q), o,
+                                  ImuBias{s.x0.b_g, s.x0.b_a}, unmodelled, std::move(threshold));
   return s;
 }
 
@@ -531,25 +567,10 @@ std::vector<Matrix15d> Marginals(const ChainInformation& info, CalibrationMargin
   }
   y[n - 1] = s_inv[n - 1] * y[n - 1];
   for (std::size_t k = n - 1; k-- > 0;) y[k] = s_inv[k] * (y[k] - info.c[k] * y[k + 1]);
-  // The Schur complement of T, scaled to a unit diagonal before inversion (scale factors next
-  // to metres).
+  // The Schur complement of T.
   Eigen::MatrixXd schur = info.cc;
   for (std::size_t k = 0; k < n; ++k) schur.noalias() -= info.b[k].transpose() * y[k];
-  schur = 0.5 * (schur + schur.transpose());
-  const Eigen::VectorXd d = schur.diagonal();
-  if (!schur.allFinite() || (d.array() <= 0.0).any())
-    throw std::runtime_error(
-        "marginal covariances: the calibration's information is not positive "
-        "definite");
-  const Eigen::VectorXd sc = d.cwiseSqrt().cwiseInverse();
-  const Eigen::LLT<Eigen::MatrixXd> llt(sc.asDiagonal() * schur * sc.asDiagonal());
-  if (llt.info() != Eigen::Success)
-    throw std::runtime_error(
-        "marginal covariances: the calibration's information is not positive "
-        "definite");
-  Eigen::MatrixXd P =
-      sc.asDiagonal() * llt.solve(Eigen::MatrixXd::Identity(m, m)) * sc.asDiagonal();
-  P = 0.5 * (P + P.transpose());
+  Eigen::MatrixXd P = InverseSpdX(schur, "marginal covariances of the calibration");
   std::vector<Border> cross(n);
   for (std::size_t k = 0; k < n; ++k) {
     cross[k] = -y[k] * P;
@@ -716,8 +737,7 @@ ceres::Solver::Options SolverOptions(const SmootherOptions& o, ceres::LinearSolv
   return so;
 }
 
-bool BiasMoved(const factors::ImuFactor& f, const ImuBias& b, const SmootherOptions& o) {
-  const ImuBias& lin = f.preintegrator().deltas().bias;
+bool BiasMoved(const ImuBias& lin, const ImuBias& b, const SmootherOptions& o) {
   return (b.gyro - lin.gyro).lpNorm<Eigen::Infinity>() > o.relinearize_gyro_bias ||
          (b.accel - lin.accel).lpNorm<Eigen::Infinity>() > o.relinearize_accel_bias;
 }

@@ -39,6 +39,11 @@ struct Node {
   /// factor takes its rates' Jacobian (factors::CalibratedMeasurementFactor).
   Eigen::Vector3d w_ib_b_before = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_b_before = Eigen::Vector3d::Zero();
+  /// The raw rates' mean over the rows of the kStateRateSpan before the row that holds t (rad/s,
+  /// m/s^2; that row's if there are none): the regressors of the time offset and the lever arm
+  /// (core/measurement_calibration.h).
+  Eigen::Vector3d w_ib_b_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_b_mean = Eigen::Vector3d::Zero();
 };
 
 /// What links consecutive states: every smoother asks it for the factor between states k and
@@ -267,9 +272,9 @@ ceres::Problem::Options ProblemOptions(bool fast_removal);
 /// tolerance, the gradient and parameter tolerances far below it; one thread; silent.
 ceres::Solver::Options SolverOptions(const SmootherOptions& o, ceres::LinearSolverType solver,
                                      int max_iterations);
-/// The re-integration policy (SmootherOptions): true when the bias estimate b has moved from the
-/// factor's linearization point by more than the thresholds (infinity norm).
-bool BiasMoved(const factors::ImuFactor& f, const ImuBias& b, const SmootherOptions& o);
+/// The re-integration policy (SmootherOptions): true when the bias estimate b has moved from a
+/// factor's linearization bias lin by more than the thresholds (infinity norm).
+bool BiasMoved(const ImuBias& lin, const ImuBias& b, const SmootherOptions& o);
 /// The parameter blocks of a factor on state a (and b), in the factors' order.
 std::vector<double*> BlockPointers(StateBlocks* a, StateBlocks* b = nullptr);
 

@@ -101,7 +101,8 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
       std::unique_ptr<ceres::CostFunction> f;
       if (nc > 0) {
         f.reset(factors::CalibratedMeasurementFactor::Create(
-            sm.model, m, ctx, s.layout, s.nodes[k].w_ib_b_before, s.nodes[k].f_b_before));
+            sm.model, m, ctx, s.layout, s.nodes[k].w_ib_b_before, s.nodes[k].f_b_before, !sm.aiding,
+            &s.nodes[k].w_ib_b_mean, &s.nodes[k].f_b_mean));
       } else {
         f.reset(factors::MeasurementFactor::Create(sm.model, m, ctx));
       }

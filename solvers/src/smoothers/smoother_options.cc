@@ -11,11 +11,6 @@ namespace seanav {
 std::string SmootherOptions::Validate() const {
   if (const std::string e = ValidateCommon(); !e.empty()) return e;
   if (!calibration.empty()) {
-    for (const char* b : {"lever_arm", "time_offset"})
-      for (const std::string& c : calibration)
-        if (c == b)
-          return "calibration: the smoothers do not estimate '" + c +
-                 "' yet (the IMU blocks only, in batch)";
     if (!CalibrationProcess{calibration_tau}.IsConstant())
       return "calibration_tau: the smoothers' calibration blocks are random constants over the "
              "voyage; leave calibration_tau at inf";

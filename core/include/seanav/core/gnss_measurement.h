@@ -67,6 +67,12 @@ struct GnssPositionFunctor : MeasurementFunctor<3> {
   Eigen::Matrix<T, 3, 1> Predict(const StateView<T>& x, const MeasurementContext&) const {
     return AntennaPosition<T>(x.p_w, x.R_wb, l_b);
   }
+  /// With the lever arm l_b + dl_b (the lever_arm block's correction).
+  template <typename T>
+  Eigen::Matrix<T, 3, 1> Predict(const StateView<T>& x, const MeasurementContext&,
+                                 const Eigen::Matrix<T, 3, 1>& dl_b) const {
+    return x.p_w + x.R_wb * (l_b.cast<T>() + dl_b);
+  }
   template <typename T>
   Eigen::Matrix<T, 3, 1> Innovation(const Eigen::Vector3d& z_w, const Eigen::Matrix<T, 3, 1>& h,
                                     const MeasurementContext& c) const {
@@ -85,6 +91,15 @@ struct GnssVelocityFunctor : MeasurementFunctor<3> {
         (c.w_ib_b.cast<T>() - (x.b_g - c.bias_removed.gyro.cast<T>())) -
         x.R_wb.transpose() * c.w_ie_w.cast<T>();
     return AntennaVelocity<T>(x.v_w, x.R_wb, w_eb_b, l_b);
+  }
+  /// With the lever arm l_b + dl_b (the lever_arm block's correction).
+  template <typename T>
+  Eigen::Matrix<T, 3, 1> Predict(const StateView<T>& x, const MeasurementContext& c,
+                                 const Eigen::Matrix<T, 3, 1>& dl_b) const {
+    const Eigen::Matrix<T, 3, 1> w_eb_b =
+        (c.w_ib_b.cast<T>() - (x.b_g - c.bias_removed.gyro.cast<T>())) -
+        x.R_wb.transpose() * c.w_ie_w.cast<T>();
+    return x.v_w + x.R_wb * w_eb_b.cross(Eigen::Matrix<T, 3, 1>(l_b.cast<T>() + dl_b));
   }
   template <typename T>
   Eigen::Matrix<T, 3, 1> Innovation(const Eigen::Vector3d& z_n, const Eigen::Matrix<T, 3, 1>& h,

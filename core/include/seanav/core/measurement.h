@@ -35,6 +35,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "seanav/core/dual.h"
@@ -127,7 +129,28 @@ class MeasurementModel {
   virtual Eigen::VectorXd FilterInnovation(const EarthModel& earth, const NominalState& x,
                                            const MeasurementContext& c, const Eigen::VectorXd& z,
                                            Eigen::MatrixXd* H) const;
+  /// Whether h reads the GNSS antenna's lever arm (the kinds of one antenna: gnss_position,
+  /// gnss_velocity), so that the lever_arm calibration block corrects it.
+  virtual bool ReadsLeverArm() const { return false; }
+  /// Innovation with the lever arm corrected by dl_b (m, in b: the lever_arm block, added to the
+  /// series' own), and H (dim x 18) = dh/d[d; dl_b]. A kind that reads no lever arm gives
+  /// Innovation's y and H with three zero columns.
+  virtual Eigen::VectorXd InnovationWithLeverArm(const ImuState& s, const MeasurementContext& c,
+                                                 const Eigen::VectorXd& z,
+                                                 const Eigen::Vector3d& dl_b,
+                                                 Eigen::MatrixXd* H) const;
 };
+
+namespace internal {
+/// A functor that reads the lever arm has Predict(x, c, dl_b) beside Predict(x, c).
+template <class F, class = void>
+struct ReadsLeverArm : std::false_type {};
+template <class F>
+struct ReadsLeverArm<
+    F, std::void_t<decltype(std::declval<const F&>().Predict(
+           std::declval<const StateView<double>&>(), std::declval<const MeasurementContext&>(),
+           std::declval<const Eigen::Vector3d&>()))>> : std::true_type {};
+}  // namespace internal
 
 /// Base of a kind's functor: its dimension and the default innovation z - h. A functor hides
 /// Innovation with its own to wrap angles or change frames.
@@ -187,6 +210,37 @@ class AutoDiffMeasurementModel : public MeasurementModel {
       H->row(r) = -y(r).v.transpose();  // y = z (-) h: dh/dd = -dy/dd
     }
     return out;
+  }
+
+  bool ReadsLeverArm() const override { return internal::ReadsLeverArm<F>::value; }
+
+  Eigen::VectorXd InnovationWithLeverArm(const ImuState& s, const MeasurementContext& c,
+                                         const Eigen::VectorXd& z, const Eigen::Vector3d& dl_b,
+                                         Eigen::MatrixXd* H) const override {
+    if constexpr (!internal::ReadsLeverArm<F>::value) {
+      return MeasurementModel::InnovationWithLeverArm(s, c, z, dl_b, H);
+    } else {
+      if (z.size() != kDim)
+        throw std::invalid_argument("measurement kind " + kind_ + ": z has " +
+                                    std::to_string(z.size()) + " components, expected " +
+                                    std::to_string(kDim));
+      const Eigen::Matrix<double, kDim, 1> zf = z;
+      if (!H) return f_.Innovation(zf, f_.Predict(ViewOf(s), c, dl_b), c);
+      constexpr int kN = kErrorStateDim + 3;
+      using D = Dual<kN>;
+      Eigen::Matrix<D, kErrorStateDim, 1> d;
+      for (int i = 0; i < kErrorStateDim; ++i) d(i) = D(0.0, i);
+      Eigen::Matrix<D, 3, 1> dl;
+      for (int i = 0; i < 3; ++i) dl(i) = D(dl_b(i), kErrorStateDim + i);
+      const Eigen::Matrix<D, kDim, 1> y = f_.Innovation(zf, f_.Predict(ViewOf<D>(s, d), c, dl), c);
+      Eigen::VectorXd out(kDim);
+      H->resize(kDim, kN);
+      for (int r = 0; r < kDim; ++r) {
+        out(r) = y(r).a;
+        H->row(r) = -y(r).v.transpose();
+      }
+      return out;
+    }
   }
 
  private:

@@ -14,6 +14,10 @@
 // The prediction takes the rates of the row that holds the measurement time; the Jacobian takes
 // the row before's (independent noise: the same noisy rate in both would correlate the
 // Jacobian with the residual, errors in variables).
+//
+// The lever_arm and time_offset blocks (core/measurement_calibration.h) enter through
+// CalibratedInnovation, the filter's function: the lever arm's columns from the kind's own h,
+// the time offset's as -H xdot for a measurement on the sensor's clock.
 #pragma once
 
 #include <ceres/cost_function.h>
@@ -33,13 +37,17 @@ class CalibratedMeasurementFactor final : public ceres::CostFunction {
   /// `context`: at the state, with the raw (uncorrected) rate and force of the row holding the
   /// measurement time and a zero bias_removed (MakeContext's default). `w_jac_b`, `f_jac_b`:
   /// the raw rate (rad/s) and force (m/s^2) of the row before, where the rates' Jacobian is
-  /// taken. `model` must outlive the factor. Throws std::invalid_argument as MeasurementFactor
-  /// does, or for a layout without calibration elements.
-  static CalibratedMeasurementFactor* Create(const MeasurementModel* model, const Measurement& m,
-                                             const MeasurementContext& context,
-                                             const StateLayout& layout,
-                                             const Eigen::Vector3d& w_jac_b,
-                                             const Eigen::Vector3d& f_jac_b);
+  /// taken. `model` must outlive the factor. on_sensor_clock: the time_offset block applies
+  /// (false for aiding rows). `w_mean_b`, `f_mean_b`: the raw rates' mean over the
+  /// kStateRateSpan before the measurement, for the time offset's state rate (the context's
+  /// rates if null). Throws std::invalid_argument as MeasurementFactor does, for a
+  /// layout without calibration elements, or for a lever arm or time offset without the
+  /// context's earth.
+  static CalibratedMeasurementFactor* Create(
+      const MeasurementModel* model, const Measurement& m, const MeasurementContext& context,
+      const StateLayout& layout, const Eigen::Vector3d& w_jac_b, const Eigen::Vector3d& f_jac_b,
+      bool on_sensor_clock = true, const Eigen::Vector3d* w_mean_b = nullptr,
+      const Eigen::Vector3d* f_mean_b = nullptr);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -49,11 +57,16 @@ class CalibratedMeasurementFactor final : public ceres::CostFunction {
  private:
   CalibratedMeasurementFactor(std::unique_ptr<MeasurementFactor> inner,
                               const MeasurementContext& context, const StateLayout& layout,
-                              const Eigen::Vector3d& w_jac_b, const Eigen::Vector3d& f_jac_b);
+                              const Eigen::Vector3d& w_jac_b, const Eigen::Vector3d& f_jac_b,
+                              bool on_sensor_clock, const Eigen::Vector3d& w_mean_b,
+                              const Eigen::Vector3d& f_mean_b);
   std::unique_ptr<MeasurementFactor> inner_;
   MeasurementContext raw_;
   StateLayout layout_;
   Eigen::Vector3d w_jac_b_, f_jac_b_;
+  bool on_sensor_clock_ = true;
+  Eigen::Vector3d w_mean_b_, f_mean_b_;   ///< raw mean rates (rad/s, m/s^2)
+  bool measurement_calibration_ = false;  ///< lever_arm or time_offset in the layout
 };
 
 /// `raw` (a context with raw rates and zero bias_removed) with its rates corrected at the biases

@@ -40,6 +40,13 @@ class MeasurementFactor final : public ceres::CostFunction {
   const MeasurementModel& model() const { return *model_; }
   /// L^-1 with R = L L^T (lower triangular).
   const Eigen::MatrixXd& sqrt_information() const { return W_; }
+  const Eigen::VectorXd& z() const { return z_; }
+
+  /// Writes a residual's Jacobian on the tangent, J (rows x 15, tangent order), into the five
+  /// state blocks' ambient Jacobians (row-major; a null entry is skipped), q_wb's through the
+  /// manifold's MinusJacobian at p[1].
+  static void WriteStateJacobians(const Eigen::MatrixXd& J, double const* const* p,
+                                  double** jacobians);
 
  private:
   MeasurementFactor(const MeasurementModel* model, const Measurement& m,

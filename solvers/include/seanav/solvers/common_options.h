@@ -58,6 +58,18 @@ struct CommonOptions {
   /// data set's. Only gyro_scale, accel_scale, gyro_misalignment, accel_misalignment and
   /// gyro_g_sensitivity are read.
   ImuUnmodelledErrors calibration_prior;
+  /// m: prior 1-sigma of each element of the lever_arm block, a correction to the lever arm the
+  /// data set records (no data set records how well it knows it). 0.3 m: a lever arm measured
+  /// by tape or drawing is good to centimetres, but one guessed or taken from the wrong point
+  /// (the car's reference point for the IMU's, the antenna's base for its phase centre) is off
+  /// by decimetres, as far as the roof of a car or the mast of a small vessel allows.
+  double calibration_prior_lever_arm = 0.3;
+  /// s: prior 1-sigma of the time_offset block, a correction to the offset the data set
+  /// applied. 0.1 s: a logger that stamps rows on arrival puts a consumer IMU 10-150 ms off the
+  /// receiver's time (the drive log's arrival stamps: 142 ms, docs/logs.md); a larger offset
+  /// should be measured and set in the log's config, where the first-order model of the block
+  /// (core/measurement_calibration.h) is not needed.
+  double calibration_prior_time_offset = 0.1;
 
   // --- Key states and the gate.
   /// s: inside a gap of the measurements, a key epoch every key_interval: the smoothers' states,

@@ -36,6 +36,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -157,8 +158,11 @@ class ErrorStateFilter {
   /// (a correlated error); the gate and the NIS keep m.R.
   /// may_reacquire: false for measurements of the platform's motion (stationary updates, the
   /// non-holonomic constraint), which a refused run means was wrong, not locked out.
+  /// on_sensor_clock: the measurement is stamped on the sensor's clock, so the time_offset block
+  /// applies (core/measurement_calibration.h); false for the aiding rows, on the IMU's.
   Innovation Update(const MeasurementModel& model, const Measurement& m,
-                    const Eigen::MatrixXd* R_gain = nullptr, bool may_reacquire = true);
+                    const Eigen::MatrixXd* R_gain = nullptr, bool may_reacquire = true,
+                    bool on_sensor_clock = true);
   /// The context a measurement now sees: C_nw and the Earth rate at the current state, and the
   /// gyro rate and specific force of the last propagated increment with the bias estimate that
   /// was removed from them.
@@ -215,10 +219,11 @@ class ErrorStateFilter {
   int n_ = kErrorStateDim;  ///< layout_.dim()
   Strapdown ins_;
   NominalState x_;
-  Eigen::VectorXd calibration_;        ///< the calibration estimates (n_ - 15)
-  bool imu_calibration_ = false;       ///< an IMU block is estimated: rows corrected by cal_
-  ImuCalibration cal_;                 ///< calibration_'s IMU terms
-  Eigen::VectorXd calibration_decay_;  ///< per calibration element: 1 / tau (0: a constant)
+  Eigen::VectorXd calibration_;           ///< the calibration estimates (n_ - 15)
+  bool imu_calibration_ = false;          ///< an IMU block is estimated: rows corrected by cal_
+  bool measurement_calibration_ = false;  ///< lever_arm or time_offset is estimated
+  ImuCalibration cal_;                    ///< calibration_'s IMU terms
+  Eigen::VectorXd calibration_decay_;     ///< per calibration element: 1 / tau (0: a constant)
   Eigen::MatrixXd P_, Phi_acc_;
   Eigen::MatrixXd Qc_;
   Eigen::MatrixXd Qc_gap_;  ///< an IMU gap's extra noise (SetGapNoise)
@@ -233,6 +238,15 @@ class ErrorStateFilter {
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();
   ImuBias last_bias_;
+  // With lever_arm or time_offset: the corrected rows of the last kStateRateSpan (rad, m/s, s)
+  // and their sums, for the time offset's state rate (core/measurement_calibration.h).
+  struct RateRow {
+    Eigen::Vector3d dtheta, dv;
+    double dt;
+  };
+  std::deque<RateRow> rate_rows_;
+  Eigen::Vector3d rate_dtheta_ = Eigen::Vector3d::Zero(), rate_dv_ = Eigen::Vector3d::Zero();
+  double rate_dt_ = 0.0;
   double acc_T_ = 0.0;                                      ///< s since the last flush
   Eigen::Vector3d acc_dv_n_ = Eigen::Vector3d::Zero();      ///< integrated C_nb f dt
   Eigen::Vector3d acc_dtheta_b_ = Eigen::Vector3d::Zero();  ///< integrated w_ib_b dt (corrected)

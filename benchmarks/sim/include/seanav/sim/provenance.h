@@ -39,8 +39,9 @@ struct Provenance {
 /// The drawn errors as the calibration elements of `layout` (its elements after the 15, in
 /// state order, core/imu_calibration.h's convention): the truth the estimators' calibration
 /// states estimate in `--model calibration`. (In realistic mode the model differs: the noise
-/// inside the scale factor, k_c, and the gyro cross-axis terms drawn but not applied.) Throws
-/// std::invalid_argument for lever_arm or time_offset, which the simulator does not draw.
+/// inside the scale factor, k_c, and the gyro cross-axis terms drawn but not applied.)
+/// lever_arm and time_offset, corrections to what the data set records, are zero: the simulator
+/// records the true lever arm and stamps every sensor on the IMU's clock.
 Eigen::VectorXd DrawnCalibration(const DrawnImuErrors& drawn, const StateLayout& layout);
 
 /// Puts the provenance into info->records (replacing earlier records). `gnss.errors` is written
