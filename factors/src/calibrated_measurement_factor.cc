@@ -1,6 +1,7 @@
 #include "seanav/factors/calibrated_measurement_factor.h"
 
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "seanav/core/measurement_calibration.h"
@@ -106,6 +107,27 @@ bool CalibratedMeasurementFactor::Evaluate(double const* const* p, double* resid
   if (jacobians[4]) Eigen::Map<RowMajor>(jacobians[4], n, 3) = J.middleCols<3>(3);
   if (jacobians[5]) Eigen::Map<RowMajor>(jacobians[5], n, nc) = J.rightCols(nc);
   return true;
+}
+
+Eigen::VectorXd CalibratedMeasurementFactor::Innovation(const ImuState& s, const Eigen::VectorXd& c,
+                                                        Eigen::MatrixXd* H) const {
+  const int nc = layout_.dim() - kErrorStateDim;
+  if (c.size() != nc)
+    throw std::invalid_argument(
+        "CalibratedMeasurementFactor::Innovation: " + std::to_string(c.size()) +
+        " calibration elements for " + std::to_string(nc));
+  const ImuCalibration cal = ImuCalibrationFrom(layout_, c);
+  const MeasurementContext ctx = Corrected(raw_, cal, s.bias);
+  if (!measurement_calibration_) return inner_->model().Innovation(s, ctx, inner_->z(), H);
+  RateMean mean;
+  CorrectImuIncrement(cal, s.bias, 1.0, w_mean_b_, f_mean_b_, &mean.w_ib_b, &mean.f_b);
+  mean.bias_removed = s.bias;
+  Eigen::MatrixXd H_all;
+  const Eigen::VectorXd y =
+      CalibratedInnovation(inner_->model(), *ctx.earth, s, ctx, inner_->z(), layout_, c,
+                           on_sensor_clock_, H ? &H_all : nullptr, &mean);
+  if (H) *H = H_all.leftCols<kErrorStateDim>();
+  return y;
 }
 
 }  // namespace seanav::factors

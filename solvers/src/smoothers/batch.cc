@@ -175,8 +175,12 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
     const ScheduledMeasurement& sm = s.meas[static_cast<std::size_t>(f.meas)];
     Eigen::MatrixXd H;
     const ImuState xk = x[f.node].Get();
-    const Eigen::VectorXd y = sm.model->Innovation(
-        xk, m > 0 ? factors::CalibratedContext(f.ctx, s.layout, xk.bias, cal) : f.ctx, sm.m.z, &H);
+    // With calibration blocks, as the factor sees it (the rates corrected, the lever arm and the
+    // time offset applied).
+    const Eigen::VectorXd y =
+        m > 0 ? static_cast<const factors::CalibratedMeasurementFactor*>(f.cost.get())
+                    ->Innovation(xk, cal, &H)
+              : sm.model->Innovation(xk, f.ctx, sm.m.z, &H);
     const Eigen::MatrixXd S = sm.m.R + H * P * H.transpose();
     return y.dot(S.ldlt().solve(y));
   };

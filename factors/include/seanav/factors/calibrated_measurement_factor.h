@@ -54,6 +54,12 @@ class CalibratedMeasurementFactor final : public ceres::CostFunction {
 
   const MeasurementFactor& measurement() const { return *inner_; }
 
+  /// The innovation y = z (-) h (unwhitened, the kind's units) at the state s and the
+  /// calibration c, as Evaluate's residual sees it (the rates corrected at s's biases and c, the
+  /// lever arm and time offset applied), and if H is given the Jacobian in the state's tangent
+  /// (dim x 15) at the corrected rates: what a gate against this measurement needs.
+  Eigen::VectorXd Innovation(const ImuState& s, const Eigen::VectorXd& c, Eigen::MatrixXd* H) const;
+
  private:
   CalibratedMeasurementFactor(std::unique_ptr<MeasurementFactor> inner,
                               const MeasurementContext& context, const StateLayout& layout,
