@@ -98,6 +98,53 @@ TEST(DroppedFixes, InterpolatesBetweenStatesAndScoresTheChosenQualities) {
   EXPECT_EQ(all.fixes, 75u);
 }
 
+// A trajectory that estimates the lever arm and the time offset is scored with its own
+// corrections: fixes made at the corrected antenna and stamped dt late score zero with them,
+// and |v dt + dl| without.
+TEST(DroppedFixes, ScoresWithTheTrajectorysLeverArmAndTimeOffset) {
+  Dataset d;
+  d.info.gnss.lever_arm_b = Eigen::Vector3d(0.2, 0.0, -1.0);
+  d.info.gnss.latency = 0.0;
+  const earth::Geodetic p0{0.7, -1.8, 100.0};
+  const Eigen::Vector3d v_n(3.0, 4.0, 0.0);  // 5 m/s; level, heading north (identity attitude)
+  const earth::LocalNed ned(p0);
+  const Eigen::Vector3d dl(0.3, -0.1, 0.05);  // m, b = n here
+  const double dt = 0.02;                     // s
+  Trajectory t;
+  t.layout = StateLayout({"lever_arm", "time_offset"});
+  for (int k = 0; k <= 1000; ++k) {
+    StateEstimate e;
+    e.t = k * 10'000'000LL;
+    e.pos = ned.FromNed(v_n * (k * 0.01));
+    e.v_n = v_n;
+    t.dense.push_back(e);
+    ImuSample s;
+    s.t = e.t;
+    d.imu.push_back(s);
+  }
+  EstimateEpoch ep;
+  ep.t = 0;
+  ep.calibration = Eigen::Vector4d(dl(0), dl(1), dl(2), dt);
+  t.epochs.push_back(ep);
+  const std::vector<DropWindow> w = ParseDropWindows("2:3");
+  std::vector<GnssFix> fixes;
+  for (int k = 0; k < 100; ++k) {
+    GnssFix f;
+    f.t = 1'000'000'000LL + k * 40'000'000LL;
+    // Valid dt before its stamp, at the antenna of the corrected lever arm.
+    f.pos = ned.FromNed(v_n * (NsToSeconds(f.t) - dt) + d.info.gnss.lever_arm_b + dl);
+    fixes.push_back(f);
+  }
+  const DroppedFixes dropped = DropGnss(fixes, w);
+  EXPECT_LT(ScoreDroppedFixes(t, d, dropped, w)[0].max_horizontal, 1e-4);
+  Trajectory plain = t;
+  plain.layout = StateLayout();
+  plain.epochs.clear();
+  const Eigen::Vector3d off = -v_n * dt + dl;
+  EXPECT_NEAR(ScoreDroppedFixes(plain, d, dropped, w)[0].max_horizontal, off.head<2>().norm(),
+              1e-4);
+}
+
 double Check(const char* scenario) {
   sim::SimulationOptions so;
   so.seed = 3;

@@ -115,6 +115,22 @@ std::vector<DropScore> ScoreDroppedFixes(const Trajectory& t, const Dataset& dat
     out[i].window = windows[i];
     out[i].max_horizontal = out[i].rms_horizontal = out[i].max_3d = NAN;
   }
+  // An estimate with lever_arm or time_offset blocks is scored with its own corrections: the
+  // antenna at the recorded lever arm plus the estimated one, the fix at its validity on the
+  // IMU's timeline (stamp - latency - dt), both from the last epoch at or before the fix (a
+  // filter's estimate then, a smoother's one static value).
+  const bool lever = t.layout.Has("lever_arm"), offset = t.layout.Has("time_offset");
+  const auto correction = [&](TimeNs at, Eigen::Vector3d* dl, TimeNs* dt) {
+    dl->setZero();
+    *dt = 0;
+    if ((!lever && !offset) || t.epochs.empty()) return;
+    auto e = std::upper_bound(t.epochs.begin(), t.epochs.end(), at,
+                              [](TimeNs x, const EstimateEpoch& ep) { return x < ep.t; });
+    if (e != t.epochs.begin()) --e;
+    if (e->calibration.size() != t.layout.dim() - kErrorStateDim) return;
+    if (lever) *dl = e->calibration.segment<3>(t.layout.Offset("lever_arm") - kErrorStateDim);
+    if (offset) *dt = SecondsToNs(e->calibration(t.layout.Offset("time_offset") - kErrorStateDim));
+  };
   for (std::size_t k = 0; k < dropped.dropped.size(); ++k) {
     const GnssFix& f = dropped.dropped[k];
     DropScore& s = out[dropped.window[k]];
@@ -123,7 +139,10 @@ std::vector<DropScore> ScoreDroppedFixes(const Trajectory& t, const Dataset& dat
       ++s.unscored;
       continue;
     }
-    const TimeNs at = f.t - latency;
+    Eigen::Vector3d dl;
+    TimeNs dt_offset = 0;
+    correction(f.t - latency, &dl, &dt_offset);
+    const TimeNs at = f.t - latency - dt_offset;
     const auto it = std::lower_bound(states.begin(), states.end(), at,
                                      [](const StateEstimate& e, TimeNs x) { return e.t < x; });
     const StateEstimate* after = it != states.end() && it->t - at <= step ? &*it : nullptr;
@@ -147,7 +166,7 @@ std::vector<DropScore> ScoreDroppedFixes(const Trajectory& t, const Dataset& dat
     }
     const NominalState x = FromEstimate(earth, e);
     const Eigen::Vector3d y =
-        LinearizeGnssPosition(earth, x.nav, dataset.info.gnss.lever_arm_b, f.pos).y;
+        LinearizeGnssPosition(earth, x.nav, dataset.info.gnss.lever_arm_b + dl, f.pos).y;
     const double h = y.head<2>().norm();
     if (s.fixes == 0 || h > s.max_horizontal) {
       s.max_horizontal = h;

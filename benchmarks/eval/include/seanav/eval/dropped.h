@@ -79,7 +79,9 @@ struct DropScoreOptions {
 /// fixes of each window. `dataset` gives the Earth model, the lever arm and the latency. The
 /// estimate at a fix's time of validity is interpolated between the two states around it
 /// (position and velocity linearly, attitude by slerp), both within one IMU step; a fix with no
-/// state within one IMU step is `missing`.
+/// state within one IMU step is `missing`. A trajectory with lever_arm or time_offset blocks is
+/// scored with its own estimates of them (the last epoch's at or before each fix): the antenna
+/// at the recorded lever arm plus the correction, the fix at stamp - latency - dt.
 std::vector<DropScore> ScoreDroppedFixes(const Trajectory& t, const Dataset& dataset,
                                          const DroppedFixes& dropped,
                                          const std::vector<DropWindow>& windows,
