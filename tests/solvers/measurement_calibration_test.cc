@@ -76,11 +76,16 @@ TEST(MeasurementCalibration, EskfAndBatchFindTheLeverArmAndTheTimeOffset) {
     // position or velocity (navigation grade: 0.2985 m). A filter that took one gyro row's
     // noise for rotation "learnt" it to 0.247 m and put it 1.06 m off
     // (core/measurement_calibration.h): its sigma must stay at the prior's.
-    EXPECT_LT(std::sqrt(e.calibration_P(3, 3)), 0.6 * 0.1) << name;
-    for (int k = 0; k < 2; ++k) EXPECT_LT(std::sqrt(e.calibration_P(k, k)), 0.6 * 0.3) << name;
+    EXPECT_LT(std::sqrt(e.calibration_P(3, 3)), 0.7 * 0.1) << name;
+    for (int k = 0; k < 2; ++k) EXPECT_LT(std::sqrt(e.calibration_P(k, k)), 0.7 * 0.3) << name;
     EXPECT_GT(std::sqrt(e.calibration_P(2, 2)), 0.95 * 0.3) << name;
+    // batch and crlb share the factors (their regressors: 1 s of rates centred on each fix);
+    // the filter's causal 0.1 s mean is noisier and claims a little more (0.81-0.99 of S).
     if (std::string(name) == "batch") {
       EXPECT_GT(lo, 0.9);
+      EXPECT_LT(hi, 1.1);
+    } else {
+      EXPECT_GT(lo, 0.7);
       EXPECT_LT(hi, 1.1);
     }
   }

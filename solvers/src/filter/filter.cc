@@ -190,9 +190,9 @@ void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
     rate_dtheta_ += c.dtheta;
     rate_dv_ += c.dv;
     rate_dt_ += dt;
-    // The last row and the kStateRateSpan of rows before it.
+    // The last row and the kFilterRateSpan of rows before it.
     while (rate_rows_.size() > 2 &&
-           rate_dt_ - rate_rows_.front().dt - rate_rows_.back().dt >= kStateRateSpan - 1e-9) {
+           rate_dt_ - rate_rows_.front().dt - rate_rows_.back().dt >= kFilterRateSpan - 1e-9) {
       rate_dtheta_ -= rate_rows_.front().dtheta;
       rate_dv_ -= rate_rows_.front().dv;
       rate_dt_ -= rate_rows_.front().dt;

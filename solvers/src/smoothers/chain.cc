@@ -4,7 +4,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -279,19 +278,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   TimeNs t_prev = t0;
   s.nodes[0].w_ib_b = s.nodes[0].w_ib_b_before = d.imu.front().w_b;
   s.nodes[0].f_b = s.nodes[0].f_b_before = d.imu.front().f_b;
-  s.nodes[0].w_ib_b_mean = d.imu.front().w_b;
-  s.nodes[0].f_b_mean = d.imu.front().f_b;
   const ImuSample* before = &d.imu.front();
-  // The rows of the kStateRateSpan before the current one (their increments and dt), for the
-  // nodes' mean rates: apart from the row whose rates are in the prediction, so that their noise
-  // is independent of the residual's.
-  struct Recent {
-    Eigen::Vector3d dtheta, dv;
-    double dt;
-  };
-  std::deque<Recent> recent;
-  Eigen::Vector3d recent_dtheta = Eigen::Vector3d::Zero(), recent_dv = Eigen::Vector3d::Zero();
-  double recent_dt = 0.0;
   for (const ImuSample& row : d.imu) {
     if (row.t <= t_prev) continue;  // rows before the start
     const ImuIncrement inc = ImuIncrement::FromSample(row, t_prev);
@@ -310,27 +297,49 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
       s.nodes[next].f_b = row.f_b;
       s.nodes[next].w_ib_b_before = before->w_b;
       s.nodes[next].f_b_before = before->f_b;
-      s.nodes[next].w_ib_b_mean =
-          recent.empty() ? row.w_b : Eigen::Vector3d(recent_dtheta / recent_dt);
-      s.nodes[next].f_b_mean = recent.empty() ? row.f_b : Eigen::Vector3d(recent_dv / recent_dt);
       ++next;
-    }
-    {  // this row joins the window of the rows before the next nodes'
-      const double dt = NsToSeconds(inc.dt);
-      recent.push_back({row.w_b * dt, row.f_b * dt, dt});
-      recent_dtheta += recent.back().dtheta;
-      recent_dv += recent.back().dv;
-      recent_dt += dt;
-      while (recent.size() > 1 && recent_dt - recent.front().dt >= kStateRateSpan - 1e-9) {
-        recent_dtheta -= recent.front().dtheta;
-        recent_dv -= recent.front().dv;
-        recent_dt -= recent.front().dt;
-        recent.pop_front();
-      }
     }
     if (row.t > cur && next < times.size()) add(next - 1, inc.Part(row.t - cur));
     t_prev = row.t;
     before = &row;
+  }
+  // Each node's mean rates (Node::w_ib_b_mean): over the rows of the kSmootherRateSpan centred
+  // on it, the row that holds its time left out, from running sums of the raw increments.
+  {
+    const std::size_t nr = d.imu.size();
+    std::vector<Eigen::Vector3d> sum_w(nr + 1, Eigen::Vector3d::Zero()),
+        sum_f(nr + 1, Eigen::Vector3d::Zero());
+    std::vector<double> sum_t(nr + 1, 0.0);
+    for (std::size_t i = 0; i < nr; ++i) {
+      const double dt = i > 0 ? NsToSeconds(d.imu[i].t - d.imu[i - 1].t) : 0.0;
+      sum_w[i + 1] = sum_w[i] + d.imu[i].w_b * dt;
+      sum_f[i + 1] = sum_f[i] + d.imu[i].f_b * dt;
+      sum_t[i + 1] = sum_t[i] + dt;
+    }
+    const TimeNs half = SecondsToNs(kSmootherRateSpan / 2);
+    const auto first_after = [&](TimeNs t) {  // index of the first row with row.t > t
+      return static_cast<std::size_t>(
+          std::upper_bound(d.imu.begin(), d.imu.end(), t,
+                           [](TimeNs x, const ImuSample& r) { return x < r.t; }) -
+          d.imu.begin());
+    };
+    for (Node& node : s.nodes) {
+      const std::size_t lo = first_after(node.t - half), hi = first_after(node.t + half);
+      // The row holding node.t: the first with row.t >= node.t.
+      const std::size_t hold = static_cast<std::size_t>(
+          std::lower_bound(d.imu.begin(), d.imu.end(), node.t,
+                           [](const ImuSample& r, TimeNs x) { return r.t < x; }) -
+          d.imu.begin());
+      Eigen::Vector3d w = sum_w[hi] - sum_w[lo], f = sum_f[hi] - sum_f[lo];
+      double T = sum_t[hi] - sum_t[lo];
+      if (hold >= lo && hold < hi) {
+        w -= sum_w[hold + 1] - sum_w[hold];
+        f -= sum_f[hold + 1] - sum_f[hold];
+        T -= sum_t[hold + 1] - sum_t[hold];
+      }
+      node.w_ib_b_mean = T > 0.0 ? Eigen::Vector3d(w / T) : node.w_ib_b;
+      node.f_b_mean = T > 0.0 ? Eigen::Vector3d(f / T) : node.f_b;
+    }
   }
   for (std::size_t j = 0; j < imu.size(); ++j)
     if (imu[j].empty())

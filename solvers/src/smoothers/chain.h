@@ -39,9 +39,9 @@ struct Node {
   /// factor takes its rates' Jacobian (factors::CalibratedMeasurementFactor).
   Eigen::Vector3d w_ib_b_before = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_b_before = Eigen::Vector3d::Zero();
-  /// The raw rates' mean over the rows of the kStateRateSpan before the row that holds t (rad/s,
-  /// m/s^2; that row's if there are none): the regressors of the time offset and the lever arm
-  /// (core/measurement_calibration.h).
+  /// The raw rates' mean over the rows of the kSmootherRateSpan centred on t, the row that holds
+  /// t left out (rad/s, m/s^2; that row's if there are no others): the regressors of the time
+  /// offset and the lever arm (core/measurement_calibration.h).
   Eigen::Vector3d w_ib_b_mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_b_mean = Eigen::Vector3d::Zero();
 };

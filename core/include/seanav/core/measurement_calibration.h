@@ -18,9 +18,10 @@
 // row's carry its noise into the column (a consumer MEMS: 0.04 m/s^2 per 100 Hz row against a
 // vessel's 0.1 m/s^2 RMS), and noise in a regressor biases its coefficient towards zero (errors
 // in variables: a 0.1 s offset on a simulated harbour voyage came out as 0.04 s). So the
-// estimators pass the mean rates over the kStateRateSpan of rows before the one whose rates
-// are in the prediction (RateMean): a tenth of the variance, and independent of the
-// residual's noise. Their lag of half the span is second order.
+// estimators pass mean rates (RateMean) of rows other than the one whose rates are in the
+// prediction, so that their noise is independent of the residual's: the filter over the
+// kFilterRateSpan before it (causal), the smoothers over the kSmootherRateSpan centred on the
+// measurement (no lag).
 //
 // The same holds for the lever arm's columns of a kind that reads the rates: the antenna's
 // velocity v + R (w x l) has dh/dl = R [w]x, and one row's gyro noise in it (consumer: 3e-3
@@ -49,9 +50,17 @@ namespace seanav {
 /// Whether a layout names lever_arm or time_offset.
 bool HasMeasurementCalibration(const StateLayout& layout);
 
-/// s: the span of rows before the last over which the regressors average the IMU's
-/// rates (the file comment): 10 rows at 100 Hz, a third of a row's noise, 0.05 s of lag.
-inline constexpr double kStateRateSpan = 0.1;
+/// s: the filter's regressors average the IMU's rates over this span of rows before the last
+/// (causal: 10 rows at 100 Hz, a third of a row's white noise, 0.05 s of lag).
+inline constexpr double kFilterRateSpan = 0.1;
+/// s: the smoothers' regressors average them over this span centred on the measurement (no
+/// lag; the row in the prediction left out). A car's or a vessel's vibration is not white
+/// noise to a 0.1 s mean: on the drive log, the time offset from the velocities alone followed
+/// a known 25.6 ms shift of the IMU's stamps by 7.6 ms with the 0.1 s causal mean (eskf), by
+/// 22.2 ms with a 0.5 s centred mean and by 21.1 ms with 1 s (batch), and came to +18.4 and
+/// 0.0 ms on the log as shipped with those two; the positions, which need no acceleration,
+/// followed the shift by 26.4 ms and gave -1.6 ms.
+inline constexpr double kSmootherRateSpan = 1.0;
 
 /// Mean IMU rates for TangentRate, with the bias removed from them as in MeasurementContext.
 struct RateMean {

@@ -39,7 +39,8 @@ class CalibratedMeasurementFactor final : public ceres::CostFunction {
   /// the raw rate (rad/s) and force (m/s^2) of the row before, where the rates' Jacobian is
   /// taken. `model` must outlive the factor. on_sensor_clock: the time_offset block applies
   /// (false for aiding rows). `w_mean_b`, `f_mean_b`: the raw rates' mean over the
-  /// kStateRateSpan before the measurement, for the time offset's state rate (the context's
+  /// span about the measurement (other rows than the one in the prediction: Node::w_ib_b_mean),
+  /// for the regressors of the time offset and the lever arm (the context's
   /// rates if null). Throws std::invalid_argument as MeasurementFactor does, for a
   /// layout without calibration elements, or for a lever arm or time offset without the
   /// context's earth.

@@ -238,7 +238,7 @@ class ErrorStateFilter {
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();
   ImuBias last_bias_;
-  // With lever_arm or time_offset: the corrected rows of the last kStateRateSpan (rad, m/s, s)
+  // With lever_arm or time_offset: the corrected rows of the last kFilterRateSpan (rad, m/s, s)
   // and their sums, for the time offset's state rate (core/measurement_calibration.h).
   struct RateRow {
     Eigen::Vector3d dtheta, dv;
