@@ -14,7 +14,13 @@
 //   h(x(t - dt)) = h(x(t)) - dt H xdot,      H = dh/dd at x(t), xdot the state's tangent rate
 //
 // with xdot = [v_w; w_eb_b; a_w; 0; 0] (TangentRate): the column of dt is -H xdot and the
-// innovation at the estimate dt_est is y(x) + dt_est H xdot. xdot reads the IMU's rates: one
+// innovation at the estimate dt_est is y(x) + dt_est H xdot. The second-order term, dt^2/2
+// times h's second derivative along the motion (0.5 a dt^2 for a position: 1.5 cm at 3 m/s^2
+// and 0.1 s), and the change of the rates inside xdot are left out. Only measurements on the
+// sensor's clock take it (the data set's own series and GNSS fixes); aiding rows (the
+// platform's motion, stated on the IMU's timeline: zero velocity, non-holonomic) do not.
+//
+// xdot reads the IMU's rates: one
 // row's carry its noise into the column (a consumer MEMS: 0.04 m/s^2 per 100 Hz row against a
 // vessel's 0.1 m/s^2 RMS), and noise in a regressor biases its coefficient towards zero (errors
 // in variables: a 0.1 s offset on a simulated harbour voyage came out as 0.04 s). So the
@@ -27,14 +33,10 @@
 // velocity v + R (w x l) has dh/dl = R [w]x, and one row's gyro noise in it (consumer: 3e-3
 // rad/s per row) is taken for rotation that shows the lever arm: on a level harbour voyage,
 // where nothing shows the vertical lever arm (navigation grade: posterior sigma 0.2985 m of a
-// 0.3 m prior), consumer grade "learnt" it to 0.247 m and put it 1.06 m off, the noise shared
-// by prediction and Jacobian pulling the arm towards zero. So those columns are taken at the
-// mean rates too (as the IMU terms' columns are at the row before: docs/estimators.md); the
-// prediction keeps the row's. The second-order term, dt^2/2
-// times h's second derivative along the motion (0.5 a dt^2 for a position: 1.5 cm at 3 m/s^2
-// and 0.1 s), and the change of the rates inside xdot are left out. Only measurements on the
-// sensor's clock take it (the data set's own series and GNSS fixes); aiding rows (the platform's
-// motion, stated on the IMU's timeline: zero velocity, non-holonomic) do not.
+// 0.3 m prior), consumer grade "learnt" it to 0.247 m and put it 1.06 m off with the row's
+// rates, the noise shared by prediction and Jacobian pulling the arm towards zero. So those
+// columns are taken at the mean rates too (as the IMU terms' columns are at the row before:
+// docs/estimators.md); the prediction keeps the row's.
 #pragma once
 
 #include <Eigen/Core>
