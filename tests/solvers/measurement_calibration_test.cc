@@ -1,7 +1,8 @@
 // The lever arm and time offset blocks in the estimators (core/measurement_calibration.h): a
 // simulated harbour voyage whose GNSS stamps run 0.1 s late and whose recorded lever arm is off
-// by decimetres. eskf and batch must find both within their sigmas, batch's sigmas must sit on
-// crlb's, and with the blocks off the same data shows what they fix. Fixed seed; lines
+// by decimetres. eskf, window and batch must find both within their sigmas, the smoothers'
+// sigmas must sit on crlb's, and with the blocks off the same data shows what they fix. Fixed seed;
+// lines
 // "[figure]" are quoted in the closing notes.
 #include <gtest/gtest.h>
 
@@ -45,13 +46,13 @@ Eigen::Vector4d Truth() {
   return t;
 }
 
-TEST(MeasurementCalibration, EskfAndBatchFindTheLeverArmAndTheTimeOffset) {
+TEST(MeasurementCalibration, EskfWindowAndBatchFindTheLeverArmAndTheTimeOffset) {
   const Dataset& d = Harbour();
   const Eigen::Vector4d truth = Truth();
   const Trajectory bound = MakeEstimator("crlb", kBlocks)->Run(d);
   const Eigen::VectorXd S = bound.bounds.back().calibration_smoothing;
   ASSERT_EQ(S.size(), 4);
-  for (const char* name : {"eskf", "batch"}) {
+  for (const char* name : {"eskf", "window", "batch"}) {
     const Trajectory t = MakeEstimator(name, kBlocks)->Run(d);
     const EstimateEpoch& e = t.epochs.back();
     ASSERT_EQ(e.calibration.size(), 4);
@@ -81,7 +82,9 @@ TEST(MeasurementCalibration, EskfAndBatchFindTheLeverArmAndTheTimeOffset) {
     EXPECT_GT(std::sqrt(e.calibration_P(2, 2)), 0.95 * 0.3) << name;
     // batch and crlb share the factors (their regressors: 1 s of rates centred on each fix);
     // the filter's causal 0.1 s mean is noisier and claims a little more (0.81-0.99 of S).
-    if (std::string(name) == "batch") {
+    // window's last epoch holds the whole voyage's information on the static blocks, its older
+    // part through marginalization priors linearized where the window then stood.
+    if (std::string(name) != "eskf") {
       EXPECT_GT(lo, 0.9);
       EXPECT_LT(hi, 1.1);
     } else {

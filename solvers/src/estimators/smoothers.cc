@@ -51,10 +51,6 @@ EstimatorInfo SmootherInfo(const std::string& name, const std::string& descripti
             t.Set(values);
             if (const std::string e = o.Validate(); !e.empty())
               throw std::invalid_argument("options: " + e);
-            if (name == "window" && !o.calibration.empty())
-              throw std::invalid_argument(
-                  "options: calibration: window does not estimate calibration blocks yet (batch, "
-                  "eskf and rts do; crlb bounds them)");
             return std::make_unique<SmootherEstimator>(name, run, o);
           }};
 }

@@ -765,4 +765,22 @@ EstimateEpoch Output(const EarthModel& earth, const ImuState& s, TimeNs t,
   return ToEstimate(earth, x, TangentCovarianceToFilter(earth, x, P_tangent));
 }
 
+EstimateEpoch OutputCalibrated(const EarthModel& earth, const ImuState& s, TimeNs t,
+                               const Eigen::MatrixXd& P_tangent, const Eigen::VectorXd& c) {
+  constexpr int N = kErrorStateDim;
+  const int m = static_cast<int>(c.size());
+  if (P_tangent.rows() != N + m || P_tangent.cols() != N + m)
+    throw std::logic_error("OutputCalibrated: the covariance is not (15 + m) square");
+  const NominalState x = ToNominalState(earth, s, t);
+  Eigen::MatrixXd P(N + m, N + m);
+  P.topLeftCorner<N, N>() =
+      TangentCovarianceToFilter(earth, x, Matrix15d(P_tangent.topLeftCorner<N, N>()));
+  const Eigen::MatrixXd cross =
+      FilterFromTangentJacobian(earth, x) * P_tangent.topRightCorner(N, m);
+  P.topRightCorner(N, m) = cross;
+  P.bottomLeftCorner(m, N) = cross.transpose();
+  P.bottomRightCorner(m, m) = P_tangent.bottomRightCorner(m, m);
+  return ToEstimate(earth, x, P, c);
+}
+
 }  // namespace seanav::smoothers

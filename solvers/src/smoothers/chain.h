@@ -261,6 +261,11 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const SmootherOptions& o);
 /// A state estimate as estimator output with its tangent covariance mapped to the filter's.
 EstimateEpoch Output(const EarthModel& earth, const ImuState& s, TimeNs t,
                      const Matrix15d& P_tangent);
+/// With calibration elements c (Setup::layout's after the 15): P_tangent over [x; c] (15 + m
+/// square), the states' block and the cross-covariance mapped to the filter's convention as
+/// Output maps them, the calibration's as it is.
+EstimateEpoch OutputCalibrated(const EarthModel& earth, const ImuState& s, TimeNs t,
+                               const Eigen::MatrixXd& P_tangent, const Eigen::VectorXd& c);
 
 /// The Problem options both smoothers use: the caller owns cost functions, losses and manifolds.
 ceres::Problem::Options ProblemOptions(bool fast_removal);

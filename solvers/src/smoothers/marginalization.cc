@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "chain.h"
 
@@ -28,6 +29,36 @@ MarginalPrior MarginalizeFirst(const PairInformation& H, const PairGradient& g) 
   out.r0.resize(kept);
   const Vector15d gs = gm.cwiseQuotient(dm);
   for (int i = 0, row = 0; i < N; ++i) {
+    const double lambda = eig.eigenvalues()(i);
+    if (!(lambda > floor)) continue;
+    out.J.row(row) = std::sqrt(lambda) * eig.eigenvectors().col(i).transpose() * dm.asDiagonal();
+    out.r0(row) = eig.eigenvectors().col(i).dot(gs) / std::sqrt(lambda);
+    ++row;
+  }
+  return out;
+}
+
+MarginalPrior MarginalizeFirst(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int n0) {
+  const int n = static_cast<int>(H.rows()) - n0;
+  if (n0 <= 0 || n <= 0 || H.cols() != H.rows() || g.size() != H.rows())
+    throw std::logic_error("MarginalizeFirst: H must be square, g of its size, 0 < n0 < size");
+  const Eigen::MatrixXd H00inv = InverseSpdX(H.topLeftCorner(n0, n0), "marginalization");
+  const Eigen::MatrixXd H10 = H.bottomLeftCorner(n, n0);
+  Eigen::MatrixXd Hm = H.bottomRightCorner(n, n) - H10 * H00inv * H10.transpose();
+  Hm = 0.5 * (Hm + Hm.transpose());
+  const Eigen::VectorXd gm = g.tail(n) - H10 * (H00inv * g.head(n0));
+  // The square root as the fixed-size version takes it (above).
+  const Eigen::VectorXd dm = Hm.diagonal().cwiseMax(1e-300).cwiseSqrt();
+  const Eigen::MatrixXd Hs = dm.cwiseInverse().asDiagonal() * Hm * dm.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hs);
+  const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  int kept = 0;
+  for (int i = 0; i < n; ++i) kept += eig.eigenvalues()(i) > floor;
+  MarginalPrior out;
+  out.J.resize(kept, n);
+  out.r0.resize(kept);
+  const Eigen::VectorXd gs = gm.cwiseQuotient(dm);
+  for (int i = 0, row = 0; i < n; ++i) {
     const double lambda = eig.eigenvalues()(i);
     if (!(lambda > floor)) continue;
     out.J.row(row) = std::sqrt(lambda) * eig.eigenvectors().col(i).transpose() * dm.asDiagonal();
