@@ -20,6 +20,11 @@
 // All to 1e-9 (states in their units, sigmas of order 0.1-1; covariances as correlations), but
 // the down position to 5e-9 m: the estimates' geodetic positions are only that exact
 // (StateDiff).
+//
+// With a static calibration block c (three elements) that the motion reads linearly,
+// y_{k+1} = A y_k + G c + w, the same holds for the window with calibration against the Kalman
+// filter and RTS of the augmented state [x; c] (Phi = [A G; 0 I], no process noise on c): the
+// window's calibration prior, its marginalization onto [x_1; c] and its augmented recursions.
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/rotation.h>
 #include <gtest/gtest.h>
@@ -95,15 +100,59 @@ class FailingOnce final : public ceres::CostFunction {
   mutable int calls_ = 0;
 };
 
+// LinearMotionResidual with a calibration block c of three elements: r = L^-1 (y_j - A y_i -
+// G c) in the same rows.
+struct CalibratedLinearMotionResidual {
+  LinearMotionResidual base;
+  Eigen::Matrix<double, 12, 3> LiG;  // L^-1 G
+
+  template <typename T>
+  bool operator()(const T* pi, const T* qi, const T* vi, const T* bgi, const T* bai, const T* pj,
+                  const T* qj, const T* vj, const T* bgj, const T* baj, const T* c, T* r) const {
+    if (!base(pi, qi, vi, bgi, bai, pj, qj, vj, bgj, baj, r)) return false;
+    const Eigen::Matrix<T, 3, 1> cv(c[0], c[1], c[2]);
+    const Eigen::Matrix<T, 12, 1> e = LiG.cast<T>() * cv;
+    for (int a = 0; a < 12; ++a) r[kY[a]] -= e(a);
+    return true;
+  }
+};
+
 class LinearMotion final : public smoothers::Motion {
  public:
   /// The factor into state `fail_state` (0: none) fails at its evaluation `fail_at`.
   int fail_state = 0, fail_at = 0;
 
-  LinearMotion(const Matrix12d& A, const Matrix12d& Q) : A_(A) {
+  /// G: how the calibration (3 elements) enters the motion; empty (0 columns) for none.
+  LinearMotion(const Matrix12d& A, const Matrix12d& Q,
+               const Eigen::Matrix<double, 12, Eigen::Dynamic>& G =
+                   Eigen::Matrix<double, 12, Eigen::Dynamic>(12, 0))
+      : A_(A), G_(G) {
     const Matrix12d L = Q.llt().matrixL();
     r_.Li = L.inverse();
     r_.W = r_.Li * A;
+    if (G_.cols() == 3) rc_.LiG = r_.Li * G_;
+    rc_.base = r_;
+  }
+  int calibration_size() const override { return static_cast<int>(G_.cols()); }
+  std::unique_ptr<ceres::CostFunction> CalibratedFactor(std::size_t k, const ImuState& x,
+                                                        const Eigen::VectorXd& c,
+                                                        ImuState* predicted) const override {
+    if (G_.cols() == 0) return Motion::CalibratedFactor(k, x, c, predicted);
+    if (predicted) {
+      (void)Factor(k, x, predicted);
+      const Vector12d add = G_ * c;
+      predicted->p_w += add.segment<3>(0);
+      predicted->v_w += add.segment<3>(3);
+      predicted->bias.gyro += add.segment<3>(6);
+      predicted->bias.accel += add.segment<3>(9);
+    }
+    return std::make_unique<ceres::AutoDiffCostFunction<CalibratedLinearMotionResidual, 15, 3, 4, 3,
+                                                        3, 3, 3, 4, 3, 3, 3, 3>>(
+        new CalibratedLinearMotionResidual(rc_));
+  }
+  bool RelinearizeCalibrated(ceres::CostFunction*, const ImuState&,
+                             const Eigen::VectorXd&) const override {
+    return false;
   }
   std::unique_ptr<ceres::CostFunction> Factor(std::size_t k, const ImuState& x,
                                               ImuState* predicted) const override {
@@ -128,7 +177,9 @@ class LinearMotion final : public smoothers::Motion {
 
  private:
   Matrix12d A_;
+  Eigen::Matrix<double, 12, Eigen::Dynamic> G_;
   LinearMotionResidual r_;
+  CalibratedLinearMotionResidual rc_;
 };
 
 // z = [p_w; the small-angle components of R_wb] (exact at the identity: R = I + [d]x).
@@ -163,6 +214,9 @@ struct Chain {
   Vector15d x0t;
   Eigen::Matrix<double, 6, 15> H;
   Eigen::Matrix<double, 6, 6> R;
+  /// With calibration: G in the tangent's rows (15 x 3) and the true c.
+  Eigen::Matrix<double, 15, Eigen::Dynamic> Gt = Eigen::Matrix<double, 15, Eigen::Dynamic>(15, 0);
+  Eigen::VectorXd c_true;
 };
 
 Vector15d TangentOf(const ImuState& s) {
@@ -172,8 +226,10 @@ Vector15d TangentOf(const ImuState& s) {
 }
 
 // n states at t = 0, 1, ..., n - 1 s; measurements at every state but the first and the key
-// states of a gap [gap_begin, gap_end).
-Chain MakeChain(int n, int gap_begin, int gap_end, unsigned seed) {
+// states of a gap [gap_begin, gap_end). With `calibrated`, a static calibration block of three
+// elements (named lever_arm: the test's measurement does not read a lever arm, so only the
+// motion sees it) enters the motion through a random G.
+Chain MakeChain(int n, int gap_begin, int gap_end, unsigned seed, bool calibrated = false) {
   Chain c;
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -200,7 +256,16 @@ Chain MakeChain(int n, int gap_begin, int gap_end, unsigned seed) {
   const Eigen::Matrix<double, 12, 1> d =
       q_sigma.cwiseQuotient(C.diagonal().cwiseSqrt());  // sigma_i / sqrt(C_ii)
   const Matrix12d Q = d.asDiagonal() * C * d.asDiagonal();
-  s.motion = std::make_unique<LinearMotion>(A, Q);
+  Eigen::Matrix<double, 12, Eigen::Dynamic> G(12, calibrated ? 3 : 0);
+  for (int i = 0; i < G.size(); ++i) G.data()[i] = 0.3 * g(rng);
+  s.motion = std::make_unique<LinearMotion>(A, Q, G);
+  if (calibrated) {
+    s.layout = StateLayout({"lever_arm"});
+    s.calibration_sigma = Eigen::Vector3d(0.5, 0.8, 0.3);
+    c.c_true = s.calibration_sigma.cwiseProduct(Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    c.Gt.setZero(15, 3);
+    for (int i = 0; i < 12; ++i) c.Gt.row(kY[i]) = G.row(i);
+  }
   c.Phi = Embed(A, 1.0);
   c.Phi.block<3, 3>(tangent::kAtt, tangent::kAtt) = Eigen::Matrix3d::Identity();
   c.Qt = Embed(Q, kAttitudeSigma * kAttitudeSigma);
@@ -243,6 +308,7 @@ Chain MakeChain(int n, int gap_begin, int gap_end, unsigned seed) {
     if (k > 0) {
       for (int i = 0; i < 12; ++i) w(i) = g(rng);
       y = A * y + Lq * w;
+      if (calibrated) y += G * c.c_true;
     }
     ImuState xt;
     xt.p_w = y.segment<3>(0);
@@ -301,6 +367,58 @@ struct Reference {
     Matrix15d Ps = Pf[last];
     for (std::size_t j = last; j-- > k;) {
       const Matrix15d G = Pf[j] * c->Phi.transpose() * Pp[j + 1].llt().solve(Matrix15d::Identity());
+      xs = xf[j] + G * (xs - xp[j + 1]);
+      Ps = Pf[j] + G * (Ps - Pp[j + 1]) * G.transpose();
+    }
+    *x = xs;
+    *P = Ps;
+  }
+};
+
+// The same for the augmented state [x; c] of a calibrated chain (15 + 3), c static.
+struct AugmentedReference {
+  using Mat = Eigen::MatrixXd;
+  using Vec = Eigen::VectorXd;
+  std::vector<Vec> xf, xp;
+  std::vector<Mat> Pf, Pp;
+  Mat Phi;
+
+  explicit AugmentedReference(const Chain& chain) {
+    const int m = static_cast<int>(chain.Gt.cols()), N = kErrorStateDim + m;
+    const std::size_t n = chain.setup.nodes.size();
+    Phi = Mat::Identity(N, N);
+    Phi.topLeftCorner<15, 15>() = chain.Phi;
+    Phi.topRightCorner(15, m) = chain.Gt;
+    Mat Q = Mat::Zero(N, N), P0 = Mat::Zero(N, N), H = Mat::Zero(6, N);
+    Q.topLeftCorner<15, 15>() = chain.Qt;
+    P0.topLeftCorner<15, 15>() = chain.P0t;
+    P0.bottomRightCorner(m, m) = chain.setup.calibration_sigma.cwiseAbs2().asDiagonal();
+    H.leftCols<15>() = chain.H;
+    xf.resize(n), xp.resize(n), Pf.resize(n), Pp.resize(n);
+    xf[0] = Vec::Zero(N);
+    xf[0].head<15>() = chain.x0t;
+    Pf[0] = P0;
+    for (std::size_t k = 1; k < n; ++k) {
+      xp[k] = Phi * xf[k - 1];
+      Pp[k] = Phi * Pf[k - 1] * Phi.transpose() + Q;
+      xf[k] = xp[k];
+      Pf[k] = Pp[k];
+      for (std::size_t i : chain.setup.nodes[k].measurements) {
+        const Vec z = chain.setup.meas[i].m.z;
+        const Mat S = H * Pf[k] * H.transpose() + Mat(chain.R);
+        const Mat K = Pf[k] * H.transpose() * S.llt().solve(Mat::Identity(6, 6));
+        xf[k] += K * (z - H * xf[k]);
+        const Mat IKH = Mat::Identity(N, N) - K * H;
+        Pf[k] = IKH * Pf[k] * IKH.transpose() + K * Mat(chain.R) * K.transpose();
+      }
+    }
+  }
+  void Smoothed(std::size_t k, std::size_t last, Vec* x, Mat* P) const {
+    Vec xs = xf[last];
+    Mat Ps = Pf[last];
+    for (std::size_t j = last; j-- > k;) {
+      const Mat G =
+          Pf[j] * Phi.transpose() * Pp[j + 1].llt().solve(Mat::Identity(Phi.rows(), Phi.rows()));
       xs = xf[j] + G * (xs - xp[j + 1]);
       Ps = Pf[j] + G * (Ps - Pp[j + 1]) * G.transpose();
     }
@@ -420,6 +538,74 @@ TEST_P(LinearChain, WindowEqualsAKalmanFilterOnlineAndAFixedLagRtsLagged) {
 
 INSTANTIATE_TEST_SUITE_P(PlainAndFirstEstimateJacobians, LinearChain, ::testing::Bool());
 
+// The window with a calibration block on a calibrated chain: online against the augmented
+// Kalman filter, lagged against its fixed-lag RTS, the states' blocks and the calibration's (its
+// estimate and covariance; the output keeps no cross-covariance).
+TEST(LinearChainWindow, CalibrationEqualsTheAugmentedKalmanFilterAndFixedLagRts) {
+  const Chain c = MakeChain(60, 20, 27, 14, true);
+  const AugmentedReference ref(c);
+  const SmootherOptions o = ChainOptions(false);
+  WindowReport rep;
+  const Trajectory t = smoothers::WindowOn(c.setup, o, nullptr, &rep);
+  EXPECT_EQ(rep.unusable_solves, 0);
+  const EarthModel& earth = *c.setup.earth;
+  const auto compare = [&](const EstimateEpoch& e, const Eigen::VectorXd& xr,
+                           const Eigen::MatrixXd& Pr, StateDiff* dx, double* dp, double* dc) {
+    Vector15d x;
+    Matrix15d P;
+    ToTangent(earth, e, &x, &P);
+    dx->Add(x, xr.head<15>());
+    *dp = std::max(*dp, CovarianceDifference(P, Pr.topLeftCorner<15, 15>()));
+    ASSERT_EQ(e.calibration.size(), 3);
+    ASSERT_EQ(e.calibration_P.rows(), 3);
+    const Eigen::Vector3d sc = Pr.bottomRightCorner<3, 3>().diagonal().cwiseSqrt();
+    *dc = std::max(*dc, (e.calibration - xr.tail<3>()).cwiseQuotient(sc).cwiseAbs().maxCoeff());
+    *dp = std::max(
+        *dp, (sc.cwiseInverse().asDiagonal() * (e.calibration_P - Pr.bottomRightCorner<3, 3>()) *
+              sc.cwiseInverse().asDiagonal())
+                 .cwiseAbs()
+                 .maxCoeff());
+  };
+  ASSERT_EQ(t.online.size(), c.setup.meas.size() + 1);
+  StateDiff dx;
+  double dp = 0.0, dc = 0.0;
+  for (const EstimateEpoch& e : t.online) {
+    const std::size_t k = NodeAt(c, e.t);
+    compare(e, ref.xf[k], ref.Pf[k], &dx, &dp, &dc);
+  }
+  std::printf(
+      "calibrated chain, online vs augmented Kalman filter: down %.2g m, the rest %.2g, "
+      "calibration %.2g sigma, covariance %.2g\n",
+      dx.down, dx.rest, dc, dp);
+  EXPECT_LT(dx.InTolerances(), 1.0);
+  EXPECT_LT(dc, kTolerance);
+  EXPECT_LT(dp, kTolerance);
+  ASSERT_EQ(t.epochs.size(), c.setup.meas.size() + 1);
+  dx = StateDiff();
+  dp = dc = 0.0;
+  for (const EstimateEpoch& e : t.epochs) {
+    const std::size_t k = NodeAt(c, e.t);
+    Eigen::VectorXd xr;
+    Eigen::MatrixXd Pr;
+    ref.Smoothed(k, LagEnd(c, k, o.window), &xr, &Pr);
+    compare(e, xr, Pr, &dx, &dp, &dc);
+  }
+  // The calibration is learnt (else the check would compare priors): its last sigma well below
+  // the prior's.
+  const Eigen::MatrixXd& Pl = ref.Pf.back();
+  double learnt = 0.0;
+  for (int i = 0; i < 3; ++i)
+    learnt = std::max(learnt, std::sqrt(Pl(15 + i, 15 + i)) / c.setup.calibration_sigma(i));
+  std::printf(
+      "calibrated chain, lagged vs augmented fixed-lag RTS: down %.2g m, the rest %.2g, "
+      "calibration %.2g sigma, covariance %.2g; last sigma / prior at most %.3f\n",
+      dx.down, dx.rest, dc, dp, learnt);
+  EXPECT_LT(dx.InTolerances(), 1.0);
+  EXPECT_LT(dc, kTolerance);
+  EXPECT_LT(dp, kTolerance);
+  EXPECT_LT(learnt, 0.5);
+}
+
 // An unusable solve (Ceres' evaluation failing, as at a NaN) at one epoch: reported, the
 // prediction kept there, every output finite, and the next epoch's solve back on the filter.
 TEST(LinearChainWindow, SurvivesAnUnusableSolve) {
@@ -484,6 +670,48 @@ TEST(LinearChainBatch, EqualsRtsOverTheWholeChain) {
   std::printf("batch vs RTS: down %.2g m, the rest %.2g, covariance %.2g\n", dx.down, dx.rest, dp);
   EXPECT_LT(dx.InTolerances(), 1.0) << "state against RTS";
   EXPECT_LT(dp, kTolerance) << "covariance against RTS";
+}
+
+// batch with the calibration block on the calibrated chain: RTS of the augmented state over the
+// whole chain, at every epoch (the one static estimate and its marginal covariance).
+TEST(LinearChainBatch, CalibrationEqualsTheAugmentedRts) {
+  const Chain c = MakeChain(60, 20, 27, 15, true);
+  const AugmentedReference ref(c);
+  BatchReport rep;
+  const Trajectory t = smoothers::BatchOn(c.setup, ChainOptions(false), {}, nullptr, &rep);
+  ASSERT_TRUE(rep.usable);
+  ASSERT_EQ(t.epochs.size(), c.setup.meas.size() + 1);
+  StateDiff dx;
+  double dp = 0.0, dc = 0.0;
+  for (const EstimateEpoch& e : t.epochs) {
+    const std::size_t k = NodeAt(c, e.t);
+    Eigen::VectorXd xr;
+    Eigen::MatrixXd Pr;
+    ref.Smoothed(k, c.setup.nodes.size() - 1, &xr, &Pr);
+    Vector15d x;
+    Matrix15d P;
+    ToTangent(*c.setup.earth, e, &x, &P);
+    dx.Add(x, xr.head<15>());
+    dp = std::max(dp, CovarianceDifference(P, Pr.topLeftCorner<15, 15>()));
+    ASSERT_EQ(e.calibration.size(), 3);
+    const Eigen::Vector3d sc = Pr.bottomRightCorner<3, 3>().diagonal().cwiseSqrt();
+    dc = std::max(dc, (e.calibration - xr.tail<3>()).cwiseQuotient(sc).cwiseAbs().maxCoeff());
+    dp = std::max(
+        dp, (sc.cwiseInverse().asDiagonal() * (e.calibration_P - Pr.bottomRightCorner<3, 3>()) *
+             sc.cwiseInverse().asDiagonal())
+                .cwiseAbs()
+                .maxCoeff());
+  }
+  std::printf(
+      "calibrated chain, batch vs augmented RTS: down %.2g m, the rest %.2g, calibration %.2g "
+      "sigma, covariance %.2g\n",
+      dx.down, dx.rest, dc, dp);
+  // Ceres' one sparse Cholesky solve of the bordered problem is less exact than the window's
+  // small ones (the states to 4.5e-10, the calibration to 1.5e-9 of its sigma, the same at a
+  // function tolerance of 1e-15): held to 1e-8 here.
+  EXPECT_LT(dx.InTolerances(), 1.0);
+  EXPECT_LT(dc, 10 * kTolerance);
+  EXPECT_LT(dp, kTolerance);
 }
 
 TEST(LinearChainCrlb, BoundsAreTheKalmanFilterAndRtsSigmas) {

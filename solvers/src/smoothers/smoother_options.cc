@@ -103,8 +103,8 @@ void BindSmootherOptions(SmootherOptions* o, OptionTable* t) {
             "re-integrate an IMU factor when its first state's accel bias moved more than this",
             0.0, inf, true);
   t->Number("relinearize_calibration", &o->relinearize_calibration, "prior sigma",
-            "batch: re-integrate an IMU factor when a calibration element moved more than this "
-            "fraction of its prior sigma",
+            "batch, window: re-integrate an IMU factor when a calibration element moved more than "
+            "this fraction of its prior sigma",
             0.0, inf, true);
   t->Bool("imu_bias_at_initial", &o->imu_bias_at_initial,
           "integrate every IMU factor at the initial bias estimate (else at its state's estimate)");
