@@ -538,6 +538,27 @@ TEST_P(LinearChain, WindowEqualsAKalmanFilterOnlineAndAFixedLagRtsLagged) {
 
 INSTANTIATE_TEST_SUITE_P(PlainAndFirstEstimateJacobians, LinearChain, ::testing::Bool());
 
+// An estimate of a calibrated chain against the augmented reference xr, Pr (15 + 3): the states
+// into *dx, the largest covariance difference (as correlations, the states' and c's blocks) into
+// *dp, c's largest difference in its sigmas into *dc.
+void CompareAugmented(const EarthModel& earth, const EstimateEpoch& e, const Eigen::VectorXd& xr,
+                      const Eigen::MatrixXd& Pr, StateDiff* dx, double* dp, double* dc) {
+  Vector15d x;
+  Matrix15d P;
+  ToTangent(earth, e, &x, &P);
+  dx->Add(x, xr.head<15>());
+  *dp = std::max(*dp, CovarianceDifference(P, Pr.topLeftCorner<15, 15>()));
+  ASSERT_EQ(e.calibration.size(), 3);
+  ASSERT_EQ(e.calibration_P.rows(), 3);
+  const Eigen::Vector3d sc = Pr.bottomRightCorner<3, 3>().diagonal().cwiseSqrt();
+  *dc = std::max(*dc, (e.calibration - xr.tail<3>()).cwiseQuotient(sc).cwiseAbs().maxCoeff());
+  *dp = std::max(
+      *dp, (sc.cwiseInverse().asDiagonal() * (e.calibration_P - Pr.bottomRightCorner<3, 3>()) *
+            sc.cwiseInverse().asDiagonal())
+               .cwiseAbs()
+               .maxCoeff());
+}
+
 // The window with a calibration block on a calibrated chain: online against the augmented
 // Kalman filter, lagged against its fixed-lag RTS, the states' blocks and the calibration's (its
 // estimate and covariance; the output keeps no cross-covariance).
@@ -549,29 +570,12 @@ TEST(LinearChainWindow, CalibrationEqualsTheAugmentedKalmanFilterAndFixedLagRts)
   const Trajectory t = smoothers::WindowOn(c.setup, o, nullptr, &rep);
   EXPECT_EQ(rep.unusable_solves, 0);
   const EarthModel& earth = *c.setup.earth;
-  const auto compare = [&](const EstimateEpoch& e, const Eigen::VectorXd& xr,
-                           const Eigen::MatrixXd& Pr, StateDiff* dx, double* dp, double* dc) {
-    Vector15d x;
-    Matrix15d P;
-    ToTangent(earth, e, &x, &P);
-    dx->Add(x, xr.head<15>());
-    *dp = std::max(*dp, CovarianceDifference(P, Pr.topLeftCorner<15, 15>()));
-    ASSERT_EQ(e.calibration.size(), 3);
-    ASSERT_EQ(e.calibration_P.rows(), 3);
-    const Eigen::Vector3d sc = Pr.bottomRightCorner<3, 3>().diagonal().cwiseSqrt();
-    *dc = std::max(*dc, (e.calibration - xr.tail<3>()).cwiseQuotient(sc).cwiseAbs().maxCoeff());
-    *dp = std::max(
-        *dp, (sc.cwiseInverse().asDiagonal() * (e.calibration_P - Pr.bottomRightCorner<3, 3>()) *
-              sc.cwiseInverse().asDiagonal())
-                 .cwiseAbs()
-                 .maxCoeff());
-  };
   ASSERT_EQ(t.online.size(), c.setup.meas.size() + 1);
   StateDiff dx;
   double dp = 0.0, dc = 0.0;
   for (const EstimateEpoch& e : t.online) {
     const std::size_t k = NodeAt(c, e.t);
-    compare(e, ref.xf[k], ref.Pf[k], &dx, &dp, &dc);
+    CompareAugmented(earth, e, ref.xf[k], ref.Pf[k], &dx, &dp, &dc);
   }
   std::printf(
       "calibrated chain, online vs augmented Kalman filter: down %.2g m, the rest %.2g, "
@@ -588,7 +592,7 @@ TEST(LinearChainWindow, CalibrationEqualsTheAugmentedKalmanFilterAndFixedLagRts)
     Eigen::VectorXd xr;
     Eigen::MatrixXd Pr;
     ref.Smoothed(k, LagEnd(c, k, o.window), &xr, &Pr);
-    compare(e, xr, Pr, &dx, &dp, &dc);
+    CompareAugmented(earth, e, xr, Pr, &dx, &dp, &dc);
   }
   // The calibration is learnt (else the check would compare priors): its last sigma well below
   // the prior's.
@@ -688,19 +692,7 @@ TEST(LinearChainBatch, CalibrationEqualsTheAugmentedRts) {
     Eigen::VectorXd xr;
     Eigen::MatrixXd Pr;
     ref.Smoothed(k, c.setup.nodes.size() - 1, &xr, &Pr);
-    Vector15d x;
-    Matrix15d P;
-    ToTangent(*c.setup.earth, e, &x, &P);
-    dx.Add(x, xr.head<15>());
-    dp = std::max(dp, CovarianceDifference(P, Pr.topLeftCorner<15, 15>()));
-    ASSERT_EQ(e.calibration.size(), 3);
-    const Eigen::Vector3d sc = Pr.bottomRightCorner<3, 3>().diagonal().cwiseSqrt();
-    dc = std::max(dc, (e.calibration - xr.tail<3>()).cwiseQuotient(sc).cwiseAbs().maxCoeff());
-    dp = std::max(
-        dp, (sc.cwiseInverse().asDiagonal() * (e.calibration_P - Pr.bottomRightCorner<3, 3>()) *
-             sc.cwiseInverse().asDiagonal())
-                .cwiseAbs()
-                .maxCoeff());
+    CompareAugmented(*c.setup.earth, e, xr, Pr, &dx, &dp, &dc);
   }
   std::printf(
       "calibrated chain, batch vs augmented RTS: down %.2g m, the rest %.2g, calibration %.2g "

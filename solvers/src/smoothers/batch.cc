@@ -314,16 +314,8 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
       t.epochs.push_back(smoothers::Output(earth, x[k].Get(), s.nodes[k].t, sigma[k]));
       continue;
     }
-    // The whole state's covariance in the filter's convention: the states' block mapped as
-    // Output maps it, the cross-covariance by the same Jacobian, the calibration's as it is.
-    Eigen::MatrixXd P(kErrorStateDim + m, kErrorStateDim + m);
-    P.topLeftCorner<kErrorStateDim, kErrorStateDim>() =
-        TangentCovarianceToFilter(earth, xs[k], sigma[k]);
-    const Eigen::MatrixXd cross = FilterFromTangentJacobian(earth, xs[k]) * cal_marginals.cross[k];
-    P.topRightCorner(kErrorStateDim, m) = cross;
-    P.bottomLeftCorner(m, kErrorStateDim) = cross.transpose();
-    P.bottomRightCorner(m, m) = cal_marginals.P;
-    t.epochs.push_back(ToEstimate(earth, xs[k], P, cal));
+    t.epochs.push_back(smoothers::OutputCalibrated(earth, x[k].Get(), s.nodes[k].t, sigma[k],
+                                                   cal_marginals.cross[k], cal_marginals.P, cal));
   }
   const auto t_cov = std::chrono::steady_clock::now();
   rep.setup_seconds = Seconds(t_rts, t_setup);

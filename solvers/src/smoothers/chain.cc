@@ -304,8 +304,10 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
     before = &row;
   }
   // Each node's mean rates (Node::w_ib_b_mean): over the rows of the kSmootherRateSpan centred
-  // on it, the row that holds its time left out, from running sums of the raw increments.
-  {
+  // on it, the row that holds its time left out, from running sums of the raw increments. Only
+  // the lever arm's and the time offset's regressors read them: the sums (56 bytes a row, half a
+  // gigabyte for a day at 100 Hz) are made only for those blocks.
+  if (HasMeasurementCalibration(s.layout)) {
     const std::size_t nr = d.imu.size();
     std::vector<Eigen::Vector3d> sum_w(nr + 1, Eigen::Vector3d::Zero()),
         sum_f(nr + 1, Eigen::Vector3d::Zero());
@@ -771,15 +773,24 @@ EstimateEpoch OutputCalibrated(const EarthModel& earth, const ImuState& s, TimeN
   const int m = static_cast<int>(c.size());
   if (P_tangent.rows() != N + m || P_tangent.cols() != N + m)
     throw std::logic_error("OutputCalibrated: the covariance is not (15 + m) square");
+  return OutputCalibrated(earth, s, t, Matrix15d(P_tangent.topLeftCorner<N, N>()),
+                          P_tangent.topRightCorner(N, m), P_tangent.bottomRightCorner(m, m), c);
+}
+
+EstimateEpoch OutputCalibrated(const EarthModel& earth, const ImuState& s, TimeNs t,
+                               const Matrix15d& P_xx, const Eigen::MatrixXd& P_xc,
+                               const Eigen::MatrixXd& P_cc, const Eigen::VectorXd& c) {
+  constexpr int N = kErrorStateDim;
+  const int m = static_cast<int>(c.size());
+  if (P_xc.rows() != N || P_xc.cols() != m || P_cc.rows() != m || P_cc.cols() != m)
+    throw std::logic_error("OutputCalibrated: blocks of the wrong size");
   const NominalState x = ToNominalState(earth, s, t);
   Eigen::MatrixXd P(N + m, N + m);
-  P.topLeftCorner<N, N>() =
-      TangentCovarianceToFilter(earth, x, Matrix15d(P_tangent.topLeftCorner<N, N>()));
-  const Eigen::MatrixXd cross =
-      FilterFromTangentJacobian(earth, x) * P_tangent.topRightCorner(N, m);
+  P.topLeftCorner<N, N>() = TangentCovarianceToFilter(earth, x, P_xx);
+  const Eigen::MatrixXd cross = FilterFromTangentJacobian(earth, x) * P_xc;
   P.topRightCorner(N, m) = cross;
   P.bottomLeftCorner(m, N) = cross.transpose();
-  P.bottomRightCorner(m, m) = P_tangent.bottomRightCorner(m, m);
+  P.bottomRightCorner(m, m) = P_cc;
   return ToEstimate(earth, x, P, c);
 }
 

@@ -41,7 +41,8 @@ struct Node {
   Eigen::Vector3d f_b_before = Eigen::Vector3d::Zero();
   /// The raw rates' mean over the rows of the kSmootherRateSpan centred on t, the row that holds
   /// t left out (rad/s, m/s^2; that row's if there are no others): the regressors of the time
-  /// offset and the lever arm (core/measurement_calibration.h).
+  /// offset and the lever arm (core/measurement_calibration.h). Zero unless the layout has one
+  /// of those blocks (nothing else reads them).
   Eigen::Vector3d w_ib_b_mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_b_mean = Eigen::Vector3d::Zero();
 };
@@ -266,6 +267,10 @@ EstimateEpoch Output(const EarthModel& earth, const ImuState& s, TimeNs t,
 /// Output maps them, the calibration's as it is.
 EstimateEpoch OutputCalibrated(const EarthModel& earth, const ImuState& s, TimeNs t,
                                const Eigen::MatrixXd& P_tangent, const Eigen::VectorXd& c);
+/// The same from its blocks: the states' (tangent), cov(x, c) (tangent, 15 x m) and c's.
+EstimateEpoch OutputCalibrated(const EarthModel& earth, const ImuState& s, TimeNs t,
+                               const Matrix15d& P_xx, const Eigen::MatrixXd& P_xc,
+                               const Eigen::MatrixXd& P_cc, const Eigen::VectorXd& c);
 
 /// The Problem options both smoothers use: the caller owns cost functions, losses and manifolds.
 ceres::Problem::Options ProblemOptions(bool fast_removal);

@@ -8,6 +8,36 @@
 #include "chain.h"
 
 namespace seanav::smoothers {
+namespace {
+
+// The prior's square root from the marginal information Hm and gradient gm (n x n, n): an
+// eigen-decomposition of the diagonally scaled information, Hm = D Hs D, D = diag(Hm)^1/2,
+// Hs = V L V^T, so J = L^1/2 V^T D and r0 = L^-1/2 V^T D^-1 gm; directions below 1e-12 of the
+// largest eigenvalue dropped. Fixed-size (15) or dynamic.
+template <class Matrix, class Vector>
+MarginalPrior SquareRoot(const Matrix& Hm, const Vector& gm) {
+  const int n = static_cast<int>(Hm.rows());
+  const Vector dm = Hm.diagonal().cwiseMax(1e-300).cwiseSqrt();
+  const Matrix Hs = dm.cwiseInverse().asDiagonal() * Hm * dm.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Matrix> eig(Hs);
+  const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  int kept = 0;
+  for (int i = 0; i < n; ++i) kept += eig.eigenvalues()(i) > floor;
+  MarginalPrior out;
+  out.J.resize(kept, n);
+  out.r0.resize(kept);
+  const Vector gs = gm.cwiseQuotient(dm);
+  for (int i = 0, row = 0; i < n; ++i) {
+    const double lambda = eig.eigenvalues()(i);
+    if (!(lambda > floor)) continue;
+    out.J.row(row) = std::sqrt(lambda) * eig.eigenvectors().col(i).transpose() * dm.asDiagonal();
+    out.r0(row) = eig.eigenvectors().col(i).dot(gs) / std::sqrt(lambda);
+    ++row;
+  }
+  return out;
+}
+
+}  // namespace
 
 MarginalPrior MarginalizeFirst(const PairInformation& H, const PairGradient& g) {
   constexpr int N = kErrorStateDim;
@@ -16,26 +46,7 @@ MarginalPrior MarginalizeFirst(const PairInformation& H, const PairGradient& g) 
   Matrix15d Hm = H.bottomRightCorner<N, N>() - H10 * H00inv * H10.transpose();
   Hm = 0.5 * (Hm + Hm.transpose());
   const Vector15d gm = g.tail<N>() - H10 * H00inv * g.head<N>();
-  // Square root by eigen-decomposition of the diagonally scaled information: Hm = D Hs D,
-  // D = diag(Hm)^1/2, Hs = V L V^T, so J = L^1/2 V^T D and r0 = L^-1/2 V^T D^-1 gm.
-  const Vector15d dm = Hm.diagonal().cwiseMax(1e-300).cwiseSqrt();
-  const Matrix15d Hs = dm.cwiseInverse().asDiagonal() * Hm * dm.cwiseInverse().asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Matrix15d> eig(Hs);
-  const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-  int kept = 0;
-  for (int i = 0; i < N; ++i) kept += eig.eigenvalues()(i) > floor;
-  MarginalPrior out;
-  out.J.resize(kept, N);
-  out.r0.resize(kept);
-  const Vector15d gs = gm.cwiseQuotient(dm);
-  for (int i = 0, row = 0; i < N; ++i) {
-    const double lambda = eig.eigenvalues()(i);
-    if (!(lambda > floor)) continue;
-    out.J.row(row) = std::sqrt(lambda) * eig.eigenvectors().col(i).transpose() * dm.asDiagonal();
-    out.r0(row) = eig.eigenvectors().col(i).dot(gs) / std::sqrt(lambda);
-    ++row;
-  }
-  return out;
+  return SquareRoot(Hm, gm);
 }
 
 MarginalPrior MarginalizeFirst(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int n0) {
@@ -47,25 +58,7 @@ MarginalPrior MarginalizeFirst(const Eigen::MatrixXd& H, const Eigen::VectorXd& 
   Eigen::MatrixXd Hm = H.bottomRightCorner(n, n) - H10 * H00inv * H10.transpose();
   Hm = 0.5 * (Hm + Hm.transpose());
   const Eigen::VectorXd gm = g.tail(n) - H10 * (H00inv * g.head(n0));
-  // The square root as the fixed-size version takes it (above).
-  const Eigen::VectorXd dm = Hm.diagonal().cwiseMax(1e-300).cwiseSqrt();
-  const Eigen::MatrixXd Hs = dm.cwiseInverse().asDiagonal() * Hm * dm.cwiseInverse().asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Hs);
-  const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-  int kept = 0;
-  for (int i = 0; i < n; ++i) kept += eig.eigenvalues()(i) > floor;
-  MarginalPrior out;
-  out.J.resize(kept, n);
-  out.r0.resize(kept);
-  const Eigen::VectorXd gs = gm.cwiseQuotient(dm);
-  for (int i = 0, row = 0; i < n; ++i) {
-    const double lambda = eig.eigenvalues()(i);
-    if (!(lambda > floor)) continue;
-    out.J.row(row) = std::sqrt(lambda) * eig.eigenvectors().col(i).transpose() * dm.asDiagonal();
-    out.r0(row) = eig.eigenvectors().col(i).dot(gs) / std::sqrt(lambda);
-    ++row;
-  }
-  return out;
+  return SquareRoot(Hm, gm);
 }
 
 }  // namespace seanav::smoothers

@@ -337,12 +337,8 @@ class Window {
       const TimeNs tj = s_.nodes[win_[j].node].t;
       if (!s_.nodes[win_[j].node].key) {
         if (m_ > 0) {
-          Eigen::MatrixXd P(kErrorStateDim + m_, kErrorStateDim + m_);
-          P.topLeftCorner<kErrorStateDim, kErrorStateDim>() = sigma[j];
-          P.topRightCorner(kErrorStateDim, m_) = cal_marginals.cross[j];
-          P.bottomLeftCorner(m_, kErrorStateDim) = cal_marginals.cross[j].transpose();
-          P.bottomRightCorner(m_, m_) = cal_marginals.P;
-          t.epochs.push_back(smoothers::OutputCalibrated(earth, win_[j].x.Get(), tj, P, cal_));
+          t.epochs.push_back(smoothers::OutputCalibrated(
+              earth, win_[j].x.Get(), tj, sigma[j], cal_marginals.cross[j], cal_marginals.P, cal_));
         } else {
           t.epochs.push_back(smoothers::Output(earth, win_[j].x.Get(), tj, sigma[j]));
         }
@@ -534,24 +530,7 @@ class Window {
       H += l.J.transpose() * l.J;
       g += l.g;
     }
-    const smoothers::MarginalPrior prior = smoothers::MarginalizeFirst(H, g);
-    // Remove the oldest state's factors and blocks.
-    for (auto& f : front.unary) problem_->RemoveResidualBlock(f->id);
-    problem_->RemoveResidualBlock(front.motion->id);
-    for (int b = 0; b < 5; ++b) problem_->RemoveParameterBlock(front.x.block(b));
-    win_.pop_front();
-    // The prior on the new oldest state, linearized at its current value.
-    Slot& next = win_.front();
-    std::vector<factors::MarginalizationFactor::Block> blocks(5);
-    const int sizes[5] = {3, 4, 3, 3, 3};
-    for (int b = 0; b < 5; ++b) {
-      blocks[static_cast<std::size_t>(b)].x_lin.assign(next.x.block(b), next.x.block(b) + sizes[b]);
-      blocks[static_cast<std::size_t>(b)].manifold = b == 1 ? &quaternion_ : nullptr;
-    }
-    auto f = std::make_unique<Factor>();
-    f->cost.reset(factors::MarginalizationFactor::Create(std::move(blocks), prior.r0, prior.J));
-    AddUnary(0, std::move(f));
-    HoldFirstEstimates();
+    ReplaceFrontByPrior(smoothers::MarginalizeFirst(H, g));
   }
 
   // MarginalizeFront with calibration blocks: the linearized cost of the oldest state's factors
@@ -587,37 +566,46 @@ class Window {
       problem_->RemoveResidualBlock(cal_prior_id_);
       cal_prior_id_ = nullptr;
     }
-    const smoothers::MarginalPrior prior = smoothers::MarginalizeFirst(H, g, N);
+    ReplaceFrontByPrior(smoothers::MarginalizeFirst(H, g, N));
+  }
+
+  // Removes the oldest state's factors and blocks and leaves `prior` on the new oldest state (and
+  // on c, with calibration blocks), linearized at their current values. Its rows go in factors of
+  // at most kMaxResiduals (the smoothers' fixed-capacity linearization; the same sum of squares):
+  // one without calibration.
+  void ReplaceFrontByPrior(const smoothers::MarginalPrior& prior) {
+    Slot& front = win_.front();
     for (auto& f : front.unary) problem_->RemoveResidualBlock(f->id);
     problem_->RemoveResidualBlock(front.motion->id);
     for (int b = 0; b < 5; ++b) problem_->RemoveParameterBlock(front.x.block(b));
     win_.pop_front();
     Slot& next = win_.front();
-    std::vector<factors::MarginalizationFactor::Block> blocks(6);
+    std::vector<factors::MarginalizationFactor::Block> blocks(m_ > 0 ? 6 : 5);
     const int sizes[5] = {3, 4, 3, 3, 3};
     for (int b = 0; b < 5; ++b) {
       blocks[static_cast<std::size_t>(b)].x_lin.assign(next.x.block(b), next.x.block(b) + sizes[b]);
       blocks[static_cast<std::size_t>(b)].manifold = b == 1 ? &quaternion_ : nullptr;
     }
-    blocks[5].x_lin.assign(cal_.data(), cal_.data() + m_);
-    // Its rows in factors of at most kMaxResiduals (the smoothers' fixed-capacity linearization):
-    // the same sum of squares.
+    if (m_ > 0) blocks[5].x_lin.assign(cal_.data(), cal_.data() + m_);
     const int rows = static_cast<int>(prior.r0.size());
-    for (int r = 0; r < rows; r += smoothers::kMaxResiduals) {
+    std::size_t added = 0;
+    int r = 0;
+    do {  // at least one factor: an empty prior is refused by Create
       const int nr = std::min(smoothers::kMaxResiduals, rows - r);
       auto f = std::make_unique<Factor>();
       f->cost.reset(factors::MarginalizationFactor::Create(blocks, prior.r0.segment(r, nr),
                                                            prior.J.middleRows(r, nr)));
-      f->reads_c = true;
+      f->reads_c = m_ > 0;
       AddUnary(0, std::move(f));
-    }
-    HoldFirstEstimates(rows == 0 ? 0 : (rows - 1) / smoothers::kMaxResiduals + 1);
+      ++added;
+    } while ((r += smoothers::kMaxResiduals) < rows);
+    HoldFirstEstimates(added);
   }
 
   // With first-estimate Jacobians: the new oldest state's factors other than its new
   // marginalization factors (the last `prior_factors` unaries) hold the Jacobians of its blocks at
   // their current values from now on (the calibration's are not held).
-  void HoldFirstEstimates(std::size_t prior_factors = 1) {
+  void HoldFirstEstimates(std::size_t prior_factors) {
     const int sizes[5] = {3, 4, 3, 3, 3};
     if (o_.first_estimate_jacobians) {
       // The new oldest state's other factors: Jacobians of its blocks held at x_lin from now on

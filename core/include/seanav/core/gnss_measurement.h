@@ -18,19 +18,20 @@
 
 namespace seanav {
 
-template <typename T>
+// The lever arm l_b a constant (double) or, with the lever_arm block, of the state's scalar.
+template <typename T, typename L = double>
 Eigen::Matrix<T, 3, 1> AntennaPosition(const Eigen::Matrix<T, 3, 1>& p_w,
                                        const Eigen::Matrix<T, 3, 3>& R_wb,
-                                       const Eigen::Vector3d& l_b) {
-  return p_w + R_wb * l_b.cast<T>();
+                                       const Eigen::Matrix<L, 3, 1>& l_b) {
+  return p_w + R_wb * l_b.template cast<T>();
 }
 
-template <typename T>
+template <typename T, typename L = double>
 Eigen::Matrix<T, 3, 1> AntennaVelocity(const Eigen::Matrix<T, 3, 1>& v_w,
                                        const Eigen::Matrix<T, 3, 3>& R_wb,
                                        const Eigen::Matrix<T, 3, 1>& w_eb_b,
-                                       const Eigen::Vector3d& l_b) {
-  return v_w + R_wb * w_eb_b.cross(l_b.cast<T>());
+                                       const Eigen::Matrix<L, 3, 1>& l_b) {
+  return v_w + R_wb * w_eb_b.cross(l_b.template cast<T>());
 }
 
 /// The filter's view of one GNSS fix: innovation y = z - h(x_est) in NED at the predicted
@@ -71,7 +72,7 @@ struct GnssPositionFunctor : MeasurementFunctor<3> {
   template <typename T>
   Eigen::Matrix<T, 3, 1> Predict(const StateView<T>& x, const MeasurementContext&,
                                  const Eigen::Matrix<T, 3, 1>& dl_b) const {
-    return x.p_w + x.R_wb * (l_b.cast<T>() + dl_b);
+    return AntennaPosition<T>(x.p_w, x.R_wb, Eigen::Matrix<T, 3, 1>(l_b.cast<T>() + dl_b));
   }
   template <typename T>
   Eigen::Matrix<T, 3, 1> Innovation(const Eigen::Vector3d& z_w, const Eigen::Matrix<T, 3, 1>& h,
@@ -87,19 +88,21 @@ struct GnssVelocityFunctor : MeasurementFunctor<3> {
   Eigen::Vector3d l_b = Eigen::Vector3d::Zero();  ///< lever arm, IMU to antenna, in b (m)
   template <typename T>
   Eigen::Matrix<T, 3, 1> Predict(const StateView<T>& x, const MeasurementContext& c) const {
-    const Eigen::Matrix<T, 3, 1> w_eb_b =
-        (c.w_ib_b.cast<T>() - (x.b_g - c.bias_removed.gyro.cast<T>())) -
-        x.R_wb.transpose() * c.w_ie_w.cast<T>();
-    return AntennaVelocity<T>(x.v_w, x.R_wb, w_eb_b, l_b);
+    return AntennaVelocity<T>(x.v_w, x.R_wb, EarthRelativeRate(x, c), l_b);
   }
   /// With the lever arm l_b + dl_b (the lever_arm block's correction).
   template <typename T>
   Eigen::Matrix<T, 3, 1> Predict(const StateView<T>& x, const MeasurementContext& c,
                                  const Eigen::Matrix<T, 3, 1>& dl_b) const {
-    const Eigen::Matrix<T, 3, 1> w_eb_b =
-        (c.w_ib_b.cast<T>() - (x.b_g - c.bias_removed.gyro.cast<T>())) -
-        x.R_wb.transpose() * c.w_ie_w.cast<T>();
-    return x.v_w + x.R_wb * w_eb_b.cross(Eigen::Matrix<T, 3, 1>(l_b.cast<T>() + dl_b));
+    return AntennaVelocity<T>(x.v_w, x.R_wb, EarthRelativeRate(x, c),
+                              Eigen::Matrix<T, 3, 1>(l_b.cast<T>() + dl_b));
+  }
+  /// w_eb_b from the context's gyro rate at the state's bias.
+  template <typename T>
+  static Eigen::Matrix<T, 3, 1> EarthRelativeRate(const StateView<T>& x,
+                                                  const MeasurementContext& c) {
+    return (c.w_ib_b.cast<T>() - (x.b_g - c.bias_removed.gyro.cast<T>())) -
+           x.R_wb.transpose() * c.w_ie_w.cast<T>();
   }
   template <typename T>
   Eigen::Matrix<T, 3, 1> Innovation(const Eigen::Vector3d& z_n, const Eigen::Matrix<T, 3, 1>& h,
