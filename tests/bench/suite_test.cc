@@ -3,6 +3,7 @@
 #include "seanav/bench/suite.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <random>
 #include <set>
+#include <string>
 
 #include "seanav/bench/baselines.h"
 #include "seanav/bench/results.h"
@@ -23,7 +25,8 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kScenarios{std::string(SEANAV_SOURCE_DIR) + "/data/scenarios"};
 
 std::string Write(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("seanav_suite_test_" + name + ".yaml");
+  const fs::path p = fs::temp_directory_path() /
+                     ("seanav_suite_test_" + name + "_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(p) << text;
   return p.string();
 }

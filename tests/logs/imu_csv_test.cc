@@ -5,10 +5,12 @@
 #include "seanav/logs/imu_csv.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "seanav/core/csv.h"
 
@@ -19,7 +21,8 @@ namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
 std::string Write(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("seanav_imu_csv_test_" + name);
+  const fs::path p = fs::temp_directory_path() /
+                     ("seanav_imu_csv_test_" + std::to_string(::getpid()) + "_" + name);
   std::ofstream(p, std::ios::binary) << text;
   return p.string();
 }

@@ -5,10 +5,12 @@
 #include "seanav/logs/rtklib_pos.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "seanav/core/csv.h"
 #include "seanav/core/earth.h"
@@ -25,7 +27,8 @@ const char* kHeader =
     "sdve    sdvu   sdvne   sdveu   sdvun\n";
 
 std::string Write(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("seanav_pos_test_" + name + ".pos");
+  const fs::path p = fs::temp_directory_path() /
+                     ("seanav_pos_test_" + name + "_" + std::to_string(::getpid()) + ".pos");
   std::ofstream(p) << text;
   return p.string();
 }

@@ -3,10 +3,12 @@
 #include "seanav/logs/rtklib_tag.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "seanav/core/csv.h"
 
@@ -41,7 +43,8 @@ std::string TagFile(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& 
 }
 
 std::string Write(const std::string& name, const std::string& bytes) {
-  const fs::path p = fs::temp_directory_path() / ("seanav_tag_test_" + name + ".tag");
+  const fs::path p = fs::temp_directory_path() /
+                     ("seanav_tag_test_" + name + "_" + std::to_string(::getpid()) + ".tag");
   std::ofstream(p, std::ios::binary) << bytes;
   return p.string();
 }

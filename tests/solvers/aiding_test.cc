@@ -10,11 +10,13 @@
 #include "seanav/solvers/aiding.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "seanav/eval/dropped.h"
 #include "seanav/eval/errors.h"
@@ -28,7 +30,8 @@ namespace {
 namespace fs = std::filesystem;
 
 sim::Scenario FromYaml(const std::string& name, const std::string& yaml) {
-  const fs::path p = fs::temp_directory_path() / ("seanav_aiding_" + name + ".yaml");
+  const fs::path p = fs::temp_directory_path() /
+                     ("seanav_aiding_" + name + "_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(p) << yaml;
   return sim::LoadScenario(p.string());
 }
