@@ -203,6 +203,40 @@ TEST(RealisticImu, GaussMarkovBiasHasItsSigmaAndTimeConstant) {
   EXPECT_NEAR(rho, std::exp(-1.0), 0.08);
 }
 
+// What realistic mode states of a Gauss-Markov bias (StatedBiasInstability): its Allan bump read
+// as a floor. Against the Allan deviation of simulated data (consumer's 30 deg/h, 100 s; 24 h at
+// 1 Hz, three axes: at the peak, 1.9 tau, 450 clusters, a sampling error of 3.3% per axis).
+TEST(RealisticImu, StatedBiasInstabilityReadsTheGaussMarkovPeak) {
+  EXPECT_EQ(StatedBiasInstability(2e-5, GaussMarkovParams{}), 2e-5);
+  const GaussMarkovParams gm{30.0 * M_PI / 180.0 / 3600.0, 100.0};
+  RealisticImuParams r;
+  r.gyro_bias_gm = gm;
+  const double dt = 1.0;
+  RealisticImuErrors e(ImuNoiseParams{}, r, dt, 11);
+  const int N = 86'400;
+  std::vector<Eigen::Vector3d> gyro(static_cast<std::size_t>(N));
+  for (auto& w : gyro) w = e.Apply(ImuSample{}).w_b;
+  double peak = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const AllanCurve c = OverlappingAllanDeviation(Axis(gyro, i), dt);
+    std::size_t j = 0;  // the tau nearest the closed form's peak, 1.894 tau
+    for (std::size_t k = 0; k < c.tau.size(); ++k)
+      if (std::abs(std::log(c.tau[k] / (1.894 * gm.tau))) <
+          std::abs(std::log(c.tau[j] / (1.894 * gm.tau))))
+        j = k;
+    peak += c.adev[j] / 3.0;
+  }
+  const double stated = StatedBiasInstability(0.0, gm);
+  std::printf(
+      "[figure] Gauss-Markov bias 30 deg/h, 100 s: Allan peak %.4e rad/s from data, stated B "
+      "%.4e (0.664 B = %.4e); with B = 20 deg/h stated %.2f deg/h\n",
+      peak, stated, 0.664 * stated,
+      StatedBiasInstability(20.0 * M_PI / 180.0 / 3600.0, gm) * 180.0 / M_PI * 3600.0);
+  EXPECT_NEAR(stated / gm.sigma, 0.9298, 1e-3);
+  EXPECT_NEAR(peak / (0.664 * stated), 1.0, 0.1);
+  EXPECT_NEAR(StatedBiasInstability(3e-5, gm), std::hypot(3e-5, stated), 1e-15);
+}
+
 std::string ScenarioPath(const std::string& name) {
   return std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/" + name + ".yaml";
 }

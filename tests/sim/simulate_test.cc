@@ -4,15 +4,20 @@
 #include "seanav/sim/simulate.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "seanav/core/csv.h"
 #include "seanav/core/mechanization.h"
+#include "seanav/sim/provenance.h"
 
 namespace seanav::sim {
 namespace {
@@ -213,6 +218,71 @@ TEST(Simulate, UnknownModelOrGradeIsRefused) {
   so.model = "matched";
   so.imu_grade = "nonsense";
   EXPECT_THROW(Simulate(sc, so), std::invalid_argument);
+}
+
+// imu.realistic_off: a term switched off is neither drawn nor stated; the others are as without
+// it. Consumer grade, whose gyro bias has a Gauss-Markov part: off, the stated bias instability
+// is the flicker terms' B alone.
+TEST(Simulate, RealisticOffRemovesATermFromTheDrawsAndTheStatement) {
+  Scenario sc = LoadScenario(ScenarioPath("paper_turn"));
+  SimulationOptions so;
+  so.model = "realistic";
+  so.imu_grade = "consumer";
+  const Dataset all = Simulate(sc, so);
+  sc.realistic_off = {"scale_factor", "gauss_markov"};
+  const Dataset off = Simulate(sc, so);
+  const RealisticImuParams r = ImuGradePreset("consumer").realistic;
+  EXPECT_EQ(all.info.imu_unmodelled.gyro_scale, r.gyro_scale_sigma);
+  EXPECT_EQ(off.info.imu_unmodelled.gyro_scale, 0.0);
+  EXPECT_EQ(off.info.imu_unmodelled.accel_scale, 0.0);
+  EXPECT_EQ(off.info.imu_unmodelled.accel_misalignment, r.accel_misalignment_sigma);
+  EXPECT_GT(all.info.imu_unmodelled.gyro_bias_instability, 1.5 * r.gyro_bias_instability);
+  EXPECT_EQ(off.info.imu_unmodelled.gyro_bias_instability, r.gyro_bias_instability);
+  const Provenance pa = ReadProvenance(all.info), po = ReadProvenance(off.info);
+  EXPECT_GT(pa.drawn.gyro_scale.norm(), 0.0);
+  EXPECT_EQ(po.drawn.gyro_scale.norm(), 0.0);
+  EXPECT_EQ(po.drawn.accel_scale.norm(), 0.0);
+  EXPECT_EQ(po.imu.gyro_bias_gm.sigma, 0.0);
+  // The draws after the scale factors keep their values: the misalignment is the same.
+  EXPECT_EQ(po.drawn.accel_misalignment, pa.drawn.accel_misalignment);
+  sc.realistic_off = {"tides"};
+  try {
+    (void)Simulate(sc, so);
+    ADD_FAILURE() << "an unknown term was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("known: scale_factor"), std::string::npos) << e.what();
+  }
+}
+
+// The scenario key: names read from the file, an unknown one refused with the file and line.
+TEST(Simulate, RealisticOffIsReadFromTheScenarioFile) {
+  std::ifstream in(ScenarioPath("paper_turn"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string base = text.str();
+  const std::string line = "imu: {rate_hz: 100}";
+  ASSERT_NE(base.find(line), std::string::npos);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("seanav_realistic_off_" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  const auto with = [&](const std::string& imu) {
+    std::string s = base;
+    s.replace(s.find(line), line.size(), imu);
+    std::ofstream(path) << s;
+  };
+  with("imu: {rate_hz: 100, realistic_off: [gauss_markov, quantization]}");
+  EXPECT_EQ(LoadScenario(path).realistic_off,
+            (std::vector<std::string>{"gauss_markov", "quantization"}));
+  with("imu: {rate_hz: 100, realistic_off: [gauss_markov, tides]}");
+  try {
+    (void)LoadScenario(path);
+    ADD_FAILURE() << "an unknown term was accepted";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path + ":13"), std::string::npos) << m;
+    EXPECT_NE(m.find("unknown realistic term 'tides'"), std::string::npos) << m;
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(Simulate, CacheGivesTheSameBytes) {

@@ -104,8 +104,21 @@ Scenario LoadScenario(const std::string& path) {
     if (s.initial_speed < 0.0) r.Fail(ini["speed_m_s"], "initial.speed_m_s: expected >= 0");
   }
   if (const YAML::Node imu = root["imu"]) {
-    r.Keys(imu, "imu", {"rate_hz"});
+    r.Keys(imu, "imu", {"rate_hz", "realistic_off"});
     s.imu_rate_hz = r.Number(imu, "rate_hz", "imu", 100.0);
+    if (const YAML::Node off = imu["realistic_off"]) {
+      if (!off.IsSequence()) r.Fail(off, "imu.realistic_off: expected a list of term names");
+      for (std::size_t i = 0; i < off.size(); ++i) {
+        const std::string name = off[i].as<std::string>();
+        RealisticImuParams probe;
+        try {
+          SwitchOffRealisticTerm(name, &probe);
+        } catch (const std::invalid_argument& e) {
+          r.Fail(off[i], std::string("imu.realistic_off: ") + e.what());
+        }
+        s.realistic_off.push_back(name);
+      }
+    }
   }
   if (const YAML::Node g = root["gnss"]) {
     r.Keys(g, "gnss",

@@ -108,6 +108,35 @@ ImuGrade ImuGradePreset(const std::string& name) {
   return g;
 }
 
+const std::vector<std::string>& RealisticTermNames() {
+  static const std::vector<std::string> names = {
+      "scale_factor", "misalignment",     "vertical_coupling", "g_sensitivity",
+      "gauss_markov", "bias_instability", "quantization"};
+  return names;
+}
+
+void SwitchOffRealisticTerm(const std::string& name, RealisticImuParams* r) {
+  if (name == "scale_factor") {
+    r->gyro_scale_sigma = r->accel_scale_sigma = 0.0;
+  } else if (name == "misalignment") {
+    r->gyro_misalignment_sigma = r->accel_misalignment_sigma = 0.0;
+  } else if (name == "vertical_coupling") {
+    r->accel_vertical_coupling_sigma = 0.0;
+  } else if (name == "g_sensitivity") {
+    r->gyro_g_sensitivity_sigma = 0.0;
+  } else if (name == "gauss_markov") {
+    r->gyro_bias_gm.sigma = r->accel_bias_gm.sigma = 0.0;
+  } else if (name == "bias_instability") {
+    r->gyro_bias_instability = r->accel_bias_instability = 0.0;
+  } else if (name == "quantization") {
+    r->gyro_quantization = r->accel_quantization = 0.0;
+  } else {
+    std::string known;
+    for (const std::string& n : RealisticTermNames()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown realistic term '" + name + "' (known: " + known + ")");
+  }
+}
+
 std::string RealisticImuParams::Validate() const {
   const double all[] = {gyro_scale_sigma,
                         accel_scale_sigma,
@@ -134,6 +163,23 @@ double GaussMarkovAllanVariance(double sigma, double tau, double T) {
   const double q = 2.0 * sigma * sigma / tau;
   const double x = T / tau;
   return q * tau * tau / T * (1.0 - (3.0 - 4.0 * std::exp(-x) + std::exp(-2.0 * x)) / (2.0 * x));
+}
+
+double StatedBiasInstability(double B, const GaussMarkovParams& gm) {
+  if (!(gm.sigma > 0.0)) return B;
+  // The peak of the Gauss-Markov Allan deviation, 0.6174 sigma at T = 1.894 tau: golden-section
+  // search in x = T / tau (the curve has one maximum), for unit sigma and tau.
+  double a = 0.5, b = 8.0;
+  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 60; ++i) {
+    const double x1 = b - r * (b - a), x2 = a + r * (b - a);
+    if (GaussMarkovAllanVariance(1.0, 1.0, x1) > GaussMarkovAllanVariance(1.0, 1.0, x2))
+      b = x2;
+    else
+      a = x1;
+  }
+  const double peak = std::sqrt(GaussMarkovAllanVariance(1.0, 1.0, 0.5 * (a + b)));
+  return std::hypot(B, gm.sigma * peak / 0.664);
 }
 
 FlickerBias::FlickerBias(double B, double tau_min, double tau_max) {

@@ -40,8 +40,10 @@ ImuUnmodelledErrors StatedErrors(const RealisticImuParams& r) {
   u.accel_misalignment = r.accel_misalignment_sigma;
   u.accel_vertical_coupling = r.accel_vertical_coupling_sigma;
   u.gyro_g_sensitivity = r.gyro_g_sensitivity_sigma;
-  u.gyro_bias_instability = r.gyro_bias_instability;
-  u.accel_bias_instability = r.accel_bias_instability;
+  // The bias instability an Allan plot of the sensor shows: the flicker-like terms' and the
+  // Gauss-Markov bias's together (a datasheet has no separate line for the latter).
+  u.gyro_bias_instability = StatedBiasInstability(r.gyro_bias_instability, r.gyro_bias_gm);
+  u.accel_bias_instability = StatedBiasInstability(r.accel_bias_instability, r.accel_bias_gm);
   return u;
 }
 
@@ -80,7 +82,10 @@ Dataset Simulate(const Scenario& sc, const SimulationOptions& opt) {
 Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
   const Scenario& sc = cache.scenario();
   if (const std::string e = opt.Validate(); !e.empty()) throw std::invalid_argument(e);
-  const ImuGrade grade = ImuGradePreset(opt.imu_grade);
+  ImuGrade grade = ImuGradePreset(opt.imu_grade);
+  // The scenario's error budget: terms of the realistic part switched off (in realistic and
+  // calibration mode, from what is drawn and from what the data set states).
+  for (const std::string& term : sc.realistic_off) SwitchOffRealisticTerm(term, &grade.realistic);
   const Truth& truth = cache.truth();
   const EarthModel& earth = truth.earth();
 

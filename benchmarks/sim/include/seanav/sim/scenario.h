@@ -44,6 +44,9 @@ struct Scenario {
   double initial_speed = 0.0;    ///< m/s
   double initial_heading = 0.0;  ///< rad
   double imu_rate_hz = 100.0;
+  /// Terms of the grade's realistic part switched off (scenario key imu.realistic_off; names
+  /// from RealisticTermNames(), docs/sensors.md): an error budget, one term at a time.
+  std::vector<std::string> realistic_off;
   GnssSetup gnss;  ///< receiver: rate, lever arm, nominal sigmas (as in the data set)
   GnssErrorParams
       gnss_errors;  ///< realistic-mode GNSS errors and outages (scenario key gnss.errors)

@@ -62,6 +62,14 @@ struct RealisticImuParams {
   std::string Validate() const;
 };
 
+/// The realistic terms a scenario can switch off (imu.realistic_off): scale_factor,
+/// misalignment, vertical_coupling, g_sensitivity, gauss_markov, bias_instability,
+/// quantization; each names both sensors' terms of that kind.
+const std::vector<std::string>& RealisticTermNames();
+/// Sets the sigmas of the term `name` (RealisticTermNames) to zero in r; throws
+/// std::invalid_argument naming the known terms for any other name.
+void SwitchOffRealisticTerm(const std::string& name, RealisticImuParams* r);
+
 /// A named IMU grade. `matched` holds the model-matched parameters, which are also what the
 /// estimators are told (dataset.yaml) in both modes; `realistic` the further error terms.
 struct ImuGrade {
@@ -97,6 +105,14 @@ class FlickerBias {
 /// constant tau at averaging time T: (q tau^2 / T) [1 - tau/(2T) (3 - 4 e^(-T/tau) + e^(-2T/tau))],
 /// q = 2 sigma^2 / tau (IEEE Std 952-1997, Annex C; El-Sheimy et al. 2008, Eq. 19).
 double GaussMarkovAllanVariance(double sigma, double tau, double T);
+
+/// The bias instability a datasheet states for a bias made of the flicker-like terms of
+/// instability B and a first-order Gauss-Markov term gm (rad/s or m/s^2): sqrt(B^2 + B_gm^2),
+/// where B_gm reads the Gauss-Markov term's Allan bump as a floor, its peak over 0.664
+/// (0.6174 sigma at T = 1.894 tau, so B_gm = 0.9298 sigma). Exactly B without the Gauss-Markov
+/// term. What the simulator tells the estimators in realistic mode: their bias-instability
+/// noise then covers the drift of both parts, as an Allan plot of the sensor would show it.
+double StatedBiasInstability(double B, const GaussMarkovParams& gm);
 
 /// Adds the realistic errors to perfect IMU rows, one row after another.
 class RealisticImuErrors {
