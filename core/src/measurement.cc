@@ -1,5 +1,7 @@
 #include "seanav/core/measurement.h"
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "seanav/core/earth.h"
@@ -33,6 +35,35 @@ MeasurementContext MakeContext(const EarthModel& earth, const ImuState& s,
     c.w_ie_w = Eigen::Vector3d(0.0, 0.0, earth::wgs84::kOmegaIe);
   }
   return c;
+}
+
+void SetInputNoise(double gyro_noise, double accel_noise, double dt, MeasurementContext* c) {
+  if (!(dt > 0.0)) return;
+  c->w_ib_b_cov = Eigen::Matrix3d::Identity() * (gyro_noise * gyro_noise / dt);
+  c->f_b_cov = Eigen::Matrix3d::Identity() * (accel_noise * accel_noise / dt);
+}
+
+Eigen::MatrixXd InputNoiseCovariance(const MeasurementModel& model, const ImuState& s,
+                                     const MeasurementContext& c, const Eigen::VectorXd& z) {
+  const int m = model.dim();
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(m, m);
+  for (int input = 0; input < 2; ++input) {
+    const Eigen::Matrix3d& cov = input == 0 ? c.w_ib_b_cov : c.f_b_cov;
+    if (cov.isZero(0.0)) continue;
+    // Steps of the input's own sigma: the innovations are linear in the rates for every kind
+    // here, and a step of that size keeps the rounding well below the noise.
+    Eigen::MatrixXd J(m, 3);
+    for (int k = 0; k < 3; ++k) {
+      const double h = std::max(std::sqrt(cov(k, k)), 1e-9);
+      MeasurementContext plus = c, minus = c;
+      (input == 0 ? plus.w_ib_b : plus.f_b)(k) += h;
+      (input == 0 ? minus.w_ib_b : minus.f_b)(k) -= h;
+      J.col(k) = (model.Innovation(s, plus, z, nullptr) - model.Innovation(s, minus, z, nullptr)) /
+                 (2.0 * h);
+    }
+    S.noalias() += J * cov * J.transpose();
+  }
+  return S;
 }
 
 Eigen::VectorXd MeasurementModel::FilterInnovation(const EarthModel& earth, const NominalState& x,

@@ -1,11 +1,16 @@
 // The filter's analytic GNSS Jacobians against ceres::Jet derivatives of the one templated
 // measurement model h(x), composed with the error-state retraction of docs/conventions.md
 // (position displaced in the tangent plane at the estimate, C_nb = Exp(phi_n) C_nb_est, the n
-// of the true state at the true position, biases added).
+// of the true state at the true position, biases added); and the noise a row's gyro rate brings
+// into a velocity fix through the lever arm.
 #include "seanav/core/gnss_measurement.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
 
 #include "seanav/core/earth.h"
 #include "seanav/core/so3.h"
@@ -121,6 +126,49 @@ TEST(GnssMeasurement, InnovationIsLinearInTheError) {
   for (int r = 0; r < 3; ++r) p(r) = p_ant(r).a;
   const GnssLinearization L = LinearizeGnssPosition(earth, c.x, c.lever, earth::EcefToGeodetic(p));
   EXPECT_LT((L.y - L.H * d).norm(), 5 * d.segment<3>(6).squaredNorm() * c.lever.norm() + 1e-6);
+}
+
+// The noise a row's gyro rate brings into a velocity fix's prediction through the lever arm
+// (InputNoiseCovariance) against the closed form C_nw R_wb [l x] Sigma [l x]^T R_wb^T C_nw^T
+// (y = z - C_nw (v + R_wb (w x l)), d(w x l)/dw = -[l x]) and against the sample covariance of
+// the innovation over 20000 draws of the rate's noise (1.4% sampling error per variance).
+// Position fixes read no rate: zero, as for a lever arm of zero.
+TEST(GnssMeasurement, RateNoiseThroughTheLeverArmHasItsCovariance) {
+  const EarthModel earth{EarthModelOptions{}};
+  const Case c = Cases()[1];
+  const Eigen::Vector3d l(-2.0, 0.5, -8.0);
+  NominalState x0;
+  x0.nav = c.x;
+  const ImuState s = ToImuState(earth, x0);
+  MeasurementContext ctx = MakeContext(earth, s, c.w_ib_b);
+  SetInputNoise(1.0 * M_PI / 180.0 / 60.0, 0.25 / 60.0, 0.01, &ctx);  // consumer, 100 Hz
+  const double var = std::pow(1.0 * M_PI / 180.0 / 60.0, 2) / 0.01;
+  ASSERT_NEAR(ctx.w_ib_b_cov(0, 0), var, 1e-18);
+  const GnssVelocityModel vel(l);
+  const Eigen::Vector3d z = ctx.C_nw * s.v_w + Eigen::Vector3d(0.01, -0.02, 0.03);
+  const Eigen::MatrixXd S = InputNoiseCovariance(vel, s, ctx, z);
+  const Eigen::Matrix3d A = ctx.C_nw * s.q_wb.toRotationMatrix() * so3::Hat(l);
+  const Eigen::Matrix3d closed = A * ctx.w_ib_b_cov * A.transpose();
+  EXPECT_TRUE(test::MatricesNear(S, closed, 1e-9 * closed.norm()));
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  const int n = 20000;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    MeasurementContext noisy = ctx;
+    noisy.w_ib_b += std::sqrt(var) * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    const Eigen::Vector3d y = vel.Innovation(s, noisy, z, nullptr);
+    mean += y / n;
+    second += y * y.transpose() / n;
+  }
+  const Eigen::Matrix3d sample = second - mean * mean.transpose();
+  std::printf("[figure] lever-arm rate noise, consumer at 8 m: sigma %.4f %.4f %.4f m/s\n",
+              std::sqrt(S(0, 0)), std::sqrt(S(1, 1)), std::sqrt(S(2, 2)));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(sample(i, i) / S(i, i), 1.0, 0.06) << "axis " << i;
+  EXPECT_TRUE(InputNoiseCovariance(GnssPositionModel(l), s, ctx, z).isZero(0.0));
+  EXPECT_TRUE(
+      InputNoiseCovariance(GnssVelocityModel(Eigen::Vector3d::Zero()), s, ctx, z).isZero(0.0));
 }
 
 }  // namespace

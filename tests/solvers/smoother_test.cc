@@ -372,11 +372,13 @@ TEST(Smoothers, CrlbOrdersItsBoundsAndNeedsTheTruth) {
   const Trajectory b = MakeEstimator("crlb")->Run(Coastal());
   ASSERT_FALSE(b.bounds.empty());
   EXPECT_TRUE(b.epochs.empty());
+  // Within the last window's lag S and L are one quantity from two recursions: their rounding
+  // reaches 4e-9 relative there (coastal's end, with the velocity fixes' input noise).
   int disordered = 0;
   for (const BoundEpoch& e : b.bounds)
     for (int i = 0; i < kErrorStateDim; ++i)
       disordered +=
-          !(e.smoothing(i) <= e.lag(i) * (1 + 1e-9) && e.lag(i) <= e.filtering(i) * (1 + 1e-9));
+          !(e.smoothing(i) <= e.lag(i) * (1 + 1e-8) && e.lag(i) <= e.filtering(i) * (1 + 1e-8));
   EXPECT_EQ(disordered, 0) << "S <= L <= F in every component";
   Dataset no_truth = Coastal();
   no_truth.truth.clear();

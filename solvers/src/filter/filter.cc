@@ -183,6 +183,7 @@ void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
   }
   last_w_ib_b_ = c.dtheta / dt;
   last_f_b_ = c.dv / dt;
+  last_dt_ = dt;
   last_bias_.gyro = x_.b_g;
   last_bias_.accel = x_.b_a;
   if (measurement_calibration_) {
@@ -267,7 +268,10 @@ void ErrorStateFilter::SetGapNoise(double gyro_q, double accel_q) {
 }
 
 MeasurementContext ErrorStateFilter::Context() const {
-  return MakeContext(earth(), ToImuState(earth(), x_), last_w_ib_b_, last_f_b_, last_bias_);
+  MeasurementContext c =
+      MakeContext(earth(), ToImuState(earth(), x_), last_w_ib_b_, last_f_b_, last_bias_);
+  SetInputNoise(opt_.noise.gyro_noise, opt_.noise.accel_noise, last_dt_, &c);
+  return c;
 }
 
 Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measurement& m,
@@ -333,11 +337,18 @@ Innovation ErrorStateFilter::Update(const MeasurementModel& model, const Measure
         H_w * prev_rate_jacobian_.topRows<3>() + H_f * prev_rate_jacobian_.bottomRows<3>();
   }
   if (measurement_calibration_) H.rightCols(n_ - kErrorStateDim) += H_meas;
-  Apply(y, H, m.R, R_gain, true, &in);
+  // The noise the context's rates bring into the prediction (a lever-arm velocity's gyro
+  // noise; InputNoiseCovariance), in the gate, the gain and the covariance alike.
+  const Eigen::MatrixXd R_in = InputNoiseCovariance(model, ToImuState(earth(), x_), Context(), m.z);
+  const Eigen::MatrixXd R = m.R + R_in;
+  Eigen::MatrixXd R_gain_in;
+  if (R_gain) R_gain_in = *R_gain + R_in;
+  const Eigen::MatrixXd* R_gain_used = R_gain ? &R_gain_in : nullptr;
+  Apply(y, H, R, R_gain_used, true, &in);
   if (opt_.reacquire_after > 0 && may_reacquire) {
     if (in.rejected) {
       if (runs_[in.kind].empty()) run_start_[in.kind] = in.t;
-      Reacquire(y, H, m.R, R_gain, &in);
+      Reacquire(y, H, R, R_gain_used, &in);
     } else {
       runs_[in.kind].clear();  // an accepted measurement ends the kind's run
     }

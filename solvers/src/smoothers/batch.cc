@@ -70,7 +70,8 @@ struct Factor {
   bool two = false;  ///< on node and node + 1: the motion's
   int meas = -1;     ///< a measurement's: its index in the schedule
   MeasurementContext ctx;
-  bool active = true;  ///< in the problem (a measurement the gate refused is not)
+  Eigen::MatrixXd R_in;  ///< a measurement's: the noise its context's rates add (NodeContext)
+  bool active = true;    ///< in the problem (a measurement the gate refused is not)
 };
 
 }  // namespace
@@ -135,9 +136,10 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
     for (std::size_t i : s.nodes[k].measurements) {
       const ScheduledMeasurement& sm = s.meas[i];
       Measurement z = sm.m;
-      z.R = smoothers::FactorCovariance(sm);
       Factor f;
-      f.ctx = MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b);
+      f.ctx = smoothers::NodeContext(s, k, sk);
+      f.R_in = InputNoiseCovariance(*sm.model, sk, f.ctx, sm.m.z);
+      z.R = smoothers::FactorCovariance(sm) + f.R_in;
       if (m > 0) {
         f.cost.reset(factors::CalibratedMeasurementFactor::Create(
             sm.model, z, f.ctx, s.layout, s.nodes[k].w_ib_b_before, s.nodes[k].f_b_before,
@@ -181,7 +183,7 @@ Trajectory BatchOn(const Setup& s, const SmootherOptions& o,
         m > 0 ? static_cast<const factors::CalibratedMeasurementFactor*>(f.cost.get())
                     ->Innovation(xk, cal, &H)
               : sm.model->Innovation(xk, f.ctx, sm.m.z, &H);
-    const Eigen::MatrixXd S = sm.m.R + H * P * H.transpose();
+    const Eigen::MatrixXd S = sm.m.R + f.R_in + H * P * H.transpose();
     return y.dot(S.ldlt().solve(y));
   };
   const auto gate_of = [&](const Factor& f) {

@@ -195,6 +195,8 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
 
   PreintegrationOptions p;
   const ImuNoiseParams& n = d.info.imu_noise;
+  s.gyro_noise = n.gyro_noise;
+  s.accel_noise = n.accel_noise;
   p.gyro_noise_density = n.gyro_noise;
   p.accel_noise_density = n.accel_noise;
   p.gyro_bias_rw_density = n.gyro_bias_rw;
@@ -278,6 +280,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
   TimeNs t_prev = t0;
   s.nodes[0].w_ib_b = s.nodes[0].w_ib_b_before = d.imu.front().w_b;
   s.nodes[0].f_b = s.nodes[0].f_b_before = d.imu.front().f_b;
+  s.nodes[0].rate_dt = NsToSeconds(nominal);
   const ImuSample* before = &d.imu.front();
   for (const ImuSample& row : d.imu) {
     if (row.t <= t_prev) continue;  // rows before the start
@@ -295,6 +298,7 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
       }
       s.nodes[next].w_ib_b = row.w_b;
       s.nodes[next].f_b = row.f_b;
+      s.nodes[next].rate_dt = NsToSeconds(inc.dt);
       s.nodes[next].w_ib_b_before = before->w_b;
       s.nodes[next].f_b_before = before->f_b;
       ++next;
@@ -362,6 +366,13 @@ Setup MakeSetup(const Dataset& d, const SmootherOptions& o) {
 
 const Eigen::MatrixXd& FactorCovariance(const ScheduledMeasurement& m) {
   return m.R_gain.size() ? m.R_gain : m.m.R;
+}
+
+MeasurementContext NodeContext(const Setup& s, std::size_t k, const ImuState& x) {
+  const Node& node = s.nodes[k];
+  MeasurementContext c = MakeContext(*s.earth, x, node.w_ib_b, node.f_b);
+  SetInputNoise(s.gyro_noise, s.accel_noise, node.rate_dt, &c);
+  return c;
 }
 
 void StateBlocks::Set(const ImuState& s) {

@@ -39,6 +39,9 @@ struct Node {
   /// factor takes its rates' Jacobian (factors::CalibratedMeasurementFactor).
   Eigen::Vector3d w_ib_b_before = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_b_before = Eigen::Vector3d::Zero();
+  /// The interval (s) of the row whose rates w_ib_b, f_b are: their white noise is the density
+  /// squared over it (NodeContext).
+  double rate_dt = 0.0;
   /// The raw rates' mean over the rows of the kSmootherRateSpan centred on t, the row that holds
   /// t left out (rad/s, m/s^2; that row's if there are no others): the regressors of the time
   /// offset and the lever arm (core/measurement_calibration.h). Zero unless the layout has one
@@ -103,6 +106,9 @@ struct Setup {
   /// factors; calibration_sigma their prior 1-sigma (CalibrationPrior), zero mean.
   StateLayout layout;
   Eigen::VectorXd calibration_sigma;
+  /// The data set's white-noise densities (rad/s/sqrt(Hz), m/s^2/sqrt(Hz)): the noise of the
+  /// nodes' rates in the measurement contexts.
+  double gyro_noise = 0.0, accel_noise = 0.0;
 };
 
 /// The chain of a data set, its motion the IMU: ImuFactors over the increments between the
@@ -132,6 +138,10 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o, const std::vector<No
 /// The measurements' covariance for a factor: R_gain where the schedule has one (honest noise),
 /// else R.
 const Eigen::MatrixXd& FactorCovariance(const ScheduledMeasurement& m);
+
+/// The context of node k's measurements at state x: the node's raw rates and their white noise
+/// (SetInputNoise with the setup's densities over the node's row interval).
+MeasurementContext NodeContext(const Setup& s, std::size_t k, const ImuState& x);
 
 /// The five parameter blocks of one state, in the factors' order: p_w, q_wb (x y z w), v_w, b_g,
 /// b_a.

@@ -96,8 +96,8 @@ Trajectory CrlbOn(const Setup& s, const SmootherOptions& o,
     for (std::size_t i : s.nodes[k].measurements) {
       const ScheduledMeasurement& sm = s.meas[i];
       Measurement m = sm.m;
-      m.R = FactorCovariance(sm);
-      const MeasurementContext ctx = MakeContext(earth, sk, s.nodes[k].w_ib_b, s.nodes[k].f_b);
+      const MeasurementContext ctx = NodeContext(s, k, sk);
+      m.R = FactorCovariance(sm) + InputNoiseCovariance(*sm.model, sk, ctx, sm.m.z);
       std::unique_ptr<ceres::CostFunction> f;
       if (nc > 0) {
         f.reset(factors::CalibratedMeasurementFactor::Create(

@@ -165,7 +165,7 @@ class Window {
       else
         PredictionCovariance(li, &P_pred);
       const smoothers::Node& node = s_.nodes[k];
-      const MeasurementContext ctx = MakeContext(earth, x_pred, node.w_ib_b, node.f_b);
+      const MeasurementContext ctx = smoothers::NodeContext(s_, k, x_pred);
       for (std::size_t i : node.measurements) {
         const ScheduledMeasurement& sm = s_.meas[i];
         Eigen::MatrixXd H;
@@ -173,7 +173,11 @@ class Window {
         in.t = sm.m.t;
         in.kind = sm.model->kind();
         Measurement m = sm.m;
-        m.R = smoothers::FactorCovariance(sm);
+        // The noise the context's rates add (a lever-arm velocity's gyro noise), in the factor
+        // and the gate alike.
+        const Eigen::MatrixXd R_in = InputNoiseCovariance(*sm.model, x_pred, ctx, sm.m.z);
+        const Eigen::MatrixXd R_gate = sm.m.R + R_in;
+        m.R = smoothers::FactorCovariance(sm) + R_in;
         auto f = std::make_unique<Factor>();
         if (m_ > 0) {
           // As batch's factor: the rates corrected at the biases and c, the lever arm and time
@@ -190,10 +194,10 @@ class Window {
           Eigen::MatrixXd J(lm.J.rows(), kErrorStateDim + m_);
           J << lm.J, lm.Jc;
           H = -cf->measurement().sqrt_information().lu().solve(J);
-          in.S = H * P_aug * H.transpose() + sm.m.R;
+          in.S = H * P_aug * H.transpose() + R_gate;
         } else {
           in.y = sm.model->Innovation(x_pred, ctx, sm.m.z, &H);
-          in.S = H * P_pred * H.transpose() + sm.m.R;
+          in.S = H * P_pred * H.transpose() + R_gate;
         }
         in.nis = in.y.dot(in.S.ldlt().solve(in.y));
         in.rejected = o_.gate_probability > 0.0 && in.nis > Gate(static_cast<int>(in.y.size()));
@@ -215,7 +219,7 @@ class Window {
           in.rejected = false;
           const double nis_before = in.nis;
           const double scale =
-              m_ > 0 ? Reacquire(sm, H, &in, &P_aug) : Reacquire(sm, H, &in, &P_pred);
+              m_ > 0 ? Reacquire(R_gate, H, &in, &P_aug) : Reacquire(R_gate, H, &in, &P_pred);
           t.log.push_back("t = " + FormatTime(in.t) + " s: window took a " + in.kind +
                           " measurement (NIS " + std::to_string(nis_before) + ") after " +
                           std::to_string(run) + " refused in a row" +
@@ -457,10 +461,10 @@ class Window {
   // typical against the prediction, NIS = dof (the filter's rule, bisection on log s up to
   // 1e12); the factor is replaced and *P_pred, in's S and NIS are those made with it. Returns s,
   // or 1 where the motion cannot be inflated or no s up to 1e12 explains the measurement (then
-  // it is taken as it is).
+  // it is taken as it is). R: the measurement's covariance as the gate sees it.
   // P: Matrix15d, or with calibration blocks Eigen::MatrixXd over [x; c].
   template <class Covariance>
-  double Reacquire(const ScheduledMeasurement& sm, const Eigen::MatrixXd& H, Innovation* in,
+  double Reacquire(const Eigen::MatrixXd& R, const Eigen::MatrixXd& H, Innovation* in,
                    Covariance* P_pred) {
     Factor& f = *prev_of_newest()->motion;
     const std::vector<double*> p = Blocks(win_.size() - 2, true, f.reads_c);
@@ -470,7 +474,7 @@ class Window {
       return P;
     };
     const auto nis_at = [&](const Covariance& P) {
-      const Eigen::MatrixXd S = H * P * H.transpose() + sm.m.R;
+      const Eigen::MatrixXd S = H * P * H.transpose() + R;
       return in->y.dot(S.ldlt().solve(in->y));
     };
     const double dof = static_cast<double>(in->y.size());
@@ -491,7 +495,7 @@ class Window {
     problem_->RemoveResidualBlock(f.id);
     f.id = problem_->AddResidualBlock(f.base(), nullptr, Blocks(win_.size() - 2, true, f.reads_c));
     in->reacquire_scale = scale;
-    in->S = H * *P_pred * H.transpose() + sm.m.R;
+    in->S = H * *P_pred * H.transpose() + R;
     in->nis = in->y.dot(in->S.ldlt().solve(in->y));
     return scale;
   }

@@ -86,6 +86,12 @@ struct MeasurementContext {
   /// zero bias. A model computes the rate at a state x as w_ib_b - (x.b_g - bias_removed.gyro).
   Eigen::Vector3d w_ib_b = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_b = Eigen::Vector3d::Zero();
+  /// The covariance of the white noise in w_ib_b and f_b ((rad/s)^2, (m/s^2)^2): one IMU row's
+  /// rate carries the sensor's white noise, its density squared over the row's interval. A model
+  /// that reads the rates has that much more noise in its prediction (InputNoiseCovariance).
+  /// Zero: inputs taken as noise-free (MakeContext's default).
+  Eigen::Matrix3d w_ib_b_cov = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d f_b_cov = Eigen::Matrix3d::Zero();
   ImuBias bias_removed;
   /// The Earth model, for models that need geodetic quantities (never null when a library
   /// caller builds the context with MakeContext).
@@ -98,6 +104,11 @@ MeasurementContext MakeContext(const EarthModel& earth, const ImuState& s,
                                const Eigen::Vector3d& w_ib_b = Eigen::Vector3d::Zero(),
                                const Eigen::Vector3d& f_b = Eigen::Vector3d::Zero(),
                                const ImuBias& bias_removed = {});
+
+/// The context's input covariances (w_ib_b_cov, f_b_cov) for rates from one IMU row of dt s
+/// with white-noise densities gyro_noise (rad/s/sqrt(Hz)) and accel_noise (m/s^2/sqrt(Hz)):
+/// density^2 / dt on each axis. Leaves c unchanged for dt <= 0.
+void SetInputNoise(double gyro_noise, double accel_noise, double dt, MeasurementContext* c);
 
 /// One measurement: value and full covariance, at its time of validity.
 struct Measurement {
@@ -273,5 +284,15 @@ void RegisterMeasurementKind(MeasurementKindInfo info);
 const MeasurementKindInfo* FindMeasurementKind(const std::string& kind);
 /// Every registered kind, built-in first, in registration order.
 std::vector<const MeasurementKindInfo*> MeasurementKinds();
+
+/// The innovation covariance (dim x dim) that the context's noisy inputs add to a measurement
+/// of `model` at s: J_w w_ib_b_cov J_w^T + J_f f_b_cov J_f^T, with J the innovation's
+/// derivatives with respect to c.w_ib_b and c.f_b (central differences of Innovation; exact for
+/// a model linear in them). A GNSS velocity's lever-arm term R_wb (w x l) carries the gyro's
+/// white noise times the lever arm: at consumer grade (2.9e-3 rad/s per 100 Hz row) and 8 m,
+/// 2.3 cm/s against a 5 cm/s fix. Zero when both input covariances are zero. Every estimator
+/// adds it to the measurement's R (docs/measurements.md, "Noisy inputs").
+Eigen::MatrixXd InputNoiseCovariance(const MeasurementModel& model, const ImuState& s,
+                                     const MeasurementContext& c, const Eigen::VectorXd& z);
 
 }  // namespace seanav

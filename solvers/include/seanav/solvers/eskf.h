@@ -237,6 +237,7 @@ class ErrorStateFilter {
   // The last propagated increment's rates, bias-corrected with last_bias_ (rad/s, m/s^2).
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();
+  double last_dt_ = 0.0;  ///< s, that increment's interval: the rates' white noise (Context)
   ImuBias last_bias_;
   // With lever_arm or time_offset: the corrected rows of the last kFilterRateSpan (rad, m/s, s)
   // and their sums, for the time offset's state rate (core/measurement_calibration.h).
