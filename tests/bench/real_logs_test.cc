@@ -7,11 +7,13 @@
 #include "seanav/bench/real_logs.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "seanav/bench/results.h"
 #include "seanav/core/earth.h"
@@ -25,7 +27,8 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kLat = 40.0966268, kLon = -105.1474483, kH = 1601.474;
 
 fs::path Dir() {
-  const fs::path d = fs::temp_directory_path() / "seanav_real_logs_test";
+  const fs::path d =
+      fs::temp_directory_path() / ("seanav_real_logs_test_" + std::to_string(::getpid()));
   fs::create_directories(d / "log");
   return d;
 }

@@ -246,7 +246,9 @@ TEST(Baselines, EveryMovedOrMissingMetricIsNamedWithItsValueAndBaseline) {
   EXPECT_EQ(bad[0], "k/eskf.nees_pos: 3.2, baseline 3 (tolerance 0.15)");
   EXPECT_NE(bad[1].find("k/rts: in the baseline but not measured"), std::string::npos);
   // Written and read back exactly.
-  const std::string p = (fs::temp_directory_path() / "seanav_baselines_test.yaml").string();
+  const std::string p = (fs::temp_directory_path() /
+                         ("seanav_baselines_test_" + std::to_string(::getpid()) + ".yaml"))
+                            .string();
   Suite s;
   s.name = "t";
   WriteBaselines(p, s, b);

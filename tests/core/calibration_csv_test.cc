@@ -2,6 +2,7 @@
 // units, each epoch's estimates and 1-sigma read back exactly, and a trajectory without blocks
 // refused; bound.csv's calibration columns.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -49,8 +50,9 @@ TEST(CalibrationCsv, WritesEachEpochsEstimatesAndSigmas) {
     e.calibration_P(0, 1) = e.calibration_P(1, 0) = 1e-7;  // cross terms are not written
     t.epochs.push_back(e);
   }
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "seanav_calibration_csv_test.csv").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("seanav_calibration_csv_test_" + std::to_string(::getpid()) + ".csv"))
+                               .string();
   WriteCalibrationCsv(path, t);
   std::vector<std::string> cols = {"t_s"};
   for (const char* c : {"accel_scale_x", "accel_scale_y", "accel_scale_z", "time_offset_dt_s"})
@@ -84,8 +86,9 @@ TEST(CalibrationCsv, BoundsCarryEachElementsThreeSigmas) {
   b.calibration_filtering = Eigen::Vector3d(4e-3, 5e-3, 6e-3);
   b.calibration_lag = Eigen::Vector3d(7e-3, 8e-3, 9e-3);
   t.bounds.push_back(b);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "seanav_bound_csv_test.csv").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("seanav_bound_csv_test_" + std::to_string(::getpid()) + ".csv"))
+                               .string();
   WriteBoundCsv(path, t);
   // The header and the one row, split at the commas.
   std::ifstream in(path);

@@ -4,6 +4,7 @@
 #include "seanav/core/tum.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
@@ -52,8 +53,9 @@ TEST(Tum, FrameIsGeographicLibsLocalCartesianAtTheOrigin) {
 }
 
 TEST(Tum, WrittenFileReadsBackWithItsHeader) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "seanav_tum_test.tum").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("seanav_tum_test_" + std::to_string(::getpid()) + ".tum"))
+                               .string();
   const earth::Geodetic origin{59.5 * kDeg, 10.6 * kDeg, 0.0};
   std::vector<TruthRecord> truth(3);
   for (int k = 0; k < 3; ++k) {

@@ -2,6 +2,7 @@
 // simulated run, the distance between the estimate's and the truth's TUM positions at each epoch
 // equals the norm of eval's position error there, read back from the files seanav-run writes.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <map>
@@ -23,7 +24,8 @@ TEST(TumFiles, DistancesToTheTruthAreTheEvaluationsErrors) {
   so.seed = 1;
   const Dataset d = sim::Simulate(sc, so);
   const Trajectory t = MakeEstimator("eskf")->Run(d);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "seanav_tum_errors";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("seanav_tum_errors_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const earth::Geodetic& origin = d.info.initial.pos;
   WriteTumFile((dir / "estimate.tum").string(), TumPoses(t.epochs), origin, "IMU", "eskf");

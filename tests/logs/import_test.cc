@@ -6,11 +6,13 @@
 #include "seanav/logs/import.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
 #include <vector>
 
 #include "seanav/core/csv.h"
@@ -24,7 +26,8 @@ namespace fs = std::filesystem;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 fs::path Dir() {
-  const fs::path d = fs::temp_directory_path() / "seanav_import_test";
+  const fs::path d =
+      fs::temp_directory_path() / ("seanav_import_test_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }

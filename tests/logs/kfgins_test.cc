@@ -7,6 +7,7 @@
 #include "seanav/logs/kfgins.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -29,7 +30,8 @@ constexpr double kDeg = earth::kDegToRad;
 // A file named after the running test, so tests run in parallel do not share one.
 std::string Write(const std::string& name, const std::string& text) {
   const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const fs::path p = fs::temp_directory_path() / ("seanav_kfgins_" + test + "_" + name);
+  const fs::path p = fs::temp_directory_path() /
+                     ("seanav_kfgins_" + test + "_" + std::to_string(::getpid()) + "_" + name);
   std::ofstream(p) << text;
   return p.string();
 }
@@ -403,7 +405,8 @@ TEST(KfGinsToDataset, MakesADataSetTheStrictReaderAccepts) {
             std::string::npos);
 
   // The strict reader takes it back unchanged.
-  const fs::path dir = fs::temp_directory_path() / "seanav_kfgins_dataset";
+  const fs::path dir =
+      fs::temp_directory_path() / ("seanav_kfgins_dataset_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   WriteDataset(d, dir.string());
   const Dataset back = ReadDataset(dir.string());

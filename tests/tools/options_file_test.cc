@@ -1,6 +1,7 @@
 // The estimator options file (`seanav-run --options`, benchmarks/tools/app_common.h): what
 // options_fuzz found (tests/fuzz, docs/testing.md) must be a DataError naming file and line.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,7 +15,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string Error(const std::string& text) {
-  const std::string p = (fs::temp_directory_path() / "seanav_options_file_test.yaml").string();
+  const std::string p = (fs::temp_directory_path() /
+                         ("seanav_options_file_test_" + std::to_string(::getpid()) + ".yaml"))
+                            .string();
   std::ofstream(p) << text;
   try {
     (void)ReadOptionsFile(p, "eskf");
