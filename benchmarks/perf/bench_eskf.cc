@@ -107,7 +107,7 @@ void BM_EskfGnssPositionUpdate(benchmark::State& state) {
     if (row.t <= t_prev) continue;
     const ImuIncrement inc = ImuIncrement::FromSample(row, t_prev);
     if (row.t >= first->m.t) {
-      if (first->m.t > t_prev) f.Propagate(inc.Part(first->m.t - t_prev));
+      if (first->m.t > t_prev) f.Propagate(inc.Part(first->m.t - t_prev), NsToSeconds(inc.dt));
       break;
     }
     f.Propagate(inc);

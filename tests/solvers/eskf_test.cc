@@ -219,3 +219,60 @@ TEST(Eskf, FullGnssCovariancesReachTheUpdateAndLatencyMovesItsTime) {
 
 }  // namespace
 }  // namespace seanav
+
+namespace seanav {
+namespace {
+
+using namespace seanav::sim;
+
+// A GNSS velocity is predicted with the gyro rate of the IMU row its time falls in (through the
+// lever arm), and that rate's white noise is density^2 over the ROW's interval, however the
+// filter splits the row at the fix. A fix 1 us after a row's end is propagated to by a 1 us
+// part of the next row: its S must be that of a fix on the row itself (the lever-arm term is
+// continuous in the fix's time), not density^2 / 1 us (10^4 times the row's variance). The
+// simulated antenna is at the IMU, so the 8 m arm's rotational velocity is a model error the
+// gate (off here) would see; it is the same in both runs.
+TEST(Eskf, RateNoiseOfAFixBetweenRowsIsTheRowsNotThePartsOne) {
+  Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/paper_turn.yaml");
+  Dataset on_rows = Simulate(sc, SimulationOptions{});
+  on_rows.info.gnss.lever_arm_b = Eigen::Vector3d(-2.0, 0.5, -8.0);
+  on_rows.info.gnss.velocity = true;
+  on_rows.info.gnss.sigma_vel = Eigen::Vector3d::Constant(0.05);
+  for (GnssFix& f : on_rows.gnss) {
+    f.has_velocity = true;
+    f.sigma_vel = Eigen::Vector3d::Constant(0.05);
+  }
+  Dataset between = on_rows;
+  for (GnssFix& f : between.gnss) f.t += 1000;  // 1 us into the next IMU row
+  FilterOptions o = EskfOptions();
+  o.gate_probability = 0.0;
+  // No stationary updates: their rest windows end on IMU rows, so they would fall differently.
+  o.aiding.zero_velocity = o.aiding.zero_angular_rate = false;
+  const Trajectory a = RunFilter(on_rows, o), b = RunFilter(between, o);
+  // The gyro's white noise through an 8 m lever arm over one 10 ms row, for scale.
+  const double density = on_rows.info.imu_noise.gyro_noise;  // rad/s/sqrt(Hz)
+  const double dt_row = 1.0 / on_rows.info.imu_rate_hz;
+  const double sigma_row = density / std::sqrt(dt_row) * 8.0;  // m/s
+  ASSERT_GT(sigma_row * sigma_row, 1e-3 * 0.05 * 0.05);        // the term is not negligible in R
+  int compared = 0;
+  std::map<TimeNs, const Innovation*> b_vel;
+  for (const Innovation& in : b.innovations)
+    if (in.kind == "gnss_velocity") b_vel[in.t] = &in;
+  for (std::size_t k = 0; k < a.innovations.size() && compared < 10; ++k) {
+    // After the first minute, once the heading has converged: early on, the two runs' different
+    // rows (their noise) move the attitude enough to change H P H^T by ~sigma_row^2.
+    if (a.innovations[k].kind != "gnss_velocity" || a.innovations[k].t < 60'000'000'000) continue;
+    const auto it = b_vel.find(a.innovations[k].t + 1000);
+    ASSERT_NE(it, b_vel.end()) << "no velocity update 1 us after " << a.innovations[k].t;
+    // Apart by 1 us of motion and covariance growth and by the paths the two rows' rates gave
+    // (up to 0.3 sigma_row^2, 0.1% of S, seen); density^2 over the 1 us part would add about
+    // 1e4 sigma_row^2.
+    const Eigen::MatrixXd dS = it->second->S - a.innovations[k].S;
+    EXPECT_LT(dS.cwiseAbs().maxCoeff(), sigma_row * sigma_row) << "update " << k;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 10);
+}
+
+}  // namespace
+}  // namespace seanav

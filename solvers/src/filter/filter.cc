@@ -149,7 +149,7 @@ ErrorCovariance ErrorStateFilter::ErrorDynamics(const Eigen::Vector3d& f_n,
   return F;
 }
 
-void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
+void ErrorStateFilter::Propagate(const ImuIncrement& inc, double row_dt) {
   ImuIncrement c = inc;
   const double dt = NsToSeconds(inc.dt);
   if (acc_T_ == 0.0) C_start_ = x_.nav.q_nb.toRotationMatrix();
@@ -183,7 +183,7 @@ void ErrorStateFilter::Propagate(const ImuIncrement& inc) {
   }
   last_w_ib_b_ = c.dtheta / dt;
   last_f_b_ = c.dv / dt;
-  last_dt_ = dt;
+  last_dt_ = row_dt > 0.0 ? row_dt : dt;
   last_bias_.gyro = x_.b_g;
   last_bias_.accel = x_.b_a;
   if (measurement_calibration_) {

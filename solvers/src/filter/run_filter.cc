@@ -109,8 +109,10 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
   // IMU gaps: the row's rates held over the gap in steps of the data set's interval, with the
   // gap's extra noise (core/imu_faults.h).
   const TimeNs nominal = static_cast<TimeNs>(std::llround(1e9 / d.info.imu_rate_hz));
-  const auto propagate = [&](const ImuIncrement& part) {
-    for (const ImuIncrement& p : SplitImuGap(part, nominal, opt.imu_gap)) f.Propagate(p);
+  // `row_dt`: the whole row's interval, the one its rates are averaged over (the smoothers'
+  // Node::rate_dt), also for a part of it up to a measurement time.
+  const auto propagate = [&](const ImuIncrement& part, double row_dt) {
+    for (const ImuIncrement& p : SplitImuGap(part, nominal, opt.imu_gap)) f.Propagate(p, row_dt);
   };
   for (const ImuSample& s : d.imu) {
     const ImuIncrement inc = ImuIncrement::FromSample(s, t_prev);
@@ -124,7 +126,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
       const bool key = is_key[ei];
       const TimeNs te = epochs[ei++];
       if (te > cur) {
-        propagate(inc.Part(te - cur));
+        propagate(inc.Part(te - cur), NsToSeconds(inc.dt));
         cur = te;
       }
       f.FlushCovariance();
@@ -163,7 +165,7 @@ Trajectory RunFilter(const Dataset& d, const FilterOptions& options,
       }
       if (!key) out.epochs.push_back(ToEstimate(f.earth(), f.state(), f.P(), f.calibration()));
     }
-    if (s.t > cur) propagate(inc.Part(s.t - cur));
+    if (s.t > cur) propagate(inc.Part(s.t - cur), NsToSeconds(inc.dt));
     if (gap) f.SetGapNoise(0.0, 0.0);
     if (opt.dense_output) out.dense.push_back(ToEstimate(f.earth(), f.state()));
     t_prev = s.t;

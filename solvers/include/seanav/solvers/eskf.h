@@ -138,8 +138,11 @@ class ErrorStateFilter {
                    const NominalState& initial, const Eigen::MatrixXd& P0,
                    const Eigen::VectorXd& calibration_sigma = Eigen::VectorXd());
 
-  /// Propagates over one increment (raw, not bias-corrected).
-  void Propagate(const ImuIncrement& inc);
+  /// Propagates over one increment (raw, not bias-corrected). `row_dt` (s): the interval of
+  /// the IMU row `inc` is a part of, over which its rates are averaged; their white noise in
+  /// the next update's context is density^2 / row_dt (SetInputNoise). 0: inc's own interval
+  /// (a whole row). A caller that splits a row at a measurement time passes the row's.
+  void Propagate(const ImuIncrement& inc, double row_dt = 0.0);
   /// Brings the covariance to the current time (done before every update).
   void FlushCovariance();
   /// Extra white noise on the gyros and accelerometers from now on (variance densities per
@@ -237,7 +240,7 @@ class ErrorStateFilter {
   // The last propagated increment's rates, bias-corrected with last_bias_ (rad/s, m/s^2).
   Eigen::Vector3d last_w_ib_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_b_ = Eigen::Vector3d::Zero();
-  double last_dt_ = 0.0;  ///< s, that increment's interval: the rates' white noise (Context)
+  double last_dt_ = 0.0;  ///< s, that increment's row interval: the rates' white noise (Context)
   ImuBias last_bias_;
   // With lever_arm or time_offset: the corrected rows of the last kFilterRateSpan (rad, m/s, s)
   // and their sums, for the time offset's state rate (core/measurement_calibration.h).
