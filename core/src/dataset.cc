@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "seanav/core/atomic_file.h"
@@ -27,8 +28,33 @@ using internal::YamlNumber;
 using internal::YamlVec3;
 using YamlIn = internal::YamlReader<DataError>;
 
-std::string SeriesFile(const MeasurementSeries& ms) {
-  return ms.file.empty() ? ms.kind + ".csv" : ms.file;
+// The CSV of each series, in order: its own `file` where given, else "<kind>.csv", or
+// "<kind>_2.csv", "<kind>_3.csv", ... when an earlier series (or one that names its file) has
+// that name already, so that two series of one kind never write one file. Throws DataError
+// when two series name the same file, or one names a file the data set's own tables use.
+std::vector<std::string> SeriesFiles(const std::vector<MeasurementSeries>& series,
+                                     const std::string& dir) {
+  std::set<std::string> used = {"imu.csv", "gnss.csv", "truth.csv"};
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const std::string& f = series[k].file;
+    if (f.empty()) continue;
+    if (!used.insert(f).second)
+      throw DataError(dir + ": measurement series " + std::to_string(k + 1) + " (" +
+                      series[k].kind + ") names the file '" + f +
+                      "', which another series or the data set's own tables already use");
+  }
+  std::vector<std::string> files;
+  for (const MeasurementSeries& ms : series) {
+    if (!ms.file.empty()) {
+      files.push_back(ms.file);
+      continue;
+    }
+    std::string name = ms.kind + ".csv";
+    for (int n = 2; used.count(name); ++n) name = ms.kind + "_" + std::to_string(n) + ".csv";
+    used.insert(name);
+    files.push_back(name);
+  }
+  return files;
 }
 
 std::string KnownKinds() {
@@ -250,6 +276,8 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw DataError(dir + ": cannot create the directory: " + ec.message());
+  // Before anything is written: a clash of series file names throws here.
+  const std::vector<std::string> series_files = SeriesFiles(d.series, dir);
   const DatasetInfo& i = d.info;
   YAML::Node y;
   y["format"] = "seanav-dataset 1";
@@ -306,10 +334,11 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
     y["truth"]["rows"] = d.truth.size();
     y["truth"]["rate_hz"] = YamlNumber(i.truth_rate_hz);
   }
-  for (const MeasurementSeries& ms : d.series) {
+  for (std::size_t k = 0; k < d.series.size(); ++k) {
+    const MeasurementSeries& ms = d.series[k];
     YAML::Node n;
     n["kind"] = ms.kind;
-    n["file"] = SeriesFile(ms);
+    n["file"] = series_files[k];
     n["rows"] = ms.rows.size();
     if (ms.latency != 0.0) n["latency_s"] = YamlNumber(ms.latency);
     if (!ms.params.empty()) {
@@ -397,11 +426,12 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   } else {
     fs::remove(truth_path, ec);  // a stale truth from an earlier run must not be read as this one's
   }
-  for (const MeasurementSeries& ms : d.series) {
+  for (std::size_t k = 0; k < d.series.size(); ++k) {
+    const MeasurementSeries& ms = d.series[k];
     const MeasurementKindInfo* info = FindMeasurementKind(ms.kind);
     if (!info) throw DataError(dir + ": measurement kind '" + ms.kind + "' is not registered");
     const int n = info->dim;
-    CsvWriter w((fs::path(dir) / SeriesFile(ms)).string(), SeriesColumns(*info));
+    CsvWriter w((fs::path(dir) / series_files[k]).string(), SeriesColumns(*info));
     for (const Measurement& m : ms.rows) {
       if (m.z.size() != n || m.R.rows() != n || m.R.cols() != n)
         throw DataError(dir + ": a " + ms.kind + " row at t = " + FormatTime(m.t) +
@@ -633,6 +663,7 @@ Dataset ReadDataset(const std::string& dir) {
   }
   if (const YAML::Node ms = y["measurements"]) {
     if (!ms.IsSequence()) in.Fail(ms, "measurements: expected a list of series");
+    std::set<std::string> files_read = {"imu.csv", "gnss.csv", "truth.csv"};
     for (std::size_t k = 0; k < ms.size(); ++k) {
       const YAML::Node n = ms[k];
       const std::string where = "measurements[" + std::to_string(k + 1) + "]";
@@ -647,6 +678,9 @@ Dataset ReadDataset(const std::string& dir) {
       if (series.kind == "gnss_position" || series.kind == "gnss_velocity")
         in.Fail(n["kind"], where + ".kind: GNSS fixes belong in gnss.csv, not in a series");
       series.file = in.String(n, "file", where);
+      if (!files_read.insert(series.file).second)
+        in.Fail(n["file"], where + ".file: '" + series.file +
+                               "' is already read as another series or the data set's own table");
       series.latency = in.Number(n, "latency_s", where, 0.0);
       if (!(series.latency >= 0.0) || series.latency > 10.0)
         in.Fail(n["latency_s"], where + ".latency_s: expected a latency in [0, 10] s");

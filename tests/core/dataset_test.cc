@@ -121,6 +121,64 @@ TEST_F(DatasetFiles, RoundTripIsExact) {
   EXPECT_FALSE(r.info.earth.flat_earth);
 }
 
+// A series of `kind` with `n` rows from t = 1 s, every z component `value`, sigma 0.02.
+MeasurementSeries Series(const std::string& kind, double value, int n = 3,
+                         const std::string& file = "") {
+  MeasurementSeries ms;
+  ms.kind = kind;
+  ms.file = file;
+  for (int k = 0; k < n; ++k) {
+    Measurement m;
+    m.t = (k + 1) * kNsPerSecond;
+    m.z = Eigen::Vector3d::Constant(value);
+    m.R = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+    ms.rows.push_back(m);
+  }
+  return ms;
+}
+
+// Two series of one kind used to both write <kind>.csv (the second over the first, each
+// dataset.yaml entry then reading the same rows). Each gets a file of its own now; a name asked
+// for is kept and the automatic ones go around it; a clash of names asked for is an error, on
+// writing and on reading.
+TEST_F(DatasetFiles, SeriesOfOneKindGetAFileEach) {
+  Dataset d = data_;
+  d.series = {Series("zero_velocity", 0.1), Series("zero_velocity", 0.2),
+              Series("zero_velocity", 0.3, 3, "zero_velocity_2.csv")};
+  WriteDataset(d, dir_);
+  EXPECT_TRUE(fs::exists(dir_ + "/zero_velocity.csv"));
+  EXPECT_TRUE(fs::exists(dir_ + "/zero_velocity_2.csv"));
+  EXPECT_TRUE(fs::exists(dir_ + "/zero_velocity_3.csv"));
+  const Dataset r = ReadDataset(dir_);
+  ASSERT_EQ(r.series.size(), 3u);
+  EXPECT_EQ(r.series[0].file, "zero_velocity.csv");
+  EXPECT_EQ(r.series[1].file, "zero_velocity_3.csv");
+  EXPECT_EQ(r.series[2].file, "zero_velocity_2.csv");
+  const double values[3] = {0.1, 0.2, 0.3};
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(r.series[k].rows.size(), 3u);
+    EXPECT_EQ(r.series[k].rows[1].z(0), values[k]) << "series " << k + 1;
+  }
+
+  Dataset clash = data_;
+  clash.series = {Series("zero_velocity", 0.1, 3, "zupt.csv"),
+                  Series("zero_angular_rate", 0.0, 3, "zupt.csv")};
+  try {
+    WriteDataset(clash, dir_ + "_clash");
+    ADD_FAILURE() << "two series named one file";
+  } catch (const DataError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("series 2 (zero_angular_rate) names the file 'zupt.csv'"));
+  }
+  EXPECT_FALSE(fs::exists(dir_ + "_clash/dataset.yaml"));  // refused before anything is written
+  fs::remove_all(dir_ + "_clash");
+  clash.series = {Series("zero_velocity", 0.1, 3, "gnss.csv")};
+  EXPECT_THROW(WriteDataset(clash, dir_ + "_clash"), DataError);
+  fs::remove_all(dir_ + "_clash");
+
+  EditYaml("file: zero_velocity_3.csv", "file: zero_velocity.csv");
+  EXPECT_THAT(ReadError(), HasSubstr("measurements[2].file: 'zero_velocity.csv' is already read"));
+}
+
 TEST(DatasetRealistic, ErrorModelAndDrawnErrorsRoundTrip) {
   Scenario sc = LoadScenario(ScenarioPath("harbour"));
   sc.segments.resize(2);

@@ -156,8 +156,10 @@ struct DatasetInfo {
 /// A series of measurements of one registered kind beyond GNSS (core/measurement.h): dataset.yaml
 /// `measurements`, one CSV per series (docs/dataset_format.md).
 struct MeasurementSeries {
-  std::string kind;          ///< a registered measurement kind
-  std::string file;          ///< its CSV, relative to the data set folder ("<kind>.csv" if empty)
+  std::string kind;  ///< a registered measurement kind
+  /// Its CSV, relative to the data set folder. Empty: WriteDataset names it "<kind>.csv", or
+  /// "<kind>_2.csv", ... when another series has that name (ReadDataset always fills it in).
+  std::string file;
   MeasurementParams params;  ///< the model's parameters (e.g. a mounting offset), may be empty
   double latency = 0.0;      ///< s: a row stamped t measured the state at t - latency
   /// The rows, t the stamp (ns, strictly increasing), z in the kind's components, R full.
