@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "seanav/core/csv.h"
+#include "seanav/core/measurement.h"
 #include "seanav/core/mechanization.h"
+#include "seanav/core/so3.h"
 #include "seanav/sim/provenance.h"
 
 namespace seanav::sim {
@@ -384,4 +386,115 @@ TEST(Simulate, MatchesTheRowsWrittenBeforeTheSpeedUp) {
   EXPECT_LT(max_q, 1e-9);
 }
 
+}  // namespace seanav::sim
+
+namespace seanav::sim {
+namespace {
+
+// A heading kind defined here (yaw in the flat NED plane, rad): its innovation wraps to
+// (-pi, pi], and so does its retraction. `naive` keeps the default z = h + delta, to show the
+// check that a kind's Innovation inverts its Retract is not what would catch a z out of range.
+struct TestHeading : MeasurementFunctor<1> {
+  template <typename T>
+  Eigen::Matrix<T, 1, 1> Predict(const StateView<T>& x, const MeasurementContext&) const {
+    using std::atan2;
+    return Eigen::Matrix<T, 1, 1>(atan2(x.R_wb(1, 0), x.R_wb(0, 0)));
+  }
+  template <typename T>
+  Eigen::Matrix<T, 1, 1> Innovation(const Eigen::Matrix<double, 1, 1>& z,
+                                    const Eigen::Matrix<T, 1, 1>& h,
+                                    const MeasurementContext&) const {
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    const T d = T(z(0)) - h(0);
+    return Eigen::Matrix<T, 1, 1>(atan2(sin(d), cos(d)));
+  }
+  Eigen::Matrix<double, 1, 1> Retract(const Eigen::Matrix<double, 1, 1>& h,
+                                      const Eigen::Matrix<double, 1, 1>& delta) const {
+    return Eigen::Matrix<double, 1, 1>(so3::WrapAngle(h(0) + delta(0)));
+  }
+};
+
+// The same h, an innovation that does not wrap and a retraction that does: inconsistent.
+struct BrokenHeading : TestHeading {
+  template <typename T>
+  Eigen::Matrix<T, 1, 1> Innovation(const Eigen::Matrix<double, 1, 1>& z,
+                                    const Eigen::Matrix<T, 1, 1>& h,
+                                    const MeasurementContext&) const {
+    return Eigen::Matrix<T, 1, 1>(T(z(0)) - h(0));
+  }
+};
+
+const bool kHeadingsRegistered = [] {
+  RegisterMeasurementKind({"test_heading",
+                           "yaw in the flat NED plane (rad), wrapped",
+                           1,
+                           {"heading_rad"},
+                           [](const MeasurementParams&) -> std::unique_ptr<MeasurementModel> {
+                             return std::make_unique<AutoDiffMeasurementModel<TestHeading>>(
+                                 "test_heading", std::vector<std::string>{"heading_rad"});
+                           }});
+  RegisterMeasurementKind({"test_heading_broken",
+                           "a retraction its innovation does not invert",
+                           1,
+                           {"heading_rad"},
+                           [](const MeasurementParams&) -> std::unique_ptr<MeasurementModel> {
+                             return std::make_unique<AutoDiffMeasurementModel<BrokenHeading>>(
+                                 "test_heading_broken", std::vector<std::string>{"heading_rad"});
+                           }});
+  return true;
+}();
+
+// The simulator adds a series' noise through the kind's own retraction. A heading due south
+// (180 deg, where the wrap is) with 0.3 rad of noise: before, half the rows came out past
+// +-180 deg (z = h + noise). Now every row is within (-pi, pi], and the innovations at the truth
+// are the noise drawn: mean ~0 and their sigma within 5% over about 150 rows.
+TEST(Simulate, ASeriesNoiseGoesThroughTheKindsRetraction) {
+  ASSERT_TRUE(kHeadingsRegistered);
+  Scenario sc = LoadScenario(ScenarioPath("paper_turn"));
+  sc.initial_heading = M_PI;
+  SimulatedSeries h;
+  h.kind = "test_heading";
+  h.rate_hz = 1.0;
+  h.sigma = {0.3};
+  sc.measurements.push_back(h);
+  const Dataset d = Simulate(sc, SimulationOptions{});
+  ASSERT_EQ(d.series.size(), 1u);
+  const AutoDiffMeasurementModel<TestHeading> model("test_heading", {"heading_rad"});
+  int near_south = 0, n = 0;
+  double sum = 0.0, sum2 = 0.0;
+  std::size_t j = 0;
+  for (const Measurement& m : d.series[0].rows) {
+    ASSERT_LE(std::abs(m.z(0)), M_PI) << "t = " << NsToSeconds(m.t);
+    while (j + 1 < d.truth.size() && d.truth[j + 1].t <= m.t) ++j;
+    if (d.truth[j].t != m.t) continue;  // the truth at 10 Hz: rows on its stamps
+    const Eigen::Matrix3d C = d.truth[j].q_nb.toRotationMatrix();
+    const double yaw = std::atan2(C(1, 0), C(0, 0));
+    if (std::abs(std::abs(yaw) - M_PI) < 0.5) ++near_south;
+    const double y = std::remainder(m.z(0) - yaw, 2.0 * M_PI);
+    sum += y;
+    sum2 += y * y;
+    ++n;
+  }
+  ASSERT_GT(n, 100);
+  EXPECT_GT(near_south, n / 3);  // the wrap is exercised
+  const double mean = sum / n, sigma = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_LT(std::abs(mean), 4.0 * 0.3 / std::sqrt(n));
+  EXPECT_NEAR(sigma, 0.3, 0.3 * 3.0 / std::sqrt(2.0 * n));
+  std::printf(
+      "[figure] wrapped heading series: %d rows, %d near 180 deg, noise mean %.4f sigma %.4f rad\n",
+      n, near_south, mean, sigma);
+
+  // A kind whose Innovation does not invert its Retract is refused, naming it.
+  sc.measurements.back().kind = "test_heading_broken";
+  try {
+    (void)Simulate(sc, SimulationOptions{});
+    ADD_FAILURE() << "an inconsistent kind was simulated";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'test_heading_broken'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
 }  // namespace seanav::sim

@@ -305,14 +305,28 @@ Dataset Simulate(const VoyageCache& cache, const SimulationOptions& opt) {
             MakeContext(earth, s_true, perfect.w_b + xn.b_g, perfect.f_b + xn.b_a);
         Measurement m;
         m.t = ss.next;
-        m.z = ss.model->Predict(s_true, c);
-        const int n = static_cast<int>(m.z.size());
+        const Eigen::VectorXd h = ss.model->Predict(s_true, c);
+        const int n = static_cast<int>(h.size());
         m.R = Eigen::MatrixXd::Zero(n, n);
+        Eigen::VectorXd noise(n);
         for (int j = 0; j < n; ++j) {
           const double sigma = ss.spec->sigma[static_cast<std::size_t>(j)];
-          m.z(j) += sigma * ss.rng.Normal();
+          noise(j) = sigma * ss.rng.Normal();
           m.R(j, j) = sigma * sigma;
         }
+        // Through the kind's own retraction (a heading stays within its range), which must be
+        // the inverse of its innovation: an estimator then sees exactly this noise.
+        m.z = ss.model->Retract(h, noise);
+        const Eigen::VectorXd back = ss.model->Innovation(s_true, c, m.z, nullptr);
+        Eigen::Index worst = 0;
+        const double off = (back - noise).cwiseAbs().maxCoeff(&worst);
+        if (!(off <= 1e-9 * (1.0 + noise.cwiseAbs().maxCoeff())))
+          throw std::logic_error("measurement kind '" + ss.spec->kind +
+                                 "': its Innovation does not invert its Retract (component " +
+                                 std::to_string(worst + 1) + ": noise " +
+                                 std::to_string(noise(worst)) + " came back as " +
+                                 std::to_string(back(worst)) +
+                                 "); a kind that wraps its innovation must retract the same way");
         d.series[si].rows.push_back(std::move(m));
       }
     }

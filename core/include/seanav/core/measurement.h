@@ -14,7 +14,8 @@
 // measurement.
 //
 // Writing a kind: a functor with kDim, a templated Predict(StateView<T>, context) and optionally
-// its own Innovation(z, h, context), wrapped in AutoDiffMeasurementModel. For example, a depth
+// its own Innovation(z, h, context) with the matching Retract(h, delta) (z = h (+) delta, which
+// the simulator adds its noise through), wrapped in AutoDiffMeasurementModel. For example, a depth
 // sensor (z down, m, in the flat NED plane) would be
 //
 //   struct Depth : MeasurementFunctor<1> {
@@ -140,6 +141,13 @@ class MeasurementModel {
   virtual Eigen::VectorXd FilterInnovation(const EarthModel& earth, const NominalState& x,
                                            const MeasurementContext& c, const Eigen::VectorXd& z,
                                            Eigen::MatrixXd* H) const;
+  /// z = h (+) delta: the measurement a sensor reporting h with error delta (in the innovation
+  /// components) gives, in the kind's own representation. The inverse of Innovation's (-), so
+  /// Innovation(z) = delta; the simulator adds its noise through it. Default h + delta; a kind
+  /// whose Innovation wraps (a heading) keeps z in its range here.
+  virtual Eigen::VectorXd Retract(const Eigen::VectorXd& h, const Eigen::VectorXd& delta) const {
+    return h + delta;
+  }
   /// Whether h reads the GNSS antenna's lever arm (the kinds of one antenna: gnss_position,
   /// gnss_velocity), so that the lever_arm calibration block corrects it.
   virtual bool ReadsLeverArm() const { return false; }
@@ -173,6 +181,12 @@ struct MeasurementFunctor {
                                       const Eigen::Matrix<T, Dim, 1>& h,
                                       const MeasurementContext&) const {
     return z.template cast<T>() - h;
+  }
+  /// z = h (+) delta, the inverse of Innovation (MeasurementModel::Retract). A functor that hides
+  /// Innovation to wrap an angle hides this too, so that z stays in the angle's range.
+  Eigen::Matrix<double, Dim, 1> Retract(const Eigen::Matrix<double, Dim, 1>& h,
+                                        const Eigen::Matrix<double, Dim, 1>& delta) const {
+    return h + delta;
   }
 };
 
@@ -221,6 +235,14 @@ class AutoDiffMeasurementModel : public MeasurementModel {
       H->row(r) = -y(r).v.transpose();  // y = z (-) h: dh/dd = -dy/dd
     }
     return out;
+  }
+
+  Eigen::VectorXd Retract(const Eigen::VectorXd& h, const Eigen::VectorXd& delta) const override {
+    if (h.size() != kDim || delta.size() != kDim)
+      throw std::invalid_argument(
+          "measurement kind " + kind_ + ": Retract of " + std::to_string(h.size()) + " and " +
+          std::to_string(delta.size()) + " components, expected " + std::to_string(kDim));
+    return f_.Retract(Eigen::Matrix<double, kDim, 1>(h), Eigen::Matrix<double, kDim, 1>(delta));
   }
 
   bool ReadsLeverArm() const override { return internal::ReadsLeverArm<F>::value; }
