@@ -100,8 +100,60 @@ Eigen::Vector3d LeverArm(const std::string& kind, const MeasurementParams& p) {
   return Eigen::Vector3d(it->second[0], it->second[1], it->second[2]);
 }
 
-void OnlyKeys(const std::string& kind, const MeasurementParams& p,
-              const std::vector<std::string>& allowed) {
+std::vector<std::unique_ptr<MeasurementKindInfo>> BuiltInKinds() {
+  std::vector<std::unique_ptr<MeasurementKindInfo>> v;
+  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
+      "gnss_position",
+      "GNSS antenna position: z in the world frame (ECEF m, or flat NED m), innovation NED (m)",
+      3,
+      {"n_m", "e_m", "d_m"},
+      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
+        CheckParameterNames("gnss_position", p, {"lever_arm_m"});
+        return std::make_unique<GnssPositionModel>(LeverArm("gnss_position", p));
+      }}));
+  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
+      "gnss_velocity",
+      "GNSS antenna velocity w.r.t. the Earth: z NED (m/s) at the antenna; needs the gyro rate",
+      3,
+      {"vn_m_s", "ve_m_s", "vd_m_s"},
+      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
+        CheckParameterNames("gnss_velocity", p, {"lever_arm_m"});
+        return std::make_unique<GnssVelocityModel>(LeverArm("gnss_velocity", p));
+      }}));
+  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindOf<ZeroVelocityFunctor>(
+      "zero_velocity", "at rest (ZUPT): z = 0, the IMU's velocity w.r.t. the Earth, NED (m/s)",
+      {"vn_m_s", "ve_m_s", "vd_m_s"})));
+  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindOf<ZeroAngularRateFunctor>(
+      "zero_angular_rate",
+      "at rest (ZARU): z = the mean gyro reading over a rest window, the bias plus the Earth "
+      "rate, body (rad/s)",
+      {"wx_rad_s", "wy_rad_s", "wz_rad_s"})));
+  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindOf<NonholonomicFunctor>(
+      "nonholonomic",
+      "a wheeled land vehicle's constraint (NHC): z = 0, the lateral and vertical body velocity "
+      "of the point at point_m (b, m) from the IMU (m/s); needs the gyro rate",
+      {"vy_m_s", "vz_m_s"}, [](const MeasurementParams& p) {
+        CheckParameterNames("nonholonomic", p, {"point_m"});
+        NonholonomicFunctor f;
+        if (const auto it = p.find("point_m"); it != p.end()) {
+          if (it->second.size() != 3)
+            throw std::invalid_argument("nonholonomic: point_m needs 3 numbers (m, in b)");
+          f.l_b = Eigen::Vector3d(it->second[0], it->second[1], it->second[2]);
+        }
+        return f;
+      })));
+  return v;
+}
+
+std::vector<std::unique_ptr<MeasurementKindInfo>>& Registry() {
+  static std::vector<std::unique_ptr<MeasurementKindInfo>> r = BuiltInKinds();
+  return r;
+}
+
+}  // namespace
+
+void CheckParameterNames(const std::string& kind, const MeasurementParams& p,
+                         const std::vector<std::string>& allowed) {
   for (const auto& kv : p) {
     bool ok = false;
     for (const std::string& a : allowed) ok = ok || a == kv.first;
@@ -113,74 +165,6 @@ void OnlyKeys(const std::string& kind, const MeasurementParams& p,
     }
   }
 }
-
-std::vector<std::unique_ptr<MeasurementKindInfo>> BuiltInKinds() {
-  std::vector<std::unique_ptr<MeasurementKindInfo>> v;
-  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
-      "gnss_position",
-      "GNSS antenna position: z in the world frame (ECEF m, or flat NED m), innovation NED (m)",
-      3,
-      {"n_m", "e_m", "d_m"},
-      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
-        OnlyKeys("gnss_position", p, {"lever_arm_m"});
-        return std::make_unique<GnssPositionModel>(LeverArm("gnss_position", p));
-      }}));
-  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
-      "gnss_velocity",
-      "GNSS antenna velocity w.r.t. the Earth: z NED (m/s) at the antenna; needs the gyro rate",
-      3,
-      {"vn_m_s", "ve_m_s", "vd_m_s"},
-      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
-        OnlyKeys("gnss_velocity", p, {"lever_arm_m"});
-        return std::make_unique<GnssVelocityModel>(LeverArm("gnss_velocity", p));
-      }}));
-  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
-      "zero_velocity",
-      "at rest (ZUPT): z = 0, the IMU's velocity w.r.t. the Earth, NED (m/s)",
-      3,
-      {"vn_m_s", "ve_m_s", "vd_m_s"},
-      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
-        OnlyKeys("zero_velocity", p, {});
-        return std::make_unique<AutoDiffMeasurementModel<ZeroVelocityFunctor>>(
-            "zero_velocity", std::vector<std::string>{"vn_m_s", "ve_m_s", "vd_m_s"});
-      }}));
-  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
-      "zero_angular_rate",
-      "at rest (ZARU): z = the mean gyro reading over a rest window, the bias plus the Earth "
-      "rate, body (rad/s)",
-      3,
-      {"wx_rad_s", "wy_rad_s", "wz_rad_s"},
-      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
-        OnlyKeys("zero_angular_rate", p, {});
-        return std::make_unique<AutoDiffMeasurementModel<ZeroAngularRateFunctor>>(
-            "zero_angular_rate", std::vector<std::string>{"wx_rad_s", "wy_rad_s", "wz_rad_s"});
-      }}));
-  v.push_back(std::make_unique<MeasurementKindInfo>(MeasurementKindInfo{
-      "nonholonomic",
-      "a wheeled land vehicle's constraint (NHC): z = 0, the lateral and vertical body velocity "
-      "of the point at point_m (b, m) from the IMU (m/s); needs the gyro rate",
-      2,
-      {"vy_m_s", "vz_m_s"},
-      [](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
-        OnlyKeys("nonholonomic", p, {"point_m"});
-        NonholonomicFunctor f;
-        if (const auto it = p.find("point_m"); it != p.end()) {
-          if (it->second.size() != 3)
-            throw std::invalid_argument("nonholonomic: point_m needs 3 numbers (m, in b)");
-          f.l_b = Eigen::Vector3d(it->second[0], it->second[1], it->second[2]);
-        }
-        return std::make_unique<AutoDiffMeasurementModel<NonholonomicFunctor>>(
-            "nonholonomic", std::vector<std::string>{"vy_m_s", "vz_m_s"}, f);
-      }}));
-  return v;
-}
-
-std::vector<std::unique_ptr<MeasurementKindInfo>>& Registry() {
-  static std::vector<std::unique_ptr<MeasurementKindInfo>> r = BuiltInKinds();
-  return r;
-}
-
-}  // namespace
 
 void RegisterMeasurementKind(MeasurementKindInfo info) {
   if (info.kind.empty()) throw std::invalid_argument("RegisterMeasurementKind: empty kind name");

@@ -427,22 +427,10 @@ struct BrokenHeading : TestHeading {
 };
 
 const bool kHeadingsRegistered = [] {
-  RegisterMeasurementKind({"test_heading",
-                           "yaw in the flat NED plane (rad), wrapped",
-                           1,
-                           {"heading_rad"},
-                           [](const MeasurementParams&) -> std::unique_ptr<MeasurementModel> {
-                             return std::make_unique<AutoDiffMeasurementModel<TestHeading>>(
-                                 "test_heading", std::vector<std::string>{"heading_rad"});
-                           }});
-  RegisterMeasurementKind({"test_heading_broken",
-                           "a retraction its innovation does not invert",
-                           1,
-                           {"heading_rad"},
-                           [](const MeasurementParams&) -> std::unique_ptr<MeasurementModel> {
-                             return std::make_unique<AutoDiffMeasurementModel<BrokenHeading>>(
-                                 "test_heading_broken", std::vector<std::string>{"heading_rad"});
-                           }});
+  RegisterMeasurementKind<TestHeading>("test_heading", "yaw in the flat NED plane (rad), wrapped",
+                                       {"heading_rad"});
+  RegisterMeasurementKind<BrokenHeading>(
+      "test_heading_broken", "a retraction its innovation does not invert", {"heading_rad"});
   return true;
 }();
 

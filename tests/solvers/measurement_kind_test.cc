@@ -36,18 +36,53 @@ struct Depth : MeasurementFunctor<1> {
   }
 };
 
-// The one registration line (in a program it would sit in main()).
+// The one registration line (in a program it would sit in main()): the dimension and the model
+// come from the functor's type, the name and the component names are written once.
 const bool kDepthRegistered = [] {
-  RegisterMeasurementKind({"depth",
-                           "depth of the IMU below the ellipsoid (m)",
-                           1,
-                           {"depth_m"},
-                           [](const MeasurementParams&) -> std::unique_ptr<MeasurementModel> {
-                             return std::make_unique<AutoDiffMeasurementModel<Depth>>(
-                                 "depth", std::vector<std::string>{"depth_m"});
-                           }});
+  RegisterMeasurementKind<Depth>("depth", "depth of the IMU below the ellipsoid (m)", {"depth_m"});
   return true;
 }();
+
+// A kind with a parameter: the depth of a point offset_m (m, in b) from the IMU.
+struct OffsetDepth : MeasurementFunctor<1> {
+  Eigen::Vector3d l_b = Eigen::Vector3d::Zero();
+  template <typename T>
+  Eigen::Matrix<T, 1, 1> Predict(const StateView<T>& x, const MeasurementContext&) const {
+    return Eigen::Matrix<T, 1, 1>(x.p_w(2) + (x.R_wb * l_b.cast<T>())(2));
+  }
+};
+
+TEST(MeasurementKind, AKindFromItsFunctorTypeChecksItsComponentsAndParameters) {
+  EXPECT_THROW(
+      (void)MeasurementKindOf<Depth>("d2", "two names for one component", {"depth_m", "extra_m"}),
+      std::invalid_argument);
+  // Without a parameter maker the kind takes none, and says so by name.
+  const MeasurementKindInfo plain = MeasurementKindOf<Depth>("d1", "plain", {"depth_m"});
+  EXPECT_EQ(plain.dim, 1);
+  try {
+    (void)plain.make({{"offset_m", {0, 0, 1}}});
+    ADD_FAILURE() << "a parameter was taken by a kind with none";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown parameter 'offset_m'"), std::string::npos)
+        << e.what();
+  }
+  const MeasurementKindInfo with = MeasurementKindOf<OffsetDepth>(
+      "d3", "with an offset", {"depth_m"}, [](const MeasurementParams& p) {
+        CheckParameterNames("d3", p, {"offset_m"});
+        OffsetDepth f;
+        if (const auto it = p.find("offset_m"); it != p.end())
+          f.l_b = Eigen::Vector3d(it->second[0], it->second[1], it->second[2]);
+        return f;
+      });
+  EXPECT_THROW((void)with.make({{"ofset_m", {0, 0, 1}}}), std::invalid_argument);
+  const std::unique_ptr<MeasurementModel> m = with.make({{"offset_m", {0, 0, 1.5}}});
+  ImuState s;
+  s.p_w = Eigen::Vector3d(1, 2, 3);
+  const MeasurementContext c;
+  EXPECT_DOUBLE_EQ(m->Predict(s, c)(0), 4.5);  // 3 m down, the point 1.5 m below the IMU
+  EXPECT_EQ(m->kind(), "d3");
+  EXPECT_EQ(m->components(), std::vector<std::string>{"depth_m"});
+}
 
 std::string TempDir(const std::string& name) {
   return (fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()))).string();

@@ -302,6 +302,49 @@ struct MeasurementKindInfo {
 /// std::invalid_argument if the name is taken or the info is incomplete. Not thread-safe:
 /// register before running estimators.
 void RegisterMeasurementKind(MeasurementKindInfo info);
+/// Throws std::invalid_argument naming the kind, the parameter and the allowed names if `p` has
+/// a parameter not in `allowed` (a misspelt name must not be ignored).
+void CheckParameterNames(const std::string& kind, const MeasurementParams& p,
+                         const std::vector<std::string>& allowed);
+
+/// The registration of a kind written as a functor F (a MeasurementFunctor<Dim>): the dimension
+/// is F::kDim, the model AutoDiffMeasurementModel<F> with these component names, so the name and
+/// the components are written once. `make_functor` builds F from a series' parameters and
+/// refuses bad ones (CheckParameterNames); without it the kind takes no parameters and F is
+/// default-constructed. Throws std::invalid_argument if the component count is not F::kDim.
+template <class F>
+MeasurementKindInfo MeasurementKindOf(
+    std::string kind, std::string description, std::vector<std::string> components,
+    std::function<F(const MeasurementParams&)> make_functor = nullptr) {
+  if (static_cast<int>(components.size()) != F::kDim)
+    throw std::invalid_argument("measurement kind " + kind + ": " +
+                                std::to_string(components.size()) + " component names for " +
+                                std::to_string(F::kDim) + " components");
+  MeasurementKindInfo info;
+  info.kind = kind;
+  info.description = std::move(description);
+  info.dim = F::kDim;
+  info.components = components;
+  info.make = [kind, components,
+               make_functor](const MeasurementParams& p) -> std::unique_ptr<MeasurementModel> {
+    if (!make_functor) {
+      CheckParameterNames(kind, p, {});
+      return std::make_unique<AutoDiffMeasurementModel<F>>(kind, components);
+    }
+    return std::make_unique<AutoDiffMeasurementModel<F>>(kind, components, make_functor(p));
+  };
+  return info;
+}
+
+/// RegisterMeasurementKind(MeasurementKindOf<F>(...)): a kind written as a functor, in one line.
+template <class F>
+void RegisterMeasurementKind(std::string kind, std::string description,
+                             std::vector<std::string> components,
+                             std::function<F(const MeasurementParams&)> make_functor = nullptr) {
+  RegisterMeasurementKind(MeasurementKindOf<F>(std::move(kind), std::move(description),
+                                               std::move(components), std::move(make_functor)));
+}
+
 /// The kind of that name, or nullptr.
 const MeasurementKindInfo* FindMeasurementKind(const std::string& kind);
 /// Every registered kind, built-in first, in registration order.
