@@ -17,6 +17,7 @@
 #include "seanav/bench/suite.h"
 #include "seanav/core/dataset.h"
 #include "seanav/core/imu_faults.h"
+#include "seanav/core/measurement.h"
 #include "seanav/core/so3.h"
 #include "seanav/core/trajectory_io.h"
 #include "seanav/core/tum.h"
@@ -49,8 +50,14 @@ void PrintEstimators() {
     }
     std::printf("\n");
   }
+  std::printf("Measurement kinds (the option 'use' takes their names; docs/measurements.md):\n");
+  for (const MeasurementKindInfo* k : MeasurementKinds()) {
+    std::string components;
+    for (const std::string& c : k->components) components += (components.empty() ? "" : ",") + c;
+    std::printf("    %-22s [%s] %s\n", k->kind.c_str(), components.c_str(), k->description.c_str());
+  }
   std::printf(
-      "Set an option with --set NAME=VALUE (repeatable) or --options FILE.yaml (a mapping\n"
+      "\nSet an option with --set NAME=VALUE (repeatable) or --options FILE.yaml (a mapping\n"
       "NAME: VALUE); units as listed. The options used are written to OUT/options.yaml.\n");
 }
 

@@ -68,6 +68,32 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
   t->Bool("use_velocity", &o->use_velocity, "GNSS velocities (when the data set has them)");
   t->Bool("use_lever_arm", &o->use_lever_arm,
           "the antenna at its lever arm (false: at the IMU, as the paper)");
+  t->Custom(
+      {"use", "list", "", "measurement kind names, ',' or '+' between; 'all'",
+       "the measurement kinds used (gnss_position, gnss_velocity, the data set's series, "
+       "zero_velocity, ...: seanav-run --list names them); all: every kind",
+       "all"},
+      [o](const std::string& text) {
+        std::vector<std::string> names;
+        std::string list = text;
+        std::replace(list.begin(), list.end(), '+', ',');
+        std::stringstream ss(list);
+        for (std::string item; std::getline(ss, item, ',');) {
+          const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+          if (b == std::string::npos) continue;
+          names.push_back(item.substr(b, e - b + 1));
+        }
+        if (names.empty())
+          throw std::invalid_argument("option 'use': expected kind names or 'all', got '" + text +
+                                      "'");
+        if (names.size() == 1 && names[0] == "all") names.clear();
+        o->use = names;
+      },
+      [o] {
+        std::string s;
+        for (const std::string& n : o->use) s += (s.empty() ? "" : ",") + n;
+        return s.empty() ? std::string("all") : s;
+      });
   BindAidingOptions(&o->aiding, t);
   t->Bool("unmodelled_noise", &o->unmodelled_noise,
           "process or preintegration noise, bias random walk and bias prior for the data set's "

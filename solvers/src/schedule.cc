@@ -14,6 +14,21 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
     std::vector<std::unique_ptr<MeasurementModel>>* models) {
   const Eigen::Vector3d lever =
       options.use_lever_arm ? d.info.gnss.lever_arm_b : Eigen::Vector3d::Zero();
+  for (const std::string& k : options.use)
+    if (!FindMeasurementKind(k)) {
+      std::string known;
+      for (const MeasurementKindInfo* i : MeasurementKinds())
+        known += (known.empty() ? "" : ", ") + i->kind;
+      throw std::invalid_argument("option 'use': '" + k +
+                                  "' is not a registered measurement kind (registered: " + known +
+                                  ")");
+    }
+  const auto used = [&](const std::string& kind) {
+    return options.use.empty() ||
+           std::find(options.use.begin(), options.use.end(), kind) != options.use.end();
+  };
+  const bool use_position = options.use_position && used("gnss_position");
+  const bool use_velocity = options.use_velocity && used("gnss_velocity");
   models->clear();
   models->push_back(std::make_unique<GnssPositionModel>(lever));
   models->push_back(std::make_unique<GnssVelocityModel>(lever));
@@ -37,14 +52,14 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
   for (const GnssFix& fix : d.gnss) {
     const TimeNs t = fix.t - gnss_latency;        // time of validity
     const TimeNs t_v = fix.t - velocity_latency;  // the velocity's (GnssSetup::velocity_latency)
-    if (options.use_position && t > d.info.initial.t) {
+    if (use_position && t > d.info.initial.t) {
       const Eigen::Matrix3d R = fix.PositionCovariance();
       ScheduledMeasurement s{pos,
                              {t, GnssFixInWorld(earth, fix.pos), R},
                              gain_covariance(R, gs.correlated_sigma_pos, gs.correlated_tau_pos)};
       out.push_back(std::move(s));
     }
-    if (options.use_velocity && fix.has_velocity && t_v > d.info.initial.t) {
+    if (use_velocity && fix.has_velocity && t_v > d.info.initial.t) {
       const Eigen::Matrix3d R = fix.VelocityCovariance();
       ScheduledMeasurement s{vel,
                              {t_v, fix.v_n, R},
@@ -60,6 +75,7 @@ std::vector<ScheduledMeasurement> ScheduleMeasurements(
     series_all.push_back(std::move(s));
   for (std::size_t si = 0; si < series_all.size(); ++si) {
     const MeasurementSeries& series = series_all[si];
+    if (!used(series.kind)) continue;  // left out by the option 'use'
     const MeasurementKindInfo* info = FindMeasurementKind(series.kind);
     if (!info)
       throw std::invalid_argument("the data set has " + series.kind +

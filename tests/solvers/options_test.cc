@@ -124,5 +124,57 @@ TEST(Options, OptionsReachTheEstimator) {
   for (const Innovation& in : gated.innovations) EXPECT_EQ(in.rejected, in.nis > 16.26624);
 }
 
+// The option 'use' picks measurement kinds by name, for every estimator: what a kind left out
+// gave is gone and the rest is as with the kind's own switch off; an unknown name is refused with
+// the registered kinds listed.
+TEST(Options, UseNamesTheKindsEveryEstimatorTakes) {
+  sim::Scenario sc =
+      sim::LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/paper_turn.yaml");
+  sc.gnss.velocity = true;
+  const Dataset d = sim::Simulate(sc, sim::SimulationOptions{});
+  const auto count = [](const Trajectory& t, const std::string& kind) {
+    std::size_t n = 0;
+    for (const Innovation& in : t.innovations) n += in.kind == kind;
+    return n;
+  };
+  for (const std::string name : {"eskf", "rts", "window"}) {
+    const Trajectory all = MakeEstimator(name)->Run(d);
+    const Trajectory pos = MakeEstimator(name, {{"use", "gnss_position"}})->Run(d);
+    const Trajectory off = MakeEstimator(name, {{"use_velocity", "false"},
+                                                {"zero_velocity", "false"},
+                                                {"zero_angular_rate", "false"}})
+                               ->Run(d);
+    ASSERT_GT(count(all, "gnss_velocity"), 10u) << name;
+    EXPECT_EQ(count(pos, "gnss_velocity"), 0u) << name;
+    EXPECT_EQ(count(pos, "zero_velocity"), 0u) << name;
+    EXPECT_EQ(count(pos, "zero_angular_rate"), 0u) << name;
+    EXPECT_EQ(count(pos, "gnss_position"), count(all, "gnss_position")) << name;
+    ASSERT_EQ(pos.epochs.size(), off.epochs.size()) << name;
+    for (std::size_t k = 0; k < pos.epochs.size(); ++k)
+      ASSERT_EQ(pos.epochs[k].v_n, off.epochs[k].v_n) << name << " epoch " << k;
+  }
+  // batch has no innovations: its estimate is the one with the kinds' own switches off.
+  const Trajectory bp = MakeEstimator("batch", {{"use", "gnss_position+zero_velocity"}})->Run(d);
+  const Trajectory bo =
+      MakeEstimator("batch", {{"use_velocity", "false"}, {"zero_angular_rate", "false"}})->Run(d);
+  ASSERT_EQ(bp.epochs.size(), bo.epochs.size());
+  for (std::size_t k = 0; k < bp.epochs.size(); ++k)
+    ASSERT_EQ(bp.epochs[k].v_n, bo.epochs[k].v_n) << "batch epoch " << k;
+  // The options used say so; 'all' is the default.
+  bool found = false;
+  for (const auto& kv : bp.options)
+    found = found || (kv.first == "use" && kv.second == "gnss_position,zero_velocity");
+  EXPECT_TRUE(found);
+  EXPECT_THAT(ErrorOf([&] {
+                (void)MakeEstimator("eskf", {{"use", "heading"}})->Run(d);
+              }),
+              HasSubstr("'heading' is not a registered measurement kind (registered: "
+                        "gnss_position, gnss_velocity"));
+  EXPECT_THAT(ErrorOf([&] {
+                (void)MakeEstimator("eskf", {{"use", ","}});
+              }),
+              HasSubstr("option 'use': expected kind names or 'all'"));
+}
+
 }  // namespace
 }  // namespace seanav

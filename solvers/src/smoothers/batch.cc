@@ -38,6 +38,12 @@ std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
   OptionValues values = {{"use_position", text(o.use_position)},
                          {"use_velocity", text(o.use_velocity)},
                          {"use_lever_arm", text(o.use_lever_arm)},
+                         {"use",
+                          [&o] {
+                            std::string s;
+                            for (const std::string& n : o.use) s += (s.empty() ? "" : ",") + n;
+                            return s.empty() ? std::string("all") : s;
+                          }()},
                          {"unmodelled_noise", text(o.unmodelled_noise)}};
   // The same aiding rows as the batch's own (solvers/aiding.h).
   AidingOptions aiding = o.aiding;

@@ -24,6 +24,11 @@ struct CommonOptions {
   bool use_position = true;   ///< GNSS positions (filter updates, smoother factors)
   bool use_velocity = true;   ///< GNSS velocities (when the data set has them)
   bool use_lever_arm = true;  ///< false: treat the antenna as at the IMU (the paper has none)
+  /// The measurement kinds used, by name (gnss_position, gnss_velocity, the data set's series'
+  /// kinds, the aiding kinds); empty: every kind. A kind left out is not used at all; a name
+  /// that is not a registered kind is an error (ScheduleMeasurements). use_position and
+  /// use_velocity still switch the GNSS kinds off on their own.
+  std::vector<std::string> use;
   /// Stationary updates (ZUPT, ZARU) and the non-holonomic constraint (solvers/aiding.h):
   /// measurements of their own kinds, scheduled with the data set's.
   AidingOptions aiding;
