@@ -426,12 +426,12 @@ void WriteDataset(const Dataset& d, const std::string& dir) {
   } else {
     fs::remove(truth_path, ec);  // a stale truth from an earlier run must not be read as this one's
   }
-  for (std::size_t k = 0; k < d.series.size(); ++k) {
-    const MeasurementSeries& ms = d.series[k];
+  for (std::size_t si = 0; si < d.series.size(); ++si) {
+    const MeasurementSeries& ms = d.series[si];
     const MeasurementKindInfo* info = FindMeasurementKind(ms.kind);
     if (!info) throw DataError(dir + ": measurement kind '" + ms.kind + "' is not registered");
     const int n = info->dim;
-    CsvWriter w((fs::path(dir) / series_files[k]).string(), SeriesColumns(*info));
+    CsvWriter w((fs::path(dir) / series_files[si]).string(), SeriesColumns(*info));
     for (const Measurement& m : ms.rows) {
       if (m.z.size() != n || m.R.rows() != n || m.R.cols() != n)
         throw DataError(dir + ": a " + ms.kind + " row at t = " + FormatTime(m.t) +
