@@ -62,6 +62,30 @@ Eigen::VectorXd CalibrationPrior(const StateLayout& layout, const ImuUnmodelledE
   return sigma;
 }
 
+namespace {
+
+// A list option's names: separated by ',' or '+' (seanav-mc's estimator specs split on commas),
+// blanks around each trimmed, empty items skipped.
+std::vector<std::string> SplitNames(const std::string& text) {
+  std::vector<std::string> names;
+  std::string list = text;
+  std::replace(list.begin(), list.end(), '+', ',');
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');) {
+    const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+    if (b != std::string::npos) names.push_back(item.substr(b, e - b + 1));
+  }
+  return names;
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ",") + n;
+  return s;
+}
+
+}  // namespace
+
 void BindCommonOptions(CommonOptions* o, OptionTable* t) {
   const double inf = std::numeric_limits<double>::infinity();
   t->Bool("use_position", &o->use_position, "GNSS positions (filter updates, smoother factors)");
@@ -74,26 +98,14 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
        "zero_velocity, ...: seanav-run --list names them); all: every kind",
        "all"},
       [o](const std::string& text) {
-        std::vector<std::string> names;
-        std::string list = text;
-        std::replace(list.begin(), list.end(), '+', ',');
-        std::stringstream ss(list);
-        for (std::string item; std::getline(ss, item, ',');) {
-          const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
-          if (b == std::string::npos) continue;
-          names.push_back(item.substr(b, e - b + 1));
-        }
+        std::vector<std::string> names = SplitNames(text);
         if (names.empty())
           throw std::invalid_argument("option 'use': expected kind names or 'all', got '" + text +
                                       "'");
         if (names.size() == 1 && names[0] == "all") names.clear();
         o->use = names;
       },
-      [o] {
-        std::string s;
-        for (const std::string& n : o->use) s += (s.empty() ? "" : ",") + n;
-        return s.empty() ? std::string("all") : s;
-      });
+      [o] { return o->use.empty() ? std::string("all") : JoinNames(o->use); });
   BindAidingOptions(&o->aiding, t);
   t->Bool("unmodelled_noise", &o->unmodelled_noise,
           "process or preintegration noise, bias random walk and bias prior for the data set's "
@@ -107,16 +119,9 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
        "lever_arm, time_offset: corrections to the data set's); empty: none",
        ""},
       [o](const std::string& text) {
-        // Names separated by ',' or '+' (seanav-mc's estimator specs split on commas); "imu"
-        // stands for the five IMU blocks.
+        // "imu" stands for the five IMU blocks.
         std::vector<std::string> names;
-        std::string list = text;
-        std::replace(list.begin(), list.end(), '+', ',');
-        std::stringstream ss(list);
-        for (std::string item; std::getline(ss, item, ',');) {
-          const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
-          if (b == std::string::npos) continue;
-          const std::string name = item.substr(b, e - b + 1);
+        for (const std::string& name : SplitNames(text)) {
           if (name == "imu") {
             for (const char* n : {"gyro_scale", "accel_scale", "gyro_misalignment",
                                   "accel_misalignment", "gyro_g_sensitivity"})
@@ -133,11 +138,7 @@ void BindCommonOptions(CommonOptions* o, OptionTable* t) {
         }
         o->calibration = names;
       },
-      [o] {
-        std::string s;
-        for (const std::string& n : o->calibration) s += (s.empty() ? "" : ",") + n;
-        return s;
-      });
+      [o] { return JoinNames(o->calibration); });
   t->Custom(
       {"calibration_tau", "number", "s", "> 0 or inf",
        "calibration elements as Gauss-Markov processes of this correlation time (inf: "

@@ -170,6 +170,16 @@ namespace {
 
 using namespace seanav::sim;
 
+// Every fix of `d` made to carry its velocity (its v_n as it is) with `sigma` m/s per axis.
+void GiveEveryFixAVelocity(Dataset* d, double sigma) {
+  d->info.gnss.velocity = true;
+  d->info.gnss.sigma_vel = Eigen::Vector3d::Constant(sigma);
+  for (GnssFix& f : d->gnss) {
+    f.has_velocity = true;
+    f.sigma_vel = Eigen::Vector3d::Constant(sigma);
+  }
+}
+
 TEST(Eskf, FullGnssCovariancesReachTheUpdateAndLatencyMovesItsTime) {
   Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/paper_turn.yaml");
   const Dataset d = Simulate(sc, SimulationOptions{});
@@ -193,12 +203,7 @@ TEST(Eskf, FullGnssCovariancesReachTheUpdateAndLatencyMovesItsTime) {
   // Velocities with a latency of their own (GnssSetup::velocity_latency): the velocity updates
   // at stamp - 0.4 s, the positions' still at stamp - 0.25 s. (paper_turn has no velocities:
   // every fix gets one, the gate off so that each is applied where it is scheduled.)
-  l.info.gnss.velocity = true;
-  l.info.gnss.sigma_vel = Eigen::Vector3d::Constant(0.5);
-  for (GnssFix& f : l.gnss) {
-    f.has_velocity = true;
-    f.sigma_vel = Eigen::Vector3d::Constant(0.5);
-  }
+  GiveEveryFixAVelocity(&l, 0.5);
   Dataset l0 = l;
   l0.info.gnss.latency = 0.0;
   l.info.gnss.velocity_latency = 0.4;
@@ -236,12 +241,7 @@ TEST(Eskf, RateNoiseOfAFixBetweenRowsIsTheRowsNotThePartsOne) {
   Scenario sc = LoadScenario(std::string(SEANAV_SOURCE_DIR) + "/data/scenarios/paper_turn.yaml");
   Dataset on_rows = Simulate(sc, SimulationOptions{});
   on_rows.info.gnss.lever_arm_b = Eigen::Vector3d(-2.0, 0.5, -8.0);
-  on_rows.info.gnss.velocity = true;
-  on_rows.info.gnss.sigma_vel = Eigen::Vector3d::Constant(0.05);
-  for (GnssFix& f : on_rows.gnss) {
-    f.has_velocity = true;
-    f.sigma_vel = Eigen::Vector3d::Constant(0.05);
-  }
+  GiveEveryFixAVelocity(&on_rows, 0.05);
   Dataset between = on_rows;
   for (GnssFix& f : between.gnss) f.t += 1000;  // 1 us into the next IMU row
   FilterOptions o = EskfOptions();

@@ -38,26 +38,19 @@ std::map<TimeNs, ImuState> RtsStart(const Dataset& d, const SmootherOptions& o,
   OptionValues values = {{"use_position", text(o.use_position)},
                          {"use_velocity", text(o.use_velocity)},
                          {"use_lever_arm", text(o.use_lever_arm)},
-                         {"use",
-                          [&o] {
-                            std::string s;
-                            for (const std::string& n : o.use) s += (s.empty() ? "" : ",") + n;
-                            return s.empty() ? std::string("all") : s;
-                          }()},
                          {"unmodelled_noise", text(o.unmodelled_noise)}};
   // The same aiding rows as the batch's own (solvers/aiding.h).
   AidingOptions aiding = o.aiding;
   OptionTable table;
   BindAidingOptions(&aiding, &table);
   for (const auto& kv : table.Values()) values.push_back(kv);
-  if (!o.calibration.empty()) {
-    // The same blocks and priors (the calibration options of CommonOptions).
-    CommonOptions common = o;
-    OptionTable ct;
-    BindCommonOptions(&common, &ct);
-    for (const auto& kv : ct.Values())
-      if (kv.first.rfind("calibration", 0) == 0) values.push_back(kv);
-  }
+  // The same kinds, and the same calibration blocks and priors (CommonOptions' own text).
+  CommonOptions common = o;
+  OptionTable ct;
+  BindCommonOptions(&common, &ct);
+  for (const auto& kv : ct.Values())
+    if (kv.first == "use" || (!o.calibration.empty() && kv.first.rfind("calibration", 0) == 0))
+      values.push_back(kv);
   const Trajectory rts = MakeEstimator("rts", values)->Run(d);
   if (!o.calibration.empty() && !rts.epochs.empty()) *calibration = rts.epochs.back().calibration;
   std::map<TimeNs, ImuState> out;
